@@ -1,0 +1,104 @@
+//! Compiles every `glsl/*.vert` and `glsl/*.frag` to SPIR-V in `OUT_DIR` with
+//! shaderc (built from source, so the glslang version, and with it the SPIR-V,
+//! is pinned by Cargo.lock).
+//!
+//! `lecture.frag` becomes `lecture.frag.spv`. A line `// phongvk-variant: NAME`
+//! in a shader also compiles it with `-DNAME` to `lecture.name.frag.spv`, so a
+//! test-only variant shares every other line with the shader it checks.
+//!
+//! A GLSL error stops the build with the compiler's `file:line: message`.
+
+use std::path::{Path, PathBuf};
+
+fn main() {
+    let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
+    println!("cargo:rerun-if-changed=glsl");
+
+    let mut shaders: Vec<PathBuf> = std::fs::read_dir("glsl")
+        .unwrap_or_else(|e| fail(&format!("glsl/: cannot list the shader folder: {e}")))
+        .filter_map(|entry| entry.ok().map(|e| e.path()))
+        .filter(|p| stage_of(p).is_some())
+        .collect();
+    shaders.sort();
+    if shaders.is_empty() {
+        fail("glsl/: no .vert or .frag shader found");
+    }
+
+    let compiler = shaderc::Compiler::new()
+        .unwrap_or_else(|e| fail(&format!("shaderc: cannot create a compiler: {e}")));
+    for path in &shaders {
+        println!("cargo:rerun-if-changed={}", path.display());
+        let source = std::fs::read_to_string(path)
+            .unwrap_or_else(|e| fail(&format!("{}: cannot read: {e}", path.display())));
+        let file_name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default();
+        compile(
+            &compiler,
+            path,
+            &source,
+            None,
+            &out_dir.join(format!("{file_name}.spv")),
+        );
+        for variant in variants(&source) {
+            let (stem, ext) = file_name.rsplit_once('.').unwrap_or((file_name, ""));
+            let out = out_dir.join(format!("{stem}.{}.{ext}.spv", variant.to_lowercase()));
+            compile(&compiler, path, &source, Some(&variant), &out);
+        }
+    }
+}
+
+fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
+    match path.extension()?.to_str()? {
+        "vert" => Some(shaderc::ShaderKind::Vertex),
+        "frag" => Some(shaderc::ShaderKind::Fragment),
+        _ => None,
+    }
+}
+
+fn variants(source: &str) -> Vec<String> {
+    source
+        .lines()
+        .filter_map(|line| line.trim().strip_prefix("// phongvk-variant:"))
+        .map(|name| name.trim().to_string())
+        .collect()
+}
+
+fn compile(
+    compiler: &shaderc::Compiler,
+    path: &Path,
+    source: &str,
+    define: Option<&str>,
+    out: &Path,
+) {
+    let mut options = shaderc::CompileOptions::new()
+        .unwrap_or_else(|e| fail(&format!("shaderc: cannot create options: {e}")));
+    options.set_target_env(
+        shaderc::TargetEnv::Vulkan,
+        shaderc::EnvVersion::Vulkan1_3 as u32,
+    );
+    options.set_source_language(shaderc::SourceLanguage::GLSL);
+    options.set_warnings_as_errors();
+    if let Some(name) = define {
+        options.add_macro_definition(name, Some("1"));
+    }
+    let kind = stage_of(path).unwrap_or_else(|| fail(&format!("{}: not a shader", path.display())));
+    // The real path as the input name makes errors read `glsl/lecture.frag:12: ...`.
+    let name = path.display().to_string();
+    match compiler.compile_into_spirv(source, kind, &name, "main", Some(&options)) {
+        Ok(artifact) => std::fs::write(out, artifact.as_binary_u8())
+            .unwrap_or_else(|e| fail(&format!("{}: cannot write: {e}", out.display()))),
+        Err(e) => fail(&format!(
+            "GLSL compile error{}:\n{e}",
+            define
+                .map(|d| format!(" (variant -D{d})"))
+                .unwrap_or_default()
+        )),
+    }
+}
+
+fn fail(message: &str) -> ! {
+    eprintln!("error: {message}");
+    std::process::exit(1);
+}

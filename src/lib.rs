@@ -1,0 +1,79 @@
+//! # phongvk: the lecture's lighting on raw Vulkan, proven against Rust
+//!
+//! phongvk renders the lecture's Phong / Blinn–Phong shaders (`glsl/`)
+//! offscreen on lavapipe, Mesa's CPU Vulkan driver, and checks every pixel
+//! against a Rust twin of the same shaders ([`reference`]). The code is meant
+//! to be read: each module below is one step of the Vulkan flow, in the order
+//! the renderer runs them, and `phongvk --trace` prints the same steps as they
+//! happen, with their times.
+//!
+//! ## The flow
+//!
+//! 0. **Shaders at build time.** `build.rs` compiles `glsl/lecture.vert` and
+//!    `glsl/lecture.frag` (and its `TAPS` variant) to SPIR-V with shaderc;
+//!    [`vulkan::shaders`] embeds the words in the binary.
+//! 1. **Instance.** [`vulkan::instance`]: load `libvulkan.so.1`, create a
+//!    Vulkan 1.3 instance with no surface extensions, with the Khronos
+//!    validation layer, synchronization validation and a debug messenger
+//!    ([`vulkan::validation`]) when asked for.
+//! 2. **Physical device.** [`vulkan::physical_device`]: list the devices and
+//!    choose one explicitly (lavapipe by default).
+//! 3. **Logical device and queue.** [`vulkan::device`]: one graphics queue;
+//!    `dynamicRendering` and `synchronization2` checked, then enabled.
+//! 4. **Attachments.** [`vulkan::image`]: colour (R8G8B8A8_UNORM, or
+//!    R32G32B32A32_SFLOAT for float output and the taps) and depth
+//!    (D32_SFLOAT) images in device-local memory, found by
+//!    [`vulkan::memory`] with "contains the flags".
+//! 5. **Vertex and index buffers.** [`vulkan::mesh_buffers`] over
+//!    [`vulkan::buffer`]: the [`mesh`] copied into mapped host-visible memory.
+//! 6. **Pipeline.** [`vulkan::pipeline`]: shader modules, the descriptor set
+//!    layout of the `Lecture` uniform block, the pipeline layout and the
+//!    graphics pipeline. [`vulkan::descriptors`] holds one uniform block per
+//!    draw behind a dynamic offset.
+//! 7. **Record.** [`vulkan::offscreen`] records into the command buffer of
+//!    [`vulkan::commands`]: barrier to attachment layouts, begin rendering
+//!    (clear), one draw per object, end rendering, barrier to
+//!    TRANSFER_SRC, copy every attachment to its readback buffer, buffer
+//!    barrier TRANSFER_WRITE → HOST_READ. Every barrier is a named function in
+//!    [`vulkan::barriers`] that says why it is needed.
+//! 8. **Submit and wait** on a fence.
+//! 9. **Read back.** Map, invalidate if the memory is not coherent, and copy
+//!    the packed rows out; row 0 is the top of the picture. [`output`] writes
+//!    the PNG or EXR atomically.
+//! 10. **Tear down.** Every Vulkan object is owned by the Rust type that created
+//!     it and destroyed by its `Drop`, in reverse creation order; children hold
+//!     an `Arc` of the device, which holds the instance, so nothing outlives
+//!     its parent.
+//!
+//! **Dynamic rendering, not a render pass.** A one-pass offscreen render
+//! gains nothing from `VkRenderPass`/`VkFramebuffer` objects; without them
+//! the attachment formats are named once in the pipeline and the attachments
+//! once at `vkCmdBeginRendering`, and every layout change is an explicit
+//! barrier a student can read, instead of a subpass dependency.
+//!
+//! ## Around the flow
+//!
+//! - [`transform`]: the conventions (right-handed, camera looks down −Z,
+//!   Vulkan Y-down clip space, pixel centres at +0.5) and the camera, model and
+//!   normal matrices, all in f64.
+//! - [`lighting`]: the lecture's constants as parameters, and the std140
+//!   `Lecture` block.
+//! - [`mesh`]: the UV sphere, the cube, OBJ files.
+//! - [`scene`]: what to draw, including the lecture's comparison panels;
+//!   [`render`] turns a scene into a frame.
+//! - [`reference`]: the shaders' Rust twin; [`cross_check`]: the GPU against it.
+//! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
+
+pub mod cross_check;
+pub mod error;
+pub mod lighting;
+pub mod mesh;
+pub mod output;
+pub mod reference;
+pub mod render;
+pub mod scene;
+pub mod trace;
+pub mod transform;
+pub mod vulkan;
+
+pub use error::{Error, Result};

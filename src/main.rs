@@ -1,0 +1,393 @@
+//! The `phongvk` command line. With no arguments it renders the lecture's
+//! comparison panels to `lecture.png`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use glam::DVec3;
+
+use phongvk::error::{Error, Result};
+use phongvk::lighting::{Lighting, Mode};
+use phongvk::mesh::Mesh;
+use phongvk::output::{self, FileFormat};
+use phongvk::render::Renderer;
+use phongvk::scene::Scene;
+use phongvk::trace;
+use phongvk::transform::{Camera, ModelTransform};
+use phongvk::vulkan::device::Device;
+use phongvk::vulkan::instance::Instance;
+use phongvk::vulkan::offscreen::{Frame, Pixels};
+use phongvk::vulkan::physical_device::{self, DeviceChoice};
+use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, FLOAT_FORMAT};
+
+#[derive(Parser)]
+#[command(
+    name = "phongvk",
+    version,
+    about = "The lecture's Phong / Blinn-Phong lighting, rendered offscreen on Vulkan (lavapipe by default)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+    #[command(flatten)]
+    global: Global,
+}
+
+#[derive(Args)]
+struct Global {
+    /// Vulkan device: an index from `phongvk devices`, or part of its name (default: lavapipe).
+    #[arg(long, global = true, value_name = "NAME|INDEX")]
+    device: Option<String>,
+    /// Enable the Khronos validation layer (also: PHONGVK_VALIDATION=1); any message fails the run.
+    #[arg(long, global = true)]
+    validate: bool,
+    /// Print each Vulkan step as it runs, with its time.
+    #[arg(long, global = true)]
+    trace: bool,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render one mesh (the default job renders the lecture panels to lecture.png).
+    Render(Box<RenderArgs>),
+    /// List the Vulkan devices, with the index `--device` takes.
+    Devices,
+    /// Steady per-frame render + readback time (median of several frames).
+    Bench(BenchArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeArg {
+    BlinnPhong,
+    Phong,
+}
+
+#[derive(Args)]
+struct RenderArgs {
+    /// An OBJ file (triangulated; normals computed when absent).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["sphere", "cube"])]
+    obj: Option<PathBuf>,
+    /// A UV sphere of radius 1 (the default, 64,128).
+    #[arg(long, value_name = "STACKS,SLICES", value_parser = parse_pair)]
+    sphere: Option<(u32, u32)>,
+    /// The cube [-1, 1]^3 with flat face normals.
+    #[arg(long)]
+    cube: bool,
+    /// Camera position.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,3", value_parser = parse_vec3)]
+    eye: DVec3,
+    /// Point the camera looks at.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    target: DVec3,
+    /// Up direction.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,1,0", value_parser = parse_vec3)]
+    up: DVec3,
+    /// Vertical field of view in degrees.
+    #[arg(long, value_name = "DEGREES", default_value_t = 45.0, value_parser = parse_finite)]
+    fov_y: f64,
+    /// Near clip distance.
+    #[arg(long, default_value_t = 0.1, value_parser = parse_finite)]
+    near: f64,
+    /// Far clip distance.
+    #[arg(long, default_value_t = 100.0, value_parser = parse_finite)]
+    far: f64,
+    /// Model scale per axis (non-uniform and negative allowed).
+    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    scale: DVec3,
+    /// Model rotation about Y, in degrees.
+    #[arg(long, value_name = "DEGREES", default_value_t = 0.0, value_parser = parse_finite)]
+    rotate_y: f64,
+    /// Model translation.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    translate: DVec3,
+    /// Image width.
+    #[arg(long, default_value_t = 1024)]
+    width: u32,
+    /// Image height.
+    #[arg(long, default_value_t = 1024)]
+    height: u32,
+    /// Specular model (the lecture's `mode`).
+    #[arg(long, value_enum, default_value = "blinn-phong")]
+    mode: ModeArg,
+    /// The lecture's `shininess`.
+    #[arg(long, default_value_t = 16.0, value_parser = parse_finite)]
+    shininess: f64,
+    /// Light position in view space.
+    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    light_pos: DVec3,
+    /// The lecture's `lightPower`.
+    #[arg(long, default_value_t = 40.0, value_parser = parse_finite)]
+    light_power: f64,
+    /// The lecture's `screenGamma`.
+    #[arg(long, default_value_t = 2.2, value_parser = parse_finite)]
+    gamma: f64,
+    /// Clear colour, as stored (0..1 per channel).
+    #[arg(long, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
+    background: DVec3,
+    /// Output file: .png (8-bit) or .exr (32-bit float of the shader's output).
+    #[arg(long, default_value = "render.png")]
+    output: PathBuf,
+}
+
+#[derive(Args)]
+struct BenchArgs {
+    /// Sphere tessellation.
+    #[arg(long, value_name = "STACKS,SLICES", default_value = "256,128", value_parser = parse_pair)]
+    sphere: (u32, u32),
+    /// Image width.
+    #[arg(long, default_value_t = 1024)]
+    width: u32,
+    /// Image height.
+    #[arg(long, default_value_t = 1024)]
+    height: u32,
+    /// Frames to time (after one warm-up frame).
+    #[arg(long, default_value_t = 21)]
+    frames: u32,
+}
+
+fn main() -> ExitCode {
+    trace::process_start();
+    let cli = Cli::parse();
+    if cli.global.trace {
+        trace::enable();
+    }
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<()> {
+    let validate =
+        cli.global.validate || std::env::var("PHONGVK_VALIDATION").is_ok_and(|v| v == "1");
+    let choice = cli
+        .global
+        .device
+        .as_deref()
+        .map(DeviceChoice::parse)
+        .unwrap_or_default();
+    let messages = match cli.command {
+        None => default_job(&choice, validate)?,
+        Some(Command::Render(args)) => render(&args, &choice, validate)?,
+        Some(Command::Devices) => return devices(),
+        Some(Command::Bench(args)) => bench(&args, &choice, validate)?,
+    };
+    let messages = messages.all();
+    if !messages.is_empty() {
+        return Err(Error::Unsupported(format!(
+            "the validation layer reported {} message(s), printed above",
+            messages.len()
+        )));
+    }
+    Ok(())
+}
+
+type Messages = Arc<phongvk::vulkan::validation::Messages>;
+
+fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    let started = Instant::now();
+    let path = PathBuf::from("lecture.png");
+    let scene = Scene::lecture(1024, 1024)?;
+    let messages = render_scene(&scene, &path, choice, validate)?;
+    let shown = std::env::current_dir()
+        .map(|d| d.join(&path))
+        .unwrap_or(path);
+    println!(
+        "wrote {} in {:.0} ms",
+        shown.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    let started = Instant::now();
+    // Refuse a bad output name before any work is done.
+    FileFormat::from_path(&args.output)?;
+    let mesh = if let Some(path) = &args.obj {
+        Mesh::load_obj(path)?
+    } else if args.cube {
+        Mesh::cube()
+    } else {
+        let (stacks, slices) = args.sphere.unwrap_or((64, 128));
+        Mesh::uv_sphere(stacks, slices)?
+    };
+    let camera = Camera {
+        eye: args.eye,
+        target: args.target,
+        up: args.up,
+        fov_y_degrees: args.fov_y,
+        near: args.near,
+        far: args.far,
+    };
+    let transform = ModelTransform {
+        scale: args.scale,
+        rotate_y_degrees: args.rotate_y,
+        translate: args.translate,
+    };
+    let lighting = Lighting {
+        light_pos: args.light_pos,
+        light_power: args.light_power,
+        shininess: args.shininess,
+        screen_gamma: args.gamma,
+        mode: match args.mode {
+            ModeArg::BlinnPhong => Mode::BlinnPhong,
+            ModeArg::Phong => Mode::Phong,
+        },
+        ..Lighting::default()
+    };
+    let scene = Scene::single(
+        args.width,
+        args.height,
+        mesh,
+        transform,
+        camera,
+        lighting,
+        args.background,
+    );
+    let messages = render_scene(&scene, &args.output, choice, validate)?;
+    println!(
+        "wrote {} in {:.0} ms",
+        args.output.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+fn render_scene(
+    scene: &Scene,
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let format = FileFormat::from_path(path)?;
+    scene.validate()?;
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let outputs = match format {
+        FileFormat::Png => Outputs::Color(COLOR_FORMAT),
+        FileFormat::Exr => Outputs::Color(FLOAT_FORMAT),
+    };
+    let mut renderer = Renderer::new(&device, scene, outputs)?;
+    let frame = renderer.render(scene)?;
+    drop(renderer);
+    drop(device);
+    write(&frame, path)?;
+    Ok(messages)
+}
+
+fn write(frame: &Frame, path: &Path) -> Result<()> {
+    let started = Instant::now();
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(codes)) => output::write_png(path, frame.width, frame.height, codes)?,
+        Some(Pixels::Float(values)) => output::write_exr(path, frame.width, frame.height, values)?,
+        None => {
+            return Err(Error::InvalidParameter(
+                "the frame has no colour attachment".into(),
+            ))
+        }
+    }
+    trace::step(started, "encode + write", path.display());
+    Ok(())
+}
+
+fn devices() -> Result<()> {
+    let instance = Instance::new(false)?;
+    let devices = physical_device::enumerate(&instance)?;
+    if devices.is_empty() {
+        return Err(Error::NoDevice("the loader reports no device".into()));
+    }
+    for d in &devices {
+        let default = if d.is_lavapipe() { "  (default)" } else { "" };
+        let unsuitable = d
+            .unsuitable_because()
+            .map(|r| format!("  unusable: {r}"))
+            .unwrap_or_default();
+        println!("{d}{default}{unsuitable}");
+    }
+    Ok(())
+}
+
+fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    let started = Instant::now();
+    let (stacks, slices) = args.sphere;
+    let scene = Scene::single(
+        args.width,
+        args.height,
+        Mesh::uv_sphere(stacks, slices)?,
+        ModelTransform::default(),
+        Camera::default(),
+        Lighting::default(),
+        DVec3::ZERO,
+    );
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let mut renderer = Renderer::new(&device, &scene, Outputs::Color(COLOR_FORMAT))?;
+    renderer.render(&scene)?;
+    let startup = started.elapsed();
+    let mut times = Vec::with_capacity(args.frames as usize);
+    for _ in 0..args.frames.max(1) {
+        let t = Instant::now();
+        renderer.render(&scene)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "{}: {}x{} sphere {stacks}x{slices} ({} triangles) at {}x{}: render+readback median {:.2} ms \
+         (min {:.2}, max {:.2}, {} frames); startup incl. first frame {:.0} ms",
+        device.physical.name,
+        stacks,
+        slices,
+        scene.meshes[0].triangle_count(),
+        args.width,
+        args.height,
+        times[times.len() / 2],
+        times[0],
+        times[times.len() - 1],
+        times.len(),
+        startup.as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+fn parse_finite(s: &str) -> std::result::Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number"))?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{s:?} is not finite"))
+    }
+}
+
+fn parse_vec3(s: &str) -> std::result::Result<DVec3, String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let [x, y, z] = parts.as_slice() else {
+        return Err(format!("{s:?}: expected three numbers X,Y,Z"));
+    };
+    Ok(DVec3::new(
+        parse_finite(x)?,
+        parse_finite(y)?,
+        parse_finite(z)?,
+    ))
+}
+
+fn parse_pair(s: &str) -> std::result::Result<(u32, u32), String> {
+    let (a, b) = s
+        .split_once(',')
+        .ok_or_else(|| format!("{s:?}: expected two integers A,B"))?;
+    let int = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("{t:?} is not a non-negative integer"))
+    };
+    Ok((int(a)?, int(b)?))
+}

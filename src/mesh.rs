@@ -1,0 +1,1414 @@
+//! Triangle meshes for the renderer: a UV sphere, a cube, and Wavefront OBJ files.
+//!
+//! Conventions, written down once:
+//!
+//! - **Right-handed**, +Y up, like the rest of the renderer.
+//! - **Triangle lists** with `u32` indices. A front face winds
+//!   **counter-clockwise when seen from outside**, that is from the side its
+//!   normal points to.
+//! - **Normals are unit length** and point outward. They are never NaN: a
+//!   vertex for which no direction can be found gets [`FALLBACK_NORMAL`].
+//! - **Texture coordinates** are `(u, v)` with `v = 0` the **top** row of the
+//!   image, as Vulkan samples it. OBJ puts `v = 0` at the *bottom* of the image,
+//!   so [`Mesh::load_obj`] stores `tex_coord = [u, 1 - v]`; the sphere and the
+//!   cube are built in the Vulkan convention directly.
+//! - A mesh has at most [`MAX_VERTICES`] vertices.
+//!
+//! Geometry is computed in f64 and rounded to f32 once, when a [`Vertex`] is
+//! written, so that cross products of nearly parallel edges keep their digits.
+
+use std::fmt;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use glam::DVec3;
+
+/// The most vertices a mesh may have: 2²⁴, i.e. 512 MiB of [`Vertex`] data.
+///
+/// Far beyond anything the lecture draws, so hitting it means a broken or
+/// hostile input, and it keeps every index and offset well inside `u32`.
+pub const MAX_VERTICES: u32 = 16_777_216;
+
+/// The normal given to a vertex whose surrounding faces have no area (or that
+/// belongs to no face), so that the shader never normalises a zero vector.
+pub const FALLBACK_NORMAL: [f32; 3] = [0.0, 0.0, 1.0];
+
+/// Vectors shorter than this count as zero: it only catches exact zeros and
+/// f64 underflow, since any non-zero f32 input is far longer.
+const TINY_LENGTH: f64 = 1e-30;
+
+/// One vertex as the vertex shader reads it (binding 0, interleaved, 32 bytes).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Vertex {
+    /// Object-space position; location 0 (`inputPosition`).
+    pub position: [f32; 3],
+    /// Texture coordinate, `v = 0` at the top of the image; location 1 (`inputTexCoord`).
+    pub tex_coord: [f32; 2],
+    /// Unit object-space normal; location 2 (`inputNormal`).
+    pub normal: [f32; 3],
+}
+
+// The pipeline's vertex input description hard-codes this layout; a field
+// added or reordered here must fail the build, not the picture.
+const _: () = {
+    assert!(std::mem::size_of::<Vertex>() == 32);
+    assert!(std::mem::offset_of!(Vertex, position) == 0);
+    assert!(std::mem::offset_of!(Vertex, tex_coord) == 12);
+    assert!(std::mem::offset_of!(Vertex, normal) == 20);
+};
+
+/// Triangle list, counter-clockwise front faces seen from outside.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    /// The vertices, each used by one or more triangles.
+    pub vertices: Vec<Vertex>,
+    /// Three indices into `vertices` per triangle.
+    pub indices: Vec<u32>,
+}
+
+/// Why a mesh could not be built.
+#[derive(Debug)]
+pub enum MeshError {
+    /// [`Mesh::uv_sphere`] was asked for a sphere it cannot build.
+    InvalidSphere {
+        /// The requested number of stacks.
+        stacks: u32,
+        /// The requested number of slices.
+        slices: u32,
+        /// What is wrong with them.
+        reason: String,
+    },
+    /// The OBJ file could not be read at all.
+    Io {
+        /// The file that was asked for.
+        path: PathBuf,
+        /// What the operating system said.
+        source: io::Error,
+    },
+    /// The OBJ file was read but does not describe a usable mesh.
+    Obj {
+        /// The file that was read.
+        path: PathBuf,
+        /// The 1-based line at fault, where it could be found.
+        line: Option<usize>,
+        /// What is wrong, in words.
+        reason: String,
+    },
+}
+
+impl fmt::Display for MeshError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MeshError::InvalidSphere {
+                stacks,
+                slices,
+                reason,
+            } => write!(
+                f,
+                "cannot build a UV sphere with {stacks} stacks and {slices} slices: {reason}"
+            ),
+            MeshError::Io { path, source } => {
+                write!(f, "{}: cannot read the file: {source}", path.display())
+            }
+            MeshError::Obj {
+                path,
+                line: Some(line),
+                reason,
+            } => write!(f, "{}:{line}: {reason}", path.display()),
+            MeshError::Obj {
+                path,
+                line: None,
+                reason,
+            } => write!(f, "{}: {reason}", path.display()),
+        }
+    }
+}
+
+// `source` stays `None` even for `Io`: the message already carries the io
+// error's text, and a reporter that walks the chain would print it twice.
+impl std::error::Error for MeshError {}
+
+impl Mesh {
+    /// UV sphere, radius 1, centred at origin, poles on ±Y, `stacks` rings from
+    /// pole to pole (>= 2), `slices` around (>= 3), smooth analytic normals
+    /// (normal = position), tex_coord u = slice/slices, v = stack/stacks.
+    ///
+    /// The vertices form a grid of `(stacks + 1) × (slices + 1)`, row by row
+    /// from +Y (`v = 0`, the top of the texture) to −Y; `u` grows eastward, so
+    /// the texture is not mirrored seen from outside, and the seam (`u = 0` and
+    /// `u = 1`, duplicated) lies at −Z, away from a camera on +Z. Each pole is a
+    /// triangle fan of one triangle per slice, so no degenerate triangle is
+    /// emitted; the fans use the pole copies `0..slices`, leaving the last copy
+    /// of each pole row unindexed so that every row keeps the same layout.
+    ///
+    /// That makes `(stacks + 1) * (slices + 1)` vertices and
+    /// `6 * slices * (stacks - 1)` indices.
+    ///
+    /// # Errors
+    ///
+    /// [`MeshError::InvalidSphere`] if `stacks < 2`, `slices < 3`, or the vertex
+    /// count exceeds [`MAX_VERTICES`].
+    pub fn uv_sphere(stacks: u32, slices: u32) -> Result<Mesh, MeshError> {
+        let invalid = |reason: String| MeshError::InvalidSphere {
+            stacks,
+            slices,
+            reason,
+        };
+        if stacks < 2 {
+            return Err(invalid(
+                "stacks must be at least 2 (two pole caps meeting at one ring)".to_owned(),
+            ));
+        }
+        if slices < 3 {
+            return Err(invalid(
+                "slices must be at least 3 (a ring needs three corners to enclose area)".to_owned(),
+            ));
+        }
+        // In u64 so that the check itself cannot overflow, whatever is asked.
+        let vertex_count = (u64::from(stacks) + 1).checked_mul(u64::from(slices) + 1);
+        let vertex_count = match vertex_count {
+            Some(count) if count <= u64::from(MAX_VERTICES) => count,
+            Some(count) => {
+                return Err(invalid(format!(
+                    "that needs {count} vertices, more than the cap of {MAX_VERTICES} vertices"
+                )))
+            }
+            None => {
+                return Err(invalid(format!(
+                    "that needs more vertices than u32 can count, let alone the cap of \
+                     {MAX_VERTICES} vertices"
+                )))
+            }
+        };
+
+        // Within the cap, so neither this nor any index below can overflow.
+        let row = slices + 1;
+        let mut vertices = Vec::with_capacity(usize::try_from(vertex_count).unwrap_or(0));
+        for stack in 0..=stacks {
+            let v = f64::from(stack) / f64::from(stacks);
+            let polar = v * std::f64::consts::PI;
+            // sin(π) is 1.2e-16, not 0: pinning the poles makes all copies of a
+            // pole the same point, so the fan has no hairline gaps.
+            let ring_radius = if stack == 0 || stack == stacks {
+                0.0
+            } else {
+                polar.sin()
+            };
+            let height = polar.cos();
+            for slice in 0..=slices {
+                let u = f64::from(slice) / f64::from(slices);
+                // The seam copy takes its angle from slice 0, so both sides of
+                // the seam are bit-identical and the sphere stays watertight.
+                let azimuth = f64::from(slice % slices) / f64::from(slices) * std::f64::consts::TAU;
+                let (sin_a, cos_a) = azimuth.sin_cos();
+                let position = DVec3::new(-ring_radius * sin_a, height, -ring_radius * cos_a);
+                let position = position.as_vec3().to_array();
+                vertices.push(Vertex {
+                    position,
+                    tex_coord: [u as f32, v as f32],
+                    normal: position,
+                });
+            }
+        }
+
+        let mut indices = Vec::with_capacity(6 * slices as usize * (stacks as usize - 1));
+        for stack in 0..stacks {
+            for slice in 0..slices {
+                // Seen from outside, `slice` runs left to right and `stack` top
+                // to bottom, so each corner order below is counter-clockwise.
+                let top_left = stack * row + slice;
+                let (top_right, bottom_left) = (top_left + 1, top_left + row);
+                let bottom_right = bottom_left + 1;
+                if stack == 0 {
+                    indices.extend([top_left, bottom_left, bottom_right]);
+                } else if stack == stacks - 1 {
+                    indices.extend([top_left, bottom_left, top_right]);
+                } else {
+                    indices.extend([top_left, bottom_left, bottom_right]);
+                    indices.extend([top_left, bottom_right, top_right]);
+                }
+            }
+        }
+        Ok(Mesh { vertices, indices })
+    }
+
+    /// Cube [-1,1]^3, 24 vertices (4 per face), flat face normals, 36 indices,
+    /// tex coords 0..1 per face.
+    ///
+    /// Each face shows its texture upright and unmirrored from outside; the
+    /// four side faces have +Y as their up.
+    #[must_use]
+    pub fn cube() -> Mesh {
+        // (outward normal, right, up) as seen from outside; right × up = normal
+        // is what makes the corner order below counter-clockwise.
+        const FACES: [[[f32; 3]; 3]; 6] = [
+            [[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]],
+            [[-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+            [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]],
+            [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+            [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            [[0.0, 0.0, -1.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        ];
+        // Bottom-left, bottom-right, top-right, top-left; v = 0 is the top.
+        const CORNERS: [([f32; 2], [f32; 2]); 4] = [
+            ([-1.0, -1.0], [0.0, 1.0]),
+            ([1.0, -1.0], [1.0, 1.0]),
+            ([1.0, 1.0], [1.0, 0.0]),
+            ([-1.0, 1.0], [0.0, 0.0]),
+        ];
+        let mut vertices = Vec::with_capacity(24);
+        let mut indices = Vec::with_capacity(36);
+        for (face, [normal, right, up]) in (0u32..).zip(FACES) {
+            let (n, r, u) = (
+                glam::Vec3::from(normal),
+                glam::Vec3::from(right),
+                glam::Vec3::from(up),
+            );
+            for ([x, y], tex_coord) in CORNERS {
+                vertices.push(Vertex {
+                    position: (n + x * r + y * u).to_array(),
+                    tex_coord,
+                    normal,
+                });
+            }
+            let first = face * 4;
+            indices.extend([first, first + 1, first + 2, first, first + 2, first + 3]);
+        }
+        Mesh { vertices, indices }
+    }
+
+    /// Loads an OBJ with tobj (triangulate = true, single_index = true, ignore
+    /// points and lines), merging all models into one mesh.
+    ///
+    /// - Polygons are split into triangle fans, so they must be convex.
+    /// - Texture coordinates are flipped to `[u, 1 - v]` (see the module docs).
+    ///   A model whose face corners do not all name a `vt` gets `[0, 0]`
+    ///   everywhere, since tobj then no longer says which corner had which.
+    /// - Normals from the file are normalised. Where a model has none (or not
+    ///   on every corner), and for a file normal of zero length, the vertex
+    ///   normal is computed from the faces: the sum of the un-normalised cross
+    ///   products `e1 × e2` of the triangles around it (so each face weighs by
+    ///   its area, and zero-area faces add nothing), normalised; a vertex whose
+    ///   sum is zero gets [`FALLBACK_NORMAL`].
+    /// - `mtllib` and `usemtl` are ignored: the renderer sets its own material,
+    ///   and a file must not make us open other files.
+    ///
+    /// # Errors
+    ///
+    /// [`MeshError::Io`] if the file cannot be read, and [`MeshError::Obj`] if
+    /// it does not parse, holds no triangle, refers to a missing index, has a
+    /// non-finite number in a position, normal or texture coordinate, or has
+    /// more than [`MAX_VERTICES`] vertices. Where the fault is on one line,
+    /// the message says `path:LINE: reason`. Vertex numbers in messages count
+    /// the merged mesh's vertices, not the file's `v` lines, because tobj
+    /// renumbers them.
+    pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
+        // Reading the bytes ourselves keeps the io error's text (tobj's own
+        // `load_obj` only says "open file failed") and gives the line finder
+        // the same text the parser saw.
+        let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        // With tobj's default features every field is named here; the update
+        // keeps this compiling when another crate switches on one that adds
+        // fields (`merging`, `reordering`).
+        #[allow(clippy::needless_update)]
+        let options = tobj::LoadOptions {
+            single_index: true,
+            triangulate: true,
+            ignore_points: true,
+            ignore_lines: true,
+            ..Default::default()
+        };
+        // tobj is a third-party parser fed with user input, and the renderer
+        // must report a bad file, never crash on one. (It does panic: in a
+        // debug build a far out-of-range negative `vt` or `vn` index overflows
+        // its index arithmetic.) The default panic hook still prints the
+        // panic; replacing it would change process-wide state behind the
+        // caller's back.
+        let parsed = std::panic::catch_unwind(|| {
+            tobj::load_obj_buf(&mut bytes.as_slice(), &options, |_| {
+                Err(tobj::LoadError::OpenFileFailed)
+            })
+        });
+        let models = match parsed {
+            Ok(Ok((models, _materials))) => models,
+            Ok(Err(error)) => {
+                return Err(obj_error(
+                    path,
+                    locate_tobj_error(&bytes, error),
+                    tobj_reason(error).to_owned(),
+                ))
+            }
+            Err(payload) => {
+                let message = payload
+                    .downcast_ref::<&str>()
+                    .map(|s| (*s).to_owned())
+                    .or_else(|| payload.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "no message".to_owned());
+                return Err(obj_error(
+                    path,
+                    None,
+                    format!("the OBJ parser (tobj) panicked on this file: {message}"),
+                ));
+            }
+        };
+        merge_models(path, &bytes, &models)
+    }
+
+    /// Same geometry with every triangle's three vertices un-shared and given
+    /// the true face normal (normalised cross product of the edges, in f64);
+    /// zero-area triangles are dropped. This is the lecture's "flat shading"
+    /// by geometry.
+    ///
+    /// Triangles with an index outside `vertices` (the fields are public, so
+    /// such a mesh can exist) are dropped too, as are any beyond what `u32`
+    /// indices can reach.
+    #[must_use]
+    pub fn with_flat_normals(&self) -> Mesh {
+        let mut vertices = Vec::with_capacity(self.indices.len());
+        let mut indices = Vec::with_capacity(self.indices.len());
+        for triangle in self.indices.chunks_exact(3) {
+            let Some(corners) = self.corners(triangle) else {
+                continue;
+            };
+            let Some(normal) = face_normal(corners.map(|c| c.position)) else {
+                continue;
+            };
+            let Ok(first) = u32::try_from(vertices.len()) else {
+                break;
+            };
+            if first.checked_add(2).is_none() {
+                break;
+            }
+            vertices.extend(corners.map(|corner| Vertex {
+                normal: normal.as_vec3().to_array(),
+                ..corner
+            }));
+            indices.extend([first, first + 1, first + 2]);
+        }
+        Mesh { vertices, indices }
+    }
+
+    /// Number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// The three vertices of one triangle, or `None` if an index is out of range.
+    fn corners(&self, triangle: &[u32]) -> Option<[Vertex; 3]> {
+        let vertex = |i: usize| {
+            triangle
+                .get(i)
+                .and_then(|&index| self.vertices.get(index as usize))
+                .copied()
+        };
+        Some([vertex(0)?, vertex(1)?, vertex(2)?])
+    }
+}
+
+/// `e1 × e2` of a triangle, un-normalised: its length is twice the area.
+fn face_cross(positions: [[f32; 3]; 3]) -> DVec3 {
+    let [a, b, c] = positions.map(|p| DVec3::from(glam::Vec3::from(p)));
+    (b - a).cross(c - a)
+}
+
+/// The unit normal of a triangle, or `None` if it has no area.
+fn face_normal(positions: [[f32; 3]; 3]) -> Option<DVec3> {
+    let cross = face_cross(positions);
+    let length = cross.length();
+    // Written so that a NaN length also lands in `None`.
+    (length > TINY_LENGTH).then(|| cross / length)
+}
+
+fn obj_error(path: &Path, line: Option<usize>, reason: String) -> MeshError {
+    MeshError::Obj {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    }
+}
+
+/// tobj's float type is f32 or f64 depending on its `use_f64` feature, which
+/// another crate in the build may switch on; this reads either.
+fn to_f32<F: Into<f64>>(value: F) -> f32 {
+    value.into() as f32
+}
+
+/// `N` finite f32s from a slice of tobj's data, or `None` if any is not finite
+/// once it is an f32 (or the slice is short, which tobj never produces).
+fn finite_array<F: Into<f64> + Copy, const N: usize>(values: &[F]) -> Option<[f32; N]> {
+    let mut out = [0.0; N];
+    for (slot, &value) in out.iter_mut().zip(values) {
+        *slot = to_f32(value);
+    }
+    (values.len() >= N && out.iter().all(|x| x.is_finite())).then_some(out)
+}
+
+/// Joins tobj's models into one mesh, checking everything the renderer relies on.
+fn merge_models(path: &Path, bytes: &[u8], models: &[tobj::Model]) -> Result<Mesh, MeshError> {
+    let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
+    if total > MAX_VERTICES as usize {
+        return Err(obj_error(
+            path,
+            None,
+            format!("{total} vertices, more than the cap of {MAX_VERTICES} vertices"),
+        ));
+    }
+    let mut vertices = Vec::with_capacity(total);
+    let mut indices = Vec::new();
+    let mut needs_normal = Vec::with_capacity(total);
+    let non_finite = |what: &str, keyword: &str, vertex: usize| {
+        let hint = match non_finite_line(bytes, keyword) {
+            Some(line) => format!(" (the first `{keyword}` line with one is line {line})"),
+            None => String::new(),
+        };
+        obj_error(
+            path,
+            None,
+            format!("vertex {vertex} has a non-finite {what} (NaN or infinite){hint}"),
+        )
+    };
+
+    for model in models {
+        let mesh = &model.mesh;
+        let base = vertices.len();
+        let count = mesh.positions.len() / 3;
+        // In single-index mode tobj appends a normal or texture coordinate only
+        // for corners that name one, so a partial list cannot be matched to
+        // vertices and is treated as absent.
+        let has_normals = mesh.normals.len() == 3 * count;
+        let has_tex_coords = mesh.texcoords.len() == 2 * count;
+        for (i, position) in mesh.positions.chunks_exact(3).enumerate() {
+            let vertex = base + i;
+            let position = finite_array::<_, 3>(position)
+                .ok_or_else(|| non_finite("position", "v", vertex))?;
+            let tex_coord = if has_tex_coords {
+                let [u, v] = mesh
+                    .texcoords
+                    .get(2 * i..2 * i + 2)
+                    .and_then(finite_array::<_, 2>)
+                    .ok_or_else(|| non_finite("texture coordinate", "vt", vertex))?;
+                [u, 1.0 - v]
+            } else {
+                [0.0, 0.0]
+            };
+            let file_normal = if has_normals {
+                let normal = mesh
+                    .normals
+                    .get(3 * i..3 * i + 3)
+                    .and_then(finite_array::<_, 3>)
+                    .ok_or_else(|| non_finite("normal", "vn", vertex))?;
+                let normal = DVec3::from(glam::Vec3::from(normal));
+                let length = normal.length();
+                (length > TINY_LENGTH).then(|| (normal / length).as_vec3().to_array())
+            } else {
+                None
+            };
+            needs_normal.push(file_normal.is_none());
+            vertices.push(Vertex {
+                position,
+                tex_coord,
+                normal: file_normal.unwrap_or(FALLBACK_NORMAL),
+            });
+        }
+
+        // tobj builds these indices itself, so a failure here is a tobj bug;
+        // checked anyway because an index past the buffer is a GPU fault.
+        if mesh.indices.len() % 3 != 0 {
+            return Err(obj_error(
+                path,
+                None,
+                format!(
+                    "model \"{}\" has {} indices, not a whole number of triangles",
+                    model.name,
+                    mesh.indices.len()
+                ),
+            ));
+        }
+        for &index in &mesh.indices {
+            if index as usize >= count {
+                return Err(obj_error(
+                    path,
+                    None,
+                    format!(
+                        "model \"{}\" has index {index} but only {count} vertices",
+                        model.name
+                    ),
+                ));
+            }
+            // base + index < total <= MAX_VERTICES, so this fits.
+            indices.push((base + index as usize) as u32);
+        }
+    }
+
+    if indices.is_empty() {
+        return Err(obj_error(
+            path,
+            None,
+            "no triangles: the file has no face (`f` line) with three or more vertices".to_owned(),
+        ));
+    }
+    let mut mesh = Mesh { vertices, indices };
+    if needs_normal.contains(&true) {
+        mesh.fill_smooth_normals(&needs_normal);
+    }
+    Ok(mesh)
+}
+
+impl Mesh {
+    /// Gives each vertex flagged in `needs` its area-weighted smooth normal.
+    fn fill_smooth_normals(&mut self, needs: &[bool]) {
+        let mut sums = vec![DVec3::ZERO; self.vertices.len()];
+        for triangle in self.indices.chunks_exact(3) {
+            let Some(corners) = self.corners(triangle) else {
+                continue;
+            };
+            let cross = face_cross(corners.map(|c| c.position));
+            for &index in triangle {
+                if let Some(sum) = sums.get_mut(index as usize) {
+                    *sum += cross;
+                }
+            }
+        }
+        for ((vertex, sum), &needed) in self.vertices.iter_mut().zip(sums).zip(needs) {
+            if needed {
+                let length = sum.length();
+                vertex.normal = if length > TINY_LENGTH {
+                    (sum / length).as_vec3().to_array()
+                } else {
+                    FALLBACK_NORMAL
+                };
+            }
+        }
+    }
+}
+
+/// A readable reason for each tobj error, in terms of the OBJ file.
+fn tobj_reason(error: tobj::LoadError) -> &'static str {
+    use tobj::LoadError as E;
+    match error {
+        E::OpenFileFailed => "the file could not be opened",
+        E::ReadError => "the file is not text: a line is not valid UTF-8",
+        E::UnrecognizedCharacter => "unrecognised character",
+        E::PositionParseError => {
+            "a `v` line needs three numbers x y z (optionally followed by w, or by r g b)"
+        }
+        E::ScalingByZeroError => "a `v` line has w = 0, which would divide the position by zero",
+        E::ColorParseError => {
+            "a `v` line has the wrong count of values after x y z: \
+             expected none, w, or r g b (a trailing comment counts too)"
+        }
+        E::NormalParseError => "a `vn` line needs three numbers",
+        E::TexcoordParseError => "a `vt` line needs at least two numbers u v",
+        E::FaceParseError => {
+            "a face corner is not one of v, v/vt, v//vn or v/vt/vn with whole-number indices"
+        }
+        E::MaterialParseError => "a `usemtl` line has no material name",
+        E::InvalidObjectName => "invalid object name",
+        E::InvalidPolygon => "an `f` line has no vertices",
+        E::FaceVertexOutOfBounds => {
+            "a face refers to a `v` that does not exist (indices start at 1, \
+             and count only `v` lines before the next `o` or `g`)"
+        }
+        E::FaceTexCoordOutOfBounds => "a face refers to a `vt` that does not exist",
+        E::FaceNormalOutOfBounds => "a face refers to a `vn` that does not exist",
+        E::FaceColorOutOfBounds => {
+            "some `v` lines have a colour (r g b) and a face uses one that has not"
+        }
+        E::InvalidLoadOptionConfig => "internal error: tobj rejected the load options",
+        E::GenericFailure => "tobj reported a failure without saying which",
+    }
+}
+
+/// The file's lines as tobj reads them (split at `\n`; a `\r` before it is
+/// whitespace to every check below).
+fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, Result<&str, std::str::Utf8Error>)> {
+    bytes
+        .split(|&b| b == b'\n')
+        .enumerate()
+        .map(|(i, line)| (i + 1, std::str::from_utf8(line)))
+}
+
+/// Finds the 1-based line behind a tobj error by re-running tobj's own rules.
+///
+/// The line is returned only if the first fault found here is of the kind tobj
+/// reported, so a gap in these rules yields no line rather than a wrong one.
+fn locate_tobj_error(bytes: &[u8], error: tobj::LoadError) -> Option<usize> {
+    let (line, found) = first_fault(bytes)?;
+    (found == error).then_some(line)
+}
+
+/// What tobj has read so far; indices are resolved and checked against it.
+#[derive(Default)]
+struct Counts {
+    positions: usize,
+    tex_coords: usize,
+    normals: usize,
+    /// Colour components, as tobj counts them: r g b per coloured `v`.
+    colour_components: usize,
+}
+
+/// One face corner's indices, 0-based; `None` is a missing component.
+/// Relative (negative) indices are already resolved, and may be negative.
+type Corner = [Option<isize>; 3];
+
+/// The first line that tobj would reject and why, simulating its parse (line
+/// by line) and its export of faces (at each `o`/`g` and at the end).
+fn first_fault(bytes: &[u8]) -> Option<(usize, tobj::LoadError)> {
+    use tobj::LoadError as E;
+    let mut counts = Counts::default();
+    // Faces of the current `o`/`g` block, exported (and only then
+    // bounds-checked) when the block ends, as tobj does.
+    let mut block: Vec<(usize, Vec<Corner>)> = Vec::new();
+    let mut faces_in_block = false;
+    for (number, line) in lines(bytes) {
+        let Ok(line) = line else {
+            return Some((number, E::ReadError));
+        };
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                if let Err(error) = parse_position(words) {
+                    return Some((number, error));
+                }
+                counts.positions += 1;
+                counts.colour_components += colour_components(line);
+            }
+            Some("vt") => {
+                if parse_floats(words, 2).is_none() {
+                    return Some((number, E::TexcoordParseError));
+                }
+                counts.tex_coords += 1;
+            }
+            Some("vn") => {
+                if parse_floats(words, 3).is_none() {
+                    return Some((number, E::NormalParseError));
+                }
+                counts.normals += 1;
+            }
+            Some("f" | "l") => {
+                let corners: Option<Vec<Corner>> =
+                    words.map(|word| parse_corner(word, &counts)).collect();
+                let Some(corners) = corners else {
+                    return Some((number, E::FaceParseError));
+                };
+                faces_in_block = true;
+                // Points and lines are ignored, so tobj never checks them.
+                if corners.is_empty() || corners.len() >= 3 {
+                    block.push((number, corners));
+                }
+            }
+            // tobj ends a model only if it has faces, points and lines included.
+            Some("o" | "g") if faces_in_block => {
+                if let Some(fault) = export_fault(&block, &counts) {
+                    return Some(fault);
+                }
+                block.clear();
+                faces_in_block = false;
+            }
+            // Split at a space, not any whitespace, exactly as tobj does.
+            Some("usemtl") if line.split_once(' ').unwrap_or_default().1.trim().is_empty() => {
+                return Some((number, E::MaterialParseError));
+            }
+            _ => {}
+        }
+    }
+    export_fault(&block, &counts)
+}
+
+/// The first fault tobj's face export would hit in one block.
+fn export_fault(
+    block: &[(usize, Vec<Corner>)],
+    counts: &Counts,
+) -> Option<(usize, tobj::LoadError)> {
+    use tobj::LoadError as E;
+    // A component is out of bounds if it resolved below zero or past the end.
+    let out = |index: isize, count: usize| usize::try_from(index).map_or(true, |i| i >= count);
+    for (number, corners) in block {
+        if corners.is_empty() {
+            return Some((*number, E::InvalidPolygon));
+        }
+        for [v, vt, vn] in corners {
+            // A missing `v` is out of bounds; a missing `vt` or `vn` is fine,
+            // and so is any `vt` or `vn` while the file has none at all.
+            if v.is_none_or(|v| out(v, counts.positions)) {
+                return Some((*number, E::FaceVertexOutOfBounds));
+            }
+            if counts.tex_coords > 0 && vt.is_some_and(|vt| out(vt, counts.tex_coords)) {
+                return Some((*number, E::FaceTexCoordOutOfBounds));
+            }
+            if counts.normals > 0 && vn.is_some_and(|vn| out(vn, counts.normals)) {
+                return Some((*number, E::FaceNormalOutOfBounds));
+            }
+            let coloured = |v: isize| usize::try_from(v).map_or(0, |v| v.saturating_mul(3) + 3);
+            if counts.colour_components > 0
+                && v.is_some_and(|v| coloured(v) > counts.colour_components)
+            {
+                return Some((*number, E::FaceColorOutOfBounds));
+            }
+        }
+    }
+    None
+}
+
+/// Checks a `v` line's values after the keyword the way tobj does.
+fn parse_position<'a>(mut words: impl Iterator<Item = &'a str>) -> Result<(), tobj::LoadError> {
+    use tobj::LoadError as E;
+    if parse_floats(&mut words, 3).is_none() {
+        return Err(E::PositionParseError);
+    }
+    let Some(first) = words.next() else {
+        return Ok(());
+    };
+    match (words.next(), words.next()) {
+        (None, _) => match first.parse::<f32>() {
+            Ok(0.0) => Err(E::ScalingByZeroError),
+            Ok(_) => Ok(()),
+            Err(_) => Err(E::PositionParseError),
+        },
+        (Some(_), None) => Err(E::ColorParseError),
+        (Some(_), Some(_)) if words.next().is_some() => Err(E::ColorParseError),
+        (Some(_), Some(_)) => Ok(()),
+    }
+}
+
+/// How many colour components tobj keeps from a valid `v` line: of r g b, those
+/// before the first that is not a number.
+fn colour_components(line: &str) -> usize {
+    let words: Vec<&str> = line.split_whitespace().skip(4).collect();
+    if words.len() != 3 {
+        return 0;
+    }
+    words
+        .iter()
+        .take_while(|w| w.parse::<f32>().is_ok())
+        .count()
+}
+
+/// The first `n` numbers of a line, or `None` if fewer than `n` parse.
+fn parse_floats<'a>(words: impl Iterator<Item = &'a str>, n: usize) -> Option<Vec<f32>> {
+    let values: Vec<f32> = words
+        .take(n)
+        .map(str::parse::<f32>)
+        .collect::<Result<_, _>>()
+        .ok()?;
+    (values.len() == n).then_some(values)
+}
+
+/// One face corner `v`, `v/vt`, `v//vn` or `v/vt/vn`, resolved like tobj:
+/// `k` becomes `k - 1` (so 0 becomes −1, which tobj reads as "missing"), and
+/// a negative `k` counts back from what has been read so far.
+fn parse_corner(word: &str, counts: &Counts) -> Option<Corner> {
+    let mut corner: Corner = [None; 3];
+    let sizes = [counts.positions, counts.tex_coords, counts.normals];
+    for (slot, part) in word.split('/').enumerate() {
+        if part.is_empty() {
+            continue;
+        }
+        let value: isize = part.parse().ok()?;
+        let size = isize::try_from(*sizes.get(slot)?).ok()?;
+        let resolved = if value < 0 {
+            size.checked_add(value)?
+        } else {
+            value - 1
+        };
+        // tobj's "missing" is usize::MAX, which is what −1 becomes.
+        *corner.get_mut(slot)? = (resolved != -1).then_some(resolved);
+    }
+    Some(corner)
+}
+
+/// The first line with keyword `keyword` (`v`, `vt` or `vn`) holding a
+/// non-finite value as tobj would store it, for a hint in error messages.
+fn non_finite_line(bytes: &[u8], keyword: &str) -> Option<usize> {
+    let arity = if keyword == "vt" { 2 } else { 3 };
+    lines(bytes).find_map(|(number, line)| {
+        let mut words = line.ok()?.split_whitespace();
+        if words.next() != Some(keyword) {
+            return None;
+        }
+        let mut values = parse_floats(&mut words, arity)?;
+        // tobj divides a position by its w when exactly one more value follows.
+        let rest: Vec<&str> = words.collect();
+        if let ("v", [w]) = (keyword, rest.as_slice()) {
+            let w: f32 = w.parse().ok()?;
+            values.iter_mut().for_each(|x| *x /= w);
+        }
+        values.iter().any(|x| !x.is_finite()).then_some(number)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    /// A file in the temp dir that is removed when the test ends, pass or fail.
+    struct TempObj(PathBuf);
+
+    impl TempObj {
+        fn new(contents: &[u8]) -> TempObj {
+            // Tests run in parallel threads and maybe several `cargo test`s at
+            // once, so the name holds both the process id and a counter.
+            static NEXT: AtomicUsize = AtomicUsize::new(0);
+            let name = format!(
+                "phongvk-mesh-test-{}-{}.obj",
+                std::process::id(),
+                NEXT.fetch_add(1, Ordering::Relaxed)
+            );
+            let path = std::env::temp_dir().join(name);
+            std::fs::write(&path, contents).expect("write temp OBJ");
+            TempObj(path)
+        }
+    }
+
+    impl Drop for TempObj {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_file(&self.0);
+        }
+    }
+
+    fn load(contents: &str) -> Result<Mesh, MeshError> {
+        Mesh::load_obj(&TempObj::new(contents.as_bytes()).0)
+    }
+
+    /// Loads a file that must be rejected; returns the message after checking
+    /// that it names the file, and the line where one is expected.
+    fn rejected(contents: &[u8], line: Option<usize>) -> String {
+        let file = TempObj::new(contents);
+        let error = Mesh::load_obj(&file.0).expect_err("a malformed file must be rejected");
+        let message = error.to_string();
+        let path = file.0.display().to_string();
+        assert!(message.contains(&path), "no path in {message:?}");
+        match line {
+            Some(line) => assert!(
+                message.starts_with(&format!("{path}:{line}: ")),
+                "expected line {line} in {message:?}"
+            ),
+            None => assert!(
+                message.starts_with(&format!("{path}: ")),
+                "expected no line in {message:?}"
+            ),
+        }
+        message
+    }
+
+    fn v3(a: [f32; 3]) -> DVec3 {
+        DVec3::from(glam::Vec3::from(a))
+    }
+
+    fn close(a: [f32; 3], b: [f32; 3]) -> bool {
+        (v3(a) - v3(b)).length() < 1e-6
+    }
+
+    /// The positions of each triangle, checking that every index is in range.
+    fn triangles(mesh: &Mesh) -> Vec<[[f32; 3]; 3]> {
+        assert_eq!(mesh.indices.len() % 3, 0);
+        mesh.indices
+            .chunks_exact(3)
+            .map(|t| [0, 1, 2].map(|k| mesh.vertices[t[k] as usize].position))
+            .collect()
+    }
+
+    /// For a mesh that surrounds the origin: each triangle's `e1 × e2` must
+    /// point away from the origin, i.e. the corners run counter-clockwise
+    /// seen from outside.
+    fn assert_counter_clockwise_from_outside(mesh: &Mesh) {
+        for (i, t) in triangles(mesh).into_iter().enumerate() {
+            let centroid = (v3(t[0]) + v3(t[1]) + v3(t[2])) / 3.0;
+            assert!(
+                face_cross(t).dot(centroid) > 0.0,
+                "triangle {i} {t:?} is clockwise seen from outside"
+            );
+        }
+    }
+
+    #[test]
+    fn sphere_vertex_and_index_counts() {
+        for (stacks, slices) in [(2, 3), (3, 4), (8, 16), (17, 5), (64, 128)] {
+            let mesh = Mesh::uv_sphere(stacks, slices).unwrap();
+            let (st, sl) = (stacks as usize, slices as usize);
+            assert_eq!(mesh.vertices.len(), (st + 1) * (sl + 1));
+            assert_eq!(mesh.indices.len(), 6 * sl * (st - 1));
+            assert_eq!(mesh.triangle_count(), 2 * sl * (st - 1));
+        }
+    }
+
+    #[test]
+    fn sphere_normals_are_unit_and_equal_to_positions() {
+        let mesh = Mesh::uv_sphere(9, 14).unwrap();
+        for v in &mesh.vertices {
+            assert_eq!(v.normal, v.position);
+            assert!((v3(v.normal).length() - 1.0).abs() < 1e-6, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn sphere_triangles_are_counter_clockwise_from_outside() {
+        for (stacks, slices) in [(2, 3), (5, 7), (16, 32)] {
+            assert_counter_clockwise_from_outside(&Mesh::uv_sphere(stacks, slices).unwrap());
+        }
+    }
+
+    #[test]
+    fn sphere_has_no_zero_area_triangle() {
+        for (stacks, slices) in [(2, 3), (16, 32), (90, 180)] {
+            let mesh = Mesh::uv_sphere(stacks, slices).unwrap();
+            for t in triangles(&mesh) {
+                assert!(face_cross(t).length() > 1e-7, "degenerate {t:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn sphere_tex_coords_and_seam() {
+        let (stacks, slices) = (6u32, 8u32);
+        let mesh = Mesh::uv_sphere(stacks, slices).unwrap();
+        let row = slices as usize + 1;
+        for (k, v) in mesh.vertices.iter().enumerate() {
+            let (stack, slice) = (k / row, k % row);
+            let expected = [slice as f32 / slices as f32, stack as f32 / stacks as f32];
+            assert!((v.tex_coord[0] - expected[0]).abs() < 1e-6, "{k}: {v:?}");
+            assert!((v.tex_coord[1] - expected[1]).abs() < 1e-6, "{k}: {v:?}");
+        }
+        // v = 0 is the top of the image, which is the +Y pole.
+        assert_eq!(mesh.vertices[0].position, [0.0, 1.0, 0.0].map(|x: f32| x));
+        assert!((mesh.vertices[mesh.vertices.len() - 1].position[1] + 1.0).abs() < 1e-7);
+        // Both copies of a seam vertex are the same point.
+        for stack in 0..=stacks as usize {
+            let (first, last) = (
+                &mesh.vertices[stack * row],
+                &mesh.vertices[stack * row + row - 1],
+            );
+            assert_eq!(first.position, last.position);
+            assert_eq!((first.tex_coord[0], last.tex_coord[0]), (0.0, 1.0));
+        }
+    }
+
+    #[test]
+    fn sphere_texture_is_not_mirrored_from_outside() {
+        // Where the sphere faces +Z, u must grow towards +X (to the right of a
+        // camera on +Z looking back), and v towards −Y.
+        let mesh = Mesh::uv_sphere(4, 4).unwrap();
+        let front = mesh
+            .vertices
+            .iter()
+            .find(|v| close(v.position, [0.0, 0.0, 1.0]))
+            .unwrap();
+        assert_eq!(front.tex_coord, [0.5, 0.5]);
+        let right = mesh
+            .vertices
+            .iter()
+            .find(|v| close(v.position, [1.0, 0.0, 0.0]))
+            .unwrap();
+        assert_eq!(right.tex_coord, [0.75, 0.5]);
+    }
+
+    #[test]
+    fn sphere_rejects_bad_parameters() {
+        for (stacks, slices, needle) in [
+            (1, 8, "stacks must be at least 2"),
+            (0, 8, "stacks must be at least 2"),
+            (8, 2, "slices must be at least 3"),
+            (4096, 4096, "16777216"),
+            (u32::MAX, 3, "16777216"),
+            (u32::MAX, u32::MAX, "u32"),
+        ] {
+            let error = Mesh::uv_sphere(stacks, slices).unwrap_err();
+            assert!(
+                matches!(error, MeshError::InvalidSphere { .. }),
+                "{error:?}"
+            );
+            let message = error.to_string();
+            assert!(message.contains(needle), "{message:?} lacks {needle:?}");
+        }
+        // 3 × 5_592_406 is two past the cap; the check must come before any
+        // allocation, or this test would take half a gigabyte.
+        assert!(Mesh::uv_sphere(2, MAX_VERTICES / 3).is_err());
+    }
+
+    #[test]
+    fn cube_counts_normals_and_winding() {
+        let cube = Mesh::cube();
+        assert_eq!(cube.vertices.len(), 24);
+        assert_eq!(cube.indices.len(), 36);
+        assert_eq!(cube.triangle_count(), 12);
+        assert_counter_clockwise_from_outside(&cube);
+        let mut seen = Vec::new();
+        for triangle in cube.indices.chunks_exact(3) {
+            let corners = cube.corners(triangle).unwrap();
+            let normal = corners[0].normal;
+            // One axis is ±1, the others 0, and it points outward.
+            let mut sorted = normal.map(f32::abs);
+            sorted.sort_by(f32::total_cmp);
+            assert_eq!(sorted, [0.0, 0.0, 1.0], "{normal:?} not axis aligned");
+            for corner in corners {
+                assert_eq!(corner.normal, normal, "face normal not flat");
+                assert_eq!(v3(corner.position).dot(v3(normal)), 1.0, "not outward");
+            }
+            let true_normal = face_normal(corners.map(|c| c.position)).unwrap();
+            assert!(close(true_normal.as_vec3().to_array(), normal));
+            if !seen.contains(&normal) {
+                seen.push(normal);
+            }
+        }
+        assert_eq!(seen.len(), 6);
+        for v in &cube.vertices {
+            assert!(v.position.iter().all(|x| x.abs() == 1.0));
+            assert!(v.tex_coord.iter().all(|t| *t == 0.0 || *t == 1.0));
+        }
+    }
+
+    #[test]
+    fn cube_faces_use_the_whole_texture_unmirrored() {
+        let cube = Mesh::cube();
+        for face in cube.vertices.chunks_exact(4) {
+            let n = v3(face[0].normal);
+            let mut tex: Vec<[f32; 2]> = face.iter().map(|v| v.tex_coord).collect();
+            tex.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            assert_eq!(tex, [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0], [1.0, 1.0]]);
+            // Texture right (du) × texture up (−dv) must be the outward normal.
+            let at = |uv: [f32; 2]| v3(face.iter().find(|v| v.tex_coord == uv).unwrap().position);
+            let du = at([1.0, 1.0]) - at([0.0, 1.0]);
+            let up = at([0.0, 0.0]) - at([0.0, 1.0]);
+            assert!(du.cross(up).dot(n) > 0.0, "mirrored face {n}");
+        }
+    }
+
+    #[test]
+    fn flat_normals_unshare_vertices_and_use_face_normals() {
+        let sphere = Mesh::uv_sphere(6, 9).unwrap();
+        let flat = sphere.with_flat_normals();
+        assert_eq!(flat.triangle_count(), sphere.triangle_count());
+        assert_eq!(flat.vertices.len(), 3 * flat.triangle_count());
+        assert_eq!(
+            flat.indices,
+            (0..flat.vertices.len() as u32).collect::<Vec<_>>()
+        );
+        assert_counter_clockwise_from_outside(&flat);
+        for corners in flat.vertices.chunks_exact(3) {
+            let expected = face_normal([0, 1, 2].map(|i| corners[i].position)).unwrap();
+            for corner in corners {
+                assert!(close(corner.normal, expected.as_vec3().to_array()));
+                assert!((v3(corner.normal).length() - 1.0).abs() < 1e-6);
+            }
+        }
+        // The cube's normals were flat already.
+        let cube = Mesh::cube().with_flat_normals();
+        assert_eq!(cube.vertices.len(), 36);
+        assert!(cube
+            .vertices
+            .iter()
+            .all(|v| v.normal.iter().all(|x| x.abs() == 0.0 || x.abs() == 1.0)));
+    }
+
+    #[test]
+    fn flat_normals_drop_zero_area_and_broken_triangles() {
+        let vertex = |position| Vertex {
+            position,
+            tex_coord: [0.0, 0.0],
+            normal: FALLBACK_NORMAL,
+        };
+        let mesh = Mesh {
+            vertices: vec![
+                vertex([0.0, 0.0, 0.0]),
+                vertex([1.0, 0.0, 0.0]),
+                vertex([0.0, 1.0, 0.0]),
+                vertex([2.0, 0.0, 0.0]),
+                vertex([f32::NAN, 0.0, 0.0]),
+            ],
+            // Good, collinear, repeated corner, NaN corner, out of range, and
+            // a dangling index that is not a whole triangle.
+            indices: vec![0, 1, 2, 0, 1, 3, 1, 1, 2, 4, 1, 2, 0, 1, 99, 0],
+        };
+        let flat = mesh.with_flat_normals();
+        assert_eq!(flat.triangle_count(), 1);
+        assert!(flat.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
+    }
+
+    #[test]
+    fn obj_quad_with_normals_and_tex_coords() {
+        let mesh = load(
+            "# a unit quad facing +Z\n\
+             v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\
+             vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n\
+             vn 0 0 2\n\
+             f 1/1/1 2/2/1 3/3/1 4/4/1\n",
+        )
+        .unwrap();
+        assert_eq!(mesh.vertices.len(), 4);
+        assert_eq!(mesh.triangle_count(), 2);
+        assert_counter_clockwise_from_outside(&Mesh {
+            // Seen from +Z, so move the "outside" reference below the quad.
+            vertices: mesh
+                .vertices
+                .iter()
+                .map(|v| Vertex {
+                    position: [v.position[0], v.position[1], 1.0],
+                    ..*v
+                })
+                .collect(),
+            indices: mesh.indices.clone(),
+        });
+        for v in &mesh.vertices {
+            // The file's (0, 0, 2) comes out normalised.
+            assert_eq!(v.normal, [0.0, 0.0, 1.0]);
+            // OBJ's bottom-left (0, 0) is Vulkan's (0, 1).
+            assert_eq!(v.tex_coord, [v.position[0], 1.0 - v.position[1]]);
+        }
+    }
+
+    #[test]
+    fn obj_tex_coords_are_v_flipped() {
+        let mesh =
+            load("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25 0.1\nvt 0.5 0.75 0\nvt 1 1\nf 1/1 2/2 3/3\n")
+                .unwrap();
+        let tex: Vec<[f32; 2]> = mesh.vertices.iter().map(|v| v.tex_coord).collect();
+        assert_eq!(tex, [[0.25, 0.9], [0.5, 0.25], [1.0, 0.0]]);
+    }
+
+    #[test]
+    fn obj_triangle_without_normals_gets_the_face_normal() {
+        let mesh = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
+        assert!(mesh.vertices.iter().all(|v| v.tex_coord == [0.0, 0.0]));
+        // The opposite winding faces the other way.
+        let mesh = load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 3 2\n").unwrap();
+        assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, -1.0]));
+    }
+
+    #[test]
+    fn obj_smooth_normals_are_area_weighted() {
+        // A big triangle in z = 0 and a small one in x = 0 share vertices 1
+        // and 2; their normals lean towards the big face's +Z.
+        let mesh = load("v 0 0 0\nv 0 1 0\nv 4 0 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\n").unwrap();
+        let big = DVec3::new(0.0, 0.0, 4.0);
+        let small = DVec3::new(1.0, 0.0, 0.0);
+        let shared = (big + small).normalize().as_vec3().to_array();
+        let at = |p: [f32; 3]| {
+            mesh.vertices
+                .iter()
+                .find(|v| v.position == p)
+                .unwrap()
+                .normal
+        };
+        assert!(close(at([0.0, 0.0, 0.0]), shared));
+        assert!(close(at([0.0, 1.0, 0.0]), shared));
+        assert!(close(at([4.0, 0.0, 0.0]), [0.0, 0.0, 1.0]));
+        assert!(close(at([0.0, 0.0, 1.0]), [1.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn obj_degenerate_face_gives_no_nan() {
+        // Faces 2 and 3 have no area; vertices 5 and 6 touch only those.
+        let mesh = load(
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nv 3 0 0\n\
+             f 1 2 3 4\nf 1 5 6\nf 5 5 6\n",
+        )
+        .unwrap();
+        assert_eq!(mesh.triangle_count(), 4);
+        for v in &mesh.vertices {
+            assert!(v.normal.iter().all(|x| x.is_finite()), "{v:?}");
+            assert!((v3(v.normal).length() - 1.0).abs() < 1e-6, "{v:?}");
+            let expected = if v.position[0] >= 2.0 {
+                FALLBACK_NORMAL
+            } else {
+                [0.0, 0.0, 1.0]
+            };
+            assert_eq!(v.normal, expected, "{v:?}");
+        }
+    }
+
+    #[test]
+    fn obj_zero_length_normal_is_recomputed() {
+        let mesh =
+            load("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nvn 1 0 0\nf 1//1 2//2 3//1\n").unwrap();
+        let at = |p: [f32; 3]| {
+            mesh.vertices
+                .iter()
+                .find(|v| v.position == p)
+                .unwrap()
+                .normal
+        };
+        assert_eq!(at([0.0, 0.0, 0.0]), [0.0, 0.0, 1.0]);
+        assert_eq!(at([0.0, 1.0, 0.0]), [0.0, 0.0, 1.0]);
+        assert_eq!(at([1.0, 0.0, 0.0]), [1.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn obj_models_merge_with_offset_indices() {
+        // Model "a" has normals and texture coordinates, "b" has neither.
+        let mesh = load(
+            "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\n\
+             o b\nv 0 0 5\nv 0 1 5\nv 1 0 5\nf 4 5 6\n",
+        )
+        .unwrap();
+        assert_eq!(mesh.vertices.len(), 6);
+        assert_eq!(mesh.indices, [0, 1, 2, 3, 4, 5]);
+        let b = &mesh.vertices[3..];
+        assert!(b
+            .iter()
+            .all(|v| v.position[2] == 5.0 && v.normal == [0.0, 0.0, -1.0]));
+        assert!(b.iter().all(|v| v.tex_coord == [0.0, 0.0]));
+        assert!(mesh.vertices[..3].iter().all(|v| v.tex_coord == [0.0, 1.0]));
+    }
+
+    #[test]
+    fn obj_polygons_become_fans_and_points_lines_are_ignored() {
+        let mesh = load(
+            "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\n\
+             f 1 2 3 4 5\nf 1\nf 1 2\nl 1 2\np 1\n",
+        )
+        .unwrap();
+        assert_eq!(mesh.triangle_count(), 3);
+        assert_eq!(mesh.vertices.len(), 5);
+        assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
+    }
+
+    #[test]
+    fn obj_missing_file_names_the_path() {
+        let path = std::env::temp_dir().join("phongvk-mesh-test-there-is-no-such-file.obj");
+        let error = Mesh::load_obj(&path).unwrap_err();
+        assert!(matches!(error, MeshError::Io { .. }), "{error:?}");
+        let message = error.to_string();
+        assert!(message.contains(&path.display().to_string()), "{message:?}");
+        assert!(message.contains("cannot read"), "{message:?}");
+    }
+
+    #[test]
+    fn obj_without_triangles_is_rejected() {
+        for contents in [
+            &b""[..],
+            b"\n\n   \n",
+            b"hello world\nthis is not an OBJ file at all\n",
+            b"# only vertices\nv 0 0 0\nv 1 0 0\nv 0 1 0\n",
+            b"v 0 0 0\nv 1 0 0\nf 1 2\nl 1 2\n",
+        ] {
+            let message = rejected(contents, None);
+            assert!(message.contains("no triangles"), "{message:?}");
+        }
+    }
+
+    #[test]
+    fn obj_parse_errors_report_the_line() {
+        let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        for (contents, line, needle) in [
+            ("v 1 2\n".to_owned(), 1, "`v` line"),
+            ("# x\nv 0 0 0\nv 1 2\nf 1 2 3\n".to_owned(), 3, "`v` line"),
+            ("v 0 0 0\nv x 0 0\n".to_owned(), 2, "`v` line"),
+            ("v 1 2 3 0\n".to_owned(), 1, "w = 0"),
+            ("v 1 2 3 4 5\n".to_owned(), 1, "r g b"),
+            // tobj reads a one-word trailing comment as a fourth value w.
+            ("v 1 2 3 # comment\n".to_owned(), 1, "w"),
+            ("vn 0 0\n".to_owned(), 1, "`vn`"),
+            ("vt 0\n".to_owned(), 1, "`vt`"),
+            (format!("{tri}f 1/a 2 3\n"), 4, "face corner"),
+            (format!("{tri}f 1/1/1/1 2 3\n"), 4, "face corner"),
+            (format!("{tri}f 1.5 2 3\n"), 4, "face corner"),
+            (format!("{tri}f 1 2 9\n"), 4, "`v` that does not exist"),
+            (format!("{tri}f 0 1 2\n"), 4, "`v` that does not exist"),
+            (format!("{tri}f -1 -2 -4\n"), 4, "`v` that does not exist"),
+            (
+                format!("{tri}f 1 2 3\nf 1 2 4\n"),
+                5,
+                "`v` that does not exist",
+            ),
+            (format!("{tri}vn 0 0 1\nf 1//1 2//1 3//7\n"), 5, "`vn`"),
+            (format!("{tri}vt 0 0\nf 1/1 2/1 3/2\n"), 5, "`vt`"),
+            (format!("{tri}f\n"), 4, "no vertices"),
+            ("usemtl\n".to_owned(), 1, "`usemtl`"),
+            (
+                "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_owned(),
+                4,
+                "colour",
+            ),
+            // The first block ends at `o b` with two `v`s, so its face fails
+            // there, although a later block adds the missing vertex.
+            (
+                "o a\nv 0 0 0\nv 1 0 0\nf 1 2 3\no b\nv 0 1 0\nf 1 2 3\n".to_owned(),
+                4,
+                "`v`",
+            ),
+        ] {
+            let message = rejected(contents.as_bytes(), Some(line));
+            assert!(message.contains(needle), "{message:?} lacks {needle:?}");
+        }
+    }
+
+    #[test]
+    fn obj_binary_garbage_is_rejected_with_its_line() {
+        let mut bytes = b"# looks fine\nv 0 0 0\n".to_vec();
+        bytes.extend([0xff, 0xfe, 0x00, 0x9f, 0x92, 0x96, b'\n', 0xc3, 0x28]);
+        let message = rejected(&bytes, Some(3));
+        assert!(message.contains("UTF-8"), "{message:?}");
+        rejected(
+            &[0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0xff, 0xff, 0x80],
+            Some(1),
+        );
+    }
+
+    #[test]
+    fn obj_non_finite_values_are_rejected() {
+        for (contents, needle) in [
+            (
+                "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+                "vertex 0 has a non-finite position",
+            ),
+            (
+                "v 0 0 0\nv 1 inf 0\nv 0 1 0\nf 1 2 3\n",
+                "vertex 1 has a non-finite position",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1e39 0\nf 1 2 3\n",
+                "vertex 2 has a non-finite position",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0 1e-40\nf 1 2 3\n",
+                "vertex 2 has a non-finite position",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 NaN 1\nf 1//1 2//1 3//1\n",
+                "non-finite normal",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 -inf\nf 1/1 2/1 3/1\n",
+                "non-finite texture",
+            ),
+        ] {
+            let message = rejected(contents.as_bytes(), None);
+            assert!(message.contains(needle), "{message:?} lacks {needle:?}");
+        }
+        let message = rejected(
+            b"# c\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 4\n",
+            None,
+        );
+        assert!(
+            message.contains("vertex 2") && message.contains("line 5"),
+            "{message:?}"
+        );
+    }
+
+    #[test]
+    fn obj_far_negative_tex_coord_index_never_panics() {
+        // tobj's own index arithmetic overflows on this one (a panic in debug
+        // builds); either way it must come back as an error.
+        let message = rejected(
+            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-5 2/-5 3/-5\n",
+            None,
+        );
+        assert!(
+            message.contains("panicked") || message.contains("`vt`"),
+            "{message:?}"
+        );
+    }
+
+    #[test]
+    fn errors_are_std_errors() {
+        let error: Box<dyn std::error::Error> = Box::new(Mesh::uv_sphere(1, 1).unwrap_err());
+        assert!(error.to_string().contains("stacks"));
+    }
+}

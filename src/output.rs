@@ -1,0 +1,92 @@
+//! Writing images: PNG (8-bit codes) and OpenEXR (the shader's f32 output).
+//!
+//! Row 0 of every file is the top row, as the framebuffer stores it. Files are
+//! written atomically: into a temporary file beside the target, then renamed
+//! over it, so a failed or interrupted write never leaves a half-written image.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use image::{ExtendedColorType, ImageEncoder};
+
+use crate::error::{Error, Result};
+
+/// Which encoder a file name asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileFormat {
+    /// `.png`: 8-bit RGBA.
+    Png,
+    /// `.exr`: 32-bit float RGBA.
+    Exr,
+}
+
+impl FileFormat {
+    /// From the extension of `path`; anything else is an error that says so.
+    pub fn from_path(path: &Path) -> Result<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("png") => Ok(FileFormat::Png),
+            Some("exr") => Ok(FileFormat::Exr),
+            _ => Err(Error::InvalidParameter(format!(
+                "{}: the output must end in .png (8-bit) or .exr (32-bit float)",
+                path.display()
+            ))),
+        }
+    }
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically.
+pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    write_atomically(path, |file| {
+        image::codecs::png::PngEncoder::new(file)
+            .write_image(rgba, width, height, ExtendedColorType::Rgba8)
+            .map_err(|e| e.to_string())
+    })
+}
+
+/// Writes RGBA f32 pixels as an OpenEXR file, atomically.
+pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<()> {
+    let bytes: Vec<u8> = rgba.iter().flat_map(|v| v.to_le_bytes()).collect();
+    write_atomically(path, |file| {
+        image::codecs::openexr::OpenExrEncoder::new(file)
+            .write_image(&bytes, width, height, ExtendedColorType::Rgba32F)
+            .map_err(|e| e.to_string())
+    })
+}
+
+fn write_atomically(
+    path: &Path,
+    encode: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::result::Result<(), String>,
+) -> Result<()> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| Error::Io { path, source }
+    };
+    let temp = temp_path(path);
+    let file = std::fs::File::create(&temp).map_err(io(&temp))?;
+    let mut writer = BufWriter::new(file);
+    let result = encode(&mut writer)
+        .map_err(|reason| Error::Encode {
+            path: path.to_path_buf(),
+            reason,
+        })
+        .and_then(|()| writer.flush().map_err(io(&temp)))
+        .and_then(|()| writer.get_ref().sync_all().map_err(io(&temp)))
+        .and_then(|()| std::fs::rename(&temp, path).map_err(io(path)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
+    }
+    result
+}
+
+fn temp_path(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
+}

@@ -1,0 +1,228 @@
+//! What to render: meshes placed by model transforms, seen by a camera, lit
+//! by the lecture's light, in one or more panels of one image.
+//!
+//! The default job is [`Scene::lecture`]: the lecture's comparison panels in
+//! one picture.
+
+use glam::DVec3;
+
+use crate::error::{Error, Result};
+use crate::lighting::{LectureBlock, LectureUniforms, Lighting, Mode};
+use crate::mesh::Mesh;
+use crate::transform::{normal_matrix, Camera, ModelTransform};
+use crate::vulkan::offscreen::Rect;
+
+/// One mesh placed in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    /// Index into [`Scene::meshes`].
+    pub mesh: usize,
+    /// Model → world.
+    pub transform: ModelTransform,
+}
+
+/// A part of the image with its own camera and lighting.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Where in the image (viewport and scissor).
+    pub viewport: Rect,
+    /// The camera; its aspect is the viewport's.
+    pub camera: Camera,
+    /// The lecture's parameters for this panel.
+    pub lighting: Lighting,
+    /// What it shows.
+    pub objects: Vec<Object>,
+    /// A caption, for the README and `--trace`.
+    pub label: String,
+}
+
+/// A whole image to render.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Clear colour, as stored (0..1 per channel).
+    pub background: DVec3,
+    /// The meshes objects refer to.
+    pub meshes: Vec<Mesh>,
+    /// The panels, drawn in order.
+    pub panels: Vec<Panel>,
+}
+
+impl Scene {
+    /// One mesh, one camera, one light, filling the image.
+    #[must_use]
+    pub fn single(
+        width: u32,
+        height: u32,
+        mesh: Mesh,
+        transform: ModelTransform,
+        camera: Camera,
+        lighting: Lighting,
+        background: DVec3,
+    ) -> Self {
+        Scene {
+            width,
+            height,
+            background,
+            meshes: vec![mesh],
+            panels: vec![Panel {
+                viewport: Rect {
+                    x: 0,
+                    y: 0,
+                    width,
+                    height,
+                },
+                camera,
+                lighting,
+                objects: vec![Object { mesh: 0, transform }],
+                label: String::new(),
+            }],
+        }
+    }
+
+    /// The lecture's comparison panels in a 2×2 grid:
+    ///
+    /// | | left | right |
+    /// |---|---|---|
+    /// | top | Blinn–Phong, shininess 16 | Phong, shininess 16 (exponent 4) |
+    /// | bottom | Blinn–Phong, shininess 64 | flat (left sphere) vs smooth (right sphere), 8×16 |
+    ///
+    /// Every panel uses the lecture's defaults otherwise: camera at (0, 0, 3),
+    /// light at view-space (1, 1, 1), red material, gamma 2.2.
+    pub fn lecture(width: u32, height: u32) -> Result<Self> {
+        let smooth = Mesh::uv_sphere(96, 192)?;
+        let coarse = Mesh::uv_sphere(8, 16)?;
+        let faceted = coarse.with_flat_normals();
+        let (left, top) = (width / 2, height / 2);
+        let rect = |col: u32, row: u32| Rect {
+            x: col * left,
+            y: row * top,
+            width: if col == 0 { left } else { width - left },
+            height: if row == 0 { top } else { height - top },
+        };
+        if left == 0 || top == 0 {
+            return Err(Error::InvalidParameter(format!(
+                "the lecture scene needs at least 2x2 pixels, got {width}x{height}"
+            )));
+        }
+        let lit = |mode, shininess| Lighting {
+            mode,
+            shininess,
+            ..Lighting::default()
+        };
+        let sphere = |mesh| {
+            vec![Object {
+                mesh,
+                transform: ModelTransform::default(),
+            }]
+        };
+        let half = |mesh, x| Object {
+            mesh,
+            transform: ModelTransform {
+                scale: DVec3::splat(0.5),
+                translate: DVec3::new(x, 0.0, 0.0),
+                ..Default::default()
+            },
+        };
+        let panel = |viewport, lighting, objects, label: &str| Panel {
+            viewport,
+            camera: Camera::default(),
+            lighting,
+            objects,
+            label: label.to_string(),
+        };
+        Ok(Scene {
+            width,
+            height,
+            background: DVec3::ZERO,
+            meshes: vec![smooth, faceted, coarse],
+            panels: vec![
+                panel(
+                    rect(0, 0),
+                    lit(Mode::BlinnPhong, 16.0),
+                    sphere(0),
+                    "Blinn-Phong, shininess 16",
+                ),
+                panel(
+                    rect(1, 0),
+                    lit(Mode::Phong, 16.0),
+                    sphere(0),
+                    "Phong, shininess 16 (exponent 4)",
+                ),
+                panel(
+                    rect(0, 1),
+                    lit(Mode::BlinnPhong, 64.0),
+                    sphere(0),
+                    "Blinn-Phong, shininess 64",
+                ),
+                panel(
+                    rect(1, 1),
+                    lit(Mode::BlinnPhong, 16.0),
+                    vec![half(1, -0.55), half(2, 0.55)],
+                    "flat (left) vs smooth (right) normals, 8x16 sphere",
+                ),
+            ],
+        })
+    }
+
+    /// Checks every parameter before anything is sent to the GPU.
+    pub fn validate(&self) -> Result<()> {
+        if !self.background.is_finite()
+            || self.background.min_element() < 0.0
+            || self.background.max_element() > 1.0
+        {
+            return Err(Error::InvalidParameter(format!(
+                "background {:?} must be finite and within 0..1",
+                self.background.to_array()
+            )));
+        }
+        for panel in &self.panels {
+            panel.camera.validate()?;
+            panel.lighting.validate()?;
+            for object in &panel.objects {
+                object.transform.validate()?;
+                if object.mesh >= self.meshes.len() {
+                    return Err(Error::InvalidParameter(format!(
+                        "object refers to mesh {} of {}",
+                        object.mesh,
+                        self.meshes.len()
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The f64 uniforms of one object in one panel.
+    #[must_use]
+    pub fn uniforms(&self, panel: &Panel, object: &Object) -> LectureUniforms {
+        let aspect = f64::from(panel.viewport.width) / f64::from(panel.viewport.height);
+        let modelview = panel.camera.view() * object.transform.matrix();
+        LectureUniforms {
+            projection: panel.camera.projection(aspect),
+            modelview,
+            normal_mat: normal_matrix(modelview),
+            lighting: panel.lighting,
+        }
+    }
+
+    /// Every draw of the scene in order: (mesh index, the uploaded block, viewport).
+    #[must_use]
+    pub fn draws(&self) -> Vec<(usize, LectureBlock, Rect)> {
+        self.panels
+            .iter()
+            .flat_map(|panel| {
+                panel.objects.iter().map(move |object| {
+                    (
+                        object.mesh,
+                        LectureBlock::new(&self.uniforms(panel, object)),
+                        panel.viewport,
+                    )
+                })
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,140 @@
+//! Buffers in host-visible memory, mapped for their whole life: the vertex,
+//! index and uniform data the host writes, and the readback buffers it reads.
+//!
+//! Host-visible memory keeps the flow short (no staging copy for a few
+//! kilobytes of vertices). On a device without DEVICE_LOCAL | HOST_VISIBLE
+//! memory the vertex data stays in host memory, which is legal and only
+//! slower; `--trace` shows the type chosen.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::device::Device;
+use super::memory;
+use crate::error::{Result, VkResultExt};
+use crate::trace;
+
+/// A buffer, its memory and the mapping of that memory.
+pub struct Buffer {
+    /// The buffer handle.
+    pub buffer: vk::Buffer,
+    /// Its size in bytes.
+    pub size: vk::DeviceSize,
+    memory: vk::DeviceMemory,
+    mapped: *mut u8,
+    coherent: bool,
+    device: Arc<Device>,
+}
+
+impl Buffer {
+    /// `vkCreateBuffer` + `vkAllocateMemory` (HOST_VISIBLE, preferring
+    /// `preferred`) + `vkBindBufferMemory` + `vkMapMemory`.
+    pub fn new(
+        device: &Arc<Device>,
+        size: vk::DeviceSize,
+        usage: vk::BufferUsageFlags,
+        preferred: vk::MemoryPropertyFlags,
+        what: &str,
+    ) -> Result<Self> {
+        let started = Instant::now();
+        let d = &device.device;
+        let info = vk::BufferCreateInfo::default()
+            .size(size.max(1))
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid device and create info.
+        let buffer = unsafe { d.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let requirements = unsafe { d.get_buffer_memory_requirements(buffer) };
+        let (memory, index, flags) = match memory::allocate(
+            device,
+            requirements,
+            vk::MemoryPropertyFlags::HOST_VISIBLE,
+            preferred,
+            what,
+        ) {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { d.destroy_buffer(buffer, None) };
+                return Err(e);
+            }
+        };
+        // From here on, `Drop` cleans up whatever was created.
+        let mut this = Buffer {
+            buffer,
+            size,
+            memory,
+            mapped: std::ptr::null_mut(),
+            coherent: flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT),
+            device: Arc::clone(device),
+        };
+        unsafe { d.bind_buffer_memory(buffer, memory, 0) }.vk("vkBindBufferMemory")?;
+        this.mapped =
+            unsafe { d.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) }
+                .vk("vkMapMemory")?
+                .cast::<u8>();
+        trace::step(
+            started,
+            "vkCreateBuffer",
+            format_args!("{what}: {size} B, {usage:?}, memory type {index} {flags:?}"),
+        );
+        Ok(this)
+    }
+
+    /// Copies `bytes` to `offset` and, for non-coherent memory, flushes the
+    /// whole mapping so the device sees the write at the next submit.
+    pub fn write(&mut self, offset: vk::DeviceSize, bytes: &[u8]) -> Result<()> {
+        assert!(
+            offset + bytes.len() as u64 <= self.size,
+            "write past the end of the buffer"
+        );
+        // SAFETY: the range was checked against the mapped size, and no
+        // submitted work reads this buffer while the host writes (every
+        // submit is waited for before the next frame is prepared).
+        unsafe {
+            std::ptr::copy_nonoverlapping(
+                bytes.as_ptr(),
+                self.mapped.add(offset as usize),
+                bytes.len(),
+            );
+        }
+        if !self.coherent {
+            let range = vk::MappedMemoryRange::default()
+                .memory(self.memory)
+                .size(vk::WHOLE_SIZE);
+            unsafe { self.device.device.flush_mapped_memory_ranges(&[range]) }
+                .vk("vkFlushMappedMemoryRanges")?;
+        }
+        Ok(())
+    }
+
+    /// The buffer's bytes as the device left them. Call only after the fence
+    /// of a submit that ended with a TRANSFER_WRITE → HOST_READ barrier.
+    pub fn read(&self) -> Result<&[u8]> {
+        if !self.coherent {
+            // Coherent memory (lavapipe's only kind) hides a missing
+            // invalidate; this path is what other devices need.
+            let range = vk::MappedMemoryRange::default()
+                .memory(self.memory)
+                .size(vk::WHOLE_SIZE);
+            unsafe { self.device.device.invalidate_mapped_memory_ranges(&[range]) }
+                .vk("vkInvalidateMappedMemoryRanges")?;
+        }
+        // SAFETY: the mapping covers `size` bytes and lives as long as `self`.
+        Ok(unsafe { std::slice::from_raw_parts(self.mapped, self.size as usize) })
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: the caller waited for every submit that used this buffer.
+        unsafe {
+            if !self.mapped.is_null() {
+                self.device.device.unmap_memory(self.memory);
+            }
+            self.device.device.free_memory(self.memory, None);
+            self.device.device.destroy_buffer(self.buffer, None);
+        }
+    }
+}

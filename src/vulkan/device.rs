@@ -1,0 +1,127 @@
+//! Step 3: the logical device and its one graphics queue, with the Vulkan 1.3
+//! features the renderer uses checked first and then enabled.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::instance::Instance;
+use super::physical_device::{self, DeviceChoice, PhysicalDevice};
+use crate::error::{Error, Result, VkResultExt};
+use crate::trace;
+
+/// The logical device. Every object created from it holds an `Arc<Device>`,
+/// so the device is destroyed only after all of them.
+pub struct Device {
+    /// The physical device it was created on.
+    pub physical: PhysicalDevice,
+    /// The device.
+    pub device: ash::Device,
+    /// Queue 0 of [`PhysicalDevice::graphics_queue_family`].
+    pub queue: vk::Queue,
+    /// That queue's family.
+    pub queue_family: u32,
+    /// The memory types and heaps, for [`super::memory`].
+    pub memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// Kept last: the instance must outlive the device.
+    pub instance: Arc<Instance>,
+}
+
+impl Device {
+    /// Creates the instance (with `validate`), picks the device `choice`
+    /// names and creates the logical device.
+    pub fn new(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
+        let instance = Instance::new(validate)?;
+        let physical = physical_device::choose(&instance, choice)?;
+        Self::on(instance, physical)
+    }
+
+    /// `vkCreateDevice` with one graphics queue, `dynamicRendering` (no
+    /// render pass or framebuffer objects) and `synchronization2` (barriers
+    /// that name stage and access together).
+    pub fn on(instance: Arc<Instance>, physical: PhysicalDevice) -> Result<Arc<Self>> {
+        let started = Instant::now();
+        let queue_family = physical
+            .graphics_queue_family
+            .ok_or_else(|| Error::Unsupported(format!("{physical}: no graphics queue")))?;
+        if !physical.has_vulkan13_features {
+            return Err(Error::Unsupported(format!(
+                "{physical}: dynamicRendering or synchronization2 is missing"
+            )));
+        }
+        let priorities = [1.0];
+        let queue_info = vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(queue_family)
+            .queue_priorities(&priorities);
+        let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
+            .dynamic_rendering(true)
+            .synchronization2(true);
+        let create_info = vk::DeviceCreateInfo::default()
+            .queue_create_infos(std::slice::from_ref(&queue_info))
+            .push_next(&mut features13);
+        // SAFETY: the physical device belongs to `instance`; the create info borrows locals.
+        let device = unsafe {
+            instance
+                .instance
+                .create_device(physical.handle, &create_info, None)
+        }
+        .vk("vkCreateDevice")?;
+        // SAFETY: family and index 0 were requested above.
+        let queue = unsafe { device.get_device_queue(queue_family, 0) };
+        let memory_properties = unsafe {
+            instance
+                .instance
+                .get_physical_device_memory_properties(physical.handle)
+        };
+        trace::step(
+            started,
+            "vkCreateDevice",
+            format_args!(
+                "{}, queue family {queue_family}, dynamicRendering + synchronization2",
+                physical.name
+            ),
+        );
+        Ok(Arc::new(Device {
+            physical,
+            device,
+            queue,
+            queue_family,
+            memory_properties,
+            instance,
+        }))
+    }
+
+    /// Checks that `format` can be used with `features` in optimal tiling.
+    pub fn require_format(
+        &self,
+        format: vk::Format,
+        features: vk::FormatFeatureFlags,
+    ) -> Result<()> {
+        // SAFETY: plain query on a valid physical device.
+        let props = unsafe {
+            self.instance
+                .instance
+                .get_physical_device_format_properties(self.physical.handle, format)
+        };
+        if props.optimal_tiling_features.contains(features) {
+            Ok(())
+        } else {
+            Err(Error::Unsupported(format!(
+                "{}: format {format:?} lacks {features:?} in optimal tiling",
+                self.physical.name
+            )))
+        }
+    }
+}
+
+impl Drop for Device {
+    fn drop(&mut self) {
+        // SAFETY: all child objects hold an `Arc<Device>` and are gone; waiting
+        // idle first makes sure no submitted work still uses them.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_device(None);
+        }
+    }
+}

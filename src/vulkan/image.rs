@@ -1,0 +1,125 @@
+//! Step 4: the offscreen attachments: an image in device-local memory and its view.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::device::Device;
+use super::memory;
+use crate::error::{Result, VkResultExt};
+use crate::trace;
+
+/// An attachment image, its memory and a view of its one mip level.
+pub struct Image {
+    /// The image handle.
+    pub image: vk::Image,
+    /// The view rendering writes through.
+    pub view: vk::ImageView,
+    /// Its format.
+    pub format: vk::Format,
+    /// Its size.
+    pub extent: vk::Extent2D,
+    /// COLOR or DEPTH.
+    pub aspect: vk::ImageAspectFlags,
+    memory: vk::DeviceMemory,
+    device: Arc<Device>,
+}
+
+impl Image {
+    /// `vkCreateImage` (2D, optimal tiling, one mip, one layer, initial layout
+    /// UNDEFINED) + device-local memory + `vkCreateImageView`.
+    pub fn new(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        what: &str,
+    ) -> Result<Self> {
+        let started = Instant::now();
+        let d = &device.device;
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(format)
+            .extent(vk::Extent3D {
+                width: extent.width,
+                height: extent.height,
+                depth: 1,
+            })
+            .mip_levels(1)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            // Optimal tiling with a copy to a buffer works for every format;
+            // linear tiling is optional for many.
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        // SAFETY: valid device and create info.
+        let image = unsafe { d.create_image(&info, None) }.vk("vkCreateImage")?;
+        let requirements = unsafe { d.get_image_memory_requirements(image) };
+        let (memory, index, flags) = match memory::allocate(
+            device,
+            requirements,
+            vk::MemoryPropertyFlags::DEVICE_LOCAL,
+            vk::MemoryPropertyFlags::empty(),
+            what,
+        ) {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { d.destroy_image(image, None) };
+                return Err(e);
+            }
+        };
+        let mut this = Image {
+            image,
+            view: vk::ImageView::null(),
+            format,
+            extent,
+            aspect,
+            memory,
+            device: Arc::clone(device),
+        };
+        unsafe { d.bind_image_memory(image, memory, 0) }.vk("vkBindImageMemory")?;
+        let view_info = vk::ImageViewCreateInfo::default()
+            .image(image)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(format)
+            .subresource_range(subresource_range(aspect));
+        this.view = unsafe { d.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
+        trace::step(
+            started,
+            "vkCreateImage + view",
+            format_args!(
+                "{what}: {}x{} {format:?}, {usage:?}, memory type {index} {flags:?}",
+                extent.width, extent.height
+            ),
+        );
+        Ok(this)
+    }
+}
+
+/// The whole image: mip 0, layer 0.
+pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    vk::ImageSubresourceRange {
+        aspect_mask: aspect,
+        base_mip_level: 0,
+        level_count: 1,
+        base_array_layer: 0,
+        layer_count: 1,
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        // SAFETY: the caller waited for every submit that used this image.
+        unsafe {
+            if self.view != vk::ImageView::null() {
+                self.device.device.destroy_image_view(self.view, None);
+            }
+            self.device.device.free_memory(self.memory, None);
+            self.device.device.destroy_image(self.image, None);
+        }
+    }
+}

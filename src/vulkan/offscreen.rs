@@ -1,0 +1,376 @@
+//! Steps 4–9 put together: the offscreen frame. Owns the attachments, the
+//! pipeline, the uniform slots, the command buffer and the readback buffers
+//! for one image size, and renders a list of draws into them.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::barriers;
+use super::buffer::Buffer;
+use super::commands::Commands;
+use super::descriptors::UniformSlots;
+use super::device::Device;
+use super::image::Image;
+use super::mesh_buffers::MeshBuffers;
+use super::pipeline::{Outputs, Pipeline, DEPTH_FORMAT, FLOAT_FORMAT};
+use crate::error::{Error, Result};
+use crate::lighting::LectureBlock;
+use crate::trace;
+
+/// A rectangle of the framebuffer, in pixels, origin top-left.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rect {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+}
+
+/// One draw: a mesh, its uniforms, and the part of the image it renders into.
+pub struct Draw<'a> {
+    /// The mesh.
+    pub mesh: &'a MeshBuffers,
+    /// Its `Lecture` block.
+    pub block: LectureBlock,
+    /// Viewport and scissor.
+    pub viewport: Rect,
+}
+
+/// One attachment read back to the host, row 0 at the top, rows packed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pixels {
+    /// RGBA8 codes, 4 per pixel.
+    Unorm8(Vec<u8>),
+    /// RGBA f32, 4 per pixel.
+    Float(Vec<f32>),
+}
+
+/// A rendered frame: one [`Pixels`] per colour attachment, in location order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// The attachments.
+    pub attachments: Vec<Pixels>,
+}
+
+/// Everything needed to render frames of one size and one set of outputs.
+/// Fields are declared in reverse creation order, so they drop in it.
+pub struct Offscreen {
+    readbacks: Vec<Buffer>,
+    commands: Commands,
+    uniforms: UniformSlots,
+    pipeline: Pipeline,
+    depth: Image,
+    colors: Vec<Image>,
+    extent: vk::Extent2D,
+    device: Arc<Device>,
+}
+
+impl Offscreen {
+    /// Creates the attachments (checked against the device limits before
+    /// anything is allocated), the pipeline, `max_draws` uniform slots, the
+    /// command buffer and one readback buffer per colour attachment.
+    pub fn new(
+        device: &Arc<Device>,
+        width: u32,
+        height: u32,
+        outputs: Outputs,
+        max_draws: u32,
+    ) -> Result<Self> {
+        let formats = outputs.formats();
+        check_size(device, width, height, &formats)?;
+        let extent = vk::Extent2D { width, height };
+        let mut colors = Vec::with_capacity(formats.len());
+        for (location, &format) in formats.iter().enumerate() {
+            colors.push(Image::new(
+                device,
+                extent,
+                format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                vk::ImageAspectFlags::COLOR,
+                &format!("colour attachment {location}"),
+            )?);
+        }
+        let depth = Image::new(
+            device,
+            extent,
+            DEPTH_FORMAT,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+            "depth attachment",
+        )?;
+        let pipeline = Pipeline::new(device, outputs)?;
+        let uniforms = UniformSlots::new(device, pipeline.set_layout, max_draws)?;
+        let commands = Commands::new(device)?;
+        let mut readbacks = Vec::with_capacity(formats.len());
+        for (location, &format) in formats.iter().enumerate() {
+            readbacks.push(Buffer::new(
+                device,
+                u64::from(width) * u64::from(height) * bytes_per_pixel(format),
+                vk::BufferUsageFlags::TRANSFER_DST,
+                // Cached memory makes the host's reads of the result fast.
+                vk::MemoryPropertyFlags::HOST_CACHED,
+                &format!("readback buffer {location}"),
+            )?);
+        }
+        Ok(Offscreen {
+            readbacks,
+            commands,
+            uniforms,
+            pipeline,
+            depth,
+            colors,
+            extent,
+            device: Arc::clone(device),
+        })
+    }
+
+    /// The device this renders on.
+    #[must_use]
+    pub fn device(&self) -> &Arc<Device> {
+        &self.device
+    }
+
+    /// Records, submits and waits for one frame, then reads it back.
+    ///
+    /// `background` is the clear colour of the colour outputs (linear RGB,
+    /// alpha 1); the taps' position and normal attachments clear to 0, whose
+    /// w = 0 marks a pixel no triangle covered.
+    pub fn render(&mut self, draws: &[Draw<'_>], background: [f32; 3]) -> Result<Frame> {
+        let started = Instant::now();
+        let mut offsets = Vec::with_capacity(draws.len());
+        for (i, draw) in draws.iter().enumerate() {
+            check_viewport(draw.viewport, self.extent)?;
+            offsets.push(self.uniforms.write(i as u32, &draw.block)?);
+        }
+        let d = &self.device.device;
+        let cmd = self.commands.begin()?;
+
+        let mut to_attachment: Vec<_> = self
+            .colors
+            .iter()
+            .map(|c| barriers::undefined_to_color_attachment(c.image))
+            .collect();
+        to_attachment.push(barriers::undefined_to_depth_attachment(self.depth.image));
+        barriers::record(d, cmd, "before rendering", &to_attachment, &[]);
+
+        let [r, g, b] = background;
+        let color_attachments: Vec<_> = self
+            .colors
+            .iter()
+            .enumerate()
+            .map(|(location, image)| {
+                let clear = match (self.pipeline.outputs, location) {
+                    (Outputs::Taps, 2 | 3) => [0.0; 4],
+                    _ => [r, g, b, 1.0],
+                };
+                vk::RenderingAttachmentInfo::default()
+                    .image_view(image.view)
+                    .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+                    .load_op(vk::AttachmentLoadOp::CLEAR)
+                    .store_op(vk::AttachmentStoreOp::STORE)
+                    .clear_value(vk::ClearValue {
+                        color: vk::ClearColorValue { float32: clear },
+                    })
+            })
+            .collect();
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(self.depth.view)
+            .image_layout(vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            // Depth is only needed while rendering; nothing reads it after.
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            });
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D {
+                offset: vk::Offset2D { x: 0, y: 0 },
+                extent: self.extent,
+            })
+            .layer_count(1)
+            .color_attachments(&color_attachments)
+            .depth_attachment(&depth_attachment);
+        // SAFETY: the command buffer is recording; every handle is alive and
+        // in the layout the barriers above put it in.
+        unsafe {
+            d.cmd_begin_rendering(cmd, &rendering);
+            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.pipeline);
+            for (draw, &offset) in draws.iter().zip(&offsets) {
+                let v = draw.viewport;
+                let viewport = vk::Viewport {
+                    x: v.x as f32,
+                    y: v.y as f32,
+                    width: v.width as f32,
+                    height: v.height as f32,
+                    min_depth: 0.0,
+                    max_depth: 1.0,
+                };
+                let scissor = vk::Rect2D {
+                    offset: vk::Offset2D {
+                        x: v.x as i32,
+                        y: v.y as i32,
+                    },
+                    extent: vk::Extent2D {
+                        width: v.width,
+                        height: v.height,
+                    },
+                };
+                d.cmd_set_viewport(cmd, 0, &[viewport]);
+                d.cmd_set_scissor(cmd, 0, &[scissor]);
+                d.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    self.pipeline.layout,
+                    0,
+                    &[self.uniforms.set],
+                    &[offset],
+                );
+                d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
+                d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32);
+                d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);
+            }
+            d.cmd_end_rendering(cmd);
+        }
+
+        let to_transfer: Vec<_> = self
+            .colors
+            .iter()
+            .map(|c| barriers::color_attachment_to_transfer_src(c.image))
+            .collect();
+        barriers::record(d, cmd, "before the copy", &to_transfer, &[]);
+        for (image, readback) in self.colors.iter().zip(&self.readbacks) {
+            // Row length and image height 0: rows are packed at width × pixel
+            // size, whatever the image's internal row pitch is.
+            let region = vk::BufferImageCopy::default()
+                .buffer_offset(0)
+                .buffer_row_length(0)
+                .buffer_image_height(0)
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D {
+                    width: self.extent.width,
+                    height: self.extent.height,
+                    depth: 1,
+                });
+            unsafe {
+                d.cmd_copy_image_to_buffer(
+                    cmd,
+                    image.image,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    readback.buffer,
+                    &[region],
+                );
+            }
+        }
+        let to_host: Vec<_> = self
+            .readbacks
+            .iter()
+            .map(|b| barriers::transfer_write_to_host_read(b.buffer))
+            .collect();
+        barriers::record(d, cmd, "before the host reads", &[], &to_host);
+        trace::step(
+            started,
+            "record frame",
+            format_args!("{} draws", draws.len()),
+        );
+
+        self.commands.submit_and_wait()?;
+
+        let started = Instant::now();
+        let mut attachments = Vec::with_capacity(self.readbacks.len());
+        for (image, readback) in self.colors.iter().zip(&self.readbacks) {
+            let bytes = readback.read()?;
+            attachments.push(if image.format == FLOAT_FORMAT {
+                Pixels::Float(
+                    bytes
+                        .chunks_exact(4)
+                        .map(|c| f32::from_ne_bytes([c[0], c[1], c[2], c[3]]))
+                        .collect(),
+                )
+            } else {
+                Pixels::Unorm8(bytes.to_vec())
+            });
+        }
+        trace::step(
+            started,
+            "read back",
+            format_args!("{} attachments", attachments.len()),
+        );
+        Ok(Frame {
+            width: self.extent.width,
+            height: self.extent.height,
+            attachments,
+        })
+    }
+}
+
+fn bytes_per_pixel(format: vk::Format) -> u64 {
+    if format == FLOAT_FORMAT {
+        16
+    } else {
+        4
+    }
+}
+
+/// Refuses sizes the device cannot render, before allocating anything.
+fn check_size(device: &Device, width: u32, height: u32, formats: &[vk::Format]) -> Result<()> {
+    let limits = &device.physical.limits;
+    let max = limits
+        .max_image_dimension2_d
+        .min(limits.max_framebuffer_width)
+        .min(limits.max_framebuffer_height);
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(Error::InvalidParameter(format!(
+            "image size {width}x{height}: each side must be 1..={max} (maxImageDimension2D / maxFramebuffer* of {})",
+            device.physical.name
+        )));
+    }
+    // Each colour attachment has a readback buffer of the same size; depth is 4 B.
+    let pixels = u64::from(width) * u64::from(height);
+    let needed: u64 = pixels * (4 + formats.iter().map(|&f| 2 * bytes_per_pixel(f)).sum::<u64>());
+    let heaps = &device.memory_properties.memory_heaps
+        [..device.memory_properties.memory_heap_count as usize];
+    let largest = heaps.iter().map(|h| h.size).max().unwrap_or(0);
+    if needed > largest {
+        return Err(Error::InvalidParameter(format!(
+            "image size {width}x{height} needs {} MiB of attachments and readback buffers; \
+             the largest memory heap of {} has {} MiB",
+            needed >> 20,
+            device.physical.name,
+            largest >> 20
+        )));
+    }
+    Ok(())
+}
+
+fn check_viewport(v: Rect, extent: vk::Extent2D) -> Result<()> {
+    let inside = v.width > 0
+        && v.height > 0
+        && u64::from(v.x) + u64::from(v.width) <= u64::from(extent.width)
+        && u64::from(v.y) + u64::from(v.height) <= u64::from(extent.height);
+    if inside {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "viewport {v:?} is empty or leaves the {}x{} image",
+            extent.width, extent.height
+        )))
+    }
+}

@@ -1,0 +1,59 @@
+//! Step 6a: the SPIR-V that build.rs compiled from `glsl/`, embedded in the
+//! binary, and the shader modules made from it.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use super::device::Device;
+use crate::error::{Error, Result, VkResultExt};
+use crate::trace;
+
+/// `glsl/lecture.vert`.
+pub const LECTURE_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/lecture.vert.spv"));
+/// `glsl/lecture.frag`.
+pub const LECTURE_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/lecture.frag.spv"));
+/// `glsl/lecture.frag` compiled with `-DTAPS` (the cross-check's variant).
+pub const LECTURE_TAPS_FRAG: &[u8] =
+    include_bytes!(concat!(env!("OUT_DIR"), "/lecture.taps.frag.spv"));
+
+/// A shader module; only needed until the pipeline that uses it exists.
+pub struct ShaderModule {
+    /// The module handle.
+    pub module: vk::ShaderModule,
+    device: Arc<Device>,
+}
+
+impl ShaderModule {
+    /// `vkCreateShaderModule` from SPIR-V bytes.
+    ///
+    /// `include_bytes!` gives no alignment guarantee, so the bytes are read
+    /// into `u32` words with `ash::util::read_spv` (which also checks the magic
+    /// number) instead of being cast.
+    pub fn new(device: &Arc<Device>, spirv: &[u8], name: &str) -> Result<Self> {
+        let started = Instant::now();
+        let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv))
+            .map_err(|e| Error::Unsupported(format!("{name}: not valid SPIR-V: {e}")))?;
+        let info = vk::ShaderModuleCreateInfo::default().code(&words);
+        // SAFETY: `words` is SPIR-V produced by shaderc for Vulkan 1.3.
+        let module = unsafe { device.device.create_shader_module(&info, None) }
+            .vk("vkCreateShaderModule")?;
+        trace::step(
+            started,
+            "vkCreateShaderModule",
+            format_args!("{name}: {} words", words.len()),
+        );
+        Ok(ShaderModule {
+            module,
+            device: Arc::clone(device),
+        })
+    }
+}
+
+impl Drop for ShaderModule {
+    fn drop(&mut self) {
+        // SAFETY: a module may be destroyed once the pipelines using it exist.
+        unsafe { self.device.device.destroy_shader_module(self.module, None) };
+    }
+}

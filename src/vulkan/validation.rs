@@ -1,0 +1,67 @@
+//! The debug messenger: collects every validation warning and error, so a
+//! test can fail on any of them and print them in full.
+
+use std::ffi::c_void;
+use std::sync::Mutex;
+
+use ash::vk;
+
+/// Messages received from the validation layer (and the loader).
+#[derive(Debug, Default)]
+pub struct Messages {
+    list: Mutex<Vec<String>>,
+}
+
+impl Messages {
+    /// A copy of every message so far.
+    #[must_use]
+    pub fn all(&self) -> Vec<String> {
+        self.list.lock().map(|l| l.clone()).unwrap_or_default()
+    }
+
+    fn push(&self, message: String) {
+        if let Ok(mut list) = self.list.lock() {
+            list.push(message);
+        }
+    }
+}
+
+/// The create info for a messenger that records warnings and errors of every
+/// type (general, validation, performance) into `messages`.
+///
+/// Info and verbose messages are left out: they report normal operation.
+pub fn messenger_create_info(messages: &Messages) -> vk::DebugUtilsMessengerCreateInfoEXT<'static> {
+    vk::DebugUtilsMessengerCreateInfoEXT::default()
+        .message_severity(
+            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+                | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+        )
+        .message_type(
+            vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+        )
+        .pfn_user_callback(Some(on_message))
+        .user_data((messages as *const Messages).cast_mut().cast::<c_void>())
+}
+
+unsafe extern "system" fn on_message(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    kind: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user_data: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: the layer passes valid callback data for the duration of the
+    // call, and `user_data` is the `Messages` the instance keeps alive.
+    let (data, messages) = unsafe { (&*data, &*user_data.cast::<Messages>()) };
+    let id = unsafe { data.message_id_name_as_c_str() }
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let text = unsafe { data.message_as_c_str() }
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let line = format!("{severity:?} {kind:?} [{id}] {text}");
+    eprintln!("[validation] {line}");
+    messages.push(line);
+    vk::FALSE
+}
