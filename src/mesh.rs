@@ -33,8 +33,10 @@ pub const MAX_VERTICES: u32 = 16_777_216;
 /// belongs to no face), so that the shader never normalises a zero vector.
 pub const FALLBACK_NORMAL: [f32; 3] = [0.0, 0.0, 1.0];
 
-/// Vectors shorter than this count as zero: it only catches exact zeros and
-/// f64 underflow, since any non-zero f32 input is far longer.
+/// Vectors shorter than this count as zero. The vectors are f64 cross products
+/// (twice a triangle's area) and file normals; a real model's are many orders
+/// longer (this is a triangle with edges of 1e-15), so in practice it catches
+/// exact zeros without judging what a small model is.
 const TINY_LENGTH: f64 = 1e-30;
 
 /// One vertex as the vertex shader reads it (binding 0, interleaved, 32 bytes).
@@ -291,8 +293,9 @@ impl Mesh {
     ///   products `e1 × e2` of the triangles around it (so each face weighs by
     ///   its area, and zero-area faces add nothing), normalised; a vertex whose
     ///   sum is zero gets [`FALLBACK_NORMAL`].
-    /// - `mtllib` and `usemtl` are ignored: the renderer sets its own material,
-    ///   and a file must not make us open other files.
+    /// - `mtllib` and `usemtl` are ignored (though tobj still rejects a
+    ///   `usemtl` without a name): the renderer sets its own material, and a
+    ///   file must not make us open other files.
     ///
     /// # Errors
     ///
@@ -311,51 +314,7 @@ impl Mesh {
             path: path.to_path_buf(),
             source,
         })?;
-        // With tobj's default features every field is named here; the update
-        // keeps this compiling when another crate switches on one that adds
-        // fields (`merging`, `reordering`).
-        #[allow(clippy::needless_update)]
-        let options = tobj::LoadOptions {
-            single_index: true,
-            triangulate: true,
-            ignore_points: true,
-            ignore_lines: true,
-            ..Default::default()
-        };
-        // tobj is a third-party parser fed with user input, and the renderer
-        // must report a bad file, never crash on one. (It does panic: in a
-        // debug build a far out-of-range negative `vt` or `vn` index overflows
-        // its index arithmetic.) The default panic hook still prints the
-        // panic; replacing it would change process-wide state behind the
-        // caller's back.
-        let parsed = std::panic::catch_unwind(|| {
-            tobj::load_obj_buf(&mut bytes.as_slice(), &options, |_| {
-                Err(tobj::LoadError::OpenFileFailed)
-            })
-        });
-        let models = match parsed {
-            Ok(Ok((models, _materials))) => models,
-            Ok(Err(error)) => {
-                return Err(obj_error(
-                    path,
-                    locate_tobj_error(&bytes, error),
-                    tobj_reason(error).to_owned(),
-                ))
-            }
-            Err(payload) => {
-                let message = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| (*s).to_owned())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "no message".to_owned());
-                return Err(obj_error(
-                    path,
-                    None,
-                    format!("the OBJ parser (tobj) panicked on this file: {message}"),
-                ));
-            }
-        };
-        merge_models(path, &bytes, &models)
+        parse_obj(path, &bytes)
     }
 
     /// Same geometry with every triangle's three vertices un-shared and given
@@ -422,6 +381,67 @@ fn face_normal(positions: [[f32; 3]; 3]) -> Option<DVec3> {
     let length = cross.length();
     // Written so that a NaN length also lands in `None`.
     (length > TINY_LENGTH).then(|| cross / length)
+}
+
+/// What tobj made of a file: its models, its error, or its panic's message.
+type TobjOutcome = Result<Result<Vec<tobj::Model>, tobj::LoadError>, String>;
+
+/// Runs tobj on the file's bytes with the options [`Mesh::load_obj`] documents.
+fn run_tobj(bytes: &[u8]) -> TobjOutcome {
+    // With tobj's default features every field is named here; the update
+    // keeps this compiling when another crate switches on one that adds
+    // fields (`merging`, `reordering`).
+    #[allow(clippy::needless_update)]
+    let options = tobj::LoadOptions {
+        single_index: true,
+        triangulate: true,
+        ignore_points: true,
+        ignore_lines: true,
+        ..Default::default()
+    };
+    // tobj is a third-party parser fed with user input, and the renderer must
+    // report a bad file, never crash on one. (It does panic: in a debug build
+    // a far out-of-range negative `vt` or `vn` index overflows its index
+    // arithmetic.) The default panic hook still prints the panic; replacing it
+    // would change process-wide state behind the caller's back.
+    std::panic::catch_unwind(|| {
+        tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .map(|(models, _materials)| models)
+    })
+    .map_err(|payload| {
+        payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".to_owned())
+    })
+}
+
+/// [`Mesh::load_obj`] after the file has been read.
+fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
+    match run_tobj(bytes) {
+        Ok(Ok(models)) => merge_models(path, bytes, &models),
+        Ok(Err(error)) => Err(obj_error(
+            path,
+            locate_tobj_error(bytes, error),
+            tobj_reason(error).to_owned(),
+        )),
+        // The panic does not say where; a fault by tobj's own rules, if one
+        // can be found, is the likeliest place and is worth fixing anyway.
+        Err(message) => {
+            let panicked = format!("the OBJ parser (tobj) panicked on this file ({message})");
+            Err(match first_fault(bytes) {
+                Some((line, error)) => obj_error(
+                    path,
+                    Some(line),
+                    format!("{panicked}; this line has a fault: {}", tobj_reason(error)),
+                ),
+                None => obj_error(path, None, panicked),
+            })
+        }
+    }
 }
 
 fn obj_error(path: &Path, line: Option<usize>, reason: String) -> MeshError {
@@ -710,7 +730,8 @@ fn first_fault(bytes: &[u8]) -> Option<(usize, tobj::LoadError)> {
                 block.clear();
                 faces_in_block = false;
             }
-            // Split at a space, not any whitespace, exactly as tobj does.
+            // Split at a space, not any whitespace, exactly as tobj does. With
+            // no material library loaded, `usemtl` never ends a model.
             Some("usemtl") if line.split_once(' ').unwrap_or_default().1.trim().is_empty() => {
                 return Some((number, E::MaterialParseError));
             }
@@ -976,7 +997,7 @@ mod tests {
             assert!((v.tex_coord[1] - expected[1]).abs() < 1e-6, "{k}: {v:?}");
         }
         // v = 0 is the top of the image, which is the +Y pole.
-        assert_eq!(mesh.vertices[0].position, [0.0, 1.0, 0.0].map(|x: f32| x));
+        assert_eq!(mesh.vertices[0].position, [0.0, 1.0, 0.0]);
         assert!((mesh.vertices[mesh.vertices.len() - 1].position[1] + 1.0).abs() < 1e-7);
         // Both copies of a seam vertex are the same point.
         for stack in 0..=stacks as usize {
@@ -1142,18 +1163,8 @@ mod tests {
         .unwrap();
         assert_eq!(mesh.vertices.len(), 4);
         assert_eq!(mesh.triangle_count(), 2);
-        assert_counter_clockwise_from_outside(&Mesh {
-            // Seen from +Z, so move the "outside" reference below the quad.
-            vertices: mesh
-                .vertices
-                .iter()
-                .map(|v| Vertex {
-                    position: [v.position[0], v.position[1], 1.0],
-                    ..*v
-                })
-                .collect(),
-            indices: mesh.indices.clone(),
-        });
+        // Counter-clockwise seen from +Z, the side the file's normal is on.
+        assert!(triangles(&mesh).into_iter().all(|t| face_cross(t).z > 0.0));
         for v in &mesh.vertices {
             // The file's (0, 0, 2) comes out normalised.
             assert_eq!(v.normal, [0.0, 0.0, 1.0]);
@@ -1225,8 +1236,10 @@ mod tests {
 
     #[test]
     fn obj_zero_length_normal_is_recomputed() {
+        // The face lies in x = 0 and faces +X, away from the fallback's +Z,
+        // so a kept zero or a fallback would both show.
         let mesh =
-            load("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nvn 1 0 0\nf 1//1 2//2 3//1\n").unwrap();
+            load("v 0 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 0\nvn 0 2 0\nf 1//1 2//2 3//1\n").unwrap();
         let at = |p: [f32; 3]| {
             mesh.vertices
                 .iter()
@@ -1234,9 +1247,10 @@ mod tests {
                 .unwrap()
                 .normal
         };
-        assert_eq!(at([0.0, 0.0, 0.0]), [0.0, 0.0, 1.0]);
-        assert_eq!(at([0.0, 1.0, 0.0]), [0.0, 0.0, 1.0]);
-        assert_eq!(at([1.0, 0.0, 0.0]), [1.0, 0.0, 0.0]);
+        assert_eq!(at([0.0, 0.0, 0.0]), [1.0, 0.0, 0.0]);
+        assert_eq!(at([0.0, 0.0, 1.0]), [1.0, 0.0, 0.0]);
+        // The good file normal is kept, normalised.
+        assert_eq!(at([0.0, 1.0, 0.0]), [0.0, 1.0, 0.0]);
     }
 
     #[test]
@@ -1267,6 +1281,13 @@ mod tests {
         assert_eq!(mesh.triangle_count(), 3);
         assert_eq!(mesh.vertices.len(), 5);
         assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
+    }
+
+    #[test]
+    fn obj_crlf_line_endings() {
+        let mesh = load("v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n").unwrap();
+        assert_eq!(mesh.triangle_count(), 1);
+        rejected(b"v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 4\r\n", Some(4));
     }
 
     #[test]
@@ -1302,8 +1323,8 @@ mod tests {
             ("v 0 0 0\nv x 0 0\n".to_owned(), 2, "`v` line"),
             ("v 1 2 3 0\n".to_owned(), 1, "w = 0"),
             ("v 1 2 3 4 5\n".to_owned(), 1, "r g b"),
-            // tobj reads a one-word trailing comment as a fourth value w.
-            ("v 1 2 3 # comment\n".to_owned(), 1, "w"),
+            // tobj takes the words after x y z as w or r g b, a comment's too.
+            ("v 1 2 3 # comment\n".to_owned(), 1, "r g b"),
             ("vn 0 0\n".to_owned(), 1, "`vn`"),
             ("vt 0\n".to_owned(), 1, "`vt`"),
             (format!("{tri}f 1/a 2 3\n"), 4, "face corner"),
@@ -1393,16 +1414,99 @@ mod tests {
     }
 
     #[test]
-    fn obj_far_negative_tex_coord_index_never_panics() {
-        // tobj's own index arithmetic overflows on this one (a panic in debug
-        // builds); either way it must come back as an error.
-        let message = rejected(
-            b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-5 2/-5 3/-5\n",
-            None,
-        );
+    fn obj_far_negative_index_never_panics() {
+        // tobj's own index arithmetic overflows on these (a panic in debug
+        // builds, an error in release); either way the answer is an error
+        // naming the line.
+        let tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n";
+        for (face, needle) in [
+            ("f 1/-5 2/-5 3/-5", "`vt`"),
+            ("f 1//-9 2//-9 3//-9", "`vn`"),
+        ] {
+            let message = rejected(format!("{tri}{face}\n").as_bytes(), Some(6));
+            assert!(message.contains(needle), "{message:?}");
+        }
+    }
+
+    /// A tiny deterministic generator, so the agreement test below needs no crate.
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn below(&mut self, n: usize) -> usize {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 33) as usize % n
+        }
+    }
+
+    #[test]
+    fn line_finder_agrees_with_tobj_on_random_files() {
+        // The line finder claims to re-run tobj's rules. So on files tobj
+        // accepts it must find nothing, and where tobj rejects a file for a
+        // reason it models, it must find a fault of that same kind.
+        use tobj::LoadError as E;
+        const KEYWORDS: [&str; 13] = [
+            "v", "v", "v", "vt", "vn", "f", "f", "l", "o", "g", "usemtl", "#", "s",
+        ];
+        const WORDS: [&str; 24] = [
+            "1", "2", "3", "-1", "-2", "0", "0.5", "1e-50", "1/1", "1//1", "1/1/1", "-1/-1/-1",
+            "2/0/1", "x", "nan", "#", "/", "//", "1/1/1/1", "+2", "4", "mat", "-9", "1/-9/-9",
+        ];
+        let modelled = [
+            E::ReadError,
+            E::PositionParseError,
+            E::ScalingByZeroError,
+            E::ColorParseError,
+            E::NormalParseError,
+            E::TexcoordParseError,
+            E::FaceParseError,
+            E::MaterialParseError,
+            E::InvalidPolygon,
+            E::FaceVertexOutOfBounds,
+            E::FaceTexCoordOutOfBounds,
+            E::FaceNormalOutOfBounds,
+            E::FaceColorOutOfBounds,
+        ];
+        let mut random = Lcg(0x5eed);
+        let (mut accepted, mut located) = (0, 0);
+        for _ in 0..4000 {
+            // Half the files start well, so that faces often get as far as
+            // tobj's index checks.
+            let mut text = match random.below(2) {
+                0 => String::new(),
+                _ => "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\n".to_owned(),
+            };
+            for _ in 0..random.below(10) + 1 {
+                text.push_str(KEYWORDS[random.below(KEYWORDS.len())]);
+                for _ in 0..random.below(6) {
+                    text.push(' ');
+                    text.push_str(WORDS[random.below(WORDS.len())]);
+                }
+                text.push('\n');
+            }
+            let found = first_fault(text.as_bytes());
+            match run_tobj(text.as_bytes()) {
+                Ok(Ok(_)) => {
+                    accepted += 1;
+                    assert_eq!(found, None, "tobj accepts {text:?}");
+                }
+                Ok(Err(error)) if modelled.contains(&error) => {
+                    located += 1;
+                    assert_eq!(found.map(|f| f.1), Some(error), "{text:?}");
+                }
+                Ok(Err(error)) => panic!("unmodelled tobj error {error:?} on {text:?}"),
+                // A panic is what the catch is for; nothing to compare.
+                Err(_) => {}
+            }
+            // And whatever the file, loading answers instead of panicking.
+            let _ = parse_obj(Path::new("random.obj"), text.as_bytes());
+        }
+        // The generator must reach both sides for the test to mean anything.
         assert!(
-            message.contains("panicked") || message.contains("`vt`"),
-            "{message:?}"
+            accepted > 100 && located > 100,
+            "{accepted} accepted, {located} located"
         );
     }
 

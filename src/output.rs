@@ -67,7 +67,8 @@ fn write_atomically(
         move |source| Error::Io { path, source }
     };
     let temp = temp_path(path);
-    let file = std::fs::File::create(&temp).map_err(io(&temp))?;
+    // Named after the file the user asked for: the temporary name is ours.
+    let file = std::fs::File::create(&temp).map_err(io(path))?;
     let mut writer = BufWriter::new(file);
     let result = encode(&mut writer)
         .map_err(|reason| Error::Encode {

@@ -112,8 +112,20 @@ impl Instance {
             }
         }
         // SAFETY: every pointer in `create_info` borrows a local that outlives the call.
-        let instance =
-            unsafe { entry.create_instance(&create_info, None) }.vk("vkCreateInstance")?;
+        let instance = match unsafe { entry.create_instance(&create_info, None) } {
+            Ok(instance) => instance,
+            // The loader's answer when it finds no driver (ICD) at all.
+            Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => return Err(Error::NoDevice(
+                "the Vulkan loader found no driver (vkCreateInstance: ERROR_INCOMPATIBLE_DRIVER)"
+                    .into(),
+            )),
+            Err(result) => {
+                return Err(Error::Vulkan {
+                    call: "vkCreateInstance",
+                    result,
+                })
+            }
+        };
         trace::step(
             started,
             "vkCreateInstance",

@@ -1,0 +1,284 @@
+//! The `phongvk` binary as a user runs it: the default job, `render`, and
+//! clean failures (exit code 1, a message naming the file and the reason, no
+//! panic, no half-written output) on bad input.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn phongvk(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args(args)
+        .current_dir(dir)
+        // Every run is validated, like the library tests.
+        .env("PHONGVK_VALIDATION", "1")
+        .output()
+        .expect("run phongvk")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = common::output_dir().join(format!("cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// A failure a user can act on: exit code 1 (clap's usage errors: 2), the
+/// expected words in the message, no panic, and no file left behind.
+fn assert_clean_failure(dir: &Path, args: &[&str], expected: &[&str]) {
+    let out = phongvk(dir, args);
+    let all = text(&out);
+    assert!(
+        matches!(out.status.code(), Some(1 | 2)),
+        "{args:?}: want exit 1 or 2, got {:?}\n{all}",
+        out.status
+    );
+    assert!(!all.contains("panicked"), "{args:?} panicked:\n{all}");
+    for word in expected {
+        assert!(
+            all.contains(word),
+            "{args:?}: the message should mention {word:?}:\n{all}"
+        );
+    }
+    let left: Vec<_> = std::fs::read_dir(dir)
+        .expect("list")
+        .filter_map(Result::ok)
+        .map(|e| e.file_name())
+        .collect();
+    assert!(
+        left.iter().all(|n| n.to_string_lossy().ends_with(".obj")),
+        "{args:?} left files behind: {left:?}"
+    );
+}
+
+#[test]
+fn default_job_writes_lecture_png() {
+    let dir = scratch("default");
+    let out = phongvk(&dir, &[]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("lecture.png"),
+        "it should print the path: {}",
+        text(&out)
+    );
+    let image = image::open(dir.join("lecture.png"))
+        .expect("a readable PNG")
+        .to_rgba8();
+    assert_eq!(image.dimensions(), (1024, 1024));
+    // Row 0 is the top: the light is up and to the right, so the top-left
+    // panel's highlight sits in the upper half of that panel.
+    let brightest_row = (0..512u32)
+        .max_by_key(|&y| {
+            (0..512)
+                .map(|x| u32::from(image.get_pixel(x, y)[1]))
+                .sum::<u32>()
+        })
+        .expect("rows");
+    assert!(
+        brightest_row < 256,
+        "the highlight should be in the upper half, found row {brightest_row}"
+    );
+}
+
+#[test]
+fn render_obj_to_png_and_exr() {
+    let dir = scratch("obj");
+    std::fs::write(
+        dir.join("quad.obj"),
+        "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n",
+    )
+    .expect("write OBJ");
+    let out = phongvk(
+        &dir,
+        &[
+            "render", "--obj", "quad.obj", "--width", "512", "--height", "512", "--output",
+            "out.png",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let png = image::open(dir.join("out.png")).expect("PNG").to_rgba8();
+    assert_eq!(png.dimensions(), (512, 512));
+    assert_ne!(png.get_pixel(256, 256)[0], 0, "the quad covers the centre");
+    assert_eq!(
+        png.get_pixel(2, 2).0,
+        [0, 0, 0, 255],
+        "the corner is background"
+    );
+
+    let out = phongvk(
+        &dir,
+        &[
+            "render", "--obj", "quad.obj", "--width", "64", "--height", "48", "--output", "out.exr",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let exr = image::open(dir.join("out.exr")).expect("EXR").to_rgba32f();
+    assert_eq!(exr.dimensions(), (64, 48));
+    // The lecture's light is bright: the float output keeps values above 1.
+    assert!(
+        exr.pixels().any(|p| p[0] > 1.0),
+        "EXR should hold unclamped values"
+    );
+}
+
+#[test]
+fn render_rejects_bad_obj_files_cleanly() {
+    let dir = scratch("bad-obj");
+    std::fs::write(dir.join("broken.obj"), "v 1 2\nf 1 2 3\n").expect("write");
+    std::fs::write(dir.join("empty.obj"), "").expect("write");
+    std::fs::write(
+        dir.join("garbage.obj"),
+        [0xffu8, 0xfe, 0x00, 0x13, 0x37, b'\n', b'f', b' ', b'9'],
+    )
+    .expect("write");
+    assert_clean_failure(
+        &dir,
+        &["render", "--obj", "missing.obj", "--output", "o.png"],
+        &["missing.obj"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--obj", "broken.obj", "--output", "o.png"],
+        &["broken.obj"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--obj", "empty.obj", "--output", "o.png"],
+        &["empty.obj"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--obj", "garbage.obj", "--output", "o.png"],
+        &["garbage.obj"],
+    );
+}
+
+#[test]
+fn render_rejects_bad_parameters_cleanly() {
+    let dir = scratch("bad-params");
+    assert_clean_failure(
+        &dir,
+        &["render", "--width", "0", "--output", "o.png"],
+        &["image size"],
+    );
+    assert_clean_failure(
+        &dir,
+        &[
+            "render", "--width", "100000", "--height", "100000", "--output", "o.png",
+        ],
+        &["maxImageDimension2D"],
+    );
+    assert_clean_failure(&dir, &["render", "--output", "o.txt"], &[".png"]);
+    assert_clean_failure(
+        &dir,
+        &["render", "--eye", "nan,0,0", "--output", "o.png"],
+        &["not finite"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--eye", "0,0,0", "--output", "o.png"],
+        &["same point"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--shininess", "0", "--output", "o.png"],
+        &["shininess"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--scale", "1,0,1", "--output", "o.png"],
+        &["scale"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--sphere", "1,3", "--output", "o.png"],
+        &["stacks"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["render", "--output", "no-such-dir/o.png"],
+        &["no-such-dir"],
+    );
+    assert_clean_failure(
+        &dir,
+        &["--device", "no-such-gpu"],
+        &["no-such-gpu", "apt-get install"],
+    );
+}
+
+#[test]
+fn no_driver_fails_with_one_line_naming_the_packages() {
+    let dir = scratch("no-driver");
+    let out = Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .current_dir(&dir)
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .expect("run phongvk");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+    assert!(
+        stderr.contains("apt-get install libvulkan1 mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+    assert!(!dir.join("lecture.png").exists());
+}
+
+#[test]
+fn devices_lists_lavapipe_as_default() {
+    let out = phongvk(Path::new("."), &["devices"]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("MESA_LLVMPIPE") && text(&out).contains("(default)"),
+        "{}",
+        text(&out)
+    );
+}
+
+#[test]
+fn trace_prints_every_step_in_order() {
+    let dir = scratch("trace");
+    let out = phongvk(
+        &dir,
+        &[
+            "--trace", "render", "--width", "64", "--height", "64", "--output", "t.png",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let log = text(&out);
+    let steps = [
+        "vkCreateInstance",
+        "vkEnumeratePhysicalDevices",
+        "vkCreateDevice",
+        "vkCreateImage",
+        "vkCreateGraphicsPipelines",
+        "vkCmdPipelineBarrier2",
+        "vkQueueSubmit2",
+        "read back",
+        "encode + write",
+    ];
+    let mut from = 0;
+    for step in steps {
+        let at = log[from..]
+            .find(step)
+            .unwrap_or_else(|| panic!("{step} missing or out of order in:\n{log}"));
+        from += at;
+    }
+    assert!(
+        log.contains("UNDEFINED -> COLOR_ATTACHMENT_OPTIMAL"),
+        "barrier layouts are traced"
+    );
+    assert!(
+        log.contains("HOST/HOST_READ"),
+        "the host-read barrier is traced"
+    );
+}
