@@ -276,8 +276,14 @@ fn render_scene(
     };
     let mut renderer = Renderer::new(&device, scene, outputs)?;
     let frame = renderer.render(scene)?;
+    let started = Instant::now();
     drop(renderer);
     drop(device);
+    trace::step(
+        started,
+        "teardown",
+        "every object destroyed in reverse creation order",
+    );
     write(&frame, path)?;
     Ok(messages)
 }
@@ -315,7 +321,6 @@ fn devices() -> Result<()> {
 }
 
 fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
-    let started = Instant::now();
     let (stacks, slices) = args.sphere;
     let scene = Scene::single(
         args.width,
@@ -326,24 +331,32 @@ fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Mess
         Lighting::default(),
         DVec3::ZERO,
     );
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
     let device = Device::new(choice, validate)?;
+    let device_ms = ms(t);
     let messages = device.instance.messages();
+    let t = Instant::now();
     let mut renderer = Renderer::new(&device, &scene, Outputs::Color(COLOR_FORMAT))?;
+    let renderer_ms = ms(t);
+    // lavapipe compiles the shaders to machine code at the first draw, so
+    // the first frame is timed apart from the steady ones.
+    let t = Instant::now();
     renderer.render(&scene)?;
-    let startup = started.elapsed();
+    let first_ms = ms(t);
     let mut times = Vec::with_capacity(args.frames as usize);
     for _ in 0..args.frames.max(1) {
         let t = Instant::now();
         renderer.render(&scene)?;
-        times.push(t.elapsed().as_secs_f64() * 1e3);
+        times.push(ms(t));
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "{}: {}x{} sphere {stacks}x{slices} ({} triangles) at {}x{}: render+readback median {:.2} ms \
-         (min {:.2}, max {:.2}, {} frames); startup incl. first frame {:.0} ms",
+        "{}: sphere {stacks}x{slices} ({} triangles) at {}x{}\n  \
+         steady render+readback: median {:.2} ms (min {:.2}, max {:.2}, {} frames)\n  \
+         startup: instance+device {device_ms:.1} ms, attachments+pipeline+upload {renderer_ms:.1} ms, \
+         first frame {first_ms:.1} ms",
         device.physical.name,
-        stacks,
-        slices,
         scene.meshes[0].triangle_count(),
         args.width,
         args.height,
@@ -351,7 +364,6 @@ fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Mess
         times[0],
         times[times.len() - 1],
         times.len(),
-        startup.as_secs_f64() * 1e3
     );
     Ok(messages)
 }
