@@ -70,6 +70,10 @@ struct RenderArgs {
     /// An OBJ file (triangulated; normals computed when absent).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["sphere", "cube"])]
     obj: Option<PathBuf>,
+    /// Keep the OBJ's own coordinates. By default an OBJ is centred and scaled
+    /// into the unit sphere, so any model, in any units, fills the default view.
+    #[arg(long, requires = "obj")]
+    no_fit: bool,
     /// A UV sphere of radius 1 (the default, 64,128).
     #[arg(long, value_name = "STACKS,SLICES", value_parser = parse_pair)]
     sphere: Option<(u32, u32)>,
@@ -211,7 +215,12 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
     // Refuse a bad output name before any work is done.
     FileFormat::from_path(&args.output)?;
     let mesh = if let Some(path) = &args.obj {
-        Mesh::load_obj(path)?
+        let mesh = Mesh::load_obj(path)?;
+        if args.no_fit {
+            mesh
+        } else {
+            mesh.fitted_to_unit_sphere()
+        }
     } else if args.cube {
         Mesh::cube()
     } else {

@@ -357,6 +357,45 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// The same mesh moved and uniformly scaled so that its bounding box is
+    /// centred on the origin and every vertex lies within radius 1: the frame
+    /// the default camera at (0, 0, 3) shows whole, whatever units the file
+    /// was written in. A uniform positive scale and a translation leave
+    /// normals unchanged. A mesh whose vertices all coincide is returned as is.
+    #[must_use]
+    pub fn fitted_to_unit_sphere(&self) -> Mesh {
+        let position = |v: &Vertex| DVec3::from(v.position.map(f64::from));
+        let Some(first) = self.vertices.first().map(position) else {
+            return self.clone();
+        };
+        let (min, max) = self
+            .vertices
+            .iter()
+            .map(position)
+            .fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let centre = (min + max) * 0.5;
+        let radius = self
+            .vertices
+            .iter()
+            .map(|v| position(v).distance(centre))
+            .fold(0.0, f64::max);
+        if !(radius > 0.0 && radius.is_finite()) {
+            return self.clone();
+        }
+        let vertices = self
+            .vertices
+            .iter()
+            .map(|v| Vertex {
+                position: ((position(v) - centre) / radius).as_vec3().to_array(),
+                ..*v
+            })
+            .collect();
+        Mesh {
+            vertices,
+            indices: self.indices.clone(),
+        }
+    }
+
     /// The three vertices of one triangle, or `None` if an index is out of range.
     fn corners(&self, triangle: &[u32]) -> Option<[Vertex; 3]> {
         let vertex = |i: usize| {
@@ -866,6 +905,38 @@ fn non_finite_line(bytes: &[u8], keyword: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fitting_centres_and_scales_into_the_unit_sphere() {
+        let mut mesh = Mesh::cube();
+        for v in &mut mesh.vertices {
+            v.position = [
+                v.position[0] * 500.0 + 1000.0,
+                v.position[1] * 100.0,
+                v.position[2] - 7.0,
+            ];
+        }
+        let fitted = mesh.fitted_to_unit_sphere();
+        let radius = fitted
+            .vertices
+            .iter()
+            .map(|v| DVec3::from(v.position.map(f64::from)).length())
+            .fold(0.0, f64::max);
+        assert!((radius - 1.0).abs() < 1e-6, "farthest vertex at {radius}");
+        let centre = fitted
+            .vertices
+            .iter()
+            .map(|v| DVec3::from(v.position.map(f64::from)))
+            .sum::<DVec3>()
+            / fitted.vertices.len() as f64;
+        assert!(centre.length() < 1e-6, "centre {centre}");
+        assert_eq!(fitted.indices, mesh.indices);
+        assert!(fitted
+            .vertices
+            .iter()
+            .zip(&mesh.vertices)
+            .all(|(a, b)| a.normal == b.normal));
+    }
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     /// A file in the temp dir that is removed when the test ends, pass or fail.

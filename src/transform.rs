@@ -185,3 +185,100 @@ pub fn normal_matrix(modelview: DMat4) -> DMat4 {
     let upper = DMat3::from_mat4(modelview);
     DMat4::from_mat3(upper.inverse().transpose())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn projection_is_vulkan_clip_space_with_y_down() {
+        let camera = Camera::default();
+        let p = camera.projection(2.0);
+        let clip = |v: DVec3| {
+            let c = p * v.extend(1.0);
+            c.truncate() / c.w
+        };
+        // On the near and far planes depth is 0 and 1.
+        assert!((clip(DVec3::new(0.0, 0.0, -camera.near)).z).abs() < 1e-12);
+        assert!((clip(DVec3::new(0.0, 0.0, -camera.far)).z - 1.0).abs() < 1e-12);
+        // A point above the axis lands in the upper half: negative y in Vulkan.
+        assert!(clip(DVec3::new(0.0, 1.0, -5.0)).y < 0.0);
+        assert!(clip(DVec3::new(1.0, 0.0, -5.0)).x > 0.0);
+        // The top of the field of view is y = −1; the aspect widens x.
+        let top = (camera.fov_y_degrees.to_radians() / 2.0).tan() * 5.0;
+        assert!((clip(DVec3::new(0.0, top, -5.0)).y + 1.0).abs() < 1e-12);
+        assert!((clip(DVec3::new(2.0 * top, 0.0, -5.0)).x - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn normal_matrix_keeps_normals_perpendicular() {
+        let model = ModelTransform {
+            scale: DVec3::new(1.0, 3.0, -0.5),
+            rotate_y_degrees: 30.0,
+            translate: DVec3::new(1.0, 2.0, 3.0),
+        };
+        let modelview = Camera::default().view() * model.matrix();
+        let n = normal_matrix(modelview);
+        // A plane through the origin with normal (1, 1, 1) contains these tangents.
+        let normal = DVec3::ONE.normalize();
+        for tangent in [DVec3::new(1.0, -1.0, 0.0), DVec3::new(0.0, 1.0, -1.0)] {
+            let t = modelview.transform_vector3(tangent);
+            assert!(n.transform_vector3(normal).dot(t).abs() < 1e-12);
+            // The plain modelview does not keep it perpendicular.
+            assert!(
+                modelview
+                    .transform_vector3(normal)
+                    .normalize()
+                    .dot(t.normalize())
+                    .abs()
+                    > 0.1
+            );
+        }
+    }
+
+    #[test]
+    fn bad_cameras_and_transforms_are_rejected() {
+        let bad = [
+            Camera {
+                eye: DVec3::ZERO,
+                ..Camera::default()
+            },
+            Camera {
+                up: DVec3::Z,
+                ..Camera::default()
+            },
+            Camera {
+                fov_y_degrees: 180.0,
+                ..Camera::default()
+            },
+            Camera {
+                near: 0.0,
+                ..Camera::default()
+            },
+            Camera {
+                far: 0.05,
+                ..Camera::default()
+            },
+            Camera {
+                eye: DVec3::new(f64::NAN, 0.0, 3.0),
+                ..Camera::default()
+            },
+        ];
+        for camera in bad {
+            assert!(camera.validate().is_err(), "{camera:?}");
+        }
+        assert!(Camera::default().validate().is_ok());
+        assert!(ModelTransform {
+            scale: DVec3::new(1.0, 0.0, 1.0),
+            ..Default::default()
+        }
+        .validate()
+        .is_err());
+        assert!(ModelTransform {
+            rotate_y_degrees: f64::INFINITY,
+            ..Default::default()
+        }
+        .validate()
+        .is_err());
+    }
+}

@@ -106,12 +106,46 @@ fn render_obj_to_png_and_exr() {
     );
     assert!(out.status.success(), "{}", text(&out));
     let png = image::open(dir.join("out.png")).expect("PNG").to_rgba8();
+    let covered = |png: &image::RgbaImage| png.pixels().filter(|p| p.0 != [0, 0, 0, 255]).count();
     assert_eq!(png.dimensions(), (512, 512));
     assert_ne!(png.get_pixel(256, 256)[0], 0, "the quad covers the centre");
     assert_eq!(
         png.get_pixel(2, 2).0,
         [0, 0, 0, 255],
         "the corner is background"
+    );
+
+    // A model in other units (a 2000-unit quad, 5000 units away from the
+    // origin) is fitted into view by default, and vanishes with --no-fit.
+    std::fs::write(
+        dir.join("far.obj"),
+        "v 4000 4000 0\nv 6000 4000 0\nv 6000 6000 0\nv 4000 6000 0\nf 1 2 3 4\n",
+    )
+    .expect("write OBJ");
+    let fitted = phongvk(
+        &dir,
+        &[
+            "render", "--obj", "far.obj", "--width", "128", "--height", "128", "--output",
+            "fit.png",
+        ],
+    );
+    assert!(fitted.status.success(), "{}", text(&fitted));
+    let fit = image::open(dir.join("fit.png")).expect("PNG").to_rgba8();
+    assert!(
+        covered(&fit) > 128 * 128 / 4,
+        "the fitted quad should fill much of the view"
+    );
+    let raw = phongvk(
+        &dir,
+        &[
+            "render", "--obj", "far.obj", "--no-fit", "--width", "128", "--height", "128",
+            "--output", "raw.png",
+        ],
+    );
+    assert!(raw.status.success(), "{}", text(&raw));
+    assert_eq!(
+        covered(&image::open(dir.join("raw.png")).expect("PNG").to_rgba8()),
+        0
     );
 
     let out = phongvk(
