@@ -12,6 +12,7 @@ use std::fmt;
 
 use glam::{DVec3, DVec4};
 
+use crate::lighting::LectureBlock;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
 use crate::scene::Scene;
@@ -194,15 +195,16 @@ pub fn check(scene: &Scene, frame: &Frame) -> Report {
         expected_code(background.z),
         255,
     ];
-    let draws = scene.draws();
+    // The fragment shader reads only the lighting, which every object of a
+    // panel shares, so any object of the panel gives its fragment uniforms.
     let panel_uniforms: Vec<Option<Uniforms>> = scene
         .panels
         .iter()
         .map(|panel| {
-            draws
-                .iter()
-                .find(|(_, _, rect)| *rect == panel.viewport)
-                .map(|(_, block, _)| Uniforms::from_block(block))
+            let object = panel.objects.first()?;
+            Some(Uniforms::from_block(&LectureBlock::new(
+                &scene.uniforms(panel, object),
+            )))
         })
         .collect();
     report.actual = codes.clone();

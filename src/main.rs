@@ -197,7 +197,13 @@ type Messages = Arc<phongvk::vulkan::validation::Messages>;
 fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let path = PathBuf::from("lecture.png");
+    let built = Instant::now();
     let scene = Scene::lecture(1024, 1024)?;
+    trace::step(
+        built,
+        "build the lecture scene",
+        "3 meshes generated on the CPU",
+    );
     let messages = render_scene(&scene, &path, choice, validate)?;
     let shown = std::env::current_dir()
         .map(|d| d.join(&path))
@@ -259,6 +265,11 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         camera,
         lighting,
         args.background,
+    );
+    trace::step(
+        started,
+        "build the scene",
+        format_args!("{} triangles", scene.meshes[0].triangle_count()),
     );
     let messages = render_scene(&scene, &args.output, choice, validate)?;
     println!(

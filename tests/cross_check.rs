@@ -315,27 +315,3 @@ fn obj_without_normals_matches_reference() {
     );
     assert_matches_reference("tetrahedron-obj", &scene);
 }
-
-#[test]
-fn validation_messages_are_caught() {
-    // The verdict "validation stayed silent" means something only if a
-    // mistake would be heard: make one on purpose.
-    let (device, messages) = common::validated_device();
-    let info = ash::vk::BufferCreateInfo::default()
-        .size(0)
-        .usage(ash::vk::BufferUsageFlags::VERTEX_BUFFER);
-    // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912);
-    // lavapipe accepts it, and the buffer is destroyed at once.
-    unsafe {
-        if let Ok(buffer) = device.device.create_buffer(&info, None) {
-            device.device.destroy_buffer(buffer, None);
-        }
-    }
-    drop(device);
-    let all = messages.all();
-    assert!(
-        all.iter()
-            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
-        "expected the size-0 error, got {all:?}"
-    );
-}

@@ -1,0 +1,130 @@
+//! The validation verdict means something only if mistakes are heard: these
+//! tests make two on purpose and check the messenger collected them.
+
+mod common;
+
+use ash::vk;
+
+use phongvk::vulkan::barriers;
+use phongvk::vulkan::buffer::Buffer;
+use phongvk::vulkan::commands::Commands;
+use phongvk::vulkan::image::{subresource_range, Image};
+use phongvk::vulkan::pipeline::COLOR_FORMAT;
+
+#[test]
+fn an_invalid_create_info_is_reported() {
+    let (device, messages) = common::validated_device();
+    let info = vk::BufferCreateInfo::default()
+        .size(0)
+        .usage(vk::BufferUsageFlags::VERTEX_BUFFER);
+    // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912);
+    // lavapipe accepts it, and the buffer is destroyed at once.
+    unsafe {
+        if let Ok(buffer) = device.device.create_buffer(&info, None) {
+            device.device.destroy_buffer(buffer, None);
+        }
+    }
+    drop(device);
+    let all = messages.all();
+    assert!(
+        all.iter()
+            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
+        "expected the size-0 error, got {all:?}"
+    );
+}
+
+#[test]
+fn synchronization_validation_hears_a_missing_barrier() {
+    // Clear an image and copy it out with no barrier between the clear's
+    // writes and the copy's reads. lavapipe still returns the right pixels;
+    // only synchronization validation can tell.
+    let (device, messages) = common::validated_device();
+    let image = Image::new(
+        &device,
+        vk::Extent2D {
+            width: 16,
+            height: 16,
+        },
+        COLOR_FORMAT,
+        vk::ImageUsageFlags::TRANSFER_DST | vk::ImageUsageFlags::TRANSFER_SRC,
+        vk::ImageAspectFlags::COLOR,
+        "hazard image",
+    )
+    .expect("image");
+    let readback = Buffer::new(
+        &device,
+        16 * 16 * 4,
+        vk::BufferUsageFlags::TRANSFER_DST,
+        vk::MemoryPropertyFlags::HOST_CACHED,
+        "hazard readback",
+    )
+    .expect("buffer");
+    let commands = Commands::new(&device).expect("commands");
+    let d = &device.device;
+    let cmd = commands.begin().expect("begin");
+    let to_general = vk::ImageMemoryBarrier2::default()
+        .src_stage_mask(vk::PipelineStageFlags2::NONE)
+        .src_access_mask(vk::AccessFlags2::NONE)
+        .dst_stage_mask(vk::PipelineStageFlags2::CLEAR)
+        .dst_access_mask(vk::AccessFlags2::TRANSFER_WRITE)
+        .old_layout(vk::ImageLayout::UNDEFINED)
+        .new_layout(vk::ImageLayout::GENERAL)
+        .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+        .image(image.image)
+        .subresource_range(subresource_range(vk::ImageAspectFlags::COLOR));
+    barriers::record(d, cmd, "before the clear", &[to_general], &[]);
+    let region = vk::BufferImageCopy::default()
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D {
+            width: 16,
+            height: 16,
+            depth: 1,
+        });
+    let red = vk::ClearColorValue {
+        float32: [1.0, 0.0, 0.0, 1.0],
+    };
+    // SAFETY: valid handles in the layouts given; the missing barrier between
+    // the clear and the copy is the point.
+    unsafe {
+        d.cmd_clear_color_image(
+            cmd,
+            image.image,
+            vk::ImageLayout::GENERAL,
+            &red,
+            &[subresource_range(vk::ImageAspectFlags::COLOR)],
+        );
+        d.cmd_copy_image_to_buffer(
+            cmd,
+            image.image,
+            vk::ImageLayout::GENERAL,
+            readback.buffer,
+            &[region],
+        );
+    }
+    barriers::record(
+        d,
+        cmd,
+        "before the host reads",
+        &[],
+        &[barriers::transfer_write_to_host_read(readback.buffer)],
+    );
+    commands.submit_and_wait().expect("submit");
+    assert_eq!(
+        &readback.read().expect("read")[..4],
+        &[255, 0, 0, 255],
+        "lavapipe forgives the mistake"
+    );
+    drop((commands, readback, image, device));
+    let all = messages.all();
+    assert!(
+        all.iter()
+            .any(|m| m.contains("SYNC-HAZARD-READ-AFTER-WRITE")),
+        "expected SYNC-HAZARD-READ-AFTER-WRITE, got {all:?}"
+    );
+}
