@@ -8,7 +8,7 @@ use ash::vk;
 use phongvk::vulkan::barriers;
 use phongvk::vulkan::buffer::Buffer;
 use phongvk::vulkan::commands::Commands;
-use phongvk::vulkan::image::{subresource_range, Image};
+use phongvk::vulkan::image::{subresource_range, whole_image_to_packed_rows, Image};
 use phongvk::vulkan::pipeline::COLOR_FORMAT;
 
 #[test]
@@ -74,18 +74,7 @@ fn synchronization_validation_hears_a_missing_barrier() {
         .image(image.image)
         .subresource_range(subresource_range(vk::ImageAspectFlags::COLOR));
     barriers::record(d, cmd, "before the clear", &[to_general], &[]);
-    let region = vk::BufferImageCopy::default()
-        .image_subresource(vk::ImageSubresourceLayers {
-            aspect_mask: vk::ImageAspectFlags::COLOR,
-            mip_level: 0,
-            base_array_layer: 0,
-            layer_count: 1,
-        })
-        .image_extent(vk::Extent3D {
-            width: 16,
-            height: 16,
-            depth: 1,
-        });
+    let region = whole_image_to_packed_rows(image.extent);
     let red = vk::ClearColorValue {
         float32: [1.0, 0.0, 0.0, 1.0],
     };

@@ -111,6 +111,29 @@ pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRa
     }
 }
 
+/// The copy of a whole colour image into a buffer with packed rows.
+///
+/// Row length and image height 0 mean "tightly packed": each row is width ×
+/// pixel size bytes in the buffer, whatever row pitch the image uses inside,
+/// so the host reads rows without a stride.
+pub fn whole_image_to_packed_rows(extent: vk::Extent2D) -> vk::BufferImageCopy {
+    vk::BufferImageCopy::default()
+        .buffer_offset(0)
+        .buffer_row_length(0)
+        .buffer_image_height(0)
+        .image_subresource(vk::ImageSubresourceLayers {
+            aspect_mask: vk::ImageAspectFlags::COLOR,
+            mip_level: 0,
+            base_array_layer: 0,
+            layer_count: 1,
+        })
+        .image_extent(vk::Extent3D {
+            width: extent.width,
+            height: extent.height,
+            depth: 1,
+        })
+}
+
 impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used this image.

@@ -12,7 +12,7 @@ use super::buffer::Buffer;
 use super::commands::Commands;
 use super::descriptors::UniformSlots;
 use super::device::Device;
-use super::image::Image;
+use super::image::{whole_image_to_packed_rows, Image};
 use super::mesh_buffers::MeshBuffers;
 use super::pipeline::{Outputs, Pipeline, DEPTH_FORMAT, FLOAT_FORMAT};
 use crate::error::{Error, Result};
@@ -252,23 +252,7 @@ impl Offscreen {
             .collect();
         barriers::record(d, cmd, "before the copy", &to_transfer, &[]);
         for (image, readback) in self.colors.iter().zip(&self.readbacks) {
-            // Row length and image height 0: rows are packed at width × pixel
-            // size, whatever the image's internal row pitch is.
-            let region = vk::BufferImageCopy::default()
-                .buffer_offset(0)
-                .buffer_row_length(0)
-                .buffer_image_height(0)
-                .image_subresource(vk::ImageSubresourceLayers {
-                    aspect_mask: vk::ImageAspectFlags::COLOR,
-                    mip_level: 0,
-                    base_array_layer: 0,
-                    layer_count: 1,
-                })
-                .image_extent(vk::Extent3D {
-                    width: self.extent.width,
-                    height: self.extent.height,
-                    depth: 1,
-                });
+            let region = whole_image_to_packed_rows(image.extent);
             unsafe {
                 d.cmd_copy_image_to_buffer(
                     cmd,
