@@ -147,6 +147,9 @@ struct BenchArgs {
     /// Image height.
     #[arg(long, default_value_t = 1024)]
     height: u32,
+    /// Time the default job's lecture panels instead of one sphere.
+    #[arg(long)]
+    lecture: bool,
     /// Frames to time (after one warm-up frame).
     #[arg(long, default_value_t = 21)]
     frames: u32,
@@ -342,15 +345,24 @@ fn devices() -> Result<()> {
 
 fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let (stacks, slices) = args.sphere;
-    let scene = Scene::single(
-        args.width,
-        args.height,
-        Mesh::uv_sphere(stacks, slices)?,
-        ModelTransform::default(),
-        Camera::default(),
-        Lighting::default(),
-        DVec3::ZERO,
-    );
+    let scene = if args.lecture {
+        Scene::lecture(args.width, args.height)?
+    } else {
+        Scene::single(
+            args.width,
+            args.height,
+            Mesh::uv_sphere(stacks, slices)?,
+            ModelTransform::default(),
+            Camera::default(),
+            Lighting::default(),
+            DVec3::ZERO,
+        )
+    };
+    let what = if args.lecture {
+        "the lecture panels".to_string()
+    } else {
+        format!("sphere {stacks}x{slices}")
+    };
     let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
     let device = Device::new(choice, validate)?;
@@ -372,12 +384,12 @@ fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Mess
     }
     times.sort_by(f64::total_cmp);
     println!(
-        "{}: sphere {stacks}x{slices} ({} triangles) at {}x{}\n  \
+        "{}: {what} ({} triangles) at {}x{}\n  \
          steady render+readback: median {:.2} ms (min {:.2}, max {:.2}, {} frames)\n  \
          startup: instance+device {device_ms:.1} ms, attachments+pipeline+upload {renderer_ms:.1} ms, \
          first frame {first_ms:.1} ms",
         device.physical.name,
-        scene.meshes[0].triangle_count(),
+        scene.meshes.iter().map(Mesh::triangle_count).sum::<usize>(),
         args.width,
         args.height,
         times[times.len() / 2],
