@@ -1,36 +1,79 @@
-//! A scene in, a frame out: uploads the scene's meshes and renders its draws
-//! with an [`Offscreen`], reusing both for every further frame of the same size.
+//! The lecture's shaders, put to work: a [`Scene`] in, a frame out.
+//!
+//! [`Renderer`] is the lecture *program*: the pipeline layout with its one
+//! dynamic uniform buffer, the lecture pipeline, one `Lecture` block per draw,
+//! and the scene's meshes, recorded into an [`Offscreen`] frame. All of it is
+//! reused for every further frame of the same size.
 
 use std::sync::Arc;
 use std::time::Instant;
 
+use ash::vk;
+
 use crate::error::{Error, Result};
+use crate::lighting::LectureBlock;
 use crate::scene::Scene;
 use crate::trace;
+use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;
+use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
-use crate::vulkan::offscreen::{Draw, Frame, Offscreen};
-use crate::vulkan::pipeline::Outputs;
+use crate::vulkan::offscreen::{check_viewport, Frame, Offscreen};
+use crate::vulkan::pipeline::{Outputs, Pipeline, PipelineDesc, PipelineLayout};
+use crate::vulkan::shaders;
 
-/// A scene's meshes on the device, and the offscreen frame it renders into.
-/// Drops the meshes before the offscreen objects, then the device.
+/// A scene's meshes and the lecture program on the device, and the frame it
+/// renders into. Fields drop in reverse creation order.
 pub struct Renderer {
     meshes: Vec<MeshBuffers>,
+    set: DescriptorSet,
+    uniforms: UniformSlots,
+    pipeline: Pipeline,
+    layout: PipelineLayout,
     offscreen: Offscreen,
 }
 
 impl Renderer {
-    /// Validates `scene`, creates the attachments and pipeline for `outputs`,
-    /// and uploads the meshes.
+    /// Validates `scene`, creates the frame for `outputs`, the lecture
+    /// pipeline, one uniform slot per draw, and uploads the meshes.
     pub fn new(device: &Arc<Device>, scene: &Scene, outputs: Outputs) -> Result<Self> {
         scene.validate()?;
         let draws = scene.panels.iter().map(|p| p.objects.len()).sum::<usize>();
-        let offscreen = Offscreen::new(
+        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs)?;
+        // Set 0, binding 0: the `Lecture` block, one slot per draw.
+        let binding = vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT);
+        let layout = PipelineLayout::new(device, std::slice::from_ref(&binding))?;
+        let fragment = match outputs {
+            Outputs::Color(_) => shaders::LECTURE_FRAG,
+            Outputs::Taps => shaders::LECTURE_TAPS_FRAG,
+        };
+        let pipeline = Pipeline::new(
             device,
-            scene.width,
-            scene.height,
-            outputs,
-            draws.max(1) as u32,
+            &layout,
+            &PipelineDesc {
+                name: "lecture",
+                vertex: shaders::LECTURE_VERT,
+                fragment,
+                color_formats: &outputs.formats(),
+                specialization: &[],
+                dynamic_culling: false,
+            },
+        )?;
+        let block_size = std::mem::size_of::<LectureBlock>() as u64;
+        let uniforms = UniformSlots::new(device, block_size, draws as u32, "Lecture block")?;
+        let set = DescriptorSet::new(
+            device,
+            layout.set_layout,
+            &[UniformBinding {
+                binding: 0,
+                descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                buffer: &uniforms.buffer,
+                range: block_size,
+            }],
         )?;
         let started = Instant::now();
         let meshes = scene
@@ -44,28 +87,50 @@ impl Renderer {
             "upload meshes",
             format_args!("{} meshes, {triangles} triangles", meshes.len()),
         );
-        Ok(Renderer { meshes, offscreen })
+        Ok(Renderer {
+            meshes,
+            set,
+            uniforms,
+            pipeline,
+            layout,
+            offscreen,
+        })
     }
 
     /// Renders `scene`, which must have the meshes and size this renderer
     /// was made for (its transforms, cameras and lighting may change).
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
-        let mut draws = Vec::new();
-        for (mesh, block, viewport) in scene.draws() {
+        let mut offsets = Vec::new();
+        let mut meshes = Vec::new();
+        let mut viewports = Vec::new();
+        for (i, (mesh, block, viewport)) in scene.draws().into_iter().enumerate() {
             let mesh = self.meshes.get(mesh).ok_or_else(|| {
                 Error::InvalidParameter(format!(
                     "mesh {mesh} was not uploaded ({} meshes)",
                     self.meshes.len()
                 ))
             })?;
-            draws.push(Draw {
-                mesh,
-                block,
-                viewport,
-            });
+            check_viewport(viewport, self.offscreen.extent())?;
+            offsets.push([self.uniforms.write(i as u32, block.as_bytes())?]);
+            meshes.push(mesh);
+            viewports.push(viewport);
         }
-        let b = scene.background.as_vec3().to_array();
-        self.offscreen.render(&draws, b)
+        let calls: Vec<DrawCall<'_>> = (0..offsets.len())
+            .map(|i| DrawCall {
+                pipeline: self.pipeline.pipeline,
+                layout: self.layout.layout,
+                set: self.set.set,
+                dynamic_offsets: &offsets[i],
+                mesh: meshes[i],
+                viewport: viewports[i],
+                culling: None,
+            })
+            .collect();
+        let background = scene.background.as_vec3().to_array();
+        self.offscreen.render(background, |d, cmd| {
+            record_draws(d, cmd, &calls);
+            Ok(())
+        })
     }
 
     /// The device.

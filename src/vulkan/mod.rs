@@ -5,6 +5,7 @@ pub mod buffer;
 pub mod commands;
 pub mod descriptors;
 pub mod device;
+pub mod draw;
 pub mod image;
 pub mod instance;
 pub mod memory;

@@ -1,6 +1,7 @@
-//! Steps 4–9 put together: the offscreen frame. Owns the attachments, the
-//! pipeline, the uniform slots, the command buffer and the readback buffers
-//! for one image size, and renders a list of draws into them.
+//! Steps 4 and 7–9: the offscreen frame. Owns the attachments, the command
+//! buffer and the readback buffers for one image size, and wraps whatever
+//! draws a program records in the barriers, the rendering scope, the copies
+//! and the readback that every frame needs.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -10,13 +11,10 @@ use ash::vk;
 use super::barriers;
 use super::buffer::Buffer;
 use super::commands::Commands;
-use super::descriptors::UniformSlots;
 use super::device::Device;
 use super::image::{whole_image_to_packed_rows, Image};
-use super::mesh_buffers::MeshBuffers;
-use super::pipeline::{Outputs, Pipeline, DEPTH_FORMAT, FLOAT_FORMAT};
+use super::pipeline::{Outputs, DEPTH_FORMAT, FLOAT_FORMAT};
 use crate::error::{Error, Result};
-use crate::lighting::LectureBlock;
 use crate::trace;
 
 /// A rectangle of the framebuffer, in pixels, origin top-left.
@@ -30,16 +28,6 @@ pub struct Rect {
     pub width: u32,
     /// Height.
     pub height: u32,
-}
-
-/// One draw: a mesh, its uniforms, and the part of the image it renders into.
-pub struct Draw<'a> {
-    /// The mesh.
-    pub mesh: &'a MeshBuffers,
-    /// Its `Lecture` block.
-    pub block: LectureBlock,
-    /// Viewport and scissor.
-    pub viewport: Rect,
 }
 
 /// One attachment read back to the host, row 0 at the top, rows packed.
@@ -67,25 +55,18 @@ pub struct Frame {
 pub struct Offscreen {
     readbacks: Vec<Buffer>,
     commands: Commands,
-    uniforms: UniformSlots,
-    pipeline: Pipeline,
     depth: Image,
     colors: Vec<Image>,
+    outputs: Outputs,
     extent: vk::Extent2D,
     device: Arc<Device>,
 }
 
 impl Offscreen {
     /// Creates the attachments (checked against the device limits before
-    /// anything is allocated), the pipeline, `max_draws` uniform slots, the
-    /// command buffer and one readback buffer per colour attachment.
-    pub fn new(
-        device: &Arc<Device>,
-        width: u32,
-        height: u32,
-        outputs: Outputs,
-        max_draws: u32,
-    ) -> Result<Self> {
+    /// anything is allocated), the command buffer and one readback buffer per
+    /// colour attachment.
+    pub fn new(device: &Arc<Device>, width: u32, height: u32, outputs: Outputs) -> Result<Self> {
         let formats = outputs.formats();
         check_size(device, width, height, &formats)?;
         let extent = vk::Extent2D { width, height };
@@ -108,8 +89,6 @@ impl Offscreen {
             vk::ImageAspectFlags::DEPTH,
             "depth attachment",
         )?;
-        let pipeline = Pipeline::new(device, outputs)?;
-        let uniforms = UniformSlots::new(device, pipeline.set_layout, max_draws)?;
         let commands = Commands::new(device)?;
         let mut readbacks = Vec::with_capacity(formats.len());
         for (location, &format) in formats.iter().enumerate() {
@@ -125,10 +104,9 @@ impl Offscreen {
         Ok(Offscreen {
             readbacks,
             commands,
-            uniforms,
-            pipeline,
             depth,
             colors,
+            outputs,
             extent,
             device: Arc::clone(device),
         })
@@ -140,18 +118,29 @@ impl Offscreen {
         &self.device
     }
 
+    /// The attachments' formats.
+    #[must_use]
+    pub fn outputs(&self) -> Outputs {
+        self.outputs
+    }
+
+    /// The image size.
+    pub fn extent(&self) -> vk::Extent2D {
+        self.extent
+    }
+
     /// Records, submits and waits for one frame, then reads it back.
     ///
-    /// `background` is the clear colour of the colour outputs (linear RGB,
-    /// alpha 1); the taps' position and normal attachments clear to 0, whose
-    /// w = 0 marks a pixel no triangle covered.
-    pub fn render(&mut self, draws: &[Draw<'_>], background: [f32; 3]) -> Result<Frame> {
+    /// `record` records the draws, inside the rendering scope. `background`
+    /// is the clear colour of the colour outputs (alpha 1); the taps' position
+    /// and normal attachments clear to 0, whose w = 0 marks a pixel no
+    /// triangle covered.
+    pub fn render(
+        &mut self,
+        background: [f32; 3],
+        record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
+    ) -> Result<Frame> {
         let started = Instant::now();
-        let mut offsets = Vec::with_capacity(draws.len());
-        for (i, draw) in draws.iter().enumerate() {
-            check_viewport(draw.viewport, self.extent)?;
-            offsets.push(self.uniforms.write(i as u32, &draw.block)?);
-        }
         let d = &self.device.device;
         let cmd = self.commands.begin()?;
 
@@ -169,7 +158,7 @@ impl Offscreen {
             .iter()
             .enumerate()
             .map(|(location, image)| {
-                let clear = match (self.pipeline.outputs, location) {
+                let clear = match (self.outputs, location) {
                     (Outputs::Taps, 2 | 3) => [0.0; 4],
                     _ => [r, g, b, 1.0],
                 };
@@ -205,44 +194,13 @@ impl Offscreen {
             .depth_attachment(&depth_attachment);
         // SAFETY: the command buffer is recording; every handle is alive and
         // in the layout the barriers above put it in.
-        unsafe {
-            d.cmd_begin_rendering(cmd, &rendering);
-            d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, self.pipeline.pipeline);
-            for (draw, &offset) in draws.iter().zip(&offsets) {
-                let v = draw.viewport;
-                let viewport = vk::Viewport {
-                    x: v.x as f32,
-                    y: v.y as f32,
-                    width: v.width as f32,
-                    height: v.height as f32,
-                    min_depth: 0.0,
-                    max_depth: 1.0,
-                };
-                let scissor = vk::Rect2D {
-                    offset: vk::Offset2D {
-                        x: v.x as i32,
-                        y: v.y as i32,
-                    },
-                    extent: vk::Extent2D {
-                        width: v.width,
-                        height: v.height,
-                    },
-                };
-                d.cmd_set_viewport(cmd, 0, &[viewport]);
-                d.cmd_set_scissor(cmd, 0, &[scissor]);
-                d.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::GRAPHICS,
-                    self.pipeline.layout,
-                    0,
-                    &[self.uniforms.set],
-                    &[offset],
-                );
-                d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
-                d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32);
-                d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);
-            }
-            d.cmd_end_rendering(cmd);
+        unsafe { d.cmd_begin_rendering(cmd, &rendering) };
+        let recorded = record(d, cmd);
+        unsafe { d.cmd_end_rendering(cmd) };
+        if let Err(e) = recorded {
+            // The buffer must still be ended before it can be begun again.
+            let _ = unsafe { d.end_command_buffer(cmd) };
+            return Err(e);
         }
 
         let to_transfer: Vec<_> = self
@@ -269,11 +227,7 @@ impl Offscreen {
             .map(|b| barriers::transfer_write_to_host_read(b.buffer))
             .collect();
         barriers::record(d, cmd, "before the host reads", &[], &to_host);
-        trace::step(
-            started,
-            "record frame",
-            format_args!("{} draws", draws.len()),
-        );
+        trace::step(started, "record frame", "barriers, rendering, copies");
 
         self.commands.submit_and_wait()?;
 
@@ -344,7 +298,8 @@ fn check_size(device: &Device, width: u32, height: u32, formats: &[vk::Format]) 
     Ok(())
 }
 
-fn check_viewport(v: Rect, extent: vk::Extent2D) -> Result<()> {
+/// Refuses a viewport that is empty or leaves the image.
+pub fn check_viewport(v: Rect, extent: vk::Extent2D) -> Result<()> {
     let inside = v.width > 0
         && v.height > 0
         && u64::from(v.x) + u64::from(v.width) <= u64::from(extent.width)

@@ -13,7 +13,7 @@ use std::time::Instant;
 use ash::vk;
 
 use super::device::Device;
-use super::shaders::{self, ShaderModule};
+use super::shaders::ShaderModule;
 use crate::error::{Error, Result, VkResultExt};
 use crate::mesh::Vertex;
 use crate::trace;
@@ -46,27 +46,88 @@ impl Outputs {
     }
 }
 
-/// The descriptor set layout, pipeline layout and pipeline of the lecture shaders.
+/// The descriptor set layout (set 0) and the pipeline layout built on it,
+/// shared by every pipeline of one program.
+pub struct PipelineLayout {
+    /// The pipeline layout.
+    pub layout: vk::PipelineLayout,
+    /// Set 0.
+    pub set_layout: vk::DescriptorSetLayout,
+    device: Arc<Device>,
+}
+
+impl PipelineLayout {
+    /// `vkCreateDescriptorSetLayout` with `bindings`, then `vkCreatePipelineLayout`.
+    pub fn new(
+        device: &Arc<Device>,
+        bindings: &[vk::DescriptorSetLayoutBinding<'_>],
+    ) -> Result<Self> {
+        let d = &device.device;
+        let set_layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
+        // SAFETY: valid device and create infos.
+        let set_layout = unsafe { d.create_descriptor_set_layout(&set_layout_info, None) }
+            .vk("vkCreateDescriptorSetLayout")?;
+        let mut this = PipelineLayout {
+            layout: vk::PipelineLayout::null(),
+            set_layout,
+            device: Arc::clone(device),
+        };
+        let layout_info =
+            vk::PipelineLayoutCreateInfo::default().set_layouts(std::slice::from_ref(&set_layout));
+        this.layout =
+            unsafe { d.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout")?;
+        Ok(this)
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        // SAFETY: the pipelines using this layout were destroyed first.
+        unsafe {
+            self.device
+                .device
+                .destroy_pipeline_layout(self.layout, None);
+            self.device
+                .device
+                .destroy_descriptor_set_layout(self.set_layout, None);
+        }
+    }
+}
+
+/// What one graphics pipeline is built from.
+pub struct PipelineDesc<'a> {
+    /// For `--trace` and errors.
+    pub name: &'a str,
+    /// Vertex shader SPIR-V.
+    pub vertex: &'a [u8],
+    /// Fragment shader SPIR-V.
+    pub fragment: &'a [u8],
+    /// Colour attachment formats, in location order.
+    pub color_formats: &'a [vk::Format],
+    /// Specialization constants: `constant_id = i` gets value `[i]`, in both stages.
+    pub specialization: &'a [i32],
+    /// Whether cull mode and front face are set per draw (dynamic state,
+    /// core in Vulkan 1.3) instead of fixed to "no culling".
+    pub dynamic_culling: bool,
+}
+
+/// A graphics pipeline for dynamic rendering.
 pub struct Pipeline {
     /// The pipeline.
     pub pipeline: vk::Pipeline,
-    /// Its layout (one set: the `Lecture` block).
-    pub layout: vk::PipelineLayout,
-    /// Set 0: binding 0 is the `Lecture` block as a dynamic uniform buffer,
-    /// one slot per draw, chosen by the offset given at bind time.
-    pub set_layout: vk::DescriptorSetLayout,
-    /// What it writes.
-    pub outputs: Outputs,
     device: Arc<Device>,
 }
 
 impl Pipeline {
-    /// Builds the pipeline for `outputs`.
-    pub fn new(device: &Arc<Device>, outputs: Outputs) -> Result<Self> {
+    /// Builds the pipeline `desc` describes on `layout`.
+    pub fn new(
+        device: &Arc<Device>,
+        layout: &PipelineLayout,
+        desc: &PipelineDesc<'_>,
+    ) -> Result<Self> {
         let started = Instant::now();
         let d = &device.device;
-        let formats = outputs.formats();
-        for &format in &formats {
+        for &format in desc.color_formats {
             device.require_format(format, vk::FormatFeatureFlags::COLOR_ATTACHMENT)?;
         }
         device.require_format(
@@ -74,44 +135,37 @@ impl Pipeline {
             vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT,
         )?;
 
-        let binding = vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT);
-        let set_layout_info =
-            vk::DescriptorSetLayoutCreateInfo::default().bindings(std::slice::from_ref(&binding));
-        // SAFETY: valid device and create infos throughout.
-        let set_layout = unsafe { d.create_descriptor_set_layout(&set_layout_info, None) }
-            .vk("vkCreateDescriptorSetLayout")?;
-        let mut this = Pipeline {
-            pipeline: vk::Pipeline::null(),
-            layout: vk::PipelineLayout::null(),
-            set_layout,
-            outputs,
-            device: Arc::clone(device),
-        };
-        let layout_info =
-            vk::PipelineLayoutCreateInfo::default().set_layouts(std::slice::from_ref(&set_layout));
-        this.layout =
-            unsafe { d.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout")?;
-
-        let vert = ShaderModule::new(device, shaders::LECTURE_VERT, "lecture.vert")?;
-        let frag = match outputs {
-            Outputs::Color(_) => ShaderModule::new(device, shaders::LECTURE_FRAG, "lecture.frag")?,
-            Outputs::Taps => {
-                ShaderModule::new(device, shaders::LECTURE_TAPS_FRAG, "lecture.taps.frag")?
+        let vert = ShaderModule::new(device, desc.vertex, &format!("{} vertex", desc.name))?;
+        let frag = ShaderModule::new(device, desc.fragment, &format!("{} fragment", desc.name))?;
+        let entries: Vec<vk::SpecializationMapEntry> = (0..desc.specialization.len() as u32)
+            .map(|i| vk::SpecializationMapEntry {
+                constant_id: i,
+                offset: 4 * i,
+                size: 4,
+            })
+            .collect();
+        let data: Vec<u8> = desc
+            .specialization
+            .iter()
+            .flat_map(|v| v.to_ne_bytes())
+            .collect();
+        let specialization = vk::SpecializationInfo::default()
+            .map_entries(&entries)
+            .data(&data);
+        let stage = |stage, module| {
+            let info = vk::PipelineShaderStageCreateInfo::default()
+                .stage(stage)
+                .module(module)
+                .name(c"main");
+            if desc.specialization.is_empty() {
+                info
+            } else {
+                info.specialization_info(&specialization)
             }
         };
         let stages = [
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::VERTEX)
-                .module(vert.module)
-                .name(c"main"),
-            vk::PipelineShaderStageCreateInfo::default()
-                .stage(vk::ShaderStageFlags::FRAGMENT)
-                .module(frag.module)
-                .name(c"main"),
+            stage(vk::ShaderStageFlags::VERTEX, vert.module),
+            stage(vk::ShaderStageFlags::FRAGMENT, frag.module),
         ];
         let vertex_binding = vk::VertexInputBindingDescription {
             binding: 0,
@@ -146,15 +200,14 @@ impl Pipeline {
             .vertex_attribute_descriptions(&attributes);
         let input_assembly = vk::PipelineInputAssemblyStateCreateInfo::default()
             .topology(vk::PrimitiveTopology::TRIANGLE_LIST);
-        // Viewport and scissor are dynamic: each draw of the lecture scene
-        // renders one panel of the image.
+        // Viewport and scissor are dynamic: a frame may render several panels.
         let viewport = vk::PipelineViewportStateCreateInfo::default()
             .viewport_count(1)
             .scissor_count(1);
         let rasterization = vk::PipelineRasterizationStateCreateInfo::default()
             .polygon_mode(vk::PolygonMode::FILL)
-            // No culling: the lecture shader lights only what faces the light,
-            // and an open OBJ must show its inside.
+            // Without dynamic culling nothing is culled: the lecture shader
+            // lights only what faces the light, and an open OBJ must show its inside.
             .cull_mode(vk::CullModeFlags::NONE)
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
@@ -164,7 +217,8 @@ impl Pipeline {
             .depth_test_enable(true)
             .depth_write_enable(true)
             .depth_compare_op(vk::CompareOp::LESS);
-        let blend_attachments: Vec<_> = formats
+        let blend_attachments: Vec<_> = desc
+            .color_formats
             .iter()
             .map(|_| {
                 vk::PipelineColorBlendAttachmentState::default()
@@ -173,10 +227,13 @@ impl Pipeline {
             .collect();
         let color_blend =
             vk::PipelineColorBlendStateCreateInfo::default().attachments(&blend_attachments);
-        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        if desc.dynamic_culling {
+            dynamic_states.extend([vk::DynamicState::CULL_MODE, vk::DynamicState::FRONT_FACE]);
+        }
         let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
         let mut rendering = vk::PipelineRenderingCreateInfo::default()
-            .color_attachment_formats(&formats)
+            .color_attachment_formats(desc.color_formats)
             .depth_attachment_format(DEPTH_FORMAT);
         let info = vk::GraphicsPipelineCreateInfo::default()
             .stages(&stages)
@@ -188,7 +245,7 @@ impl Pipeline {
             .depth_stencil_state(&depth_stencil)
             .color_blend_state(&color_blend)
             .dynamic_state(&dynamic)
-            .layout(this.layout)
+            .layout(layout.layout)
             .push_next(&mut rendering);
         let pipelines = unsafe {
             d.create_graphics_pipelines(
@@ -201,27 +258,28 @@ impl Pipeline {
             call: "vkCreateGraphicsPipelines",
             result,
         })?;
-        this.pipeline = pipelines[0];
         trace::step(
             started,
             "vkCreateGraphicsPipelines",
             format_args!(
-                "{outputs:?}: attachments {formats:?} + depth {DEPTH_FORMAT:?}, dynamic rendering, \
-                 triangle list, no culling, depth test LESS"
+                "{}: attachments {:?} + depth {DEPTH_FORMAT:?}, specialization {:?}, dynamic rendering, \
+                 triangle list, culling {}, depth test LESS",
+                desc.name,
+                desc.color_formats,
+                desc.specialization,
+                if desc.dynamic_culling { "per draw" } else { "none" },
             ),
         );
-        Ok(this)
+        Ok(Pipeline {
+            pipeline: pipelines[0],
+            device: Arc::clone(device),
+        })
     }
 }
 
 impl Drop for Pipeline {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used the pipeline.
-        unsafe {
-            let d = &self.device.device;
-            d.destroy_pipeline(self.pipeline, None);
-            d.destroy_pipeline_layout(self.layout, None);
-            d.destroy_descriptor_set_layout(self.set_layout, None);
-        }
+        unsafe { self.device.device.destroy_pipeline(self.pipeline, None) };
     }
 }

@@ -1,0 +1,75 @@
+//! Step 7, inside the rendering scope: one indexed draw of a mesh.
+
+use ash::vk;
+
+use super::mesh_buffers::MeshBuffers;
+use super::offscreen::Rect;
+
+/// Everything one draw binds.
+pub struct DrawCall<'a> {
+    /// The pipeline (bound only when it changes from the previous draw).
+    pub pipeline: vk::Pipeline,
+    /// The pipeline layout of set 0.
+    pub layout: vk::PipelineLayout,
+    /// Set 0.
+    pub set: vk::DescriptorSet,
+    /// Dynamic offsets, one per dynamic binding of set 0, in binding order.
+    pub dynamic_offsets: &'a [u32],
+    /// The mesh.
+    pub mesh: &'a MeshBuffers,
+    /// Viewport and scissor.
+    pub viewport: Rect,
+    /// `Some((cull mode, front face))` for pipelines with dynamic culling.
+    pub culling: Option<(vk::CullModeFlags, vk::FrontFace)>,
+}
+
+/// Records `draws` in order.
+pub fn record_draws(d: &ash::Device, cmd: vk::CommandBuffer, draws: &[DrawCall<'_>]) {
+    let mut bound = vk::Pipeline::null();
+    for draw in draws {
+        let v = draw.viewport;
+        let viewport = vk::Viewport {
+            x: v.x as f32,
+            y: v.y as f32,
+            width: v.width as f32,
+            height: v.height as f32,
+            min_depth: 0.0,
+            max_depth: 1.0,
+        };
+        let scissor = vk::Rect2D {
+            offset: vk::Offset2D {
+                x: v.x as i32,
+                y: v.y as i32,
+            },
+            extent: vk::Extent2D {
+                width: v.width,
+                height: v.height,
+            },
+        };
+        // SAFETY: called inside a rendering scope of a recording command
+        // buffer; every handle outlives the submit.
+        unsafe {
+            if draw.pipeline != bound {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, draw.pipeline);
+                bound = draw.pipeline;
+            }
+            d.cmd_set_viewport(cmd, 0, &[viewport]);
+            d.cmd_set_scissor(cmd, 0, &[scissor]);
+            if let Some((cull_mode, front_face)) = draw.culling {
+                d.cmd_set_cull_mode(cmd, cull_mode);
+                d.cmd_set_front_face(cmd, front_face);
+            }
+            d.cmd_bind_descriptor_sets(
+                cmd,
+                vk::PipelineBindPoint::GRAPHICS,
+                draw.layout,
+                0,
+                &[draw.set],
+                draw.dynamic_offsets,
+            );
+            d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
+            d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32);
+            d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);
+        }
+    }
+}
