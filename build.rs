@@ -6,6 +6,9 @@
 //! in a shader also compiles it with `-DNAME` to `lecture.name.frag.spv`, so a
 //! test-only variant shares every other line with the shader it checks.
 //!
+//! `#include "name.glsl"` pulls in a file beside the shader; such files are
+//! not compiled on their own, and a change to one rebuilds every shader.
+//!
 //! A GLSL error stops the build with the compiler's `file:line: message`.
 
 use std::path::{Path, PathBuf};
@@ -80,6 +83,17 @@ fn compile(
     );
     options.set_source_language(shaderc::SourceLanguage::GLSL);
     options.set_warnings_as_errors();
+    // `#include "x.glsl"` is resolved beside the including file, in glsl/.
+    options.set_include_callback(|name, _kind, from, _depth| {
+        let dir = Path::new(from).parent().unwrap_or(Path::new("glsl"));
+        let path = dir.join(name);
+        std::fs::read_to_string(&path)
+            .map(|content| shaderc::ResolvedInclude {
+                resolved_name: path.display().to_string(),
+                content,
+            })
+            .map_err(|e| format!("{}: {e}", path.display()))
+    });
     if let Some(name) = define {
         options.add_macro_definition(name, Some("1"));
     }

@@ -160,7 +160,7 @@ impl fmt::Display for Report {
     }
 }
 
-/// Checks a frame rendered with [`crate::vulkan::pipeline::Outputs::Taps`] against `scene`.
+/// Checks a frame rendered with [`crate::vulkan::pipeline::Outputs::Taps`] (UNORM) against `scene`.
 ///
 /// Covered pixels (tap w = 1): every channel of the float colour within
 /// [`tolerance`] of the reference, alpha exactly 1, and the 8-bit code within

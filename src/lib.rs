@@ -68,6 +68,7 @@ pub mod cross_check;
 pub mod error;
 pub mod lighting;
 pub mod mesh;
+pub mod model;
 pub mod output;
 pub mod reference;
 pub mod render;

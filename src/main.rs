@@ -241,12 +241,13 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         target: args.target,
         up: args.up,
         fov_y_degrees: args.fov_y,
+        ortho_height: None,
         near: args.near,
         far: args.far,
     };
     let transform = ModelTransform {
         scale: args.scale,
-        rotate_y_degrees: args.rotate_y,
+        rotate_degrees: DVec3::new(0.0, args.rotate_y, 0.0),
         translate: args.translate,
     };
     let lighting = Lighting {

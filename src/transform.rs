@@ -27,8 +27,11 @@ pub struct Camera {
     pub target: DVec3,
     /// Which way is up (need not be perpendicular to the view direction).
     pub up: DVec3,
-    /// Vertical field of view in degrees.
+    /// Vertical field of view in degrees (perspective).
     pub fov_y_degrees: f64,
+    /// `Some(height)`: an orthographic camera showing `height` units
+    /// vertically, instead of the perspective one.
+    pub ortho_height: Option<f64>,
     /// Near clip distance (> 0).
     pub near: f64,
     /// Far clip distance (> near).
@@ -42,6 +45,7 @@ impl Default for Camera {
             target: DVec3::ZERO,
             up: DVec3::Y,
             fov_y_degrees: 45.0,
+            ortho_height: None,
             near: 0.1,
             far: 100.0,
         }
@@ -75,6 +79,13 @@ impl Camera {
                 "camera: up is zero or parallel to the view direction".into(),
             ));
         }
+        if let Some(h) = self.ortho_height {
+            if !(h.is_finite() && h > 0.0) {
+                return Err(Error::InvalidParameter(format!(
+                    "camera: orthographic height {h} must be > 0"
+                )));
+            }
+        }
         if !(self.fov_y_degrees > 0.0 && self.fov_y_degrees < 180.0) {
             return Err(Error::InvalidParameter(format!(
                 "camera: fov-y {} is outside (0, 180) degrees",
@@ -99,9 +110,32 @@ impl Camera {
     /// View → Vulkan clip space for a viewport of `aspect` = width / height.
     ///
     /// This is glam's `perspective_rh` (depth 0 at `near`, 1 at `far`) with the
-    /// Y row negated, because Vulkan's framebuffer Y points down.
+    /// Y row negated, because Vulkan's framebuffer Y points down; or, with
+    /// [`Camera::ortho_height`], the orthographic projection of the same box.
     #[must_use]
     pub fn projection(&self, aspect: f64) -> DMat4 {
+        if let Some(height) = self.ortho_height {
+            let (sx, sy) = (2.0 / (height * aspect), 2.0 / height);
+            let range = 1.0 / (self.near - self.far);
+            return DMat4::from_cols_array(&[
+                sx,
+                0.0,
+                0.0,
+                0.0, // column 0
+                0.0,
+                -sy,
+                0.0,
+                0.0, // column 1: −sy flips Y for Vulkan
+                0.0,
+                0.0,
+                range,
+                0.0, // column 2
+                0.0,
+                0.0,
+                range * self.near,
+                1.0, // column 3
+            ]);
+        }
         let f = 1.0 / (self.fov_y_degrees.to_radians() * 0.5).tan();
         let range = self.far / (self.near - self.far);
         DMat4::from_cols_array(&[
@@ -125,13 +159,14 @@ impl Camera {
     }
 }
 
-/// The model transform: scale, then rotate about Y, then translate.
+/// The model transform: scale, then rotate about X, then Y, then Z (fixed
+/// axes), then translate: `M = T · Rz · Ry · Rx · S`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelTransform {
     /// Per-axis scale (may be non-uniform; a negative factor mirrors).
     pub scale: DVec3,
-    /// Rotation about the model's Y axis, in degrees.
-    pub rotate_y_degrees: f64,
+    /// Rotations about X, Y and Z, in degrees.
+    pub rotate_degrees: DVec3,
     /// Translation in world space.
     pub translate: DVec3,
 }
@@ -140,7 +175,7 @@ impl Default for ModelTransform {
     fn default() -> Self {
         ModelTransform {
             scale: DVec3::ONE,
-            rotate_y_degrees: 0.0,
+            rotate_degrees: DVec3::ZERO,
             translate: DVec3::ZERO,
         }
     }
@@ -150,7 +185,7 @@ impl ModelTransform {
     /// Rejects NaN and singular (zero-scale) transforms.
     pub fn validate(&self) -> Result<()> {
         if !(self.scale.is_finite()
-            && self.rotate_y_degrees.is_finite()
+            && self.rotate_degrees.is_finite()
             && self.translate.is_finite())
         {
             return Err(Error::InvalidParameter(
@@ -169,8 +204,11 @@ impl ModelTransform {
     /// Model → world.
     #[must_use]
     pub fn matrix(&self) -> DMat4 {
+        let r = self.rotate_degrees * (std::f64::consts::PI / 180.0);
         DMat4::from_translation(self.translate)
-            * DMat4::from_rotation_y(self.rotate_y_degrees.to_radians())
+            * DMat4::from_rotation_z(r.z)
+            * DMat4::from_rotation_y(r.y)
+            * DMat4::from_rotation_x(r.x)
             * DMat4::from_scale(self.scale)
     }
 }
@@ -214,7 +252,7 @@ mod tests {
     fn normal_matrix_keeps_normals_perpendicular() {
         let model = ModelTransform {
             scale: DVec3::new(1.0, 3.0, -0.5),
-            rotate_y_degrees: 30.0,
+            rotate_degrees: DVec3::new(0.0, 30.0, 0.0),
             translate: DVec3::new(1.0, 2.0, 3.0),
         };
         let modelview = Camera::default().view() * model.matrix();
@@ -275,7 +313,7 @@ mod tests {
         .validate()
         .is_err());
         assert!(ModelTransform {
-            rotate_y_degrees: f64::INFINITY,
+            rotate_degrees: DVec3::new(0.0, f64::INFINITY, 0.0),
             ..Default::default()
         }
         .validate()

@@ -15,13 +15,14 @@ use phongvk::render::Renderer;
 use phongvk::scene::Scene;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
-use phongvk::vulkan::pipeline::Outputs;
+use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT};
 
 const SIZE: u32 = 256;
 
 fn render_taps(scene: &Scene) -> (Frame, std::sync::Arc<phongvk::vulkan::validation::Messages>) {
     let (device, messages) = common::validated_device();
-    let mut renderer = Renderer::new(&device, scene, Outputs::Taps).expect("create the renderer");
+    let mut renderer =
+        Renderer::new(&device, scene, Outputs::Taps(COLOR_FORMAT)).expect("create the renderer");
     let frame = renderer.render(scene).expect("render");
     drop(renderer);
     drop(device);
@@ -130,7 +131,7 @@ fn non_uniformly_scaled_sphere_matches_reference() {
         Mesh::uv_sphere(48, 96).expect("sphere"),
         ModelTransform {
             scale: DVec3::new(1.0, 3.0, 0.5),
-            rotate_y_degrees: 30.0,
+            rotate_degrees: DVec3::new(0.0, 30.0, 0.0),
             ..Default::default()
         },
         Camera {
@@ -209,7 +210,7 @@ fn normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale() {
     // axis-aligned normals would survive a diagonal scale by luck).
     let transform = ModelTransform {
         scale: DVec3::new(1.0, 3.0, 0.5),
-        rotate_y_degrees: 35.0,
+        rotate_degrees: DVec3::new(0.0, 35.0, 0.0),
         ..Default::default()
     };
     let camera = Camera {
@@ -303,7 +304,7 @@ fn obj_without_normals_matches_reference() {
         SIZE,
         mesh,
         ModelTransform {
-            rotate_y_degrees: 20.0,
+            rotate_degrees: DVec3::new(0.0, 20.0, 0.0),
             ..Default::default()
         },
         Camera {

@@ -57,8 +57,13 @@ impl Device {
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true);
+        // Only the cross-check's taps need it (gl_PrimitiveID in a fragment
+        // shader); enabled where it exists, checked where it is used.
+        let features =
+            vk::PhysicalDeviceFeatures::default().geometry_shader(physical.has_geometry_shader);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(std::slice::from_ref(&queue_info))
+            .enabled_features(&features)
             .push_next(&mut features13);
         // SAFETY: the physical device belongs to `instance`; the create info borrows locals.
         let device = unsafe {

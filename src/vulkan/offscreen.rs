@@ -159,7 +159,7 @@ impl Offscreen {
             .enumerate()
             .map(|(location, image)| {
                 let clear = match (self.outputs, location) {
-                    (Outputs::Taps, 2 | 3) => [0.0; 4],
+                    (Outputs::Taps(_), 2 | 3) => [0.0; 4],
                     _ => [r, g, b, 1.0],
                 };
                 vk::RenderingAttachmentInfo::default()

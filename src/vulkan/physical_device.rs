@@ -61,6 +61,9 @@ pub struct PhysicalDevice {
     pub graphics_queue_family: Option<u32>,
     /// Whether `dynamicRendering` and `synchronization2` are supported.
     pub has_vulkan13_features: bool,
+    /// Whether `geometryShader` is supported: the cross-check's taps read
+    /// `gl_PrimitiveID` in the fragment shader, which needs it.
+    pub has_geometry_shader: bool,
 }
 
 impl PhysicalDevice {
@@ -124,6 +127,7 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
             vk_instance.get_physical_device_properties2(handle, &mut properties);
             vk_instance.get_physical_device_features2(handle, &mut features);
         }
+        let has_geometry_shader = features.features.geometry_shader == vk::TRUE;
         let queue_families =
             unsafe { vk_instance.get_physical_device_queue_family_properties(handle) };
         let p = properties.properties;
@@ -148,6 +152,7 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
                 .map(|i| i as u32),
             has_vulkan13_features: features13.dynamic_rendering == vk::TRUE
                 && features13.synchronization2 == vk::TRUE,
+            has_geometry_shader,
         });
     }
     Ok(devices)

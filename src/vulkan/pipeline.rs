@@ -30,9 +30,9 @@ pub const FLOAT_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 pub enum Outputs {
     /// `fragColor` only, into one attachment of this format.
     Color(vk::Format),
-    /// The TAPS variant: `fragColor` (UNORM), then `tapColor`, `tapVertPos`,
-    /// `tapNormalInterp` (float).
-    Taps,
+    /// The TAPS variants: `fragColor` into this format, then three float
+    /// attachments of the shader's inputs and unquantised colour.
+    Taps(vk::Format),
 }
 
 impl Outputs {
@@ -41,7 +41,7 @@ impl Outputs {
     pub fn formats(self) -> Vec<vk::Format> {
         match self {
             Outputs::Color(format) => vec![format],
-            Outputs::Taps => vec![COLOR_FORMAT, FLOAT_FORMAT, FLOAT_FORMAT, FLOAT_FORMAT],
+            Outputs::Taps(format) => vec![format, FLOAT_FORMAT, FLOAT_FORMAT, FLOAT_FORMAT],
         }
     }
 }

@@ -1,0 +1,98 @@
+// The lecture's reflection model for many lights, shared by model.vert
+// (flat and Gouraud shading) and model.frag (Phong shading), so the three
+// interpolations evaluate the very same function.
+// Twin: src/reference/model.rs (`shade`, `encode`), same names, same clamps,
+// same order. The model is written out in src/model.rs.
+
+const int MAX_LIGHTS = 32;
+
+struct Light {
+    vec4 position;       // view space; w = 0: directional, shining from xyz
+    vec4 ambient;        // I_a
+    vec4 diffuse;        // I_d
+    vec4 specular;       // I_s
+    vec4 attenuation;    // constant, linear, quadratic, power
+    vec4 spotDirection;  // unit view-space direction; w = cos(cutoff)
+    vec4 spotParams;     // x = exponent, y = 1 for a spot light
+};
+
+layout(std140, set = 0, binding = 0) uniform Object {
+    mat4 projection, modelview, normalMat;
+    vec4 ambientColor;   // k_a
+    vec4 diffuseColor;   // k_d
+    vec4 specColor;      // k_s; w = shininess
+    vec4 emissionColor;  // k_e
+    ivec4 flags;         // x = mode (1 Blinn-Phong, 2 Phong), y = two-sided, z = draw index
+};
+
+layout(std140, set = 0, binding = 1) uniform Frame {
+    ivec4 counts;        // x = light count, y = transfer (0 none, 1 gamma, 2 sRGB), z = orthographic
+    vec4 screen;         // x = screenGamma
+    Light lights[MAX_LIGHTS];
+};
+
+// colorLinear at view-space point vertPos with unit normal `normal`.
+vec3 shade(vec3 vertPos, vec3 normal) {
+    // An orthographic camera looks along -Z from everywhere.
+    vec3 viewDir = counts.z != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
+    float shininess = specColor.w;
+    vec3 colorLinear = emissionColor.rgb;
+    for (int j = 0; j < counts.x; ++j) {
+        vec3 lightDir;
+        float attenuation;
+        if (lights[j].position.w == 0.0) {
+            lightDir = normalize(lights[j].position.xyz);
+            attenuation = lights[j].attenuation.w;
+        } else {
+            lightDir = lights[j].position.xyz - vertPos;
+            float distance = length(lightDir);
+            lightDir = normalize(lightDir);
+            vec4 k = lights[j].attenuation;
+            attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
+        }
+        if (lights[j].spotParams.y != 0.0) {
+            float spotCos = dot(-lightDir, lights[j].spotDirection.xyz);
+            float exponent = lights[j].spotParams.x;
+            // exponent 0 is a flat cone: skip pow, whose pow(0, 0) is undefined.
+            float spot = exponent == 0.0 ? 1.0 : pow(max(spotCos, 0.0), exponent);
+            attenuation *= spotCos >= lights[j].spotDirection.w ? spot : 0.0;
+        }
+
+        float lambertian = max(dot(lightDir, normal), 0.0);
+        float specular = 0.0;
+
+        if (lambertian > 0.0) {
+            // this is blinn phong
+            vec3 halfDir = normalize(lightDir + viewDir);
+            float specAngle = max(dot(halfDir, normal), 0.0);
+            specular = pow(specAngle, shininess);
+
+            // this is phong (for comparison)
+            if (flags.x == 2) {
+                vec3 reflectDir = reflect(-lightDir, normal);
+                specAngle = max(dot(reflectDir, viewDir), 0.0);
+                // note that the exponent is different here
+                specular = pow(specAngle, shininess/4.0);
+            }
+        }
+        colorLinear += ambientColor.rgb * lights[j].ambient.rgb +
+            (diffuseColor.rgb * lambertian * lights[j].diffuse.rgb +
+             specColor.rgb * specular * lights[j].specular.rgb) * attenuation;
+    }
+    return colorLinear;
+}
+
+// The output transfer: the lecture's gamma, or the exact sRGB curve, or none
+// (float output, or an _SRGB target that encodes on store).
+vec3 encode(vec3 colorLinear) {
+    if (counts.y == 1) {
+        return pow(colorLinear, vec3(1.0/screen.x));
+    }
+    if (counts.y == 2) {
+        vec3 low = 12.92 * colorLinear;
+        vec3 high = 1.055 * pow(colorLinear, vec3(1.0/2.4)) - 0.055;
+        // mix() with a bool vector selects exactly (OpSelect), no blending.
+        return mix(low, high, greaterThanEqual(colorLinear, vec3(0.0031308)));
+    }
+    return colorLinear;
+}

@@ -1,0 +1,431 @@
+//! The lecture's whole reflection model, as data: many lights, materials,
+//! three shading interpolations, and the output transfer.
+//!
+//! For each light j (all vectors in view space, N the unit normal, V the unit
+//! direction to the viewer, L the unit direction to the light):
+//!
+//! ```text
+//! colorLinear = k_e + Σⱼ ( k_a·I_aʲ
+//!                        + attʲ·spotʲ·( k_d·I_dʲ·max(0, N·L)
+//!                                     + k_s·I_sʲ·max(0, N·H)^s ) )     Blinn–Phong, H = norm(L + V)
+//!                                                 max(0, R·V)^(s/4)    Phong, R = reflect(−L, N)
+//! ```
+//!
+//! - The specular term exists only where `N·L > 0`, as in the lecture's
+//!   `if (lambertian > 0.0)`.
+//! - `attʲ = power / (c + l·d + q·d²)`: the lecture's `lightPower / distance²`
+//!   is power 40, (c, l, q) = (0, 0, 1); OpenGL's default is power 1, (1, 0, 0).
+//!   Directional lights (w = 0) have `att = power`.
+//! - `spotʲ` is OpenGL's: 0 outside the cutoff cone, `max(0, −L·D)^exponent` inside.
+//! - The ambient term is **not** attenuated: the lecture adds `ambientColor`
+//!   once, whatever the distance. (OpenGL's fixed function attenuates it too.)
+//! - Light positions are homogeneous, as `glLightfv(GL_POSITION)`, and given in
+//!   view space (fixed to the camera, as on the slide) or world space; both are
+//!   turned into view space on the CPU in f64.
+//! - Flat shading evaluates the model once per triangle, at its first
+//!   (provoking) vertex, with the true face normal; Gouraud once per vertex
+//!   with the vertex normal, interpolating the colours; Phong per fragment,
+//!   interpolating the normals.
+
+use glam::{DMat4, DVec3, DVec4};
+
+use crate::error::{Error, Result};
+use crate::lighting::Mode;
+
+/// How many lights one scene may have (the `lights` array in `glsl/model_lighting.glsl`).
+pub const MAX_LIGHTS: usize = 32;
+
+/// Where lighting is evaluated, as the lecture's "Normals interpolation" slide defines it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shading {
+    /// Once per triangle, with the face normal.
+    Flat,
+    /// Once per vertex; colours interpolated.
+    Gouraud,
+    /// Once per fragment; normals interpolated.
+    Phong,
+}
+
+impl Shading {
+    /// The `SHADING` specialization constant.
+    #[must_use]
+    pub fn constant(self) -> i32 {
+        match self {
+            Shading::Flat => 0,
+            Shading::Gouraud => 1,
+            Shading::Phong => 2,
+        }
+    }
+}
+
+/// Which coordinate frame a light's position is given in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightSpace {
+    /// Fixed to the camera (the lecture's light).
+    View,
+    /// Fixed in the world.
+    World,
+}
+
+/// One light, as OpenGL's `GL_LIGHTi`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Light {
+    /// Homogeneous position: w = 1 a point light, w = 0 a directional light
+    /// shining *from* direction xyz.
+    pub position: DVec4,
+    /// The frame `position` and `spot_direction` are in.
+    pub space: LightSpace,
+    /// `I_a`.
+    pub ambient: DVec3,
+    /// `I_d`.
+    pub diffuse: DVec3,
+    /// `I_s`.
+    pub specular: DVec3,
+    /// Numerator of the attenuation (the lecture's `lightPower`).
+    pub power: f64,
+    /// Constant, linear and quadratic attenuation factors.
+    pub attenuation: DVec3,
+    /// Direction the spot points, in the light's frame.
+    pub spot_direction: DVec3,
+    /// Half-angle of the cone in degrees, 0..=90, or 180 for no spot.
+    pub spot_cutoff_degrees: f64,
+    /// Spot falloff exponent (>= 0).
+    pub spot_exponent: f64,
+}
+
+impl Light {
+    /// The lecture's light: white, at view-space (1, 1, 1), `40 / distance²`.
+    #[must_use]
+    pub fn lecture() -> Self {
+        Light {
+            position: DVec4::new(1.0, 1.0, 1.0, 1.0),
+            space: LightSpace::View,
+            ambient: DVec3::ONE,
+            diffuse: DVec3::ONE,
+            specular: DVec3::ONE,
+            power: 40.0,
+            attenuation: DVec3::new(0.0, 0.0, 1.0),
+            spot_direction: DVec3::NEG_Z,
+            spot_cutoff_degrees: 180.0,
+            spot_exponent: 0.0,
+        }
+    }
+
+    /// Whether this light has a cone.
+    #[must_use]
+    pub fn is_spot(&self) -> bool {
+        self.spot_cutoff_degrees != 180.0
+    }
+
+    /// Rejects values for which the model is undefined; `what` names the light.
+    pub fn validate(&self, what: &str) -> Result<()> {
+        let bad = |reason: String| Err(Error::InvalidParameter(format!("{what}: {reason}")));
+        if !(self.position.is_finite() && self.spot_direction.is_finite()) {
+            return bad("position and spot direction must be finite".into());
+        }
+        if self.position.w != 0.0 && self.position.w != 1.0 {
+            return bad(format!(
+                "position w is {}, must be 1 (point) or 0 (directional)",
+                self.position.w
+            ));
+        }
+        if self.position.w == 0.0 && self.position.truncate().length_squared() == 0.0 {
+            return bad("a directional light needs a non-zero direction".into());
+        }
+        for (name, c) in [
+            ("ambient", self.ambient),
+            ("diffuse", self.diffuse),
+            ("specular", self.specular),
+        ] {
+            if !c.is_finite() || c.min_element() < 0.0 {
+                return bad(format!("{name} {:?} must be finite and >= 0", c.to_array()));
+            }
+        }
+        if !(self.power.is_finite() && self.power >= 0.0) {
+            return bad(format!("power {} must be finite and >= 0", self.power));
+        }
+        let a = self.attenuation;
+        if !a.is_finite() || a.min_element() < 0.0 || a.max_element() == 0.0 {
+            return bad(format!(
+                "attenuation {:?} must be finite, >= 0 and not all zero (it divides)",
+                a.to_array()
+            ));
+        }
+        let cutoff = self.spot_cutoff_degrees;
+        if !(cutoff == 180.0 || (0.0..=90.0).contains(&cutoff)) {
+            return bad(format!(
+                "spot cutoff {cutoff} must be within 0..=90 degrees, or 180 for no spot"
+            ));
+        }
+        if self.is_spot() && self.spot_direction.length_squared() == 0.0 {
+            return bad("a spot light needs a non-zero spot direction".into());
+        }
+        if !(self.spot_exponent.is_finite() && self.spot_exponent >= 0.0) {
+            return bad(format!(
+                "spot exponent {} must be finite and >= 0",
+                self.spot_exponent
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A material, as `glMaterialfv`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// `k_a`.
+    pub ambient: DVec3,
+    /// `k_d`.
+    pub diffuse: DVec3,
+    /// `k_s`.
+    pub specular: DVec3,
+    /// `k_e`, added once.
+    pub emission: DVec3,
+    /// The exponent `s` (> 0).
+    pub shininess: f64,
+}
+
+impl Material {
+    /// The lecture's red material.
+    #[must_use]
+    pub fn lecture() -> Self {
+        Material {
+            ambient: DVec3::new(0.1, 0.0, 0.0),
+            diffuse: DVec3::new(0.5, 0.0, 0.0),
+            specular: DVec3::ONE,
+            emission: DVec3::ZERO,
+            shininess: 16.0,
+        }
+    }
+
+    /// Rejects negative or non-finite colours and a shininess ≤ 0 (for
+    /// which `pow(0, s)` is undefined); `what` names the material.
+    pub fn validate(&self, what: &str) -> Result<()> {
+        for (name, c) in [
+            ("ambient", self.ambient),
+            ("diffuse", self.diffuse),
+            ("specular", self.specular),
+            ("emission", self.emission),
+        ] {
+            if !c.is_finite() || c.min_element() < 0.0 {
+                return Err(Error::InvalidParameter(format!(
+                    "{what}: {name} {:?} must be finite and >= 0",
+                    c.to_array()
+                )));
+            }
+        }
+        if !(self.shininess.is_finite() && self.shininess > 0.0) {
+            return Err(Error::InvalidParameter(format!(
+                "{what}: shininess {} must be finite and > 0",
+                self.shininess
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// How the linear colour becomes the stored value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Transfer {
+    /// The lecture's `pow(c, 1/gamma)` in the shader, into UNORM.
+    Gamma(f64),
+    /// The exact piecewise sRGB curve in the shader, into UNORM.
+    Srgb,
+    /// No shader encoding; an `R8G8B8A8_SRGB` target encodes on store.
+    SrgbTarget,
+    /// No encoding at all (for float output).
+    Linear,
+}
+
+impl Transfer {
+    /// The code the fragment shader switches on (0: none, 1: gamma, 2: sRGB).
+    #[must_use]
+    pub fn shader_code(self) -> i32 {
+        match self {
+            Transfer::Gamma(_) => 1,
+            Transfer::Srgb => 2,
+            Transfer::SrgbTarget | Transfer::Linear => 0,
+        }
+    }
+}
+
+/// One light as the shader reads it (std140, 7 × vec4 = 112 bytes), in view space.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LightBlock {
+    /// `position`: view space, w = 0 directional.
+    pub position: [f32; 4],
+    /// `ambient.rgb`.
+    pub ambient: [f32; 4],
+    /// `diffuse.rgb`.
+    pub diffuse: [f32; 4],
+    /// `specular.rgb`.
+    pub specular: [f32; 4],
+    /// `attenuation`: constant, linear, quadratic, power.
+    pub attenuation: [f32; 4],
+    /// `spotDirection`: unit view-space direction, w = cos(cutoff).
+    pub spot_direction: [f32; 4],
+    /// `spotParams`: x = exponent, y = 1 for a spot light.
+    pub spot_params: [f32; 4],
+}
+
+/// The `Frame` block of `glsl/model_lighting.glsl` (binding 1).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameBlock {
+    /// `counts`: x = light count, y = transfer code, z = 1 for an orthographic camera.
+    pub counts: [i32; 4],
+    /// `screen`: x = gamma.
+    pub screen: [f32; 4],
+    /// `lights`.
+    pub lights: [LightBlock; MAX_LIGHTS],
+}
+
+/// The `Object` block of `glsl/model_lighting.glsl` (binding 0, one per draw).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectBlock {
+    /// `projection`.
+    pub projection: [f32; 16],
+    /// `modelview`.
+    pub modelview: [f32; 16],
+    /// `normalMat`.
+    pub normal_mat: [f32; 16],
+    /// `ambientColor.rgb` (k_a).
+    pub ambient_color: [f32; 4],
+    /// `diffuseColor.rgb` (k_d).
+    pub diffuse_color: [f32; 4],
+    /// `specColor.rgb` (k_s), w = shininess.
+    pub spec_color: [f32; 4],
+    /// `emissionColor.rgb` (k_e).
+    pub emission_color: [f32; 4],
+    /// `flags`: x = mode (1 Blinn–Phong, 2 Phong), y = two-sided, z = draw index.
+    pub flags: [i32; 4],
+}
+
+const _: () = assert!(std::mem::size_of::<LightBlock>() == 112);
+const _: () = assert!(std::mem::size_of::<FrameBlock>() == 32 + 112 * MAX_LIGHTS);
+const _: () = assert!(std::mem::size_of::<ObjectBlock>() == 272);
+
+fn v4(v: DVec3, w: f64) -> [f32; 4] {
+    v.extend(w).as_vec4().to_array()
+}
+
+impl LightBlock {
+    /// The light in view space, rounded to f32 once.
+    #[must_use]
+    pub fn new(light: &Light, view: DMat4) -> Self {
+        let (position, direction) = match light.space {
+            LightSpace::View => (light.position, light.spot_direction),
+            LightSpace::World => (
+                view * light.position,
+                view.transform_vector3(light.spot_direction),
+            ),
+        };
+        let direction = direction.normalize_or_zero();
+        LightBlock {
+            position: position.as_vec4().to_array(),
+            ambient: v4(light.ambient, 0.0),
+            diffuse: v4(light.diffuse, 0.0),
+            specular: v4(light.specular, 0.0),
+            attenuation: light.attenuation.extend(light.power).as_vec4().to_array(),
+            spot_direction: v4(direction, light.spot_cutoff_degrees.to_radians().cos()),
+            spot_params: [
+                light.spot_exponent as f32,
+                if light.is_spot() { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
+            ],
+        }
+    }
+}
+
+impl FrameBlock {
+    /// The frame's lights (at most [`MAX_LIGHTS`]) and output transfer.
+    pub fn new(
+        lights: &[Light],
+        view: DMat4,
+        transfer: Transfer,
+        orthographic: bool,
+    ) -> Result<Self> {
+        if lights.len() > MAX_LIGHTS {
+            return Err(Error::InvalidParameter(format!(
+                "{} lights; at most {MAX_LIGHTS} are supported",
+                lights.len()
+            )));
+        }
+        let mut blocks = [LightBlock::default(); MAX_LIGHTS];
+        for (block, light) in blocks.iter_mut().zip(lights) {
+            *block = LightBlock::new(light, view);
+        }
+        let gamma = if let Transfer::Gamma(g) = transfer {
+            g
+        } else {
+            1.0
+        };
+        Ok(FrameBlock {
+            counts: [
+                lights.len() as i32,
+                transfer.shader_code(),
+                i32::from(orthographic),
+                0,
+            ],
+            screen: [gamma as f32, 0.0, 0.0, 0.0],
+            lights: blocks,
+        })
+    }
+}
+
+impl ObjectBlock {
+    /// One draw's matrices and material, rounded to f32 once.
+    #[must_use]
+    pub fn new(
+        projection: DMat4,
+        modelview: DMat4,
+        normal_mat: DMat4,
+        material: &Material,
+        mode: Mode,
+        two_sided: bool,
+        draw_index: u32,
+    ) -> Self {
+        ObjectBlock {
+            projection: projection.as_mat4().to_cols_array(),
+            modelview: modelview.as_mat4().to_cols_array(),
+            normal_mat: normal_mat.as_mat4().to_cols_array(),
+            ambient_color: v4(material.ambient, 0.0),
+            diffuse_color: v4(material.diffuse, 0.0),
+            spec_color: v4(material.specular, material.shininess),
+            emission_color: v4(material.emission, 0.0),
+            flags: [
+                mode.shader_value(),
+                i32::from(two_sided),
+                draw_index as i32,
+                0,
+            ],
+        }
+    }
+}
+
+/// A uniform block whose bytes can be copied as they are.
+///
+/// # Safety
+///
+/// Implement only for `repr(C)` types made of 4-byte fields with no padding
+/// (their sizes are asserted above), so that every byte is initialised.
+pub unsafe trait UniformBlock: Copy {
+    /// The block's bytes, as copied into a uniform buffer.
+    fn as_bytes(&self) -> &[u8] {
+        // SAFETY: guaranteed by the trait's contract.
+        unsafe {
+            std::slice::from_raw_parts(
+                (self as *const Self).cast::<u8>(),
+                std::mem::size_of::<Self>(),
+            )
+        }
+    }
+}
+
+// SAFETY: repr(C), 4-byte fields only, sizes asserted.
+unsafe impl UniformBlock for FrameBlock {}
+// SAFETY: repr(C), 4-byte fields only, sizes asserted.
+unsafe impl UniformBlock for ObjectBlock {}

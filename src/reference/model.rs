@@ -1,0 +1,282 @@
+//! Twin of `glsl/model_lighting.glsl`, `glsl/model.vert` and `glsl/model.frag`:
+//! the full reflection model of [`crate::model`], in f64, on the f32 values
+//! the GPU reads (the uploaded blocks, widened without change).
+
+use glam::{DMat4, DVec3, DVec4};
+
+use super::fragment::reflect;
+use crate::model::{FrameBlock, ObjectBlock, Shading};
+
+/// One light of the `Frame` block, widened.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightU {
+    /// `position`.
+    pub position: DVec4,
+    /// `ambient.rgb`.
+    pub ambient: DVec3,
+    /// `diffuse.rgb`.
+    pub diffuse: DVec3,
+    /// `specular.rgb`.
+    pub specular: DVec3,
+    /// `attenuation` (constant, linear, quadratic, power).
+    pub attenuation: DVec4,
+    /// `spotDirection` (w = cos cutoff).
+    pub spot_direction: DVec4,
+    /// `spotParams` (x = exponent, y = spot flag).
+    pub spot_params: DVec4,
+}
+
+/// The `Frame` block, widened.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameU {
+    /// `counts`.
+    pub counts: [i32; 4],
+    /// `screen.x`.
+    pub screen_gamma: f64,
+    /// The first `counts.x` lights.
+    pub lights: Vec<LightU>,
+}
+
+/// The `Object` block, widened.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ObjectU {
+    /// `projection`.
+    pub projection: DMat4,
+    /// `modelview`.
+    pub modelview: DMat4,
+    /// `normalMat`.
+    pub normal_mat: DMat4,
+    /// `ambientColor.rgb`.
+    pub ambient_color: DVec3,
+    /// `diffuseColor.rgb`.
+    pub diffuse_color: DVec3,
+    /// `specColor.rgb`.
+    pub spec_color: DVec3,
+    /// `specColor.w`.
+    pub shininess: f64,
+    /// `emissionColor.rgb`.
+    pub emission_color: DVec3,
+    /// `flags`.
+    pub flags: [i32; 4],
+}
+
+fn d4(a: [f32; 4]) -> DVec4 {
+    DVec4::new(a[0].into(), a[1].into(), a[2].into(), a[3].into())
+}
+
+impl FrameU {
+    /// Widens the uploaded block.
+    #[must_use]
+    pub fn from_block(b: &FrameBlock) -> Self {
+        let count = b.counts[0].clamp(0, b.lights.len() as i32) as usize;
+        FrameU {
+            counts: b.counts,
+            screen_gamma: b.screen[0].into(),
+            lights: b.lights[..count]
+                .iter()
+                .map(|l| LightU {
+                    position: d4(l.position),
+                    ambient: d4(l.ambient).truncate(),
+                    diffuse: d4(l.diffuse).truncate(),
+                    specular: d4(l.specular).truncate(),
+                    attenuation: d4(l.attenuation),
+                    spot_direction: d4(l.spot_direction),
+                    spot_params: d4(l.spot_params),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl ObjectU {
+    /// Widens the uploaded block.
+    #[must_use]
+    pub fn from_block(b: &ObjectBlock) -> Self {
+        let m4 = |a: [f32; 16]| DMat4::from_cols_array(&a.map(f64::from));
+        ObjectU {
+            projection: m4(b.projection),
+            modelview: m4(b.modelview),
+            normal_mat: m4(b.normal_mat),
+            ambient_color: d4(b.ambient_color).truncate(),
+            diffuse_color: d4(b.diffuse_color).truncate(),
+            spec_color: d4(b.spec_color).truncate(),
+            shininess: b.spec_color[3].into(),
+            emission_color: d4(b.emission_color).truncate(),
+            flags: b.flags,
+        }
+    }
+
+    /// The Blinn-equivalent exponent n of the tolerance.
+    #[must_use]
+    pub fn blinn_exponent(&self) -> f64 {
+        self.shininess
+    }
+}
+
+/// How `shade` decided the specular branch of each light, for the cross-check.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Branches {
+    /// The smallest |dot(lightDir, normal)| over the lights: where it is
+    /// tiny, f32 may take the other side of `lambertian > 0.0`.
+    pub min_abs_light_dot_normal: f64,
+    /// The smallest |spotCos − cos(cutoff)| over spot lights: where it is
+    /// tiny, f32 may fall on the other side of the cone's edge.
+    pub min_abs_spot_edge: f64,
+}
+
+/// A decision `shade` can be asked to take the other way, where f32 and f64
+/// may disagree on it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flip {
+    /// Light j's `if (lambertian > 0.0)`.
+    Specular(usize),
+    /// Light j's `spotCos >= cos(cutoff)`.
+    SpotEdge(usize),
+}
+
+/// `shade()`: colorLinear at `vert_pos` with unit `normal`, and how close
+/// its branches came to going the other way. `flip` takes one of them the
+/// other way.
+#[must_use]
+pub fn shade(
+    vert_pos: DVec3,
+    normal: DVec3,
+    o: &ObjectU,
+    f: &FrameU,
+    flip: Option<Flip>,
+) -> (DVec3, Branches) {
+    // An orthographic camera looks along -Z from everywhere.
+    let view_dir = if f.counts[2] != 0 {
+        DVec3::Z
+    } else {
+        (-vert_pos).normalize()
+    };
+    let shininess = o.shininess;
+    let mut color_linear = o.emission_color;
+    let mut branches = Branches {
+        min_abs_light_dot_normal: f64::INFINITY,
+        min_abs_spot_edge: f64::INFINITY,
+    };
+    for (j, light) in f.lights.iter().enumerate() {
+        let mut light_dir;
+        let mut attenuation;
+        if light.position.w == 0.0 {
+            light_dir = light.position.truncate().normalize();
+            attenuation = light.attenuation.w;
+        } else {
+            light_dir = light.position.truncate() - vert_pos;
+            let distance = light_dir.length();
+            light_dir = light_dir.normalize();
+            let k = light.attenuation;
+            attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
+        }
+        if light.spot_params.y != 0.0 {
+            let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
+            let exponent = light.spot_params.x;
+            // exponent 0 is a flat cone: skip pow, whose pow(0, 0) is undefined.
+            let spot = if exponent == 0.0 {
+                1.0
+            } else {
+                spot_cos.max(0.0).powf(exponent)
+            };
+            let edge = spot_cos - light.spot_direction.w;
+            branches.min_abs_spot_edge = branches.min_abs_spot_edge.min(edge.abs());
+            let inside = (edge >= 0.0) != (flip == Some(Flip::SpotEdge(j)));
+            attenuation *= if inside { spot } else { 0.0 };
+        }
+
+        let light_dot_normal = light_dir.dot(normal);
+        branches.min_abs_light_dot_normal = branches
+            .min_abs_light_dot_normal
+            .min(light_dot_normal.abs());
+        let lambertian = light_dot_normal.max(0.0);
+        let mut specular = 0.0;
+
+        if (lambertian > 0.0) != (flip == Some(Flip::Specular(j))) {
+            // this is blinn phong
+            let half_dir = (light_dir + view_dir).normalize();
+            let mut spec_angle = half_dir.dot(normal).max(0.0);
+            specular = spec_angle.powf(shininess);
+
+            // this is phong (for comparison)
+            if o.flags[0] == 2 {
+                let reflect_dir = reflect(-light_dir, normal);
+                spec_angle = reflect_dir.dot(view_dir).max(0.0);
+                // note that the exponent is different here
+                specular = spec_angle.powf(shininess / 4.0);
+            }
+        }
+        color_linear += o.ambient_color * light.ambient
+            + (o.diffuse_color * lambertian * light.diffuse
+                + o.spec_color * specular * light.specular)
+                * attenuation;
+    }
+    (color_linear, branches)
+}
+
+/// `encode()`: the output transfer of the frame.
+#[must_use]
+pub fn encode(color_linear: DVec3, f: &FrameU) -> DVec3 {
+    match f.counts[1] {
+        1 => color_linear.powf(1.0 / f.screen_gamma),
+        2 => DVec3::from_array(color_linear.to_array().map(srgb_encode)),
+        _ => color_linear,
+    }
+}
+
+/// The exact sRGB OETF (IEC 61966-2-1), as `encode()` writes it.
+#[must_use]
+pub fn srgb_encode(c: f64) -> f64 {
+    if c >= 0.0031308 {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    } else {
+        12.92 * c
+    }
+}
+
+/// What `model.vert` hands on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelVertexOut {
+    /// `gl_Position`.
+    pub gl_position: DVec4,
+    /// `vertPos`.
+    pub vert_pos: DVec3,
+    /// `normalInterp`.
+    pub normal_interp: DVec3,
+    /// `gouraudFront` / `flatFront` (zero for Phong shading).
+    pub front: DVec3,
+    /// `gouraudBack` / `flatBack`.
+    pub back: DVec3,
+}
+
+/// `void main()` of `model.vert`.
+#[must_use]
+pub fn model_vert(
+    input_position: DVec3,
+    input_normal: DVec3,
+    o: &ObjectU,
+    f: &FrameU,
+    shading: Shading,
+) -> ModelVertexOut {
+    let gl_position = o.projection * o.modelview * input_position.extend(1.0);
+    let vert_pos4 = o.modelview * input_position.extend(1.0);
+    let vert_pos = vert_pos4.truncate() / vert_pos4.w;
+    let normal_interp = (o.normal_mat * input_normal.extend(0.0)).truncate();
+    let (mut front, mut back) = (DVec3::ZERO, DVec3::ZERO);
+    if shading != Shading::Phong {
+        let normal = normal_interp.normalize();
+        front = shade(vert_pos, normal, o, f, None).0;
+        back = if o.flags[1] != 0 {
+            shade(vert_pos, -normal, o, f, None).0
+        } else {
+            front
+        };
+    }
+    ModelVertexOut {
+        gl_position,
+        vert_pos,
+        normal_interp,
+        front,
+        back,
+    }
+}
