@@ -280,3 +280,13 @@ pub fn model_vert(
         back,
     }
 }
+
+/// The exact sRGB EOTF, the inverse of [`srgb_encode`].
+#[must_use]
+pub fn srgb_decode(v: f64) -> f64 {
+    if v >= 0.04045 {
+        ((v + 0.055) / 1.055).powf(2.4)
+    } else {
+        v / 12.92
+    }
+}

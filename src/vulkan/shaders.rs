@@ -57,3 +57,10 @@ impl Drop for ShaderModule {
         unsafe { self.device.device.destroy_shader_module(self.module, None) };
     }
 }
+
+/// `glsl/model.vert` (the full model).
+pub const MODEL_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.vert.spv"));
+/// `glsl/model.frag`.
+pub const MODEL_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.frag.spv"));
+/// `glsl/model.frag` compiled with `-DTAPS`.
+pub const MODEL_TAPS_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.taps.frag.spv"));

@@ -1,0 +1,209 @@
+//! The full model put to work: a [`ModelScene`] in, a frame out.
+//!
+//! [`ModelRenderer`] is the model *program*: a pipeline layout with the
+//! per-draw `Object` block (dynamic uniform buffer, binding 0) and the
+//! per-frame `Frame` block of lights (binding 1), one pipeline per shading
+//! the scene uses (the `SHADING` specialization constant: only those are
+//! built), and the scene's meshes, recorded into an [`Offscreen`] frame.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use ash::vk;
+
+use crate::error::{Error, Result};
+use crate::model::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
+use crate::model_scene::{shadings_used, ModelScene, Prepared};
+use crate::trace;
+use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
+use crate::vulkan::device::Device;
+use crate::vulkan::draw::{record_draws, DrawCall};
+use crate::vulkan::mesh_buffers::MeshBuffers;
+use crate::vulkan::offscreen::{Frame, Offscreen, Rect};
+use crate::vulkan::pipeline::{
+    Outputs, Pipeline, PipelineDesc, PipelineLayout, COLOR_FORMAT, FLOAT_FORMAT,
+};
+use crate::vulkan::shaders;
+
+/// The 8-bit target that encodes sRGB on store.
+pub const SRGB_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
+
+/// What the renderer writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// 8-bit codes (UNORM, or `_SRGB` for [`Transfer::SrgbTarget`]).
+    Codes,
+    /// The shader's f32 output.
+    Float,
+    /// 8-bit codes plus the cross-check's taps.
+    Taps,
+}
+
+/// A scene's meshes and the model program on the device, and the frame it
+/// renders into. Fields drop in reverse creation order.
+pub struct ModelRenderer {
+    meshes: Vec<MeshBuffers>,
+    set: DescriptorSet,
+    // Owned only: the descriptor set points at it until the renderer drops.
+    #[allow(dead_code)]
+    frame_uniform: UniformSlots,
+    objects: UniformSlots,
+    pipelines: Vec<(Shading, Pipeline)>,
+    layout: PipelineLayout,
+    offscreen: Offscreen,
+    prepared: Prepared,
+}
+
+impl ModelRenderer {
+    /// Prepares `scene`, creates the frame, the pipelines its objects need,
+    /// the uniform blocks, and uploads the meshes.
+    pub fn new(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
+        let prepared = scene.prepare()?;
+        let color = match (target, scene.transfer) {
+            (Target::Float, _) => FLOAT_FORMAT,
+            (_, Transfer::SrgbTarget) => SRGB_FORMAT,
+            _ => COLOR_FORMAT,
+        };
+        let outputs = if target == Target::Taps {
+            Outputs::Taps(color)
+        } else {
+            Outputs::Color(color)
+        };
+        if target == Target::Taps && !device.physical.has_geometry_shader {
+            return Err(Error::Unsupported(format!(
+                "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
+                device.physical.name
+            )));
+        }
+        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs)?;
+        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+        let bindings = [
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+                .descriptor_count(1)
+                .stage_flags(stages),
+            vk::DescriptorSetLayoutBinding::default()
+                .binding(1)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+                .descriptor_count(1)
+                .stage_flags(stages),
+        ];
+        let layout = PipelineLayout::new(device, &bindings)?;
+        let fragment = if target == Target::Taps {
+            shaders::MODEL_TAPS_FRAG
+        } else {
+            shaders::MODEL_FRAG
+        };
+        let formats = outputs.formats();
+        let mut pipelines = Vec::new();
+        for shading in shadings_used(&prepared) {
+            let desc = PipelineDesc {
+                name: &format!("model {shading:?}"),
+                vertex: shaders::MODEL_VERT,
+                fragment,
+                color_formats: &formats,
+                specialization: &[shading.constant()],
+                dynamic_culling: true,
+            };
+            pipelines.push((shading, Pipeline::new(device, &layout, &desc)?));
+        }
+        let object_size = std::mem::size_of::<ObjectBlock>() as u64;
+        let frame_size = std::mem::size_of::<FrameBlock>() as u64;
+        let mut objects = UniformSlots::new(
+            device,
+            object_size,
+            prepared.draws.len() as u32,
+            "Object block",
+        )?;
+        let mut frame_uniform = UniformSlots::new(device, frame_size, 1, "Frame block")?;
+        frame_uniform.write(0, prepared.frame.as_bytes())?;
+        for (i, draw) in prepared.draws.iter().enumerate() {
+            objects.write(i as u32, draw.block.as_bytes())?;
+        }
+        let set = DescriptorSet::new(
+            device,
+            layout.set_layout,
+            &[
+                UniformBinding {
+                    binding: 0,
+                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                    buffer: &objects.buffer,
+                    range: object_size,
+                },
+                UniformBinding {
+                    binding: 1,
+                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER,
+                    buffer: &frame_uniform.buffer,
+                    range: frame_size,
+                },
+            ],
+        )?;
+        let started = Instant::now();
+        let meshes = prepared
+            .meshes
+            .iter()
+            .map(|m| MeshBuffers::new(device, m))
+            .collect::<Result<Vec<_>>>()?;
+        let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
+        trace::step(
+            started,
+            "upload meshes",
+            format_args!("{} meshes, {triangles} triangles", meshes.len()),
+        );
+        Ok(ModelRenderer {
+            meshes,
+            set,
+            frame_uniform,
+            objects,
+            pipelines,
+            layout,
+            offscreen,
+            prepared,
+        })
+    }
+
+    /// What the GPU was given (the cross-check reads the same).
+    #[must_use]
+    pub fn prepared(&self) -> &Prepared {
+        &self.prepared
+    }
+
+    /// Renders the scene.
+    pub fn render(&mut self) -> Result<Frame> {
+        let extent = self.offscreen.extent();
+        let viewport = Rect {
+            x: 0,
+            y: 0,
+            width: extent.width,
+            height: extent.height,
+        };
+        let offsets: Vec<[u32; 1]> = (0..self.prepared.draws.len())
+            .map(|i| [(i as u64 * self.objects.stride) as u32])
+            .collect();
+        let mut calls = Vec::with_capacity(self.prepared.draws.len());
+        for (draw, offset) in self.prepared.draws.iter().zip(&offsets) {
+            let pipeline = self
+                .pipelines
+                .iter()
+                .find(|(s, _)| *s == draw.shading)
+                .map(|(_, p)| p.pipeline)
+                .ok_or_else(|| {
+                    Error::InvalidParameter(format!("no pipeline for {:?} shading", draw.shading))
+                })?;
+            calls.push(DrawCall {
+                pipeline,
+                layout: self.layout.layout,
+                set: self.set.set,
+                dynamic_offsets: offset,
+                mesh: &self.meshes[draw.mesh],
+                viewport,
+                culling: Some(draw.culling),
+            });
+        }
+        self.offscreen.render(self.prepared.clear, |d, cmd| {
+            record_draws(d, cmd, &calls);
+            Ok(())
+        })
+    }
+}
