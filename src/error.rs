@@ -38,6 +38,15 @@ pub enum Error {
     },
     /// A mesh could not be built or loaded (the message names the file).
     Mesh(crate::mesh::MeshError),
+    /// A scene file is malformed or asks for something impossible.
+    SceneFile {
+        /// The file.
+        path: PathBuf,
+        /// The line of the table or key at fault, where known.
+        line: Option<usize>,
+        /// What is wrong, with the value.
+        reason: String,
+    },
     /// A parameter given by the user is out of its range.
     InvalidParameter(String),
     /// An image could not be encoded.
@@ -72,6 +81,8 @@ impl fmt::Display for Error {
             ),
             Error::Io { path, source } => write!(f, "{}: {source}", path.display()),
             Error::Mesh(e) => write!(f, "{e}"),
+                        Error::SceneFile { path, line: Some(line), reason } => write!(f, "{}:{line}: {reason}", path.display()),
+            Error::SceneFile { path, line: None, reason } => write!(f, "{}: {reason}", path.display()),
             Error::InvalidParameter(reason) => write!(f, "invalid parameter: {reason}"),
             Error::Encode { path, reason } => write!(f, "{}: cannot encode: {reason}", path.display()),
         }

@@ -76,6 +76,7 @@ pub mod output;
 pub mod reference;
 pub mod render;
 pub mod scene;
+pub mod scene_file;
 pub mod trace;
 pub mod transform;
 pub mod vulkan;

@@ -12,9 +12,13 @@ use glam::DVec3;
 use phongvk::error::{Error, Result};
 use phongvk::lighting::{Lighting, Mode};
 use phongvk::mesh::Mesh;
+use phongvk::model::{Light, Material, Shading, Transfer};
+use phongvk::model_render::{ModelRenderer, Target};
+use phongvk::model_scene::{ModelObject, ModelScene};
 use phongvk::output::{self, FileFormat};
 use phongvk::render::Renderer;
 use phongvk::scene::Scene;
+use phongvk::scene_file;
 use phongvk::trace;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::device::Device;
@@ -60,6 +64,13 @@ enum Command {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum ModeArg {
     BlinnPhong,
     Phong,
@@ -67,6 +78,15 @@ enum ModeArg {
 
 #[derive(Args)]
 struct RenderArgs {
+    /// A scene file (TOML, see the README): lights, materials, objects, camera.
+    /// The mesh, camera, model and lighting flags below are for rendering
+    /// without one.
+    #[arg(value_name = "SCENE", conflicts_with_all = ["obj", "sphere", "cube"])]
+    scene: Option<PathBuf>,
+    /// Shading for every object: flat, gouraud or phong. Without a scene file
+    /// it renders with the full model (the lecture's light and material).
+    #[arg(long, value_enum)]
+    shading: Option<ShadingArg>,
     /// An OBJ file (triangulated; normals computed when absent).
     #[arg(long, value_name = "FILE", conflicts_with_all = ["sphere", "cube"])]
     obj: Option<PathBuf>,
@@ -132,8 +152,9 @@ struct RenderArgs {
     #[arg(long, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
     background: DVec3,
     /// Output file: .png (8-bit) or .exr (32-bit float of the shader's output).
-    #[arg(long, default_value = "render.png")]
-    output: PathBuf,
+    /// Default: render.png, or the scene file's name with .png.
+    #[arg(long)]
+    output: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -221,8 +242,34 @@ fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
 
 fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
+    let output = match (&args.output, &args.scene) {
+        (Some(output), _) => output.clone(),
+        (None, Some(scene)) => {
+            PathBuf::from(scene.file_stem().unwrap_or_default()).with_extension("png")
+        }
+        (None, None) => PathBuf::from("render.png"),
+    };
     // Refuse a bad output name before any work is done.
-    FileFormat::from_path(&args.output)?;
+    FileFormat::from_path(&output)?;
+    let shading = args.shading.map(|s| match s {
+        ShadingArg::Flat => Shading::Flat,
+        ShadingArg::Gouraud => Shading::Gouraud,
+        ShadingArg::Phong => Shading::Phong,
+    });
+    if let Some(path) = &args.scene {
+        let mut scene = scene_file::load(path)?;
+        if let Some(shading) = shading {
+            scene.objects.iter_mut().for_each(|o| o.shading = shading);
+        }
+        trace::step(started, "read the scene file", path.display());
+        let messages = render_model(&scene, &output, choice, validate)?;
+        println!(
+            "wrote {} in {:.0} ms",
+            output.display(),
+            started.elapsed().as_secs_f64() * 1e3
+        );
+        return Ok(messages);
+    }
     let mesh = if let Some(path) = &args.obj {
         let mesh = Mesh::load_obj(path)?;
         if args.no_fit {
@@ -275,10 +322,18 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         "build the scene",
         format_args!("{} triangles", scene.meshes[0].triangle_count()),
     );
-    let messages = render_scene(&scene, &args.output, choice, validate)?;
+    let messages = match shading {
+        None => render_scene(&scene, &output, choice, validate)?,
+        Some(shading) => render_model(
+            &lecture_as_model(&scene, shading),
+            &output,
+            choice,
+            validate,
+        )?,
+    };
     println!(
         "wrote {} in {:.0} ms",
-        args.output.display(),
+        output.display(),
         started.elapsed().as_secs_f64() * 1e3
     );
     Ok(messages)
@@ -300,6 +355,66 @@ fn render_scene(
     };
     let mut renderer = Renderer::new(&device, scene, outputs)?;
     let frame = renderer.render(scene)?;
+    let started = Instant::now();
+    drop(renderer);
+    drop(device);
+    trace::step(
+        started,
+        "teardown",
+        "every object destroyed in reverse creation order",
+    );
+    write(&frame, path)?;
+    Ok(messages)
+}
+
+/// A one-object lecture scene as a full-model scene: the lecture's light
+/// (at `light_pos`, `light_power / d²`) and red material with its shininess.
+fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
+    let panel = &scene.panels[0];
+    let l = panel.lighting;
+    ModelScene {
+        width: scene.width,
+        height: scene.height,
+        background: scene.background,
+        camera: panel.camera,
+        lights: vec![Light {
+            position: l.light_pos.extend(1.0),
+            power: l.light_power,
+            ..Light::lecture()
+        }],
+        meshes: scene.meshes.clone(),
+        objects: vec![ModelObject {
+            name: "mesh".into(),
+            mesh: 0,
+            transform: panel.objects[0].transform,
+            material: Material {
+                shininess: l.shininess,
+                ..Material::lecture()
+            },
+            shading,
+            mode: l.mode,
+            two_sided: false,
+            cull_back_faces: false,
+        }],
+        transfer: Transfer::Gamma(l.screen_gamma),
+    }
+}
+
+fn render_model(
+    scene: &ModelScene,
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let target = match FileFormat::from_path(path)? {
+        FileFormat::Png => Target::Codes,
+        FileFormat::Exr => Target::Float,
+    };
+    scene.validate()?;
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let mut renderer = ModelRenderer::new(&device, scene, target)?;
+    let frame = renderer.render()?;
     let started = Instant::now();
     drop(renderer);
     drop(device);

@@ -351,6 +351,87 @@ impl Mesh {
         Mesh { vertices, indices }
     }
 
+    /// The same triangles with vertex normals recomputed from the faces, the
+    /// lecture's "corner cases": at each corner, the area-weighted average of
+    /// the faces around the corner's position whose normals lie within
+    /// `crease_degrees` of this face's. A cube with a 30° crease keeps its
+    /// sharp edges (3 normals per corner), a sphere stays smooth (its
+    /// neighbouring faces differ by a few degrees); 180° smooths everything.
+    ///
+    /// Positions are matched exactly (bit for bit), so an OBJ whose faces
+    /// share vertices by index or by value is treated alike. Zero-area faces
+    /// add nothing; a corner with no usable neighbour gets its own face's
+    /// normal, or [`FALLBACK_NORMAL`] if that face has no area either.
+    /// Corners that end up identical are shared again.
+    #[must_use]
+    pub fn with_crease_normals(&self, crease_degrees: f64) -> Mesh {
+        let cos_crease = crease_degrees.clamp(0.0, 180.0).to_radians().cos();
+        let triangles: Vec<[Vertex; 3]> = self
+            .indices
+            .chunks_exact(3)
+            .filter_map(|t| self.corners(t))
+            .collect();
+        let key = |v: &Vertex| v.position.map(f32::to_bits);
+        // Faces around each position: (area-weighted normal, unit normal).
+        let mut around: std::collections::HashMap<[u32; 3], Vec<(DVec3, Option<DVec3>)>> =
+            std::collections::HashMap::new();
+        let faces: Vec<(DVec3, Option<DVec3>)> = triangles
+            .iter()
+            .map(|t| {
+                let positions = t.map(|c| c.position);
+                (face_cross(positions), face_normal(positions))
+            })
+            .collect();
+        for (t, face) in triangles.iter().zip(&faces) {
+            for corner in t {
+                around.entry(key(corner)).or_default().push(*face);
+            }
+        }
+        let mut vertices: Vec<Vertex> = Vec::new();
+        let mut shared: std::collections::HashMap<[u32; 8], u32> = std::collections::HashMap::new();
+        let mut indices = Vec::with_capacity(triangles.len() * 3);
+        for (t, (_, unit)) in triangles.iter().zip(&faces) {
+            for corner in t {
+                let sum: DVec3 = match unit {
+                    Some(own) => around[&key(corner)]
+                        .iter()
+                        .filter(|(_, other)| other.is_some_and(|o| o.dot(*own) >= cos_crease))
+                        .map(|(cross, _)| *cross)
+                        .sum(),
+                    None => DVec3::ZERO,
+                };
+                let normal = if sum.length() > TINY_LENGTH {
+                    sum.normalize()
+                } else {
+                    unit.unwrap_or(DVec3::from(FALLBACK_NORMAL.map(f64::from)))
+                };
+                let vertex = Vertex {
+                    normal: normal.as_vec3().to_array(),
+                    ..*corner
+                };
+                let bits = [
+                    vertex.position[0].to_bits(),
+                    vertex.position[1].to_bits(),
+                    vertex.position[2].to_bits(),
+                    vertex.tex_coord[0].to_bits(),
+                    vertex.tex_coord[1].to_bits(),
+                    vertex.normal[0].to_bits(),
+                    vertex.normal[1].to_bits(),
+                    vertex.normal[2].to_bits(),
+                ];
+                let Ok(next) = u32::try_from(vertices.len()) else {
+                    return Mesh { vertices, indices };
+                };
+                let index = *shared.entry(bits).or_insert_with(|| {
+                    vertices.push(vertex);
+                    next
+                });
+                indices.push(index);
+            }
+        }
+        Mesh { vertices, indices }
+    }
+
     /// Number of triangles.
     #[must_use]
     pub fn triangle_count(&self) -> usize {
@@ -905,6 +986,94 @@ fn non_finite_line(bytes: &[u8], keyword: &str) -> Option<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The largest angle, in degrees, between two different normals at one
+    /// position (0 where every position has a single normal).
+    fn max_normal_split(mesh: &Mesh) -> f64 {
+        let mut by_position: std::collections::HashMap<[u32; 3], Vec<DVec3>> =
+            std::collections::HashMap::new();
+        for v in &mesh.vertices {
+            let n = DVec3::from(v.normal.map(f64::from));
+            let list = by_position.entry(v.position.map(f32::to_bits)).or_default();
+            if !list.contains(&n) {
+                list.push(n);
+            }
+        }
+        by_position
+            .values()
+            .flat_map(|ns| {
+                ns.iter().enumerate().flat_map(move |(i, a)| {
+                    ns[i + 1..]
+                        .iter()
+                        .map(move |b| a.dot(*b).clamp(-1.0, 1.0).acos())
+                })
+            })
+            .fold(0.0, f64::max)
+            .to_degrees()
+    }
+
+    #[test]
+    fn crease_angle_keeps_cube_edges_sharp_and_a_sphere_smooth() {
+        // Measured as the largest angle between the normals that meet at one
+        // position: 90° at a sharp cube corner, 0° where the surface is smooth.
+        let cube = Mesh::cube();
+        let creased = cube.with_crease_normals(30.0);
+        assert!(
+            (max_normal_split(&creased) - 90.0).abs() < 1e-4,
+            "{}",
+            max_normal_split(&creased)
+        );
+        assert!(creased.vertices.iter().all(|v| v
+            .normal
+            .iter()
+            .filter(|c| c.abs() == 1.0)
+            .count()
+            == 1));
+        let smoothed = cube.with_crease_normals(180.0);
+        assert!(
+            max_normal_split(&smoothed) < 1e-4,
+            "a smoothed cube has one normal per corner"
+        );
+        let corners: std::collections::HashSet<[u32; 6]> = smoothed
+            .vertices
+            .iter()
+            .map(|v| {
+                let [a, b, c] = v.position.map(f32::to_bits);
+                let [d, e, f] = v.normal.map(f32::to_bits);
+                [a, b, c, d, e, f]
+            })
+            .collect();
+        assert_eq!(
+            corners.len(),
+            8,
+            "8 corners, each with one normal (texture coordinates still differ)"
+        );
+        let sphere = Mesh::uv_sphere(16, 32).expect("sphere");
+        let sphere_creased = sphere.with_crease_normals(30.0);
+        assert!(
+            max_normal_split(&sphere_creased) < 1e-4,
+            "the sphere stays smooth"
+        );
+        // And the recomputed sphere normals are close to the analytic ones.
+        for v in &sphere_creased.vertices {
+            let p = DVec3::from(v.position.map(f64::from));
+            let n = DVec3::from(v.normal.map(f64::from));
+            assert!(p.normalize().dot(n) > 0.99, "{p} {n}");
+        }
+    }
+
+    #[test]
+    fn crease_normals_survive_degenerate_faces() {
+        let mut mesh = Mesh::cube();
+        // A zero-area triangle (all three corners at one point) in the middle.
+        mesh.indices.extend([0, 0, 0]);
+        let creased = mesh.with_crease_normals(30.0);
+        assert!(creased
+            .vertices
+            .iter()
+            .all(|v| v.normal.iter().all(|c| c.is_finite())));
+        assert_eq!(creased.triangle_count(), 13);
+    }
 
     #[test]
     fn fitting_centres_and_scales_into_the_unit_sphere() {

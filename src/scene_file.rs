@@ -1,0 +1,474 @@
+//! Scene files: a documented TOML format for [`ModelScene`], read with serde.
+//!
+//! Every table and key is optional except `object.mesh`; unknown keys are
+//! rejected with the key and its line, and every semantic error (a missing
+//! mesh or material, a negative shininess, NaN, too many lights) names the
+//! file, the line of the table it is in, and the value. The README shows a
+//! complete example; `tests/scenes/` holds more.
+//!
+//! ```toml
+//! [output]
+//! width = 512                  # pixels (default 1024)
+//! height = 512
+//! background = [0, 0, 0]       # as stored in the image, 0..1
+//! transfer = "gamma"           # "gamma" (the lecture's pow(c, 1/gamma)), "srgb" (exact curve),
+//!                              # "srgb-target" (an _SRGB image encodes), "linear"
+//! gamma = 2.2
+//!
+//! [camera]
+//! eye = [0, 0, 3]              # right-handed; looks from eye to target
+//! target = [0, 0, 0]
+//! up = [0, 1, 0]
+//! fov_y = 45                   # degrees; or ortho_height = 2.5 for an orthographic camera
+//! near = 0.1
+//! far = 100
+//!
+//! [[light]]                    # up to 32; the defaults are the lecture's light
+//! position = [1, 1, 1, 1]      # homogeneous: w = 1 point, w = 0 directional ([x, y, z] means w = 1)
+//! space = "view"               # "view" (fixed to the camera) or "world"
+//! color = [1, 1, 1]            # sets ambient, diffuse and specular; each may be given apart
+//! power = 40                   # attenuation = power / (c + l·d + q·d²)
+//! attenuation = [0, 0, 1]      # c, l, q: the lecture's 40 / d²
+//! spot_direction = [0, 0, -1]  # with spot_cutoff < 180: a spot light
+//! spot_cutoff = 180            # degrees, 0..=90, or 180 for none
+//! spot_exponent = 0
+//!
+//! [material.red]               # defaults: the lecture's red
+//! ambient = [0.1, 0, 0]
+//! diffuse = [0.5, 0, 0]
+//! specular = [1, 1, 1]
+//! emission = [0, 0, 0]
+//! shininess = 16
+//!
+//! [[object]]
+//! name = "ball"
+//! mesh = "sphere"              # "sphere", "cube", or an OBJ path relative to this file
+//! stacks = 64                  # sphere only
+//! slices = 128
+//! translate = [0, 0, 0]
+//! rotate = [0, 30, 0]          # degrees about X, then Y, then Z
+//! scale = [1, 1, 1]            # non-uniform and negative (mirroring) allowed
+//! material = "red"
+//! shading = "phong"            # "flat", "gouraud" or "phong"
+//! mode = "blinn-phong"         # or "phong": the lecture's specular models
+//! normals = "mesh"             # "mesh" (as given), "flat", "smooth", or "crease"
+//! crease_angle = 30            # degrees, for normals = "crease"
+//! two_sided = false            # light the back of each triangle too
+//! cull = "none"                # or "back"
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use glam::{DVec3, DVec4};
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::error::{Error, Result};
+use crate::lighting::Mode;
+use crate::mesh::Mesh;
+use crate::model::{Light, LightSpace, Material, Shading, Transfer};
+use crate::model_scene::{ModelObject, ModelScene};
+use crate::transform::{Camera, ModelTransform};
+
+/// The largest image side a scene may ask for before any device is asked.
+const MAX_SIDE: u32 = 65_536;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneDesc {
+    output: Option<Spanned<OutputDesc>>,
+    camera: Option<Spanned<CameraDesc>>,
+    #[serde(default)]
+    light: Vec<Spanned<LightDesc>>,
+    #[serde(default)]
+    material: BTreeMap<String, Spanned<MaterialDesc>>,
+    #[serde(default)]
+    object: Vec<Spanned<ObjectDesc>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct OutputDesc {
+    width: Option<u32>,
+    height: Option<u32>,
+    background: Option<[f64; 3]>,
+    transfer: Option<TransferDesc>,
+    gamma: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+enum TransferDesc {
+    Gamma,
+    Srgb,
+    SrgbTarget,
+    Linear,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CameraDesc {
+    eye: Option<[f64; 3]>,
+    target: Option<[f64; 3]>,
+    up: Option<[f64; 3]>,
+    fov_y: Option<f64>,
+    ortho_height: Option<f64>,
+    near: Option<f64>,
+    far: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LightDesc {
+    position: Option<Vec<f64>>,
+    space: Option<SpaceDesc>,
+    color: Option<[f64; 3]>,
+    ambient: Option<[f64; 3]>,
+    diffuse: Option<[f64; 3]>,
+    specular: Option<[f64; 3]>,
+    power: Option<f64>,
+    attenuation: Option<[f64; 3]>,
+    spot_direction: Option<[f64; 3]>,
+    spot_cutoff: Option<f64>,
+    spot_exponent: Option<f64>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+enum SpaceDesc {
+    View,
+    World,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MaterialDesc {
+    ambient: Option<[f64; 3]>,
+    diffuse: Option<[f64; 3]>,
+    specular: Option<[f64; 3]>,
+    emission: Option<[f64; 3]>,
+    shininess: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObjectDesc {
+    name: Option<String>,
+    mesh: String,
+    stacks: Option<u32>,
+    slices: Option<u32>,
+    translate: Option<[f64; 3]>,
+    rotate: Option<[f64; 3]>,
+    scale: Option<[f64; 3]>,
+    material: Option<String>,
+    shading: Option<ShadingDesc>,
+    mode: Option<ModeDesc>,
+    normals: Option<NormalsDesc>,
+    crease_angle: Option<f64>,
+    two_sided: Option<bool>,
+    cull: Option<CullDesc>,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+enum ShadingDesc {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "kebab-case")]
+enum ModeDesc {
+    BlinnPhong,
+    Phong,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+enum NormalsDesc {
+    Mesh,
+    Flat,
+    Smooth,
+    Crease,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+enum CullDesc {
+    None,
+    Back,
+}
+
+/// Reads and checks a scene file; OBJ paths are relative to its folder.
+pub fn load(path: &Path) -> Result<ModelScene> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&text, path)
+}
+
+/// Parses scene text; `path` names the file in errors and anchors OBJ paths.
+pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
+    let error = |line: Option<usize>, reason: String| Error::SceneFile {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
+    let desc: SceneDesc = toml::from_str(text).map_err(|e| {
+        let line = e.span().map(|s| line_of(text, s.start));
+        error(line, e.message().to_string())
+    })?;
+    let at = |span: std::ops::Range<usize>| Some(line_of(text, span.start));
+    let wrap = |line: Option<usize>| move |e: Error| error(line, e.to_string());
+
+    let (width, height, background, transfer) = match &desc.output {
+        None => (1024, 1024, DVec3::ZERO, Transfer::Gamma(2.2)),
+        Some(o) => {
+            let line = at(o.span());
+            let o = o.get_ref();
+            let (width, height) = (o.width.unwrap_or(1024), o.height.unwrap_or(1024));
+            if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+                return Err(error(
+                    line,
+                    format!("output size {width}x{height}: each side must be 1..={MAX_SIDE}"),
+                ));
+            }
+            let gamma = o.gamma.unwrap_or(2.2);
+            if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
+                return Err(error(
+                    line,
+                    "gamma is given but transfer is not \"gamma\"".into(),
+                ));
+            }
+            let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
+                TransferDesc::Gamma => Transfer::Gamma(gamma),
+                TransferDesc::Srgb => Transfer::Srgb,
+                TransferDesc::SrgbTarget => Transfer::SrgbTarget,
+                TransferDesc::Linear => Transfer::Linear,
+            };
+            (
+                width,
+                height,
+                DVec3::from(o.background.unwrap_or([0.0; 3])),
+                transfer,
+            )
+        }
+    };
+
+    let mut camera = Camera::default();
+    let mut camera_line = None;
+    if let Some(c) = &desc.camera {
+        camera_line = at(c.span());
+        let c = c.get_ref();
+        camera = Camera {
+            eye: c.eye.map_or(camera.eye, DVec3::from),
+            target: c.target.map_or(camera.target, DVec3::from),
+            up: c.up.map_or(camera.up, DVec3::from),
+            fov_y_degrees: c.fov_y.unwrap_or(camera.fov_y_degrees),
+            ortho_height: c.ortho_height,
+            near: c.near.unwrap_or(camera.near),
+            far: c.far.unwrap_or(camera.far),
+        };
+        if c.fov_y.is_some() && c.ortho_height.is_some() {
+            return Err(error(
+                camera_line,
+                "fov_y and ortho_height are both given; choose one".into(),
+            ));
+        }
+    }
+    camera.validate().map_err(wrap(camera_line))?;
+
+    let mut lights = Vec::with_capacity(desc.light.len());
+    for (i, l) in desc.light.iter().enumerate() {
+        let line = at(l.span());
+        let light = light(l.get_ref())
+            .map_err(|reason| error(line, format!("light {}: {reason}", i + 1)))?;
+        light
+            .validate(&format!("light {}", i + 1))
+            .map_err(wrap(line))?;
+        lights.push(light);
+    }
+    if lights.len() > crate::model::MAX_LIGHTS {
+        let line = desc
+            .light
+            .get(crate::model::MAX_LIGHTS)
+            .map(|l| line_of(text, l.span().start));
+        return Err(error(
+            line,
+            format!(
+                "{} lights; at most {} are supported",
+                lights.len(),
+                crate::model::MAX_LIGHTS
+            ),
+        ));
+    }
+
+    let mut materials = BTreeMap::new();
+    for (name, m) in &desc.material {
+        let line = at(m.span());
+        let d = m.get_ref();
+        let lecture = Material::lecture();
+        let material = Material {
+            ambient: d.ambient.map_or(lecture.ambient, DVec3::from),
+            diffuse: d.diffuse.map_or(lecture.diffuse, DVec3::from),
+            specular: d.specular.map_or(lecture.specular, DVec3::from),
+            emission: d.emission.map_or(lecture.emission, DVec3::from),
+            shininess: d.shininess.unwrap_or(lecture.shininess),
+        };
+        material
+            .validate(&format!("material {name:?}"))
+            .map_err(wrap(line))?;
+        materials.insert(name.clone(), material);
+    }
+
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut meshes: Vec<Mesh> = Vec::new();
+    let mut mesh_keys: Vec<String> = Vec::new();
+    let mut objects = Vec::with_capacity(desc.object.len());
+    for (i, o) in desc.object.iter().enumerate() {
+        let line = at(o.span());
+        let d = o.get_ref();
+        let name = d
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("object {}", i + 1));
+        let fail = |reason: String| error(line, format!("object {name:?}: {reason}"));
+        let normals = d.normals.unwrap_or(NormalsDesc::Mesh);
+        if d.crease_angle.is_some() && normals != NormalsDesc::Crease {
+            return Err(fail(
+                "crease_angle is given but normals is not \"crease\"".into(),
+            ));
+        }
+        let crease = d.crease_angle.unwrap_or(30.0);
+        if !(crease.is_finite() && (0.0..=180.0).contains(&crease)) {
+            return Err(fail(format!(
+                "crease_angle {crease} must be within 0..=180 degrees"
+            )));
+        }
+        if (d.stacks.is_some() || d.slices.is_some()) && d.mesh != "sphere" {
+            return Err(fail(
+                "stacks and slices apply only to mesh = \"sphere\"".into(),
+            ));
+        }
+        let key = format!(
+            "{}|{:?}|{:?}|{:?}|{crease}",
+            d.mesh, d.stacks, d.slices, normals as u8
+        );
+        let mesh = match mesh_keys.iter().position(|k| *k == key) {
+            Some(index) => index,
+            None => {
+                let base = match d.mesh.as_str() {
+                    "sphere" => Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
+                        .map_err(|e| fail(e.to_string()))?,
+                    "cube" => Mesh::cube(),
+                    file => {
+                        let obj: PathBuf = folder.join(file);
+                        Mesh::load_obj(&obj).map_err(|e| fail(e.to_string()))?
+                    }
+                };
+                meshes.push(match normals {
+                    NormalsDesc::Mesh => base,
+                    NormalsDesc::Flat => base.with_flat_normals(),
+                    NormalsDesc::Smooth => base.with_crease_normals(180.0),
+                    NormalsDesc::Crease => base.with_crease_normals(crease),
+                });
+                mesh_keys.push(key);
+                meshes.len() - 1
+            }
+        };
+        let material = match &d.material {
+            None => Material::lecture(),
+            Some(m) => *materials.get(m).ok_or_else(|| {
+                let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                fail(format!(
+                    "material {m:?} is not defined (defined: {known:?})"
+                ))
+            })?,
+        };
+        let transform = ModelTransform {
+            scale: d.scale.map_or(DVec3::ONE, DVec3::from),
+            rotate_degrees: d.rotate.map_or(DVec3::ZERO, DVec3::from),
+            translate: d.translate.map_or(DVec3::ZERO, DVec3::from),
+        };
+        transform.validate().map_err(wrap(line))?;
+        objects.push(ModelObject {
+            name,
+            mesh,
+            transform,
+            material,
+            shading: match d.shading.unwrap_or(ShadingDesc::Phong) {
+                ShadingDesc::Flat => Shading::Flat,
+                ShadingDesc::Gouraud => Shading::Gouraud,
+                ShadingDesc::Phong => Shading::Phong,
+            },
+            mode: match d.mode.unwrap_or(ModeDesc::BlinnPhong) {
+                ModeDesc::BlinnPhong => Mode::BlinnPhong,
+                ModeDesc::Phong => Mode::Phong,
+            },
+            two_sided: d.two_sided.unwrap_or(false),
+            cull_back_faces: d.cull == Some(CullDesc::Back),
+        });
+    }
+    if objects.is_empty() {
+        return Err(error(None, "the scene has no [[object]]".into()));
+    }
+    let scene = ModelScene {
+        width,
+        height,
+        background,
+        camera,
+        lights,
+        meshes,
+        objects,
+        transfer,
+    };
+    scene
+        .validate()
+        .map_err(wrap(desc.output.as_ref().and_then(|o| at(o.span()))))?;
+    Ok(scene)
+}
+
+fn light(d: &LightDesc) -> std::result::Result<Light, String> {
+    let lecture = Light::lecture();
+    let position = match d.position.as_deref() {
+        None => lecture.position,
+        Some(&[x, y, z]) => DVec4::new(x, y, z, 1.0),
+        Some(&[x, y, z, w]) => DVec4::new(x, y, z, w),
+        Some(other) => {
+            return Err(format!(
+                "position needs 3 or 4 numbers, got {}",
+                other.len()
+            ))
+        }
+    };
+    let color = d.color.map(DVec3::from);
+    let pick =
+        |own: Option<[f64; 3]>, default: DVec3| own.map(DVec3::from).or(color).unwrap_or(default);
+    Ok(Light {
+        position,
+        space: match d.space.unwrap_or(SpaceDesc::View) {
+            SpaceDesc::View => LightSpace::View,
+            SpaceDesc::World => LightSpace::World,
+        },
+        ambient: pick(d.ambient, lecture.ambient),
+        diffuse: pick(d.diffuse, lecture.diffuse),
+        specular: pick(d.specular, lecture.specular),
+        power: d.power.unwrap_or(lecture.power),
+        attenuation: d.attenuation.map_or(lecture.attenuation, DVec3::from),
+        spot_direction: d.spot_direction.map_or(lecture.spot_direction, DVec3::from),
+        spot_cutoff_degrees: d.spot_cutoff.unwrap_or(lecture.spot_cutoff_degrees),
+        spot_exponent: d.spot_exponent.unwrap_or(lecture.spot_exponent),
+    })
+}
+
+/// The 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}

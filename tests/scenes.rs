@@ -1,0 +1,211 @@
+//! Every scene under `tests/scenes/` renders and matches the reference under
+//! validation; bad scene files fail with the file, the line and the value.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use phongvk::model_check::check_model;
+use phongvk::model_render::{ModelRenderer, Target};
+use phongvk::scene_file;
+
+fn scenes() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("tests/scenes")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_shipped_scene_matches_the_reference() {
+    let files = scenes();
+    let names: Vec<String> = files
+        .iter()
+        .map(|p| {
+            p.file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned()
+        })
+        .collect();
+    for wanted in [
+        "lecture",
+        "shading-comparison",
+        "crease-cube",
+        "multi-light",
+        "scaled-mirrored",
+        "two-sided",
+    ] {
+        assert!(
+            names.iter().any(|n| n == wanted),
+            "tests/scenes/{wanted}.toml is missing"
+        );
+    }
+    for (path, name) in files.iter().zip(&names) {
+        let scene = scene_file::load(path).unwrap_or_else(|e| panic!("{e}"));
+        let (device, messages) = common::validated_device();
+        let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps).expect("renderer");
+        let frame = renderer.render().expect("render");
+        let report = check_model(&scene, renderer.prepared(), &frame);
+        drop(renderer);
+        drop(device);
+        let dir = common::output_dir();
+        for (suffix, pixels) in [
+            ("actual", &report.actual),
+            ("expected", &report.expected),
+            ("difference", &report.difference),
+        ] {
+            phongvk::output::write_png(
+                &dir.join(format!("scene-{name}-{suffix}.png")),
+                frame.width,
+                frame.height,
+                pixels,
+            )
+            .expect("write");
+        }
+        println!("{name}: {report}");
+        assert!(report.passed(), "{name}: {report}");
+        common::assert_validation_clean(&messages);
+    }
+}
+
+fn parse_error(text: &str) -> String {
+    match scene_file::parse(text, Path::new("bad.toml")) {
+        Ok(_) => panic!("this scene should be refused:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn bad_scene_files_name_the_file_line_and_value() {
+    let object = "[[object]]\nmesh = \"sphere\"\n";
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        (
+            format!("{object}colour = 1\n"),
+            vec!["bad.toml:3", "colour"],
+        ),
+        (
+            format!("[output]\nwidth = 0\n{object}"),
+            vec!["bad.toml:1", "0x1024"],
+        ),
+        (
+            format!("{object}shading = \"toon\"\n"),
+            vec!["bad.toml:3", "toon"],
+        ),
+        (
+            format!("{object}material = \"gold\"\n"),
+            vec!["bad.toml:1", "\"gold\" is not defined"],
+        ),
+        (
+            format!("[material.m]\nshininess = -2\n{object}"),
+            vec!["bad.toml:1", "shininess -2"],
+        ),
+        (
+            format!("[[light]]\npower = nan\n{object}"),
+            vec!["bad.toml:1", "power NaN"],
+        ),
+        (
+            format!("[[light]]\nposition = [1, 2]\n{object}"),
+            vec!["bad.toml:1", "3 or 4 numbers"],
+        ),
+        (
+            format!("[[light]]\nspot_cutoff = 120\n{object}"),
+            vec!["bad.toml:1", "spot cutoff 120"],
+        ),
+        (
+            format!("[camera]\neye = [0, 0, 0]\ntarget = [0, 0, 0]\n{object}"),
+            vec!["bad.toml:1", "same point"],
+        ),
+        (
+            "[[object]]\nmesh = \"missing.obj\"\n".to_string(),
+            vec!["bad.toml:1", "missing.obj"],
+        ),
+        (
+            format!("{object}scale = [1, 0, 1]\n"),
+            vec!["bad.toml:1", "zero factor"],
+        ),
+        (
+            format!("{object}rotate = [0, inf, 0]\n"),
+            vec!["bad.toml:1", "NaN or infinite"],
+        ),
+        (
+            "[output]\nwidth = 64\n".to_string(),
+            vec!["bad.toml", "no [[object]]"],
+        ),
+        ("[[object]\nmesh = 1".to_string(), vec!["bad.toml:1"]),
+        (
+            format!("{}{object}", "[[light]]\n".repeat(33)),
+            vec!["bad.toml:33", "33 lights"],
+        ),
+    ];
+    for (text, expected) in cases {
+        let message = parse_error(&text);
+        for word in expected {
+            assert!(
+                message.contains(word),
+                "the error for\n{text}\nshould mention {word:?}, got: {message}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_bad_scene_writes_nothing() {
+    let dir = common::output_dir().join(format!("bad-scene-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(
+        dir.join("bad.toml"),
+        "[[object]]\nmesh = \"sphere\"\nshininess = 3\n",
+    )
+    .expect("write");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args(["render", "bad.toml"])
+        .current_dir(&dir)
+        .output()
+        .expect("run");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("bad.toml:3") && stderr.contains("shininess"),
+        "{stderr}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .expect("list")
+        .filter_map(Result::ok)
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(
+        left.len(),
+        1,
+        "only the scene file should be there: {left:?}"
+    );
+}
+
+#[test]
+fn render_writes_the_scene_png() {
+    let dir = common::output_dir().join(format!("scene-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/shading-comparison.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .arg("render")
+        .arg(&scene)
+        .current_dir(&dir)
+        .env("PHONGVK_VALIDATION", "1")
+        .output()
+        .expect("run");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let png = image::open(dir.join("shading-comparison.png"))
+        .expect("the scene's PNG")
+        .to_rgba8();
+    assert_eq!(png.dimensions(), (768, 256));
+}
