@@ -2,7 +2,7 @@
 //!
 //! phongvk renders the lecture's Phong / Blinn–Phong shaders (`glsl/`)
 //! offscreen on lavapipe, Mesa's CPU Vulkan driver, and checks every pixel
-//! against a Rust twin of the same shaders ([`reference`]). The code is meant
+//! against a Rust twin of the same shaders ([`reference`](mod@reference)). The code is meant
 //! to be read: each module below is one step of the Vulkan flow, in the order
 //! the renderer runs them, and `phongvk --trace` prints the same steps as they
 //! happen, with their times.
@@ -30,7 +30,10 @@
 //!    layout of the `Lecture` uniform block, the pipeline layout and the
 //!    graphics pipeline. [`vulkan::descriptors`] holds one uniform block per
 //!    draw behind a dynamic offset.
-//! 7. **Record.** [`vulkan::offscreen`] records into the command buffer of
+//! 7. **Record.** [`vulkan::draw`] records the draws of a program (bind
+//!    pipeline, viewport, descriptor set with the draw's offset, buffers,
+//!    `vkCmdDrawIndexed`) inside the rendering scope that
+//!    [`vulkan::offscreen`] records into the command buffer of
 //!    [`vulkan::commands`]: barrier to attachment layouts, begin rendering
 //!    (clear), one draw per object, end rendering, barrier to
 //!    TRANSFER_SRC, copy every attachment to its readback buffer, buffer
@@ -61,7 +64,24 @@
 //! - [`mesh`]: the UV sphere, the cube, OBJ files.
 //! - [`scene`]: what to draw, including the lecture's comparison panels;
 //!   [`render`] turns a scene into a frame.
-//! - [`reference`]: the shaders' Rust twin; [`cross_check`]: the GPU against it.
+//! - [`reference`](mod@reference): the shaders' Rust twin; [`cross_check`]: the GPU against it.
+//!
+//! ## The whole lecture: the full model
+//!
+//! The same flow runs a second program, the lecture's complete reflection
+//! model (many lights, materials, flat / Gouraud / Phong shading, transfers):
+//!
+//! - [`model`]: the model written out, its parameters and its std140 blocks;
+//!   `glsl/model_lighting.glsl` is its one GLSL implementation, included by
+//!   `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag` (Phong).
+//! - [`model_scene`]: lights, materials and objects; [`scene_file`] reads
+//!   them from TOML; [`model_render`] builds one pipeline per shading used
+//!   (a specialization constant) and draws with per-draw culling state.
+//! - [`reference::model`] is its twin and [`model_check`] the cross-check.
+//!
+//! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
+//! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
+//! [`vulkan::draw`]; [`render`] is the lecture program.
 //! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
 
 pub mod cross_check;
