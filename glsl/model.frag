@@ -12,31 +12,39 @@ layout(constant_id = 0) const int SHADING = 2;  // 0 flat, 1 Gouraud, 2 Phong
 
 layout(location = 0) in vec3 normalInterp;
 layout(location = 1) in vec3 vertPos;
-layout(location = 2) in vec3 gouraudFront;
-layout(location = 3) in vec3 gouraudBack;
-layout(location = 4) flat in vec3 flatFront;
-layout(location = 5) flat in vec3 flatBack;
+layout(location = 2) in vec2 texCoord;
+layout(location = 3) in vec3 gouraudOtherFront;
+layout(location = 4) in vec3 gouraudDiffuseFront;
+layout(location = 5) in vec3 gouraudOtherBack;
+layout(location = 6) in vec3 gouraudDiffuseBack;
+layout(location = 7) flat in vec3 flatOtherFront;
+layout(location = 8) flat in vec3 flatDiffuseFront;
+layout(location = 9) flat in vec3 flatOtherBack;
+layout(location = 10) flat in vec3 flatDiffuseBack;
 
 layout(location = 0) out vec4 fragColor;
 #ifdef TAPS
 layout(location = 1) out vec4 tapColorLinear;
 layout(location = 2) out vec4 tapVertPos;
 layout(location = 3) out vec4 tapNormalInterp;
+layout(location = 4) out vec4 tapTexCoord;
 #endif
 
 void main() {
     // Two-sided lighting: the back of a surface is lit as if its normal
     // pointed the other way.
     bool back = flags.y != 0 && !gl_FrontFacing;
-    vec3 colorLinear;
+    Lit light;
     if (SHADING == 2) {
         vec3 normal = normalize(normalInterp);
-        colorLinear = shade(vertPos, back ? -normal : normal);
+        light = shade(vertPos, back ? -normal : normal);
     } else if (SHADING == 1) {
-        colorLinear = back ? gouraudBack : gouraudFront;
+        light = back ? Lit(gouraudOtherBack, gouraudDiffuseBack) : Lit(gouraudOtherFront, gouraudDiffuseFront);
     } else {
-        colorLinear = back ? flatBack : flatFront;
+        light = back ? Lit(flatOtherBack, flatDiffuseBack) : Lit(flatOtherFront, flatDiffuseFront);
     }
+    vec3 texel = texture(diffuseTexture, texCoord).rgb;
+    vec3 colorLinear = light.other + (diffuseColor.rgb * texel) * light.diffuse;
     fragColor = vec4(encode(colorLinear), 1.0);
 #ifdef TAPS
     // w carries what the cross-check needs to find the pixel's draw,
@@ -45,5 +53,7 @@ void main() {
     tapColorLinear = vec4(colorLinear, float(flags.z));
     tapVertPos = vec4(vertPos, float(gl_PrimitiveID + 1));
     tapNormalInterp = vec4(normalInterp, gl_FrontFacing ? 1.0 : 0.0);
+    // The level of detail the sampler used (x: after clamping to the levels).
+    tapTexCoord = vec4(texCoord, textureQueryLod(diffuseTexture, texCoord).x, 1.0);
 #endif
 }

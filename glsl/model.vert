@@ -14,25 +14,37 @@ layout(location = 2) in vec3 inputNormal;
 
 layout(location = 0) out vec3 normalInterp;
 layout(location = 1) out vec3 vertPos;
+layout(location = 2) out vec2 texCoord;
 // Gouraud: interpolated. Flat: the provoking (first) vertex's value for the
-// whole triangle. The back colour is the normal flipped, for two-sided lighting.
-layout(location = 2) out vec3 gouraudFront;
-layout(location = 3) out vec3 gouraudBack;
-layout(location = 4) flat out vec3 flatFront;
-layout(location = 5) flat out vec3 flatBack;
+// whole triangle. "Back" is lit with the normal flipped, for two-sided lighting.
+layout(location = 3) out vec3 gouraudOtherFront;
+layout(location = 4) out vec3 gouraudDiffuseFront;
+layout(location = 5) out vec3 gouraudOtherBack;
+layout(location = 6) out vec3 gouraudDiffuseBack;
+layout(location = 7) flat out vec3 flatOtherFront;
+layout(location = 8) flat out vec3 flatDiffuseFront;
+layout(location = 9) flat out vec3 flatOtherBack;
+layout(location = 10) flat out vec3 flatDiffuseBack;
 
 void main(){
     gl_Position = projection * modelview * vec4(inputPosition, 1.0);
     vec4 vertPos4 = modelview * vec4(inputPosition, 1.0);
     vertPos = vec3(vertPos4) / vertPos4.w;
     normalInterp = vec3(normalMat * vec4(inputNormal, 0.0));
-    gouraudFront = vec3(0.0);
-    gouraudBack = vec3(0.0);
+    texCoord = inputTexCoord;
+    Lit front = Lit(vec3(0.0), vec3(0.0));
+    Lit back = front;
     if (SHADING != 2) {
         vec3 normal = normalize(normalInterp);
-        gouraudFront = shade(vertPos, normal);
-        gouraudBack = flags.y != 0 ? shade(vertPos, -normal) : gouraudFront;
+        front = shade(vertPos, normal);
+        back = flags.y != 0 ? shade(vertPos, -normal) : front;
     }
-    flatFront = gouraudFront;
-    flatBack = gouraudBack;
+    gouraudOtherFront = front.other;
+    gouraudDiffuseFront = front.diffuse;
+    gouraudOtherBack = back.other;
+    gouraudDiffuseBack = back.diffuse;
+    flatOtherFront = front.other;
+    flatDiffuseFront = front.diffuse;
+    flatOtherBack = back.other;
+    flatDiffuseBack = back.diffuse;
 }

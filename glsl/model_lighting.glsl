@@ -25,18 +25,33 @@ layout(std140, set = 0, binding = 0) uniform Object {
     ivec4 flags;         // x = mode (1 Blinn-Phong, 2 Phong), y = two-sided, z = draw index
 };
 
+// Set 1: the material's diffuse texture (a 1x1 white one when it has none,
+// so k_d * texel is k_d exactly). Linear values: the sRGB file was decoded
+// on the CPU.
+layout(set = 1, binding = 0) uniform sampler2D diffuseTexture;
+
 layout(std140, set = 0, binding = 1) uniform Frame {
     ivec4 counts;        // x = light count, y = transfer (0 none, 1 gamma, 2 sRGB), z = orthographic
     vec4 screen;         // x = screenGamma
     Light lights[MAX_LIGHTS];
 };
 
-// colorLinear at view-space point vertPos with unit normal `normal`.
-vec3 shade(vec3 vertPos, vec3 normal) {
+// The light at view-space point vertPos with unit normal `normal`, in two
+// parts, so a texture can modulate k_d per pixel even where the lighting was
+// evaluated per vertex:
+//   colorLinear = light.other + (k_d * texel) * light.diffuse
+// `diffuse` is the sum of att * spot * I_d * max(N.L, 0); `other` holds the
+// emission, the ambient terms and the specular terms.
+struct Lit {
+    vec3 other;
+    vec3 diffuse;
+};
+
+Lit shade(vec3 vertPos, vec3 normal) {
     // An orthographic camera looks along -Z from everywhere.
     vec3 viewDir = counts.z != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
     float shininess = specColor.w;
-    vec3 colorLinear = emissionColor.rgb;
+    Lit light = Lit(emissionColor.rgb, vec3(0.0));
     for (int j = 0; j < counts.x; ++j) {
         vec3 lightDir;
         float attenuation;
@@ -75,11 +90,11 @@ vec3 shade(vec3 vertPos, vec3 normal) {
                 specular = pow(specAngle, shininess/4.0);
             }
         }
-        colorLinear += ambientColor.rgb * lights[j].ambient.rgb +
-            (diffuseColor.rgb * lambertian * lights[j].diffuse.rgb +
-             specColor.rgb * specular * lights[j].specular.rgb) * attenuation;
+        light.other += ambientColor.rgb * lights[j].ambient.rgb +
+            specColor.rgb * specular * lights[j].specular.rgb * attenuation;
+        light.diffuse += lambertian * lights[j].diffuse.rgb * attenuation;
     }
-    return colorLinear;
+    return light;
 }
 
 // The output transfer: the lecture's gamma, or the exact sRGB curve, or none

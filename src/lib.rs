@@ -97,6 +97,7 @@ pub mod reference;
 pub mod render;
 pub mod scene;
 pub mod scene_file;
+pub mod texture;
 pub mod trace;
 pub mod transform;
 pub mod vulkan;

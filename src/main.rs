@@ -397,6 +397,7 @@ fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
             cull_back_faces: false,
         }],
         transfer: Transfer::Gamma(l.screen_gamma),
+        textures: Vec::new(),
     }
 }
 

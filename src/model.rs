@@ -183,6 +183,9 @@ pub struct Material {
     pub emission: DVec3,
     /// The exponent `s` (> 0).
     pub shininess: f64,
+    /// Index into [`crate::model_scene::ModelScene::textures`] of a diffuse
+    /// texture that modulates `k_d` (`k_d × texel`), or none.
+    pub texture: Option<usize>,
 }
 
 impl Material {
@@ -195,6 +198,7 @@ impl Material {
             specular: DVec3::ONE,
             emission: DVec3::ZERO,
             shininess: 16.0,
+            texture: None,
         }
     }
 

@@ -17,14 +17,15 @@
 //! Then the 8-bit code must be the reference encoding of the tapped linear
 //! colour, within 1 code.
 
-use glam::{DVec3, DVec4};
+use glam::{DVec2, DVec3, DVec4};
 
 use crate::cross_check::{
     expected_code, PixelFailure, BRANCH_AMBIGUITY, RELATIVE, RELATIVE_PER_EXPONENT,
 };
 use crate::model::{Shading, Transfer};
 use crate::model_scene::{ModelScene, Prepared};
-use crate::reference::model::{encode, model_vert, shade, srgb_encode, Flip, FrameU, ObjectU};
+use crate::reference::model::{encode, model_vert, shade, srgb_encode, Flip, FrameU, Lit, ObjectU};
+use crate::reference::texture::{sample, Precision, SampledTexture};
 use crate::vulkan::offscreen::{Frame, Pixels};
 
 /// Absolute part of the bound on a linear colour channel: the terms that are
@@ -119,7 +120,7 @@ pub fn linear_tolerance(reference: f64, n: f64) -> f64 {
 
 /// Reference colour candidates at a point: the primary, plus each ambiguous
 /// branch taken the other way. Returns (candidates, exponent n for the bound).
-fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<DVec3>, f64, bool) {
+fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<Lit>, f64, bool) {
     let (primary, _) = shade(vert_pos, normal, o, f, None);
     let mut out = vec![primary];
     let mut ambiguous = false;
@@ -152,21 +153,75 @@ fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<D
     (out, o.blinn_exponent() + spot_sensitivity, ambiguous)
 }
 
-/// Checks a frame rendered with [`crate::model_render::Target::Taps`].
+/// A per-channel interval the value must lie in, widened by `slack`.
+#[derive(Clone, Copy, Debug)]
+struct Expect {
+    lo: DVec3,
+    hi: DVec3,
+    slack: DVec3,
+}
+
+impl Expect {
+    /// How far outside the interval `gpu` is, in units of the slack (≤ 1 passes).
+    fn margin(&self, gpu: DVec3) -> f64 {
+        (0..3)
+            .map(|k| {
+                let miss = if gpu[k] < self.lo[k] {
+                    self.lo[k] - gpu[k]
+                } else if gpu[k] > self.hi[k] {
+                    gpu[k] - self.hi[k]
+                } else {
+                    0.0
+                };
+                miss / self.slack[k]
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn middle(&self) -> DVec3 {
+        (self.lo + self.hi) * 0.5
+    }
+}
+
+/// `other + (k_d × texel) × diffuse` over every candidate light and every
+/// texel value the sampler may return; all factors are ≥ 0, so the ends of
+/// the interval come from the ends of the factors.
+fn combine(lits: &[Lit], kd: DVec3, texel: (DVec3, DVec3), n: f64) -> Expect {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for l in lits {
+        lo = lo.min(l.color_linear(kd, texel.0.max(DVec3::ZERO)));
+        hi = hi.max(l.color_linear(kd, texel.1));
+    }
+    let slack = DVec3::from_array(hi.to_array().map(|h| linear_tolerance(h, n)));
+    Expect { lo, hi, slack }
+}
+
+/// Checks a frame rendered with [`crate::model_render::Target::Taps`];
+/// `textures[i]` is what draw i sampled
+/// ([`crate::model_render::ModelRenderer::draw_textures`]).
 #[must_use]
-pub fn check_model(scene: &ModelScene, prepared: &Prepared, frame: &Frame) -> ModelReport {
+pub fn check_model(
+    scene: &ModelScene,
+    prepared: &Prepared,
+    textures: &[SampledTexture],
+    precision: Precision,
+    frame: &Frame,
+) -> ModelReport {
     let mut report = ModelReport::default();
+    let taps = (
+        frame.attachments.first(),
+        frame.attachments.get(1),
+        frame.attachments.get(2),
+        frame.attachments.get(3),
+        frame.attachments.get(4),
+    );
     let (
         Some(Pixels::Unorm8(codes)),
         Some(Pixels::Float(color)),
         Some(Pixels::Float(pos)),
         Some(Pixels::Float(normal)),
-    ) = (
-        frame.attachments.first(),
-        frame.attachments.get(1),
-        frame.attachments.get(2),
-        frame.attachments.get(3),
-    )
+        Some(Pixels::Float(tex)),
+    ) = taps
     else {
         report.failures.push(PixelFailure {
             x: 0,
@@ -226,7 +281,8 @@ pub fn check_model(scene: &ModelScene, prepared: &Prepared, frame: &Frame) -> Mo
                 codes[4 * i + 2],
                 codes[4 * i + 3],
             ];
-            let (tap_color, tap_pos, tap_normal) = (px(color), px(pos), px(normal));
+            let taps = (px(color), px(pos), px(normal), px(tex));
+            let (tap_color, tap_pos, _, _) = taps;
             let mut reasons: Vec<String> = Vec::new();
             let expected: [u8; 3];
             if tap_pos.w == 0.0 {
@@ -243,140 +299,42 @@ pub fn check_model(scene: &ModelScene, prepared: &Prepared, frame: &Frame) -> Mo
                 }
                 expected = background_codes;
             } else {
-                let draw_index = tap_color.w as usize;
-                let primitive = tap_pos.w as usize - 1;
-                let front = tap_normal.w != 0.0;
                 let gpu = tap_color.truncate();
-                match (prepared.draws.get(draw_index), objects.get(draw_index)) {
-                    (Some(draw), Some(o)) => {
-                        let mesh = &prepared.meshes[draw.mesh];
-                        let back = o.flags[1] != 0 && !front;
-                        let shading = draw.shading;
-                        report.covered[shading.constant() as usize] += 1;
-                        let verdict = match shading {
-                            Shading::Phong => {
-                                let n = tap_normal.truncate().normalize();
-                                let (cands, exponent, ambiguous) = candidates(
-                                    tap_pos.truncate(),
-                                    if back { -n } else { n },
-                                    o,
-                                    &f,
-                                );
-                                report.ambiguous += usize::from(ambiguous);
-                                let shaded =
-                                    best_margin(gpu, &cands, |r| linear_tolerance(r, exponent));
-                                // The inputs themselves: normalInterp as the
-                                // reference vertex shader and interpolation make it.
-                                let inputs = triangle(mesh, primitive)
-                                    .ok_or_else(|| {
-                                        format!(
-                                            "primitive {primitive} is not a triangle of its mesh"
-                                        )
-                                    })
-                                    .and_then(|corners| {
-                                        let outs = corners
-                                            .map(|(p, nrm)| model_vert(p, nrm, o, &f, shading));
-                                        normal_interpolation_margin(
-                                            tap_normal.truncate(),
-                                            tap_pos.truncate(),
-                                            &outs.map(|v| v.vert_pos),
-                                            &outs.map(|v| v.normal_interp),
-                                            o.normal_mat,
-                                            &corners.map(|(_, nrm)| nrm),
-                                            screen_conditioning(
-                                                &outs.map(|v| v.gl_position),
-                                                frame.width,
-                                                frame.height,
-                                            ),
-                                        )
-                                    });
-                                match (shaded, inputs) {
-                                    (Ok((m1, r)), Ok((m2, expected_normal))) => {
-                                        if m2 > 1.0 || m2.is_nan() {
-                                            reasons.push(format!(
-                                                "normalInterp {:?} is not the interpolated reference vertex normal {:?} \
-                                                 ({m2:.3} of its bound): draw {draw_index}, triangle {primitive}",
-                                                tap_normal.truncate().to_array(),
-                                                expected_normal.to_array()
-                                            ));
-                                        }
-                                        report.worst_normal_margin =
-                                            report.worst_normal_margin.max(m2);
-                                        Ok((m1, r))
-                                    }
-                                    (Err(e), _) | (_, Err(e)) => Err(e),
-                                }
-                            }
-                            Shading::Flat | Shading::Gouraud => {
-                                match triangle(mesh, primitive) {
-                                    None => Err(format!(
-                                        "primitive {primitive} is not a triangle of its mesh"
-                                    )),
-                                    Some(corners) => {
-                                        let outs = corners
-                                            .map(|(p, nrm)| model_vert(p, nrm, o, &f, shading));
-                                        // Each vertex colour with its own candidates (ambiguous branches).
-                                        let per_vertex: Vec<(Vec<DVec3>, f64)> = outs
-                                            .iter()
-                                            .map(|v| {
-                                                let nn = v.normal_interp.normalize();
-                                                let (c, e, amb) = candidates(
-                                                    v.vert_pos,
-                                                    if back { -nn } else { nn },
-                                                    o,
-                                                    &f,
-                                                );
-                                                report.ambiguous += usize::from(amb);
-                                                (c, e)
-                                            })
-                                            .collect();
-                                        if shading == Shading::Flat {
-                                            let (cands, e) = &per_vertex[0];
-                                            best_margin(gpu, cands, |r| linear_tolerance(r, *e))
-                                        } else {
-                                            gouraud_margin(
-                                                gpu,
-                                                tap_pos.truncate(),
-                                                &outs.map(|v| v.vert_pos),
-                                                &per_vertex,
-                                                screen_conditioning(
-                                                    &outs.map(|v| v.gl_position),
-                                                    frame.width,
-                                                    frame.height,
-                                                ),
-                                            )
-                                        }
-                                    }
-                                }
-                            }
-                        };
-                        match verdict {
-                            Ok((margin, reference)) => {
-                                let within = margin <= 1.0; // false for NaN, which must fail
-                                if !within || !gpu.is_finite() {
-                                    reasons.push(format!(
-                                        "{shading:?} linear colour {:?} vs reference {:?}: {margin:.3} of the tolerance; \
-                                         draw {draw_index} ({:?}), triangle {primitive}, vertPos {:?}, normalInterp {:?}, front {front}",
-                                        gpu.to_array(),
-                                        reference.to_array(),
-                                        scene.objects.get(draw_index).map(|o| o.name.as_str()).unwrap_or("?"),
-                                        tap_pos.truncate().to_array(),
-                                        tap_normal.truncate().to_array()
-                                    ));
-                                }
-                                if margin > report.worst_margin {
-                                    report.worst_margin = margin;
-                                    report.worst = format!(
-                                        "({x}, {y}) {shading:?}: gpu {:?} reference {:?}, {margin:.3} of the tolerance",
-                                        gpu.to_array(),
-                                        reference.to_array()
-                                    );
-                                }
-                            }
-                            Err(reason) => reasons.push(reason),
+                match check_covered(prepared, &objects, &f, textures, precision, frame, taps) {
+                    Ok(v) => {
+                        report.covered[v.shading.constant() as usize] += 1;
+                        report.ambiguous += usize::from(v.ambiguous);
+                        report.worst_normal_margin = report.worst_normal_margin.max(v.input_margin);
+                        let inputs_ok = v.input_margin <= 1.0; // false for NaN, which must fail
+                        if !inputs_ok {
+                            reasons.push(format!("{:?} inputs: {}", v.shading, v.input_reason));
+                        }
+                        let within = v.margin <= 1.0;
+                        if !within || !gpu.is_finite() {
+                            reasons.push(format!(
+                                "{:?} linear colour {:?} outside [{:?}, {:?}] by {:.3} of the slack; draw {} ({:?}), {}",
+                                v.shading,
+                                gpu.to_array(),
+                                v.expect.lo.to_array(),
+                                v.expect.hi.to_array(),
+                                v.margin,
+                                v.draw,
+                                scene.objects.get(v.draw).map(|o| o.name.as_str()).unwrap_or("?"),
+                                v.inputs
+                            ));
+                        }
+                        if v.margin > report.worst_margin {
+                            report.worst_margin = v.margin;
+                            report.worst = format!(
+                                "({x}, {y}) {:?}: gpu {:?} reference {:?}, {:.3} of the tolerance",
+                                v.shading,
+                                gpu.to_array(),
+                                v.expect.middle().to_array(),
+                                v.margin
+                            );
                         }
                     }
-                    _ => reasons.push(format!("tapped draw index {draw_index} does not exist")),
+                    Err(reason) => reasons.push(reason),
                 }
                 expected = to_code(gpu);
                 let diff = (0..3)
@@ -404,37 +362,171 @@ pub fn check_model(scene: &ModelScene, prepared: &Prepared, frame: &Frame) -> Mo
     report
 }
 
-/// The three (position, normal) corners of triangle `primitive`.
-fn triangle(mesh: &crate::mesh::Mesh, primitive: usize) -> Option<[(DVec3, DVec3); 3]> {
+/// The verdict on one covered pixel.
+struct Verdict {
+    shading: Shading,
+    draw: usize,
+    ambiguous: bool,
+    expect: Expect,
+    margin: f64,
+    input_margin: f64,
+    input_reason: String,
+    inputs: String,
+}
+
+fn check_covered(
+    prepared: &Prepared,
+    objects: &[ObjectU],
+    f: &FrameU,
+    textures: &[SampledTexture],
+    precision: Precision,
+    frame: &Frame,
+    (tap_color, tap_pos, tap_normal, tap_tex): (DVec4, DVec4, DVec4, DVec4),
+) -> Result<Verdict, String> {
+    let draw = tap_color.w as usize;
+    let primitive = tap_pos.w as usize - 1;
+    let front = tap_normal.w != 0.0;
+    let (Some(d), Some(o), Some(texture)) = (
+        prepared.draws.get(draw),
+        objects.get(draw),
+        textures.get(draw),
+    ) else {
+        return Err(format!("tapped draw index {draw} does not exist"));
+    };
+    let mesh = &prepared.meshes[d.mesh];
+    let back = o.flags[1] != 0 && !front;
+    let shading = d.shading;
+    let corners = triangle(mesh, primitive)
+        .ok_or_else(|| format!("primitive {primitive} is not a triangle of its mesh"))?;
+    let outs = corners.map(|(p, n, uv)| model_vert(p, n, uv, o, f, shading));
+    let vert_pos = tap_pos.truncate();
+    let kappa = screen_conditioning(&outs.map(|v| v.gl_position), frame.width, frame.height);
+    let positions = outs.map(|v| v.vert_pos);
+    // The inputs themselves, against the reference vertex shader interpolated
+    // with the barycentrics of the tapped vertPos.
+    let tap_uv = DVec3::new(tap_tex.x, tap_tex.y, 0.0);
+    let (uv_margin, uv_expected) = interpolation_margin(
+        tap_uv,
+        vert_pos,
+        &positions,
+        &outs.map(|v| v.tex_coord.extend(0.0)),
+        kappa,
+    )?;
+    let (normal_margin, normal_expected) = if shading == Shading::Phong {
+        normal_interpolation_margin(
+            tap_normal.truncate(),
+            vert_pos,
+            &positions,
+            &outs.map(|v| v.normal_interp),
+            o.normal_mat,
+            &corners.map(|(_, n, _)| n),
+            kappa,
+        )?
+    } else {
+        (0.0, DVec3::ZERO)
+    };
+    let input_margin = uv_margin.max(normal_margin);
+    let input_reason = format!(
+        "texCoord {:?} vs interpolated {:?} ({uv_margin:.3} of its bound), normalInterp {:?} vs {:?} \
+         ({normal_margin:.3}); draw {draw}, triangle {primitive}",
+        [tap_tex.x, tap_tex.y],
+        [uv_expected.x, uv_expected.y],
+        tap_normal.truncate().to_array(),
+        normal_expected.to_array()
+    );
+    let (t_lo, t_hi) = sample(
+        &texture.levels,
+        texture.filter,
+        texture.wrap,
+        tap_tex.x,
+        tap_tex.y,
+        tap_tex.z,
+        precision,
+    );
+    let texel = (t_lo.truncate(), t_hi.truncate());
+    let mut ambiguous = false;
+    let expect = match shading {
+        Shading::Phong => {
+            let n = tap_normal.truncate().normalize();
+            let (lits, exponent, amb) = candidates(vert_pos, if back { -n } else { n }, o, f);
+            ambiguous = amb;
+            combine(&lits, o.diffuse_color, texel, exponent)
+        }
+        Shading::Flat | Shading::Gouraud => {
+            let per_vertex: Vec<(Vec<Lit>, f64)> = outs
+                .iter()
+                .map(|v| {
+                    let nn = v.normal_interp.normalize();
+                    let (c, e, amb) = candidates(v.vert_pos, if back { -nn } else { nn }, o, f);
+                    ambiguous |= amb;
+                    (c, e)
+                })
+                .collect();
+            if shading == Shading::Flat {
+                let (lits, e) = &per_vertex[0];
+                combine(lits, o.diffuse_color, texel, *e)
+            } else {
+                gouraud_expect(
+                    vert_pos,
+                    &positions,
+                    &per_vertex,
+                    o.diffuse_color,
+                    texel,
+                    kappa,
+                )?
+            }
+        }
+    };
+    let margin = expect.margin(tap_color.truncate());
+    let inputs = format!(
+        "triangle {primitive}, vertPos {:?}, normalInterp {:?}, texCoord {:?}, lod {}, front {front}",
+        vert_pos.to_array(),
+        tap_normal.truncate().to_array(),
+        [tap_tex.x, tap_tex.y],
+        tap_tex.z
+    );
+    Ok(Verdict {
+        shading,
+        draw,
+        ambiguous,
+        expect,
+        margin,
+        input_margin,
+        input_reason,
+        inputs,
+    })
+}
+
+/// The three (position, normal, texture coordinate) corners of triangle `primitive`.
+fn triangle(mesh: &crate::mesh::Mesh, primitive: usize) -> Option<[(DVec3, DVec3, DVec2); 3]> {
     let idx = mesh.indices.get(3 * primitive..3 * primitive + 3)?;
     let corner = |k: usize| {
         let v = mesh.vertices.get(idx[k] as usize)?;
         Some((
             DVec3::from(v.position.map(f64::from)),
             DVec3::from(v.normal.map(f64::from)),
+            DVec2::from(v.tex_coord.map(f64::from)),
         ))
     };
     Some([corner(0)?, corner(1)?, corner(2)?])
 }
 
-/// The smallest margin over the candidates, and that candidate.
-fn best_margin(
+/// An interpolated vertex attribute (here `texCoord`, as a vec3 with z = 0)
+/// against the reference vertex values interpolated with the barycentrics
+/// of the tapped `vertPos`. Bound per component: (|δλ| + 4u·κ)·Σ|aᵢ| (see
+/// [`barycentrics`] and [`screen_conditioning`]).
+fn interpolation_margin(
     gpu: DVec3,
-    candidates: &[DVec3],
-    tol: impl Fn(f64) -> f64,
+    vert_pos: DVec3,
+    corners: &[DVec3; 3],
+    values: &[DVec3; 3],
+    kappa: f64,
 ) -> Result<(f64, DVec3), String> {
-    candidates
-        .iter()
-        .map(|c| {
-            (
-                (0..3)
-                    .map(|k| (gpu[k] - c[k]).abs() / tol(c[k]))
-                    .fold(0.0, f64::max),
-                *c,
-            )
-        })
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .ok_or_else(|| "no reference candidate".to_string())
+    let (lambda, dlambda) = barycentrics(vert_pos, corners, kappa)?;
+    let expected: DVec3 = (0..3).map(|i| lambda[i] * values[i]).sum();
+    let sum_abs: DVec3 = values.iter().map(|v| v.abs()).sum();
+    let bound = (dlambda + 4.0 * U * kappa) * sum_abs + DVec3::splat(1e-30);
+    Ok((((gpu - expected).abs() / bound).max_element(), expected))
 }
 
 /// How ill-conditioned a triangle is on screen: its longest edge over its
@@ -523,56 +615,54 @@ fn normal_interpolation_margin(
     Ok((margin, expected))
 }
 
-/// Gouraud: the GPU interpolates its vertex colours with the same
-/// perspective-correct barycentrics it interpolates `vertPos` with, so the
-/// barycentrics λ of the tapped `vertPos` in the reference triangle give the
-/// expected colour Σ λᵢ cᵢ.
+/// Gouraud: the GPU interpolates its vertex lights (`other`, `diffuse`)
+/// with the same perspective-correct barycentrics it interpolates `vertPos`
+/// with, so the barycentrics λ of the tapped `vertPos` in the reference
+/// triangle give the expected Σ λᵢ·lightᵢ, then `other + k_d·texel·diffuse`.
 ///
-/// Bound, per channel: each vertex colour carries the shading bound
+/// Bound, per channel: each vertex light carries the shading bound
 /// (`linear_tolerance` at that vertex); λ is off by |δλ| ([`barycentrics`]),
-/// which moves the colour by |δλ|·Σ|cᵢ|; and the f32 interpolation itself
+/// which moves the value by |δλ|·Σ|cᵢ|; and the f32 interpolation itself
 /// rounds, 4u·κ·Σ|cᵢ| ([`screen_conditioning`]).
-fn gouraud_margin(
-    gpu: DVec3,
+fn gouraud_expect(
     vert_pos: DVec3,
     corners: &[DVec3; 3],
-    per_vertex: &[(Vec<DVec3>, f64)],
+    per_vertex: &[(Vec<Lit>, f64)],
+    kd: DVec3,
+    texel: (DVec3, DVec3),
     kappa: f64,
-) -> Result<(f64, DVec3), String> {
+) -> Result<Expect, String> {
     let (lambda, dlambda) = barycentrics(vert_pos, corners, kappa)?;
-    let mut worst: f64 = 0.0;
-    let mut expected = DVec3::ZERO;
+    let (mut lo, mut hi, mut slack) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
     for k in 0..3 {
-        // Over the candidate colours of each vertex the expected value spans
-        // an interval; the pixel passes if it is within the bound of it.
-        let (mut lo, mut hi, mut bound, mut sum_abs) = (0.0, 0.0, 0.0, 0.0);
-        for (l, (cands, e)) in lambda.iter().zip(per_vertex) {
-            let values: Vec<f64> = cands.iter().map(|c| c[k]).collect();
-            let (vmin, vmax) = values
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
-                    (a.min(v), b.max(v))
-                });
-            let (a, b) = if *l >= 0.0 {
-                (l * vmin, l * vmax)
-            } else {
-                (l * vmax, l * vmin)
-            };
-            lo += a;
-            hi += b;
-            bound += l.abs() * linear_tolerance(vmax, *e);
-            sum_abs += vmax.abs();
-        }
-        bound += (dlambda + 4.0 * U * kappa) * sum_abs;
-        let miss = if gpu[k] < lo {
-            lo - gpu[k]
-        } else if gpu[k] > hi {
-            gpu[k] - hi
-        } else {
-            0.0
+        // The interval of an interpolated part over every vertex's candidates.
+        let part = |pick: fn(&Lit) -> DVec3| {
+            let (mut plo, mut phi, mut bound, mut sum_abs) = (0.0, 0.0, 0.0, 0.0);
+            for (l, (lits, e)) in lambda.iter().zip(per_vertex) {
+                let (vmin, vmax) = lits
+                    .iter()
+                    .map(|lit| pick(lit)[k])
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                        (a.min(v), b.max(v))
+                    });
+                let (a, b) = if *l >= 0.0 {
+                    (l * vmin, l * vmax)
+                } else {
+                    (l * vmax, l * vmin)
+                };
+                plo += a;
+                phi += b;
+                bound += l.abs() * linear_tolerance(vmax, *e);
+                sum_abs += vmax.abs();
+            }
+            (plo, phi, bound + (dlambda + 4.0 * U * kappa) * sum_abs)
         };
-        worst = worst.max(miss / bound);
-        expected[k] = 0.5 * (lo + hi);
+        let (olo, ohi, ob) = part(|l| l.other);
+        let (dlo, dhi, db) = part(|l| l.diffuse);
+        let (tlo, thi) = (texel.0[k].max(0.0), texel.1[k]);
+        lo[k] = olo + kd[k] * tlo * dlo.max(0.0);
+        hi[k] = ohi + kd[k] * thi * dhi;
+        slack[k] = ob + kd[k] * thi * db + ABSOLUTE_LINEAR;
     }
-    Ok((worst, expected))
+    Ok(Expect { lo, hi, slack })
 }

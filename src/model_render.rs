@@ -14,6 +14,8 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::model::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
 use crate::model_scene::{shadings_used, ModelScene, Prepared};
+use crate::reference::texture::{Precision, SampledTexture};
+use crate::texture::Texture;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;
@@ -21,9 +23,10 @@ use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
 use crate::vulkan::offscreen::{Frame, Offscreen, Rect};
 use crate::vulkan::pipeline::{
-    Outputs, Pipeline, PipelineDesc, PipelineLayout, COLOR_FORMAT, FLOAT_FORMAT,
+    Outputs, Pipeline, PipelineDesc, PipelineLayout, COLOR_FORMAT, FLOAT_FORMAT, MODEL_TAPS,
 };
 use crate::vulkan::shaders;
+use crate::vulkan::texture_image::TextureImage;
 
 /// The 8-bit target that encodes sRGB on store.
 pub const SRGB_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -43,6 +46,8 @@ pub enum Target {
 /// renders into. Fields drop in reverse creation order.
 pub struct ModelRenderer {
     meshes: Vec<MeshBuffers>,
+    texture_sets: Vec<DescriptorSet>,
+    textures: Vec<(TextureImage, SampledTexture)>,
     set: DescriptorSet,
     // Owned only: the descriptor set points at it until the renderer drops.
     #[allow(dead_code)]
@@ -65,7 +70,7 @@ impl ModelRenderer {
             _ => COLOR_FORMAT,
         };
         let outputs = if target == Target::Taps {
-            Outputs::Taps(color)
+            Outputs::Taps(color, MODEL_TAPS)
         } else {
             Outputs::Color(color)
         };
@@ -89,7 +94,16 @@ impl ModelRenderer {
                 .descriptor_count(1)
                 .stage_flags(stages),
         ];
-        let layout = PipelineLayout::new(device, &bindings)?;
+        // Set 1: the material's texture.
+        let texture_binding = vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::FRAGMENT);
+        let layout = PipelineLayout::with_sets(
+            device,
+            &[&bindings, std::slice::from_ref(&texture_binding)],
+        )?;
         let fragment = if target == Target::Taps {
             shaders::MODEL_TAPS_FRAG
         } else {
@@ -139,6 +153,29 @@ impl ModelRenderer {
                 },
             ],
         )?;
+        // Slot 0 is the white texture of untextured materials; slot i + 1 is
+        // the scene's texture i.
+        let mut textures = Vec::with_capacity(scene.textures.len() + 1);
+        for texture in std::iter::once(&Texture::white()).chain(&scene.textures) {
+            let image = TextureImage::new(device, texture)?;
+            let sampled = SampledTexture {
+                levels: image.levels.clone(),
+                filter: texture.filter,
+                wrap: texture.wrap,
+            };
+            textures.push((image, sampled));
+        }
+        let texture_sets = textures
+            .iter()
+            .map(|(image, _)| {
+                DescriptorSet::with_texture(
+                    device,
+                    layout.set_layouts[1],
+                    image.image.view,
+                    image.sampler,
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
         let started = Instant::now();
         let meshes = prepared
             .meshes
@@ -153,6 +190,8 @@ impl ModelRenderer {
         );
         Ok(ModelRenderer {
             meshes,
+            texture_sets,
+            textures,
             set,
             frame_uniform,
             objects,
@@ -167,6 +206,26 @@ impl ModelRenderer {
     #[must_use]
     pub fn prepared(&self) -> &Prepared {
         &self.prepared
+    }
+
+    /// The device's filtering precision (`subTexelPrecisionBits`, `mipmapPrecisionBits`).
+    #[must_use]
+    pub fn precision(&self) -> Precision {
+        let limits = &self.offscreen.device().physical.limits;
+        Precision {
+            sub_texel: 0.5f64.powi(limits.sub_texel_precision_bits as i32),
+            mipmap: 0.5f64.powi(limits.mipmap_precision_bits as i32),
+        }
+    }
+
+    /// The texture each draw samples, as the GPU holds it (levels read back).
+    #[must_use]
+    pub fn draw_textures(&self) -> Vec<SampledTexture> {
+        self.prepared
+            .draws
+            .iter()
+            .map(|d| self.textures[d.texture.map_or(0, |t| t + 1)].1.clone())
+            .collect()
     }
 
     /// Renders the scene.
@@ -195,6 +254,7 @@ impl ModelRenderer {
                 pipeline,
                 layout: self.layout.layout,
                 set: self.set.set,
+                texture_set: Some(self.texture_sets[draw.texture.map_or(0, |t| t + 1)].set),
                 dynamic_offsets: offset,
                 mesh: &self.meshes[draw.mesh],
                 viewport,

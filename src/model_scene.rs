@@ -10,6 +10,7 @@ use crate::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::{FrameBlock, Light, Material, ObjectBlock, Shading, Transfer};
 use crate::reference::model::srgb_decode;
+use crate::texture::Texture;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
 
 /// One mesh placed in the world, with how it is lit.
@@ -52,6 +53,8 @@ pub struct ModelScene {
     pub objects: Vec<ModelObject>,
     /// How colours are stored.
     pub transfer: Transfer,
+    /// The diffuse textures materials refer to.
+    pub textures: Vec<Texture>,
 }
 
 /// One draw as the GPU records it.
@@ -65,6 +68,9 @@ pub struct PreparedDraw {
     pub shading: Shading,
     /// Cull mode and front face (dynamic state).
     pub culling: (vk::CullModeFlags, vk::FrontFace),
+    /// Its material's texture as an index into [`ModelScene::textures`], or
+    /// `None` for the 1×1 white texture.
+    pub texture: Option<usize>,
 }
 
 /// Everything the GPU is given for a [`ModelScene`]; the cross-check reads
@@ -118,6 +124,17 @@ impl ModelScene {
             object
                 .material
                 .validate(&format!("object {:?}", object.name))?;
+            if let Some(t) = object
+                .material
+                .texture
+                .filter(|&t| t >= self.textures.len())
+            {
+                return Err(Error::InvalidParameter(format!(
+                    "object {:?} refers to texture {t} of {}",
+                    object.name,
+                    self.textures.len()
+                )));
+            }
             if object.mesh >= self.meshes.len() {
                 return Err(Error::InvalidParameter(format!(
                     "object {:?} refers to mesh {} of {}",
@@ -182,6 +199,7 @@ impl ModelScene {
                 ),
                 shading: object.shading,
                 culling: (cull, front_face),
+                texture: object.material.texture,
             });
         }
         let frame = FrameBlock::new(
@@ -233,5 +251,6 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
             cull_back_faces: false,
         }],
         transfer: Transfer::Gamma(2.2),
+        textures: Vec::new(),
     })
 }

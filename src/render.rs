@@ -49,7 +49,7 @@ impl Renderer {
         let layout = PipelineLayout::new(device, std::slice::from_ref(&binding))?;
         let fragment = match outputs {
             Outputs::Color(_) => shaders::LECTURE_FRAG,
-            Outputs::Taps(_) => shaders::LECTURE_TAPS_FRAG,
+            Outputs::Taps(..) => shaders::LECTURE_TAPS_FRAG,
         };
         let pipeline = Pipeline::new(
             device,
@@ -120,6 +120,7 @@ impl Renderer {
                 pipeline: self.pipeline.pipeline,
                 layout: self.layout.layout,
                 set: self.set.set,
+                texture_set: None,
                 dynamic_offsets: &offsets[i],
                 mesh: meshes[i],
                 viewport: viewports[i],

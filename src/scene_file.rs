@@ -39,6 +39,9 @@
 //! specular = [1, 1, 1]
 //! emission = [0, 0, 0]
 //! shininess = 16
+//! texture = "wood.png"         # PNG or JPEG (sRGB), or "checker"; modulates diffuse
+//! filter = "linear"            # "nearest", "linear", "trilinear" (mipmaps built on the GPU)
+//! wrap = "repeat"              # "repeat", "clamp", "mirror"
 //!
 //! [[object]]
 //! name = "ball"
@@ -69,6 +72,7 @@ use crate::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::{Light, LightSpace, Material, Shading, Transfer};
 use crate::model_scene::{ModelObject, ModelScene};
+use crate::texture::{Filter, Texture, Wrap};
 use crate::transform::{Camera, ModelTransform};
 
 /// The largest image side a scene may ask for before any device is asked.
@@ -149,6 +153,25 @@ struct MaterialDesc {
     specular: Option<[f64; 3]>,
     emission: Option<[f64; 3]>,
     shininess: Option<f64>,
+    texture: Option<String>,
+    filter: Option<FilterDesc>,
+    wrap: Option<WrapDesc>,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Debug)]
+#[serde(rename_all = "kebab-case")]
+enum FilterDesc {
+    Nearest,
+    Linear,
+    Trilinear,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Debug)]
+#[serde(rename_all = "kebab-case")]
+enum WrapDesc {
+    Repeat,
+    Clamp,
+    Mirror,
 }
 
 #[derive(Deserialize)]
@@ -306,6 +329,9 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
         ));
     }
 
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut textures: Vec<Texture> = Vec::new();
+    let mut texture_keys: Vec<String> = Vec::new();
     let mut materials = BTreeMap::new();
     for (name, m) in &desc.material {
         let line = at(m.span());
@@ -317,14 +343,49 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
             specular: d.specular.map_or(lecture.specular, DVec3::from),
             emission: d.emission.map_or(lecture.emission, DVec3::from),
             shininess: d.shininess.unwrap_or(lecture.shininess),
+            texture: None,
         };
+        let mut material = material;
+        if (d.filter.is_some() || d.wrap.is_some()) && d.texture.is_none() {
+            return Err(error(
+                line,
+                format!("material {name:?}: filter and wrap need a texture"),
+            ));
+        }
+        if let Some(file) = &d.texture {
+            let filter = match d.filter.unwrap_or(FilterDesc::Linear) {
+                FilterDesc::Nearest => Filter::Nearest,
+                FilterDesc::Linear => Filter::Linear,
+                FilterDesc::Trilinear => Filter::Trilinear,
+            };
+            let wrap = match d.wrap.unwrap_or(WrapDesc::Repeat) {
+                WrapDesc::Repeat => Wrap::Repeat,
+                WrapDesc::Clamp => Wrap::Clamp,
+                WrapDesc::Mirror => Wrap::Mirror,
+            };
+            let key = format!("{file}|{filter:?}|{wrap:?}");
+            let index = match texture_keys.iter().position(|k| *k == key) {
+                Some(i) => i,
+                None => {
+                    let texture = if file == "checker" {
+                        Texture::checker(8, 8, [0.9, 0.9, 0.9], [0.05, 0.05, 0.05], filter, wrap)
+                    } else {
+                        Texture::load(&folder.join(file), filter, wrap)
+                            .map_err(|e| error(line, format!("material {name:?}: {e}")))?
+                    };
+                    textures.push(texture);
+                    texture_keys.push(key);
+                    textures.len() - 1
+                }
+            };
+            material.texture = Some(index);
+        }
         material
             .validate(&format!("material {name:?}"))
             .map_err(wrap(line))?;
         materials.insert(name.clone(), material);
     }
 
-    let folder = path.parent().unwrap_or(Path::new("."));
     let mut meshes: Vec<Mesh> = Vec::new();
     let mut mesh_keys: Vec<String> = Vec::new();
     let mut objects = Vec::with_capacity(desc.object.len());
@@ -424,6 +485,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
         meshes,
         objects,
         transfer,
+        textures,
     };
     scene
         .validate()

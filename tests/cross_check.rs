@@ -15,14 +15,14 @@ use phongvk::render::Renderer;
 use phongvk::scene::Scene;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
-use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT};
+use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, LECTURE_TAPS};
 
 const SIZE: u32 = 256;
 
 fn render_taps(scene: &Scene) -> (Frame, std::sync::Arc<phongvk::vulkan::validation::Messages>) {
     let (device, messages) = common::validated_device();
-    let mut renderer =
-        Renderer::new(&device, scene, Outputs::Taps(COLOR_FORMAT)).expect("create the renderer");
+    let mut renderer = Renderer::new(&device, scene, Outputs::Taps(COLOR_FORMAT, LECTURE_TAPS))
+        .expect("create the renderer");
     let frame = renderer.render(scene).expect("render");
     drop(renderer);
     drop(device);

@@ -15,26 +15,48 @@ use phongvk::model_scene::{lecture_sphere, ModelObject, ModelScene};
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::Frame;
 
-fn render(
-    scene: &ModelScene,
-) -> (
-    Frame,
-    phongvk::model_scene::Prepared,
-    std::sync::Arc<phongvk::vulkan::validation::Messages>,
-) {
+/// A frame rendered with the taps, and everything its check needs.
+struct Rendered {
+    frame: Frame,
+    prepared: phongvk::model_scene::Prepared,
+    textures: Vec<phongvk::reference::texture::SampledTexture>,
+    precision: phongvk::reference::texture::Precision,
+    messages: std::sync::Arc<phongvk::vulkan::validation::Messages>,
+}
+
+impl Rendered {
+    fn check(&self, scene: &ModelScene) -> ModelReport {
+        check_model(
+            scene,
+            &self.prepared,
+            &self.textures,
+            self.precision,
+            &self.frame,
+        )
+    }
+}
+
+fn render(scene: &ModelScene) -> Rendered {
     let (device, messages) = common::validated_device();
     let mut renderer =
         ModelRenderer::new(&device, scene, Target::Taps).expect("create the renderer");
     let frame = renderer.render().expect("render");
-    let prepared = renderer.prepared().clone();
+    let rendered = Rendered {
+        frame,
+        prepared: renderer.prepared().clone(),
+        textures: renderer.draw_textures(),
+        precision: renderer.precision(),
+        messages,
+    };
     drop(renderer);
     drop(device);
-    (frame, prepared, messages)
+    rendered
 }
 
 fn assert_model_matches(name: &str, scene: &ModelScene) -> ModelReport {
-    let (frame, prepared, messages) = render(scene);
-    let report = check_model(scene, &prepared, &frame);
+    let rendered = render(scene);
+    let (frame, messages) = (&rendered.frame, &rendered.messages);
+    let report = rendered.check(scene);
     let dir = common::output_dir();
     for (suffix, pixels) in [
         ("actual", &report.actual),
@@ -55,7 +77,7 @@ fn assert_model_matches(name: &str, scene: &ModelScene) -> ModelReport {
         "{name}: the GPU and the reference disagree\n{report}images: {}",
         dir.join(format!("{name}-*.png")).display()
     );
-    common::assert_validation_clean(&messages);
+    common::assert_validation_clean(messages);
     report
 }
 
@@ -165,6 +187,7 @@ fn many_lights_scene() -> ModelScene {
             object("flat sphere", 0, at(2.2, 0.0, 0.0), Shading::Flat),
         ],
         transfer: Transfer::Gamma(2.2),
+        textures: Vec::new(),
     };
     scene.objects[0].mode = Mode::Phong;
     scene.objects[1].material = Material {
@@ -173,6 +196,7 @@ fn many_lights_scene() -> ModelScene {
         specular: DVec3::splat(0.5),
         emission: DVec3::new(0.0, 0.02, 0.0),
         shininess: 32.0,
+        texture: None,
     };
     scene
 }
@@ -241,18 +265,18 @@ fn mirrored_and_scaled_models_match_and_the_modelview_would_not() {
 
     // The same frame, checked as if the shader had used the modelview for
     // normals: the reference then disagrees, and the report says how much.
-    let (frame, mut prepared, messages) = render(&scene);
-    for draw in &mut prepared.draws {
+    let mut rendered = render(&scene);
+    for draw in &mut rendered.prepared.draws {
         draw.block.normal_mat = draw.block.modelview;
         draw.block.normal_mat[12..15].fill(0.0);
     }
-    let wrong = check_model(&scene, &prepared, &frame);
+    let wrong = rendered.check(&scene);
     println!("with the plain modelview for normals: {wrong}");
     assert!(
         wrong.failures.len() > 1_000,
         "the modelview should be wrong on many pixels: {wrong}"
     );
-    common::assert_validation_clean(&messages);
+    common::assert_validation_clean(&rendered.messages);
 }
 
 #[test]
@@ -272,8 +296,9 @@ fn culling_keeps_exactly_the_front_faces_of_a_closed_mesh() {
         };
         scene.objects[0].cull_back_faces = true;
         scene.camera.eye = DVec3::new(0.0, 0.0, 5.0);
-        let (frame, prepared, messages) = render(&scene);
-        let report = check_model(&scene, &prepared, &frame);
+        let rendered = render(&scene);
+        let (frame, messages) = (&rendered.frame, &rendered.messages);
+        let report = rendered.check(&scene);
         assert!(report.passed(), "{name}: {report}");
         let phongvk::vulkan::offscreen::Pixels::Float(normals) = &frame.attachments[3] else {
             panic!("taps")
@@ -289,7 +314,7 @@ fn culling_keeps_exactly_the_front_faces_of_a_closed_mesh() {
             covered.iter().all(|&i| normals[4 * i + 3] == 1.0),
             "{name}: a back face survived culling"
         );
-        common::assert_validation_clean(&messages);
+        common::assert_validation_clean(messages);
     }
 }
 
@@ -323,13 +348,14 @@ fn two_sided_lighting_lights_the_back_of_an_open_surface() {
 #[test]
 fn the_model_check_fails_on_a_wrong_parameter() {
     let scene = many_lights_scene();
-    let (frame, mut prepared, messages) = render(&scene);
-    assert!(check_model(&scene, &prepared, &frame).passed());
-    prepared.frame.lights[5].diffuse[1] *= 1.01;
-    let report = check_model(&scene, &prepared, &frame);
+    let mut rendered = render(&scene);
+    assert!(rendered.check(&scene).passed());
+    rendered.prepared.frame.lights[5].diffuse[1] *= 1.01;
+    let report = rendered.check(&scene);
+    let messages = &rendered.messages;
     assert!(
         report.failures.len() > 100,
         "one light's green 1% off must fail: {report}"
     );
-    common::assert_validation_clean(&messages);
+    common::assert_validation_clean(messages);
 }

@@ -50,7 +50,13 @@ fn every_shipped_scene_matches_the_reference() {
         let (device, messages) = common::validated_device();
         let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps).expect("renderer");
         let frame = renderer.render().expect("render");
-        let report = check_model(&scene, renderer.prepared(), &frame);
+        let report = check_model(
+            &scene,
+            renderer.prepared(),
+            &renderer.draw_textures(),
+            renderer.precision(),
+            &frame,
+        );
         drop(renderer);
         drop(device);
         let dir = common::output_dir();

@@ -16,6 +16,7 @@
 
 pub mod fragment;
 pub mod model;
+pub mod texture;
 pub mod vertex;
 
 use glam::{DMat4, DVec3};

@@ -134,9 +134,26 @@ pub enum Flip {
     SpotEdge(usize),
 }
 
-/// `shade()`: colorLinear at `vert_pos` with unit `normal`, and how close
-/// its branches came to going the other way. `flip` takes one of them the
-/// other way.
+/// The `Lit` struct of `model_lighting.glsl`: `colorLinear = other + (k_d ×
+/// texel) × diffuse`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Lit {
+    /// Emission, ambient and specular terms.
+    pub other: DVec3,
+    /// Σ att · spot · I_d · max(N·L, 0), before k_d and the texel.
+    pub diffuse: DVec3,
+}
+
+impl Lit {
+    /// `light.other + (diffuseColor.rgb * texel) * light.diffuse`.
+    #[must_use]
+    pub fn color_linear(&self, diffuse_color: DVec3, texel: DVec3) -> DVec3 {
+        self.other + (diffuse_color * texel) * self.diffuse
+    }
+}
+
+/// `shade()`: the light at `vert_pos` with unit `normal`, and how close its
+/// branches came to going the other way. `flip` takes one of them the other way.
 #[must_use]
 pub fn shade(
     vert_pos: DVec3,
@@ -144,7 +161,7 @@ pub fn shade(
     o: &ObjectU,
     f: &FrameU,
     flip: Option<Flip>,
-) -> (DVec3, Branches) {
+) -> (Lit, Branches) {
     // An orthographic camera looks along -Z from everywhere.
     let view_dir = if f.counts[2] != 0 {
         DVec3::Z
@@ -152,7 +169,10 @@ pub fn shade(
         (-vert_pos).normalize()
     };
     let shininess = o.shininess;
-    let mut color_linear = o.emission_color;
+    let mut light_out = Lit {
+        other: o.emission_color,
+        diffuse: DVec3::ZERO,
+    };
     let mut branches = Branches {
         min_abs_light_dot_normal: f64::INFINITY,
         min_abs_spot_edge: f64::INFINITY,
@@ -206,12 +226,11 @@ pub fn shade(
                 specular = spec_angle.powf(shininess / 4.0);
             }
         }
-        color_linear += o.ambient_color * light.ambient
-            + (o.diffuse_color * lambertian * light.diffuse
-                + o.spec_color * specular * light.specular)
-                * attenuation;
+        light_out.other += o.ambient_color * light.ambient
+            + o.spec_color * specular * light.specular * attenuation;
+        light_out.diffuse += lambertian * light.diffuse * attenuation;
     }
-    (color_linear, branches)
+    (light_out, branches)
 }
 
 /// `encode()`: the output transfer of the frame.
@@ -243,10 +262,12 @@ pub struct ModelVertexOut {
     pub vert_pos: DVec3,
     /// `normalInterp`.
     pub normal_interp: DVec3,
-    /// `gouraudFront` / `flatFront` (zero for Phong shading).
-    pub front: DVec3,
-    /// `gouraudBack` / `flatBack`.
-    pub back: DVec3,
+    /// `texCoord`.
+    pub tex_coord: glam::DVec2,
+    /// The front light (`gouraudOtherFront`, `gouraudDiffuseFront`; zero for Phong shading).
+    pub front: Lit,
+    /// The back light.
+    pub back: Lit,
 }
 
 /// `void main()` of `model.vert`.
@@ -254,6 +275,7 @@ pub struct ModelVertexOut {
 pub fn model_vert(
     input_position: DVec3,
     input_normal: DVec3,
+    input_tex_coord: glam::DVec2,
     o: &ObjectU,
     f: &FrameU,
     shading: Shading,
@@ -262,7 +284,11 @@ pub fn model_vert(
     let vert_pos4 = o.modelview * input_position.extend(1.0);
     let vert_pos = vert_pos4.truncate() / vert_pos4.w;
     let normal_interp = (o.normal_mat * input_normal.extend(0.0)).truncate();
-    let (mut front, mut back) = (DVec3::ZERO, DVec3::ZERO);
+    let zero = Lit {
+        other: DVec3::ZERO,
+        diffuse: DVec3::ZERO,
+    };
+    let (mut front, mut back) = (zero, zero);
     if shading != Shading::Phong {
         let normal = normal_interp.normalize();
         front = shade(vert_pos, normal, o, f, None).0;
@@ -276,6 +302,7 @@ pub fn model_vert(
         gl_position,
         vert_pos,
         normal_interp,
+        tex_coord: input_tex_coord,
         front,
         back,
     }

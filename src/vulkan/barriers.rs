@@ -4,7 +4,7 @@
 
 use ash::vk;
 
-use super::image::subresource_range;
+use super::image::{subresource_levels, subresource_range};
 use crate::trace;
 
 /// Before rendering: a colour attachment from "whatever it held" to
@@ -100,6 +100,98 @@ pub fn transfer_write_to_host_read(buffer: vk::Buffer) -> vk::BufferMemoryBarrie
         .buffer(buffer)
         .offset(0)
         .size(vk::WHOLE_SIZE)
+}
+
+/// Texture upload: every mip level from "nothing" to TRANSFER_DST_OPTIMAL.
+///
+/// Why: the copy of the texels into level 0 and the blits into levels 1..
+/// need the transfer-destination layout. The image is new, so there is
+/// nothing to wait for and nothing to keep.
+pub fn undefined_to_transfer_dst(
+    image: vk::Image,
+    levels: u32,
+) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier_levels(
+        image,
+        (0, levels),
+        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        (
+            vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        ),
+        (
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+        ),
+    )
+}
+
+/// Mipmap generation: one level from TRANSFER_DST to TRANSFER_SRC_OPTIMAL,
+/// after it was written and before it is read.
+///
+/// Why: level `level` was just written (by the copy for level 0, by a blit
+/// for the others) and is next read by the blit that makes the level below,
+/// or by the readback copy: read-after-write, with a layout change.
+pub fn mip_written_to_transfer_src(
+    image: vk::Image,
+    level: u32,
+) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier_levels(
+        image,
+        (level, 1),
+        (
+            vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        ),
+        (
+            vk::PipelineStageFlags2::BLIT | vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_READ,
+        ),
+        (
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        ),
+    )
+}
+
+/// Texture upload done: every level from TRANSFER_SRC to SHADER_READ_ONLY_OPTIMAL.
+///
+/// Why: fragment shaders sample in the read-only layout. The last accesses
+/// were transfer reads (the blits and the readback copy), so the layout
+/// change only has to wait for them (write-after-read: an execution
+/// dependency, source access NONE); the fragment shader's reads in later
+/// submissions are after this barrier in submission order.
+pub fn transfer_src_to_shader_read(
+    image: vk::Image,
+    levels: u32,
+) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier_levels(
+        image,
+        (0, levels),
+        (
+            vk::PipelineStageFlags2::COPY | vk::PipelineStageFlags2::BLIT,
+            vk::AccessFlags2::NONE,
+        ),
+        (
+            vk::PipelineStageFlags2::FRAGMENT_SHADER,
+            vk::AccessFlags2::SHADER_SAMPLED_READ,
+        ),
+        (
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        ),
+    )
+}
+
+fn image_barrier_levels(
+    image: vk::Image,
+    (base, count): (u32, u32),
+    src: Scope,
+    dst: Scope,
+    layouts: (vk::ImageLayout, vk::ImageLayout),
+) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(image, vk::ImageAspectFlags::COLOR, src, dst, layouts)
+        .subresource_range(subresource_levels(vk::ImageAspectFlags::COLOR, base, count))
 }
 
 type Scope = (vk::PipelineStageFlags2, vk::AccessFlags2);

@@ -152,6 +152,51 @@ impl DescriptorSet {
     }
 }
 
+impl DescriptorSet {
+    /// A set whose binding 0 is one combined image sampler, in
+    /// SHADER_READ_ONLY_OPTIMAL.
+    pub fn with_texture(
+        device: &Arc<Device>,
+        layout: vk::DescriptorSetLayout,
+        view: vk::ImageView,
+        sampler: vk::Sampler,
+    ) -> Result<Self> {
+        let d = &device.device;
+        let size = vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
+            descriptor_count: 1,
+        };
+        let pool_info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(1)
+            .pool_sizes(std::slice::from_ref(&size));
+        // SAFETY: valid device and create infos.
+        let pool =
+            unsafe { d.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool")?;
+        let mut this = DescriptorSet {
+            set: vk::DescriptorSet::null(),
+            pool,
+            device: Arc::clone(device),
+        };
+        let alloc_info = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(pool)
+            .set_layouts(std::slice::from_ref(&layout));
+        this.set =
+            unsafe { d.allocate_descriptor_sets(&alloc_info) }.vk("vkAllocateDescriptorSets")?[0];
+        let image_info = vk::DescriptorImageInfo {
+            sampler,
+            image_view: view,
+            image_layout: vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        };
+        let write = vk::WriteDescriptorSet::default()
+            .dst_set(this.set)
+            .dst_binding(0)
+            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+            .image_info(std::slice::from_ref(&image_info));
+        unsafe { d.update_descriptor_sets(std::slice::from_ref(&write), &[]) };
+        Ok(this)
+    }
+}
+
 impl Drop for DescriptorSet {
     fn drop(&mut self) {
         // SAFETY: every submit that used the set was waited for; destroying

@@ -13,6 +13,8 @@ pub struct DrawCall<'a> {
     pub layout: vk::PipelineLayout,
     /// Set 0.
     pub set: vk::DescriptorSet,
+    /// Set 1 (the material's texture), for programs that have one.
+    pub texture_set: Option<vk::DescriptorSet>,
     /// Dynamic offsets, one per dynamic binding of set 0, in binding order.
     pub dynamic_offsets: &'a [u32],
     /// The mesh.
@@ -67,6 +69,16 @@ pub fn record_draws(d: &ash::Device, cmd: vk::CommandBuffer, draws: &[DrawCall<'
                 &[draw.set],
                 draw.dynamic_offsets,
             );
+            if let Some(texture_set) = draw.texture_set {
+                d.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    draw.layout,
+                    1,
+                    &[texture_set],
+                    &[],
+                );
+            }
             d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
             d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32);
             d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);

@@ -37,6 +37,19 @@ impl Image {
         aspect: vk::ImageAspectFlags,
         what: &str,
     ) -> Result<Self> {
+        Self::with_levels(device, extent, format, usage, aspect, 1, what)
+    }
+
+    /// The same with `levels` mip levels; the view covers all of them.
+    pub fn with_levels(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        levels: u32,
+        what: &str,
+    ) -> Result<Self> {
         let started = Instant::now();
         let d = &device.device;
         let info = vk::ImageCreateInfo::default()
@@ -47,7 +60,7 @@ impl Image {
                 height: extent.height,
                 depth: 1,
             })
-            .mip_levels(1)
+            .mip_levels(levels.max(1))
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
             // Optimal tiling with a copy to a buffer works for every format;
@@ -86,7 +99,7 @@ impl Image {
             .image(image)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
-            .subresource_range(subresource_range(aspect));
+            .subresource_range(subresource_levels(aspect, 0, levels.max(1)));
         this.view = unsafe { d.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
         trace::step(
             started,
@@ -102,10 +115,19 @@ impl Image {
 
 /// The whole image: mip 0, layer 0.
 pub fn subresource_range(aspect: vk::ImageAspectFlags) -> vk::ImageSubresourceRange {
+    subresource_levels(aspect, 0, 1)
+}
+
+/// Mip levels `base..base + count` of layer 0.
+pub fn subresource_levels(
+    aspect: vk::ImageAspectFlags,
+    base: u32,
+    count: u32,
+) -> vk::ImageSubresourceRange {
     vk::ImageSubresourceRange {
         aspect_mask: aspect,
-        base_mip_level: 0,
-        level_count: 1,
+        base_mip_level: base,
+        level_count: count,
         base_array_layer: 0,
         layer_count: 1,
     }

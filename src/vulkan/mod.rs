@@ -14,4 +14,5 @@ pub mod offscreen;
 pub mod physical_device;
 pub mod pipeline;
 pub mod shaders;
+pub mod texture_image;
 pub mod validation;

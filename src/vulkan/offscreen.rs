@@ -159,7 +159,8 @@ impl Offscreen {
             .enumerate()
             .map(|(location, image)| {
                 let clear = match (self.outputs, location) {
-                    (Outputs::Taps(_), 2 | 3) => [0.0; 4],
+                    // Past the float colour, the taps clear to 0: w = 0 marks "not covered".
+                    (Outputs::Taps(..), 2..) => [0.0; 4],
                     _ => [r, g, b, 1.0],
                 };
                 vk::RenderingAttachmentInfo::default()

@@ -25,14 +25,19 @@ pub const COLOR_FORMAT: vk::Format = vk::Format::R8G8B8A8_UNORM;
 /// The float attachments' format (float output and the cross-check taps).
 pub const FLOAT_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 
+/// The lecture TAPS shader's float attachments: colour, `vertPos`, `normalInterp`.
+pub const LECTURE_TAPS: usize = 3;
+/// The model TAPS shader's: linear colour, `vertPos`, `normalInterp`, `texCoord`.
+pub const MODEL_TAPS: usize = 4;
+
 /// What the fragment shader writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outputs {
     /// `fragColor` only, into one attachment of this format.
     Color(vk::Format),
-    /// The TAPS variants: `fragColor` into this format, then three float
+    /// The TAPS variants: `fragColor` into this format, then this many float
     /// attachments of the shader's inputs and unquantised colour.
-    Taps(vk::Format),
+    Taps(vk::Format, usize),
 }
 
 impl Outputs {
@@ -41,39 +46,55 @@ impl Outputs {
     pub fn formats(self) -> Vec<vk::Format> {
         match self {
             Outputs::Color(format) => vec![format],
-            Outputs::Taps(format) => vec![format, FLOAT_FORMAT, FLOAT_FORMAT, FLOAT_FORMAT],
+            Outputs::Taps(format, taps) => std::iter::once(format)
+                .chain(std::iter::repeat_n(FLOAT_FORMAT, taps))
+                .collect(),
         }
     }
 }
 
-/// The descriptor set layout (set 0) and the pipeline layout built on it,
-/// shared by every pipeline of one program.
+/// The descriptor set layouts (set 0, 1, …) and the pipeline layout built on
+/// them, shared by every pipeline of one program.
 pub struct PipelineLayout {
     /// The pipeline layout.
     pub layout: vk::PipelineLayout,
     /// Set 0.
     pub set_layout: vk::DescriptorSetLayout,
+    /// Every set's layout, set 0 first.
+    pub set_layouts: Vec<vk::DescriptorSetLayout>,
     device: Arc<Device>,
 }
 
 impl PipelineLayout {
-    /// `vkCreateDescriptorSetLayout` with `bindings`, then `vkCreatePipelineLayout`.
+    /// `vkCreateDescriptorSetLayout` for set 0 with `bindings`, then `vkCreatePipelineLayout`.
     pub fn new(
         device: &Arc<Device>,
         bindings: &[vk::DescriptorSetLayoutBinding<'_>],
     ) -> Result<Self> {
+        Self::with_sets(device, &[bindings])
+    }
+
+    /// One `vkCreateDescriptorSetLayout` per set, then `vkCreatePipelineLayout`.
+    pub fn with_sets(
+        device: &Arc<Device>,
+        sets: &[&[vk::DescriptorSetLayoutBinding<'_>]],
+    ) -> Result<Self> {
         let d = &device.device;
-        let set_layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
-        // SAFETY: valid device and create infos.
-        let set_layout = unsafe { d.create_descriptor_set_layout(&set_layout_info, None) }
-            .vk("vkCreateDescriptorSetLayout")?;
         let mut this = PipelineLayout {
             layout: vk::PipelineLayout::null(),
-            set_layout,
+            set_layout: vk::DescriptorSetLayout::null(),
+            set_layouts: Vec::with_capacity(sets.len()),
             device: Arc::clone(device),
         };
-        let layout_info =
-            vk::PipelineLayoutCreateInfo::default().set_layouts(std::slice::from_ref(&set_layout));
+        for bindings in sets {
+            let set_layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
+            // SAFETY: valid device and create infos.
+            let set_layout = unsafe { d.create_descriptor_set_layout(&set_layout_info, None) }
+                .vk("vkCreateDescriptorSetLayout")?;
+            this.set_layouts.push(set_layout);
+        }
+        this.set_layout = this.set_layouts.first().copied().unwrap_or_default();
+        let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&this.set_layouts);
         this.layout =
             unsafe { d.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout")?;
         Ok(this)
@@ -84,12 +105,11 @@ impl Drop for PipelineLayout {
     fn drop(&mut self) {
         // SAFETY: the pipelines using this layout were destroyed first.
         unsafe {
-            self.device
-                .device
-                .destroy_pipeline_layout(self.layout, None);
-            self.device
-                .device
-                .destroy_descriptor_set_layout(self.set_layout, None);
+            let d = &self.device.device;
+            d.destroy_pipeline_layout(self.layout, None);
+            for &set_layout in self.set_layouts.iter().rev() {
+                d.destroy_descriptor_set_layout(set_layout, None);
+            }
         }
     }
 }

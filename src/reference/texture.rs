@@ -1,0 +1,186 @@
+//! Twin of the sampler: GLSL `texture()` on a 2D image, as the Vulkan spec's
+//! "Texel Filtering" chapter defines it, on the mip levels the GPU built.
+//!
+//! Each function returns the value and a per-channel bound on how far a
+//! conforming implementation may be from it:
+//!
+//! - texel coordinates are only kept to `subTexelPrecisionBits` (2⁻⁸ of a
+//!   texel on lavapipe): a bilinear weight may be off by that much, which
+//!   moves the result by 2⁻⁸ × the difference between neighbouring texels;
+//!   nearest filtering may pick the neighbour within 2⁻⁸ of a texel edge;
+//! - the weight between two mip levels is only kept to `mipmapPrecisionBits`
+//!   (2⁻⁴ on lavapipe);
+//! - the weighted sums round in f32: 4u × the largest texel.
+
+use glam::DVec4;
+
+use crate::texture::{Filter, Wrap};
+
+/// One mip level: width, height, texels (row 0 at the top).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// Linear RGBA texels.
+    pub texels: Vec<[f32; 4]>,
+}
+
+/// The precision limits of the device, from `VkPhysicalDeviceLimits`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Precision {
+    /// 2^-subTexelPrecisionBits.
+    pub sub_texel: f64,
+    /// 2^-mipmapPrecisionBits.
+    pub mipmap: f64,
+}
+
+const U: f64 = 1.0 / 16_777_216.0;
+
+/// The texel index `i` wrapped into `0..n`.
+#[must_use]
+pub fn wrap_index(i: i64, n: u32, wrap: Wrap) -> u32 {
+    let n = i64::from(n.max(1));
+    let wrapped = match wrap {
+        Wrap::Repeat => i.rem_euclid(n),
+        Wrap::Clamp => i.clamp(0, n - 1),
+        Wrap::Mirror => {
+            // MIRRORED_REPEAT: mirror(i) = i ≥ 0 ? i : −(1 + i), then a period of 2n.
+            let t = i.rem_euclid(2 * n);
+            if t < n {
+                t
+            } else {
+                2 * n - 1 - t
+            }
+        }
+    };
+    wrapped as u32
+}
+
+fn texel(level: &Level, i: i64, j: i64, wrap: Wrap) -> DVec4 {
+    let (x, y) = (
+        wrap_index(i, level.width, wrap),
+        wrap_index(j, level.height, wrap),
+    );
+    let t = level.texels[(y * level.width + x) as usize];
+    DVec4::new(t[0].into(), t[1].into(), t[2].into(), t[3].into())
+}
+
+/// NEAREST on one level: the envelope (lo, hi) of the texels a conforming
+/// implementation may pick.
+#[must_use]
+pub fn nearest(level: &Level, u: f64, v: f64, wrap: Wrap, p: Precision) -> (DVec4, DVec4) {
+    let (x, y) = (u * f64::from(level.width), v * f64::from(level.height));
+    let (mut lo, mut hi) = (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
+    for dx in [-p.sub_texel, p.sub_texel] {
+        for dy in [-p.sub_texel, p.sub_texel] {
+            let t = texel(
+                level,
+                (x + dx).floor() as i64,
+                (y + dy).floor() as i64,
+                wrap,
+            );
+            lo = lo.min(t);
+            hi = hi.max(t);
+        }
+    }
+    (lo, hi)
+}
+
+/// LINEAR on one level: the bilinear value and its bound.
+#[must_use]
+pub fn bilinear(level: &Level, u: f64, v: f64, wrap: Wrap, p: Precision) -> (DVec4, DVec4) {
+    let (x, y) = (
+        u * f64::from(level.width) - 0.5,
+        v * f64::from(level.height) - 0.5,
+    );
+    let (i0, j0) = (x.floor(), y.floor());
+    let (alpha, beta) = (x - i0, y - j0);
+    let (i0, j0) = (i0 as i64, j0 as i64);
+    let t00 = texel(level, i0, j0, wrap);
+    let t10 = texel(level, i0 + 1, j0, wrap);
+    let t01 = texel(level, i0, j0 + 1, wrap);
+    let t11 = texel(level, i0 + 1, j0 + 1, wrap);
+    let value = (1.0 - alpha) * (1.0 - beta) * t00
+        + alpha * (1.0 - beta) * t10
+        + (1.0 - alpha) * beta * t01
+        + alpha * beta * t11;
+    let along_u = (t10 - t00).abs().max((t11 - t01).abs());
+    let along_v = (t01 - t00).abs().max((t11 - t10).abs());
+    let largest = t00.abs().max(t10.abs()).max(t01.abs()).max(t11.abs());
+    (value, p.sub_texel * (along_u + along_v) + 4.0 * U * largest)
+}
+
+/// `texture(sampler, uv)` with the scene's filter, at level of detail `lod`
+/// (the GPU's, tapped with `textureQueryLod`): the envelope (lo, hi) of the
+/// values a conforming implementation may return, bounds included.
+#[must_use]
+pub fn sample(
+    levels: &[Level],
+    filter: Filter,
+    wrap: Wrap,
+    u: f64,
+    v: f64,
+    lod: f64,
+    p: Precision,
+) -> (DVec4, DVec4) {
+    let Some(base) = levels.first() else {
+        return (DVec4::ZERO, DVec4::ZERO);
+    };
+    let around = |(value, bound): (DVec4, DVec4)| (value - bound, value + bound);
+    match filter {
+        Filter::Nearest => nearest(base, u, v, wrap, p),
+        Filter::Linear => around(bilinear(base, u, v, wrap, p)),
+        Filter::Trilinear => {
+            let q = (levels.len() - 1) as f64;
+            let d = lod.clamp(0.0, q);
+            let lower = d.floor();
+            let upper = (lower + 1.0).min(q);
+            let w = d - lower;
+            let (a, ab) = bilinear(&levels[lower as usize], u, v, wrap, p);
+            let (b, bb) = bilinear(&levels[upper as usize], u, v, wrap, p);
+            let value = (1.0 - w) * a + w * b;
+            let bound = ab.max(bb) + p.mipmap * (a - b).abs() + 4.0 * U * a.abs().max(b.abs());
+            (value - bound, value + bound)
+        }
+    }
+}
+
+/// The next mip level as `vkCmdBlitImage` with a linear filter makes it from
+/// an even-sized level: each texel the mean of the 2×2 block below it (the
+/// destination texel's centre falls on the corner of four source texels).
+/// Odd sides sample between texels with other weights; the cross-check reads
+/// the GPU's levels back instead of trusting this.
+#[must_use]
+pub fn box_downsample(level: &Level) -> Level {
+    let (w, h) = ((level.width / 2).max(1), (level.height / 2).max(1));
+    let at = |x: u32, y: u32| {
+        let t =
+            level.texels[(y.min(level.height - 1) * level.width + x.min(level.width - 1)) as usize];
+        DVec4::new(t[0].into(), t[1].into(), t[2].into(), t[3].into())
+    };
+    let texels = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w * 2, i / w * 2);
+            let mean = (at(x, y) + at(x + 1, y) + at(x, y + 1) + at(x + 1, y + 1)) * 0.25;
+            mean.as_vec4().to_array()
+        })
+        .collect();
+    Level {
+        width: w,
+        height: h,
+        texels,
+    }
+}
+
+/// A texture as the GPU holds it: its levels (read back) and sampler settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampledTexture {
+    /// Every mip level.
+    pub levels: Vec<Level>,
+    /// The filter.
+    pub filter: Filter,
+    /// The wrap mode.
+    pub wrap: Wrap,
+}
