@@ -215,3 +215,81 @@ fn render_writes_the_scene_png() {
         .to_rgba8();
     assert_eq!(png.dimensions(), (768, 256));
 }
+
+#[test]
+fn texture_check_fails_with_the_wrong_wrap_or_filter() {
+    // The texture verdict must notice a sampler the reference did not expect.
+    let scene =
+        scene_file::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textured.toml"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let (device, messages) = common::validated_device();
+    let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps).expect("renderer");
+    let frame = renderer.render().expect("render");
+    let honest = renderer.draw_textures();
+    let precision = renderer.precision();
+    assert!(check_model(&scene, renderer.prepared(), &honest, precision, &frame).passed());
+    for (object, change) in [
+        ("repeat quad", "wrap clamp"),
+        ("clamp quad", "wrap mirror"),
+        ("nearest sphere", "filter linear"),
+    ] {
+        let index = scene
+            .objects
+            .iter()
+            .position(|o| o.name == object)
+            .expect("object");
+        let mut wrong = honest.clone();
+        match change {
+            "wrap clamp" => wrong[index].wrap = phongvk::texture::Wrap::Clamp,
+            "wrap mirror" => wrong[index].wrap = phongvk::texture::Wrap::Mirror,
+            _ => wrong[index].filter = phongvk::texture::Filter::Linear,
+        }
+        let report = check_model(&scene, renderer.prepared(), &wrong, precision, &frame);
+        assert!(
+            report.failures.len() > 100,
+            "{object} with {change} must fail: {report}"
+        );
+    }
+    drop(renderer);
+    drop(device);
+    common::assert_validation_clean(&messages);
+}
+
+#[test]
+fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
+    use phongvk::reference::texture::{box_downsample, Level};
+    use phongvk::texture::{Filter, Texture, Wrap};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textures/test-card.png");
+    let texture = Texture::load(&path, Filter::Trilinear, Wrap::Repeat).expect("texture");
+    let (device, messages) = common::validated_device();
+    let image =
+        phongvk::vulkan::texture_image::TextureImage::new(&device, &texture).expect("upload");
+    assert_eq!(image.levels.len(), 7, "64x64 has 7 levels");
+    assert_eq!(
+        image.levels[0].texels, texture.texels,
+        "level 0 is the upload, bit for bit"
+    );
+    for pair in image.levels.windows(2) {
+        let expected: Level = box_downsample(&pair[0]);
+        assert_eq!(
+            (expected.width, expected.height),
+            (pair[1].width, pair[1].height)
+        );
+        // Each texel is the mean of four, sampled at their shared corner, where
+        // the bilinear weights are exactly 1/2: only the f32 sums round (3u of
+        // the largest texel).
+        for (got, want) in pair[1].texels.iter().zip(&expected.texels) {
+            for k in 0..4 {
+                let bound = 3.0 * f32::EPSILON * want[k].abs().max(1e-30);
+                assert!(
+                    (got[k] - want[k]).abs() <= bound,
+                    "level {}: {got:?} vs {want:?}",
+                    pair[1].width
+                );
+            }
+        }
+    }
+    drop(image);
+    drop(device);
+    common::assert_validation_clean(&messages);
+}
