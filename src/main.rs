@@ -398,6 +398,7 @@ fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
         }],
         transfer: Transfer::Gamma(l.screen_gamma),
         textures: Vec::new(),
+        msaa: 1,
     }
 }
 

@@ -80,7 +80,21 @@ impl ModelRenderer {
                 device.physical.name
             )));
         }
-        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs)?;
+        let samples = match scene.msaa {
+            1 => vk::SampleCountFlags::TYPE_1,
+            4 => vk::SampleCountFlags::TYPE_4,
+            n => {
+                return Err(Error::InvalidParameter(format!(
+                    "msaa = {n}: only 1 and 4 are supported"
+                )))
+            }
+        };
+        if target == Target::Taps && scene.msaa != 1 {
+            return Err(Error::InvalidParameter(
+                "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
+            ));
+        }
+        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs, samples)?;
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let bindings = [
             vk::DescriptorSetLayoutBinding::default()
@@ -119,6 +133,7 @@ impl ModelRenderer {
                 color_formats: &formats,
                 specialization: &[shading.constant()],
                 dynamic_culling: true,
+                samples,
             };
             pipelines.push((shading, Pipeline::new(device, &layout, &desc)?));
         }

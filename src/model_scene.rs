@@ -55,6 +55,8 @@ pub struct ModelScene {
     pub transfer: Transfer,
     /// The diffuse textures materials refer to.
     pub textures: Vec<Texture>,
+    /// Samples per pixel: 1, or 4 (multisampling resolved on the GPU).
+    pub msaa: u32,
 }
 
 /// One draw as the GPU records it.
@@ -102,6 +104,12 @@ impl ModelScene {
             )));
         }
         self.camera.validate()?;
+        if self.msaa != 1 && self.msaa != 4 {
+            return Err(Error::InvalidParameter(format!(
+                "msaa = {}: lavapipe offers 1 and 4 samples, and phongvk supports those",
+                self.msaa
+            )));
+        }
         if let Transfer::Gamma(g) = self.transfer {
             if !(g.is_finite() && g > 0.0) {
                 return Err(Error::InvalidParameter(format!(
@@ -252,5 +260,6 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
         }],
         transfer: Transfer::Gamma(2.2),
         textures: Vec::new(),
+        msaa: 1,
     })
 }

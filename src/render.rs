@@ -39,7 +39,13 @@ impl Renderer {
     pub fn new(device: &Arc<Device>, scene: &Scene, outputs: Outputs) -> Result<Self> {
         scene.validate()?;
         let draws = scene.panels.iter().map(|p| p.objects.len()).sum::<usize>();
-        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs)?;
+        let offscreen = Offscreen::new(
+            device,
+            scene.width,
+            scene.height,
+            outputs,
+            vk::SampleCountFlags::TYPE_1,
+        )?;
         // Set 0, binding 0: the `Lecture` block, one slot per draw.
         let binding = vk::DescriptorSetLayoutBinding::default()
             .binding(0)
@@ -61,6 +67,7 @@ impl Renderer {
                 color_formats: &outputs.formats(),
                 specialization: &[],
                 dynamic_culling: false,
+                samples: vk::SampleCountFlags::TYPE_1,
             },
         )?;
         let block_size = std::mem::size_of::<LectureBlock>() as u64;

@@ -14,6 +14,7 @@
 //! transfer = "gamma"           # "gamma" (the lecture's pow(c, 1/gamma)), "srgb" (exact curve),
 //!                              # "srgb-target" (an _SRGB image encodes), "linear"
 //! gamma = 2.2
+//! msaa = 1                     # 1, or 4: multisampled, resolved (averaged) on the GPU
 //!
 //! [camera]
 //! eye = [0, 0, 3]              # right-handed; looks from eye to target
@@ -99,6 +100,7 @@ struct OutputDesc {
     background: Option<[f64; 3]>,
     transfer: Option<TransferDesc>,
     gamma: Option<f64>,
+    msaa: Option<u32>,
 }
 
 #[derive(Deserialize, Clone, Copy, PartialEq)]
@@ -247,6 +249,18 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
     let at = |span: std::ops::Range<usize>| Some(line_of(text, span.start));
     let wrap = |line: Option<usize>| move |e: Error| error(line, e.to_string());
 
+    let msaa = desc
+        .output
+        .as_ref()
+        .and_then(|o| o.get_ref().msaa)
+        .unwrap_or(1);
+    if msaa != 1 && msaa != 4 {
+        let line = desc.output.as_ref().map(|o| line_of(text, o.span().start));
+        return Err(error(
+            line,
+            format!("msaa = {msaa}: only 1 and 4 are supported (lavapipe offers those)"),
+        ));
+    }
     let (width, height, background, transfer) = match &desc.output {
         None => (1024, 1024, DVec3::ZERO, Transfer::Gamma(2.2)),
         Some(o) => {
@@ -486,6 +500,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
         objects,
         transfer,
         textures,
+        msaa,
     };
     scene
         .validate()

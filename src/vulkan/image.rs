@@ -50,6 +50,40 @@ impl Image {
         levels: u32,
         what: &str,
     ) -> Result<Self> {
+        Self::build(
+            device,
+            extent,
+            format,
+            usage,
+            aspect,
+            (levels, vk::SampleCountFlags::TYPE_1),
+            what,
+        )
+    }
+
+    /// A multisampled attachment (one level): rendering writes its samples,
+    /// and a resolve averages them into a single-sample image.
+    pub fn multisampled(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        samples: vk::SampleCountFlags,
+        what: &str,
+    ) -> Result<Self> {
+        Self::build(device, extent, format, usage, aspect, (1, samples), what)
+    }
+
+    fn build(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+        aspect: vk::ImageAspectFlags,
+        (levels, samples): (u32, vk::SampleCountFlags),
+        what: &str,
+    ) -> Result<Self> {
         let started = Instant::now();
         let d = &device.device;
         let info = vk::ImageCreateInfo::default()
@@ -62,7 +96,7 @@ impl Image {
             })
             .mip_levels(levels.max(1))
             .array_layers(1)
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(samples)
             // Optimal tiling with a copy to a buffer works for every format;
             // linear tiling is optional for many.
             .tiling(vk::ImageTiling::OPTIMAL)
@@ -105,7 +139,7 @@ impl Image {
             started,
             "vkCreateImage + view",
             format_args!(
-                "{what}: {}x{} {format:?}, {usage:?}, memory type {index} {flags:?}",
+                "{what}: {}x{} {format:?}, {samples:?} sample(s), {usage:?}, memory type {index} {flags:?}",
                 extent.width, extent.height
             ),
         );

@@ -56,6 +56,9 @@ pub struct Offscreen {
     readbacks: Vec<Buffer>,
     commands: Commands,
     depth: Image,
+    /// With MSAA, the multisampled colour attachments rendering writes; the
+    /// single-sample `colors` then receive their resolve.
+    multisampled: Vec<Image>,
     colors: Vec<Image>,
     outputs: Outputs,
     extent: vk::Extent2D,
@@ -65,10 +68,30 @@ pub struct Offscreen {
 impl Offscreen {
     /// Creates the attachments (checked against the device limits before
     /// anything is allocated), the command buffer and one readback buffer per
-    /// colour attachment.
-    pub fn new(device: &Arc<Device>, width: u32, height: u32, outputs: Outputs) -> Result<Self> {
+    /// colour attachment. With `samples` = 4, the colour and depth
+    /// attachments are multisampled and each colour one is resolved (averaged)
+    /// on the GPU into a single-sample image at the end of rendering.
+    pub fn new(
+        device: &Arc<Device>,
+        width: u32,
+        height: u32,
+        outputs: Outputs,
+        samples: vk::SampleCountFlags,
+    ) -> Result<Self> {
         let formats = outputs.formats();
         check_size(device, width, height, &formats)?;
+        let limits = &device.physical.limits;
+        if !(limits.framebuffer_color_sample_counts.contains(samples)
+            && limits.framebuffer_depth_sample_counts.contains(samples))
+        {
+            return Err(Error::Unsupported(format!(
+                "{}: {samples:?} samples are not supported (colour {:?}, depth {:?})",
+                device.physical.name,
+                limits.framebuffer_color_sample_counts,
+                limits.framebuffer_depth_sample_counts
+            )));
+        }
+        let msaa = samples != vk::SampleCountFlags::TYPE_1;
         let extent = vk::Extent2D { width, height };
         let mut colors = Vec::with_capacity(formats.len());
         for (location, &format) in formats.iter().enumerate() {
@@ -81,12 +104,27 @@ impl Offscreen {
                 &format!("colour attachment {location}"),
             )?);
         }
-        let depth = Image::new(
+        let mut multisampled = Vec::new();
+        if msaa {
+            for (location, &format) in formats.iter().enumerate() {
+                multisampled.push(Image::multisampled(
+                    device,
+                    extent,
+                    format,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT,
+                    vk::ImageAspectFlags::COLOR,
+                    samples,
+                    &format!("multisampled colour attachment {location}"),
+                )?);
+            }
+        }
+        let depth = Image::multisampled(
             device,
             extent,
             DEPTH_FORMAT,
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
             vk::ImageAspectFlags::DEPTH,
+            samples,
             "depth attachment",
         )?;
         let commands = Commands::new(device)?;
@@ -105,6 +143,7 @@ impl Offscreen {
             readbacks,
             commands,
             depth,
+            multisampled,
             colors,
             outputs,
             extent,
@@ -144,9 +183,11 @@ impl Offscreen {
         let d = &self.device.device;
         let cmd = self.commands.begin()?;
 
+        // With MSAA the resolve images are written in the attachment stage too.
         let mut to_attachment: Vec<_> = self
             .colors
             .iter()
+            .chain(&self.multisampled)
             .map(|c| barriers::undefined_to_color_attachment(c.image))
             .collect();
         to_attachment.push(barriers::undefined_to_depth_attachment(self.depth.image));
@@ -163,14 +204,25 @@ impl Offscreen {
                     (Outputs::Taps(..), 2..) => [0.0; 4],
                     _ => [r, g, b, 1.0],
                 };
-                vk::RenderingAttachmentInfo::default()
-                    .image_view(image.view)
+                let info = vk::RenderingAttachmentInfo::default()
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
                     .load_op(vk::AttachmentLoadOp::CLEAR)
-                    .store_op(vk::AttachmentStoreOp::STORE)
                     .clear_value(vk::ClearValue {
                         color: vk::ClearColorValue { float32: clear },
-                    })
+                    });
+                match self.multisampled.get(location) {
+                    // Render into the samples, average them into `image` at
+                    // the end; the samples themselves are not kept.
+                    Some(samples) => info
+                        .image_view(samples.view)
+                        .store_op(vk::AttachmentStoreOp::DONT_CARE)
+                        .resolve_mode(vk::ResolveModeFlags::AVERAGE)
+                        .resolve_image_view(image.view)
+                        .resolve_image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL),
+                    None => info
+                        .image_view(image.view)
+                        .store_op(vk::AttachmentStoreOp::STORE),
+                }
             })
             .collect();
         let depth_attachment = vk::RenderingAttachmentInfo::default()

@@ -129,6 +129,8 @@ pub struct PipelineDesc<'a> {
     /// Whether cull mode and front face are set per draw (dynamic state,
     /// core in Vulkan 1.3) instead of fixed to "no culling".
     pub dynamic_culling: bool,
+    /// Rasterization samples (1, or 4 for MSAA); must match the attachments.
+    pub samples: vk::SampleCountFlags,
 }
 
 /// A graphics pipeline for dynamic rendering.
@@ -232,7 +234,9 @@ impl Pipeline {
             .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
             .line_width(1.0);
         let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+            // Without sample shading the fragment shader still runs once per
+            // pixel; only coverage and depth are per sample.
+            .rasterization_samples(desc.samples);
         let depth_stencil = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(true)
             .depth_write_enable(true)
