@@ -489,6 +489,130 @@ impl Mesh {
     }
 }
 
+/// A material from an OBJ's MTL file (`Ka`, `Kd`, `Ks`, `Ke`, `Ns`, `map_Kd`);
+/// what the file leaves out is `None`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MtlMaterial {
+    /// `newmtl` name.
+    pub name: String,
+    /// The MTL file it came from.
+    pub file: PathBuf,
+    /// `Ka`.
+    pub ambient: Option<[f32; 3]>,
+    /// `Kd`.
+    pub diffuse: Option<[f32; 3]>,
+    /// `Ks`.
+    pub specular: Option<[f32; 3]>,
+    /// `Ke`.
+    pub emission: Option<[f32; 3]>,
+    /// `Ns`.
+    pub shininess: Option<f32>,
+    /// `map_Kd`, resolved against the MTL file's folder.
+    pub diffuse_texture: Option<PathBuf>,
+}
+
+/// One part of an OBJ: the faces that use one material (or none).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjPart {
+    /// The faces, with normals computed as [`Mesh::load_obj`] does.
+    pub mesh: Mesh,
+    /// Their `usemtl` material, if the OBJ names one its MTL files define.
+    pub material: Option<MtlMaterial>,
+}
+
+/// Loads an OBJ and the MTL files it names (`mtllib`, relative to the OBJ),
+/// split into one [`ObjPart`] per material. A `mtllib` that cannot be read
+/// or parsed is an error naming that file.
+pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let folder = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    let failure: std::cell::RefCell<Option<MeshError>> = std::cell::RefCell::new(None);
+    let loaded_from: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
+    let loader = |name: &Path| {
+        let file = folder.join(name);
+        let result = match std::fs::read(&file) {
+            Err(source) => Err((
+                format!("cannot read the MTL file: {source}"),
+                tobj::LoadError::OpenFileFailed,
+            )),
+            Ok(text) => {
+                tobj::load_mtl_buf(&mut &text[..]).map_err(|e| (tobj_reason(e).to_owned(), e))
+            }
+        };
+        match result {
+            Ok(materials) => {
+                loaded_from
+                    .borrow_mut()
+                    .extend(std::iter::repeat_n(file, materials.0.len()));
+                Ok(materials)
+            }
+            Err((reason, error)) => {
+                failure
+                    .borrow_mut()
+                    .get_or_insert(obj_error(&file, None, reason));
+                Err(error)
+            }
+        }
+    };
+    let (models, materials) = match run_tobj_with(&bytes, &loader) {
+        Ok(Ok(loaded)) => loaded,
+        Ok(Err(error)) => {
+            return Err(obj_error(
+                path,
+                locate_tobj_error(&bytes, error),
+                tobj_reason(error).to_owned(),
+            ))
+        }
+        Err(message) => {
+            return Err(obj_error(
+                path,
+                None,
+                format!("the OBJ parser (tobj) panicked on this file ({message})"),
+            ))
+        }
+    };
+    if let Some(error) = failure.into_inner() {
+        return Err(error);
+    }
+    let sources = loaded_from.into_inner();
+    let mut ids: Vec<Option<usize>> = models.iter().map(|m| m.mesh.material_id).collect();
+    ids.sort();
+    ids.dedup();
+    let mut parts = Vec::with_capacity(ids.len());
+    for id in ids {
+        let group: Vec<tobj::Model> = models
+            .iter()
+            .filter(|m| m.mesh.material_id == id)
+            .cloned()
+            .collect();
+        let mesh = merge_models(path, &bytes, &group)?;
+        let material = id
+            .and_then(|i| materials.get(i).map(|m| (i, m)))
+            .map(|(i, m)| {
+                let file = sources.get(i).cloned().unwrap_or_default();
+                let three = |v: Option<[f32; 3]>| v.map(|c| c.map(to_f32));
+                MtlMaterial {
+                    name: m.name.clone(),
+                    diffuse_texture: m
+                        .diffuse_texture
+                        .as_ref()
+                        .map(|t| file.parent().unwrap_or(Path::new("")).join(t)),
+                    file,
+                    ambient: three(m.ambient),
+                    diffuse: three(m.diffuse),
+                    specular: three(m.specular),
+                    emission: three(m.emissive),
+                    shininess: m.shininess.map(to_f32),
+                }
+            });
+        parts.push(ObjPart { mesh, material });
+    }
+    Ok(parts)
+}
+
 /// `e1 × e2` of a triangle, un-normalised: its length is twice the area.
 fn face_cross(positions: [[f32; 3]; 3]) -> DVec3 {
     let [a, b, c] = positions.map(|p| DVec3::from(glam::Vec3::from(p)));
@@ -508,6 +632,18 @@ type TobjOutcome = Result<Result<Vec<tobj::Model>, tobj::LoadError>, String>;
 
 /// Runs tobj on the file's bytes with the options [`Mesh::load_obj`] documents.
 fn run_tobj(bytes: &[u8]) -> TobjOutcome {
+    run_tobj_with(bytes, &|_| Err(tobj::LoadError::OpenFileFailed))
+        .map(|r| r.map(|(models, _)| models))
+}
+
+/// Models and materials, or tobj's error, or a panic message.
+type TobjWithMaterials =
+    Result<Result<(Vec<tobj::Model>, Vec<tobj::Material>), tobj::LoadError>, String>;
+
+fn run_tobj_with(
+    bytes: &[u8],
+    material_loader: &dyn Fn(&Path) -> tobj::MTLLoadResult,
+) -> TobjWithMaterials {
     // With tobj's default features every field is named here; the update
     // keeps this compiling when another crate switches on one that adds
     // fields (`merging`, `reordering`).
@@ -524,12 +660,10 @@ fn run_tobj(bytes: &[u8]) -> TobjOutcome {
     // a far out-of-range negative `vt` or `vn` index overflows its index
     // arithmetic.) The default panic hook still prints the panic; replacing it
     // would change process-wide state behind the caller's back.
-    std::panic::catch_unwind(|| {
-        tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
-            Err(tobj::LoadError::OpenFileFailed)
-        })
-        .map(|(models, _materials)| models)
-    })
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        tobj::load_obj_buf(&mut &bytes[..], &options, material_loader)
+            .map(|(models, materials)| (models, materials.unwrap_or_default()))
+    }))
     .map_err(|payload| {
         payload
             .downcast_ref::<&str>()

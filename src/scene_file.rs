@@ -428,64 +428,99 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
                 "stacks and slices apply only to mesh = \"sphere\"".into(),
             ));
         }
-        let key = format!(
-            "{}|{:?}|{:?}|{:?}|{crease}",
-            d.mesh, d.stacks, d.slices, normals as u8
-        );
-        let mesh = match mesh_keys.iter().position(|k| *k == key) {
-            Some(index) => index,
-            None => {
-                let base = match d.mesh.as_str() {
-                    "sphere" => Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
-                        .map_err(|e| fail(e.to_string()))?,
-                    "cube" => Mesh::cube(),
-                    file => {
-                        let obj: PathBuf = folder.join(file);
-                        Mesh::load_obj(&obj).map_err(|e| fail(e.to_string()))?
-                    }
-                };
-                meshes.push(match normals {
-                    NormalsDesc::Mesh => base,
-                    NormalsDesc::Flat => base.with_flat_normals(),
-                    NormalsDesc::Smooth => base.with_crease_normals(180.0),
-                    NormalsDesc::Crease => base.with_crease_normals(crease),
-                });
-                mesh_keys.push(key);
-                meshes.len() - 1
-            }
+        let normals_of = |base: Mesh| match normals {
+            NormalsDesc::Mesh => base,
+            NormalsDesc::Flat => base.with_flat_normals(),
+            NormalsDesc::Smooth => base.with_crease_normals(180.0),
+            NormalsDesc::Crease => base.with_crease_normals(crease),
         };
-        let material = match &d.material {
-            None => Material::lecture(),
-            Some(m) => *materials.get(m).ok_or_else(|| {
+        let named = match &d.material {
+            None => None,
+            Some(m) => Some(*materials.get(m).ok_or_else(|| {
                 let known: Vec<&str> = materials.keys().map(String::as_str).collect();
                 fail(format!(
                     "material {m:?} is not defined (defined: {known:?})"
                 ))
-            })?,
+            })?),
         };
+        // (mesh index, material, name) of each part the object is drawn as.
+        let mut parts: Vec<(usize, Material, String)> = Vec::new();
+        let is_obj = d.mesh != "sphere" && d.mesh != "cube";
+        if is_obj && named.is_none() {
+            // An OBJ without a named material is drawn with its MTL
+            // materials, one part per material.
+            let obj: PathBuf = folder.join(&d.mesh);
+            let obj_parts = crate::mesh::load_obj_parts(&obj).map_err(|e| fail(e.to_string()))?;
+            for (k, part) in obj_parts.into_iter().enumerate() {
+                let material = match &part.material {
+                    None => Material::lecture(),
+                    Some(mtl) => mtl_material(mtl, &mut textures).map_err(&fail)?,
+                };
+                let label = part
+                    .material
+                    .as_ref()
+                    .map_or(format!("{name} part {k}"), |m| format!("{name}/{}", m.name));
+                meshes.push(normals_of(part.mesh));
+                mesh_keys.push(format!(
+                    "{}|part {k}|{:?}|{crease}|{}",
+                    d.mesh,
+                    normals as u8,
+                    meshes.len()
+                ));
+                parts.push((meshes.len() - 1, material, label));
+            }
+        } else {
+            let key = format!(
+                "{}|{:?}|{:?}|{:?}|{crease}",
+                d.mesh, d.stacks, d.slices, normals as u8
+            );
+            let mesh = match mesh_keys.iter().position(|k| *k == key) {
+                Some(index) => index,
+                None => {
+                    let base = match d.mesh.as_str() {
+                        "sphere" => {
+                            Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
+                                .map_err(|e| fail(e.to_string()))?
+                        }
+                        "cube" => Mesh::cube(),
+                        file => {
+                            Mesh::load_obj(&folder.join(file)).map_err(|e| fail(e.to_string()))?
+                        }
+                    };
+                    meshes.push(normals_of(base));
+                    mesh_keys.push(key);
+                    meshes.len() - 1
+                }
+            };
+            parts.push((mesh, named.unwrap_or_else(Material::lecture), name.clone()));
+        }
         let transform = ModelTransform {
             scale: d.scale.map_or(DVec3::ONE, DVec3::from),
             rotate_degrees: d.rotate.map_or(DVec3::ZERO, DVec3::from),
             translate: d.translate.map_or(DVec3::ZERO, DVec3::from),
         };
         transform.validate().map_err(wrap(line))?;
-        objects.push(ModelObject {
-            name,
-            mesh,
-            transform,
-            material,
-            shading: match d.shading.unwrap_or(ShadingDesc::Phong) {
-                ShadingDesc::Flat => Shading::Flat,
-                ShadingDesc::Gouraud => Shading::Gouraud,
-                ShadingDesc::Phong => Shading::Phong,
-            },
-            mode: match d.mode.unwrap_or(ModeDesc::BlinnPhong) {
-                ModeDesc::BlinnPhong => Mode::BlinnPhong,
-                ModeDesc::Phong => Mode::Phong,
-            },
-            two_sided: d.two_sided.unwrap_or(false),
-            cull_back_faces: d.cull == Some(CullDesc::Back),
-        });
+        let shading = match d.shading.unwrap_or(ShadingDesc::Phong) {
+            ShadingDesc::Flat => Shading::Flat,
+            ShadingDesc::Gouraud => Shading::Gouraud,
+            ShadingDesc::Phong => Shading::Phong,
+        };
+        let mode = match d.mode.unwrap_or(ModeDesc::BlinnPhong) {
+            ModeDesc::BlinnPhong => Mode::BlinnPhong,
+            ModeDesc::Phong => Mode::Phong,
+        };
+        for (mesh, material, name) in parts {
+            objects.push(ModelObject {
+                name,
+                mesh,
+                transform,
+                material,
+                shading,
+                mode,
+                two_sided: d.two_sided.unwrap_or(false),
+                cull_back_faces: d.cull == Some(CullDesc::Back),
+            });
+        }
     }
     if objects.is_empty() {
         return Err(error(None, "the scene has no [[object]]".into()));
@@ -506,6 +541,43 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
         .validate()
         .map_err(wrap(desc.output.as_ref().and_then(|o| at(o.span()))))?;
     Ok(scene)
+}
+
+/// A material from an MTL file; what the file leaves out is the lecture's.
+/// `map_Kd` is loaded as a linear-filtered, repeating texture.
+fn mtl_material(
+    mtl: &crate::mesh::MtlMaterial,
+    textures: &mut Vec<Texture>,
+) -> std::result::Result<Material, String> {
+    let lecture = Material::lecture();
+    let color =
+        |c: Option<[f32; 3]>, default: DVec3| c.map_or(default, |c| DVec3::from(c.map(f64::from)));
+    let shininess = mtl.shininess.map_or(lecture.shininess, f64::from);
+    let where_ = format!("{} (material {:?})", mtl.file.display(), mtl.name);
+    if !(shininess.is_finite() && shininess > 0.0) {
+        return Err(format!(
+            "{where_}: Ns {shininess} must be > 0 (pow(0, 0) is undefined)"
+        ));
+    }
+    let texture = match &mtl.diffuse_texture {
+        None => None,
+        Some(file) => {
+            let texture = Texture::load(file, Filter::Linear, Wrap::Repeat)
+                .map_err(|e| format!("{where_}: map_Kd: {e}"))?;
+            textures.push(texture);
+            Some(textures.len() - 1)
+        }
+    };
+    let material = Material {
+        ambient: color(mtl.ambient, lecture.ambient),
+        diffuse: color(mtl.diffuse, lecture.diffuse),
+        specular: color(mtl.specular, lecture.specular),
+        emission: color(mtl.emission, lecture.emission),
+        shininess,
+        texture,
+    };
+    material.validate(&where_).map_err(|e| e.to_string())?;
+    Ok(material)
 }
 
 fn light(d: &LightDesc) -> std::result::Result<Light, String> {

@@ -293,3 +293,38 @@ fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
     drop(device);
     common::assert_validation_clean(&messages);
 }
+
+#[test]
+fn bad_mtl_files_name_the_mtl_file() {
+    let dir = common::output_dir().join(format!("bad-mtl-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
+    std::fs::write(dir.join("t.obj"), obj).expect("write");
+    let scene = "[[object]]\nmesh = \"t.obj\"\n";
+    // No m.mtl at all.
+    let e = scene_file::parse(scene, &dir.join("s.toml"))
+        .expect_err("a missing MTL must fail")
+        .to_string();
+    assert!(e.contains("m.mtl") && e.contains("cannot read"), "{e}");
+    // Ns 0: pow(0, 0) is undefined.
+    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 1 0 0\nNs 0\n").expect("write");
+    let e = scene_file::parse(scene, &dir.join("s.toml"))
+        .expect_err("Ns 0 must fail")
+        .to_string();
+    assert!(e.contains("m.mtl") && e.contains("Ns 0"), "{e}");
+    // A texture that is not there.
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl a\nKd 1 0 0\nNs 8\nmap_Kd nothing.png\n",
+    )
+    .expect("write");
+    let e = scene_file::parse(scene, &dir.join("s.toml"))
+        .expect_err("a missing map_Kd must fail")
+        .to_string();
+    assert!(e.contains("nothing.png"), "{e}");
+    // A good one: the material's Kd arrives.
+    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 0.25 0.5 0.75\nNs 8\n").expect("write");
+    let ok = scene_file::parse(scene, &dir.join("s.toml")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ok.objects[0].material.diffuse.to_array(), [0.25, 0.5, 0.75]);
+}
