@@ -158,3 +158,77 @@ impl Texture {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::ImageEncoder;
+
+    fn temp(name: &str) -> std::path::PathBuf {
+        std::env::temp_dir().join(format!("phongvk-texture-{}-{name}", std::process::id()))
+    }
+
+    #[test]
+    fn png_and_jpeg_load_and_decode_srgb() {
+        let mut rgb = image::RgbImage::new(8, 4);
+        for (x, y, p) in rgb.enumerate_pixels_mut() {
+            *p = image::Rgb([(x * 30) as u8, (y * 60) as u8, 128]);
+        }
+        let png = temp("t.png");
+        let jpeg = temp("t.jpg");
+        rgb.save(&png).expect("png");
+        rgb.save(&jpeg).expect("jpeg");
+        let a = Texture::load(&png, Filter::Linear, Wrap::Repeat).expect("load png");
+        assert_eq!((a.width, a.height), (8, 4));
+        // Code 128 decodes to the exact sRGB value 0.2158605, not 128/255.
+        assert!(
+            (a.texels[0][2] - 0.215_860_5).abs() < 1e-6,
+            "{}",
+            a.texels[0][2]
+        );
+        assert_eq!(a.texels[0][3], 1.0);
+        let b = Texture::load(&jpeg, Filter::Linear, Wrap::Repeat).expect("load jpeg");
+        assert_eq!((b.width, b.height), (8, 4));
+        // JPEG is lossy: the same picture within a few codes.
+        assert!((b.texels[0][2] - a.texels[0][2]).abs() < 0.05);
+    }
+
+    #[test]
+    fn broken_and_oversized_images_are_refused_with_the_file() {
+        let garbage = temp("garbage.png");
+        std::fs::write(&garbage, [0x89, b'P', b'N', b'G', 0, 1, 2, 3]).expect("write");
+        let e = Texture::load(&garbage, Filter::Linear, Wrap::Repeat).expect_err("garbage");
+        assert!(e.to_string().contains("garbage.png"), "{e}");
+        // A valid header claiming 100000 x 100000 pixels: refused before decoding.
+        let mut big = Vec::new();
+        image::codecs::png::PngEncoder::new(&mut big)
+            .write_image(&[0u8; 3], 1, 1, image::ExtendedColorType::Rgb8)
+            .expect("encode");
+        big[16..20].copy_from_slice(&100_000u32.to_be_bytes());
+        big[20..24].copy_from_slice(&100_000u32.to_be_bytes());
+        // Re-seal the IHDR chunk (type + data, bytes 12..29) with its CRC-32,
+        // so the decoder reads the claimed size and the limit must refuse it.
+        let crc = big[12..29].iter().fold(!0u32, |mut c, &b| {
+            c ^= u32::from(b);
+            for _ in 0..8 {
+                c = if c & 1 != 0 {
+                    (c >> 1) ^ 0xEDB8_8320
+                } else {
+                    c >> 1
+                };
+            }
+            c
+        });
+        big[29..33].copy_from_slice(&(!crc).to_be_bytes());
+        let huge = temp("huge.png");
+        std::fs::write(&huge, &big).expect("write");
+        let e = Texture::load(&huge, Filter::Linear, Wrap::Repeat).expect_err("huge");
+        assert!(
+            e.to_string().contains("huge.png") && e.to_string().to_lowercase().contains("limit"),
+            "{e}"
+        );
+        let missing = temp("missing.png");
+        let e = Texture::load(&missing, Filter::Linear, Wrap::Repeat).expect_err("missing");
+        assert!(e.to_string().contains("missing.png"), "{e}");
+    }
+}
