@@ -77,7 +77,11 @@
 //! - [`model_scene`]: lights, materials and objects; [`scene_file`] reads
 //!   them from TOML; [`model_render`] builds one pipeline per shading used
 //!   (a specialization constant) and draws with per-draw culling state.
-//! - [`reference::model`] is its twin and [`model_check`] the cross-check.
+//! - [`texture`] loads and decodes diffuse textures; [`vulkan::texture_image`]
+//!   uploads them through a staging buffer and builds their mipmaps with
+//!   `vkCmdBlitImage` (every barrier of the upload is in [`vulkan::barriers`]).
+//! - [`reference::model`] and [`reference::texture`] are the twins of the
+//!   shaders and the sampler; [`model_check`] is the cross-check.
 //!
 //! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
 //! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
