@@ -88,6 +88,7 @@
 //! [`vulkan::draw`]; [`render`] is the lecture program.
 //! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
 
+pub mod conformance;
 pub mod cross_check;
 pub mod error;
 pub mod lighting;

@@ -61,6 +61,8 @@ enum Command {
     Devices,
     /// Steady per-frame render + readback time (median of several frames).
     Bench(BenchArgs),
+    /// Run the conformance suite: every case of the catalog against the Rust reference.
+    Conformance(ConformanceArgs),
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -158,6 +160,25 @@ struct RenderArgs {
 }
 
 #[derive(Args)]
+struct ConformanceArgs {
+    /// The folder of cases.
+    #[arg(long, default_value = "tests/conformance")]
+    catalog: PathBuf,
+    /// Only cases whose name contains this.
+    #[arg(long)]
+    filter: Option<String>,
+    /// Where the reports (summary.txt, report.json, junit.xml, cases/) go.
+    #[arg(long, default_value = "conformance-report")]
+    out: PathBuf,
+    /// Cases run in parallel.
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Run without the validation layer (by default any validation message fails a case).
+    #[arg(long)]
+    no_validation: bool,
+}
+
+#[derive(Args)]
 struct BenchArgs {
     /// Sphere tessellation.
     #[arg(long, value_name = "STACKS,SLICES", default_value = "256,128", value_parser = parse_pair)]
@@ -205,6 +226,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(args)) => render(&args, &choice, validate)?,
         Some(Command::Devices) => return devices(),
         Some(Command::Bench(args)) => bench(&args, &choice, validate)?,
+        Some(Command::Conformance(args)) => return conformance(&args, choice),
     };
     let messages = messages.all();
     if !messages.is_empty() {
@@ -442,6 +464,41 @@ fn write(frame: &Frame, path: &Path) -> Result<()> {
     }
     trace::step(started, "encode + write", path.display());
     Ok(())
+}
+
+fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
+    let started = Instant::now();
+    let options = phongvk::conformance::Options {
+        catalog: args.catalog.clone(),
+        filter: args.filter.clone(),
+        out: args.out.clone(),
+        jobs: args.jobs,
+        device,
+        validate: !args.no_validation,
+    };
+    let progress = |done: usize, total: usize, o: &phongvk::conformance::CaseOutcome| {
+        let verdict = if o.passed { "pass" } else { "FAIL" };
+        eprintln!(
+            "[{done:>3}/{total}] {verdict} {:<28} {:>7} px  {:.2} s",
+            o.name, o.pixels, o.seconds
+        );
+    };
+    let outcomes = phongvk::conformance::run(&options, &progress)?;
+    print!("{}", phongvk::conformance::summary(&outcomes));
+    println!(
+        "reports in {} (summary.txt, report.json, junit.xml); {:.1} s",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    if outcomes.iter().all(|o| o.passed) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "{} of {} conformance cases failed",
+            outcomes.iter().filter(|o| !o.passed).count(),
+            outcomes.len()
+        )))
+    }
 }
 
 fn devices() -> Result<()> {

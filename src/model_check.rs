@@ -66,6 +66,8 @@ pub struct ModelReport {
     pub expected: Vec<u8>,
     /// |actual − expected| × 32.
     pub difference: Vec<u8>,
+    /// Per pixel, how much of its allowance it used (> 1 fails), for heat maps.
+    pub margins: Vec<f32>,
 }
 
 impl ModelReport {
@@ -121,7 +123,7 @@ pub fn linear_tolerance(reference: f64, n: f64) -> f64 {
 /// Reference colour candidates at a point: the primary, plus each ambiguous
 /// branch taken the other way. Returns (candidates, exponent n for the bound).
 fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<Lit>, f64, bool) {
-    let (primary, _) = shade(vert_pos, normal, o, f, None);
+    let (primary, branches) = shade(vert_pos, normal, o, f, None);
     let mut out = vec![primary];
     let mut ambiguous = false;
     let mut spot_sensitivity: f64 = 0.0;
@@ -150,7 +152,11 @@ fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<L
             }
         }
     }
-    (out, o.blinn_exponent() + spot_sensitivity, ambiguous)
+    // The tolerance's exponent: the shininess (the single-light derivation),
+    // or the specular pow's own sensitivity where that is larger (exponents
+    // below 1 and small pow bases), plus the spot pow's.
+    let exponent = o.blinn_exponent().max(branches.pow_sensitivity) + spot_sensitivity;
+    (out, exponent, ambiguous)
 }
 
 /// A per-channel interval the value must lie in, widened by `slack`.
@@ -263,6 +269,7 @@ pub fn check_model(
     report.actual = codes.clone();
     report.expected = vec![0; codes.len()];
     report.difference = vec![0; codes.len()];
+    report.margins = vec![0.0; codes.len() / 4];
 
     for y in 0..frame.height {
         for x in 0..frame.width {
@@ -300,8 +307,18 @@ pub fn check_model(
                 expected = background_codes;
             } else {
                 let gpu = tap_color.truncate();
-                match check_covered(prepared, &objects, &f, textures, precision, frame, taps) {
+                match check_covered(
+                    prepared,
+                    &objects,
+                    &f,
+                    textures,
+                    precision,
+                    frame,
+                    (x, y),
+                    taps,
+                ) {
                     Ok(v) => {
+                        report.margins[i] = v.margin.max(v.input_margin) as f32;
                         report.covered[v.shading.constant() as usize] += 1;
                         report.ambiguous += usize::from(v.ambiguous);
                         report.worst_normal_margin = report.worst_normal_margin.max(v.input_margin);
@@ -348,8 +365,12 @@ pub fn check_model(
                     ));
                 }
             }
+            let failed = !reasons.is_empty();
             for reason in reasons {
                 report.failures.push(PixelFailure { x, y, reason });
+            }
+            if failed {
+                report.margins[i] = report.margins[i].max(1.5);
             }
             for k in 0..3 {
                 report.expected[4 * i + k] = expected[k];
@@ -374,6 +395,7 @@ struct Verdict {
     inputs: String,
 }
 
+#[allow(clippy::too_many_arguments)]
 fn check_covered(
     prepared: &Prepared,
     objects: &[ObjectU],
@@ -381,6 +403,7 @@ fn check_covered(
     textures: &[SampledTexture],
     precision: Precision,
     frame: &Frame,
+    pixel: (u32, u32),
     (tap_color, tap_pos, tap_normal, tap_tex): (DVec4, DVec4, DVec4, DVec4),
 ) -> Result<Verdict, String> {
     let draw = tap_color.w as usize;
@@ -400,7 +423,13 @@ fn check_covered(
         .ok_or_else(|| format!("primitive {primitive} is not a triangle of its mesh"))?;
     let outs = corners.map(|(p, n, uv)| model_vert(p, n, uv, o, f, shading));
     let vert_pos = tap_pos.truncate();
-    let kappa = screen_conditioning(&outs.map(|v| v.gl_position), frame.width, frame.height);
+    let raster = Raster::new(
+        &outs.map(|v| v.gl_position),
+        frame.width,
+        frame.height,
+        pixel.0,
+        pixel.1,
+    );
     let positions = outs.map(|v| v.vert_pos);
     // The inputs themselves, against the reference vertex shader interpolated
     // with the barycentrics of the tapped vertPos.
@@ -410,7 +439,7 @@ fn check_covered(
         vert_pos,
         &positions,
         &outs.map(|v| v.tex_coord.extend(0.0)),
-        kappa,
+        &raster,
     )?;
     let (normal_margin, normal_expected) = if shading == Shading::Phong {
         normal_interpolation_margin(
@@ -420,7 +449,7 @@ fn check_covered(
             &outs.map(|v| v.normal_interp),
             o.normal_mat,
             &corners.map(|(_, n, _)| n),
-            kappa,
+            &raster,
         )?
     } else {
         (0.0, DVec3::ZERO)
@@ -472,7 +501,7 @@ fn check_covered(
                     &per_vertex,
                     o.diffuse_color,
                     texel,
-                    kappa,
+                    &raster,
                 )?
             }
         }
@@ -513,59 +542,115 @@ fn triangle(mesh: &crate::mesh::Mesh, primitive: usize) -> Option<[(DVec3, DVec3
 
 /// An interpolated vertex attribute (here `texCoord`, as a vec3 with z = 0)
 /// against the reference vertex values interpolated with the barycentrics
-/// of the tapped `vertPos`. Bound per component: (|δλ| + 4u·κ)·Σ|aᵢ| (see
-/// [`barycentrics`] and [`screen_conditioning`]).
+/// of the tapped `vertPos`, within [`attribute_bound`] per component.
 fn interpolation_margin(
     gpu: DVec3,
     vert_pos: DVec3,
     corners: &[DVec3; 3],
     values: &[DVec3; 3],
-    kappa: f64,
+    raster: &Raster,
 ) -> Result<(f64, DVec3), String> {
-    let (lambda, dlambda) = barycentrics(vert_pos, corners, kappa)?;
+    let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let expected: DVec3 = (0..3).map(|i| lambda[i] * values[i]).sum();
-    let sum_abs: DVec3 = values.iter().map(|v| v.abs()).sum();
-    let bound = (dlambda + 4.0 * U * kappa) * sum_abs + DVec3::splat(1e-30);
+    let bound = DVec3::from_array(std::array::from_fn(|k| {
+        attribute_bound([values[0][k], values[1][k], values[2][k]], dlambda, raster) + 1e-30
+    }));
     Ok((((gpu - expected).abs() / bound).max_element(), expected))
 }
 
-/// How ill-conditioned a triangle is on screen: its longest edge over its
-/// smallest altitude, in pixels (at least 1), from the clip-space corners.
+/// The f32 arithmetic of perspective-correct interpolation at one pixel of
+/// one triangle, for bounding how far an interpolated value may be from the
+/// exact Σλᵢaᵢ. Vulkan states no bound on interpolation precision, so this
+/// is the bound of the arithmetic a plane-equation rasterizer does, step by
+/// step as llvmpipe does it (`lp_state_setup.c`, whose own comment warns that
+/// interpolating "wrt fb origin (0/0)" loses accuracy far from the origin):
 ///
-/// A plane-equation rasterizer interpolates a(x, y) = a₀ + ∂a/∂x·(x − x₀) +
-/// ∂a/∂y·(y − y₀), with gradients made of vertex differences divided by the
-/// screen area. Their f32 rounding is relative to |∂a/∂x|·|x − x₀|, which is
-/// up to Σ|aᵢ|·L/h: a triangle seen edge-on (near a silhouette) interpolates
-/// less precisely than one seen face-on. Vulkan states no bound on
-/// interpolation precision; this is the bound of that arithmetic.
-fn screen_conditioning(clip: &[DVec4; 3], width: u32, height: u32) -> f64 {
-    let px = |c: DVec4| {
-        glam::DVec2::new(
-            (c.x / c.w * 0.5 + 0.5) * f64::from(width),
-            (c.y / c.w * 0.5 + 0.5) * f64::from(height),
-        )
-    };
-    let [a, b, c] = clip.map(px);
-    let area2 = (b - a).perp_dot(c - a).abs();
-    let longest = [(b - a).length(), (c - a).length(), (c - b).length()]
-        .into_iter()
-        .fold(0.0, f64::max);
-    if area2 <= 0.0 || !area2.is_finite() {
-        return f64::INFINITY;
+/// - each vertex value is premultiplied by 1/w (2u);
+/// - the gradients are vertex differences times the screen-space edges over
+///   twice the area: the differences round (u each), the area itself rounds
+///   relative to |Δx₀₁Δy₂₀| + |Δx₂₀Δy₀₁| (which is large for a triangle seen
+///   edge-on), and so do the products and the sum;
+/// - the value at the framebuffer origin F₀ = f₀ − fₓx₀ − f_yy₀ and its
+///   evaluation F₀ + fₓx + f_yy at the pixel centre round relative to the
+///   magnitudes of their terms, which grow with the distance from the origin;
+/// - the interpolated a/w is divided by the interpolated 1/w (2u).
+struct Raster {
+    screen: [glam::DVec2; 3],
+    inverse_w: [f64; 3],
+    pixel: glam::DVec2,
+}
+
+impl Raster {
+    fn new(clip: &[DVec4; 3], width: u32, height: u32, x: u32, y: u32) -> Self {
+        let px = |c: DVec4| {
+            glam::DVec2::new(
+                (c.x / c.w * 0.5 + 0.5) * f64::from(width),
+                (c.y / c.w * 0.5 + 0.5) * f64::from(height),
+            )
+        };
+        Raster {
+            screen: clip.map(px),
+            inverse_w: clip.map(|c| 1.0 / c.w),
+            pixel: glam::DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5),
+        }
     }
-    (longest * longest / area2).max(1.0)
+
+    /// (value at the pixel, bound on its f32 error) of the plane through `f`.
+    fn plane(&self, f: [f64; 3]) -> (f64, f64) {
+        let [s0, s1, s2] = self.screen;
+        let (d1, d2) = (s1 - s0, s2 - s0);
+        let area2 = d1.perp_dot(d2);
+        if area2 == 0.0 || !area2.is_finite() {
+            return (f[0], f64::INFINITY);
+        }
+        let (g1, g2) = (f[1] - f[0], f[2] - f[0]);
+        let fx = (g1 * d2.y - g2 * d1.y) / area2;
+        let fy = (g2 * d1.x - g1 * d2.x) / area2;
+        // The area's own rounding scales both gradients.
+        let area_relative = 3.0 * U * ((d1.x * d2.y).abs() + (d1.y * d2.x).abs()) / area2.abs() + U;
+        let rounding = |ga: f64, fa: f64, da: f64, gb: f64, fb: f64, db: f64| {
+            (U * (fa.abs() + f[0].abs()) * da.abs()
+                + U * (fb.abs() + f[0].abs()) * db.abs()
+                + 3.0 * U * ((ga * da).abs() + (gb * db).abs()))
+                / area2.abs()
+        };
+        let dfx = rounding(g1, f[1], d2.y, g2, f[2], d1.y) + (U + area_relative) * fx.abs();
+        let dfy = rounding(g2, f[2], d1.x, g1, f[1], d2.x) + (U + area_relative) * fy.abs();
+        let origin = f[0] - fx * s0.x - fy * s0.y;
+        let d_origin = 3.0 * U * (f[0].abs() + (fx * s0.x).abs() + (fy * s0.y).abs())
+            + dfx * s0.x.abs()
+            + dfy * s0.y.abs();
+        let p = self.pixel;
+        let value = origin + fx * p.x + fy * p.y;
+        let error = 3.0 * U * (origin.abs() + (fx * p.x).abs() + (fy * p.y).abs())
+            + d_origin
+            + dfx * p.x.abs()
+            + dfy * p.y.abs()
+            // The premultiplied vertex values carry 2u each.
+            + 2.0 * U * (f[0].abs() + f[1].abs() + f[2].abs());
+        (value, error)
+    }
+
+    /// Bound on the f32 error of the perspective-interpolated `a` at the pixel.
+    fn error(&self, a: [f64; 3]) -> f64 {
+        let q = self.inverse_w;
+        let (n, dn) = self.plane([a[0] * q[0], a[1] * q[1], a[2] * q[2]]);
+        let (d, dd) = self.plane(q);
+        let value = n / d;
+        (dn + value.abs() * dd) / d.abs() + 2.0 * U * value.abs()
+    }
 }
 
 /// The barycentrics λ of `vert_pos` in the triangle `corners` (least
-/// squares in its plane), and the bound |δλ| ≤ 16u·κ·R/h on how far the f32
-/// rounding of the interpolated and transformed positions can move them (R
-/// the largest |pᵢ|, h the triangle's smallest altitude in view space: a
-/// position error ε moves λ by ε/h; κ the [`screen_conditioning`] that
-/// scales the interpolation's rounding).
+/// squares in its plane), and the bound |δλ| on how far the f32 rounding can
+/// have moved them: the tapped `vertPos` is itself interpolated
+/// ([`Raster::error`] per component) from f32 vertex-shader outputs (3u·R
+/// each, R the largest |pᵢ|), and a position error ε moves λ by ε/h, h the
+/// triangle's smallest altitude in view space.
 fn barycentrics(
     vert_pos: DVec3,
     corners: &[DVec3; 3],
-    kappa: f64,
+    raster: &Raster,
 ) -> Result<([f64; 3], f64), String> {
     let [p0, p1, p2] = *corners;
     let (e1, e2, w) = (p1 - p0, p2 - p0, vert_pos - p0);
@@ -583,18 +668,22 @@ fn barycentrics(
     let radius = [p0.length(), p1.length(), p2.length()]
         .into_iter()
         .fold(0.0, f64::max);
-    Ok((
-        [1.0 - l1 - l2, l1, l2],
-        16.0 * U * kappa * radius / (area2 / longest),
-    ))
+    let interpolation: f64 = (0..3).map(|k| raster.error([p0[k], p1[k], p2[k]])).sum();
+    let epsilon = interpolation + 6.0 * U * radius;
+    Ok(([1.0 - l1 - l2, l1, l2], epsilon / (area2 / longest)))
+}
+
+/// The bound on one interpolated attribute component, `values` at the three
+/// corners: the barycentric error moves it by |δλ|·Σ|aᵢ|, and its own
+/// interpolation rounds by [`Raster::error`].
+fn attribute_bound(values: [f64; 3], dlambda: f64, raster: &Raster) -> f64 {
+    dlambda * values.iter().map(|v| v.abs()).sum::<f64>() + raster.error(values)
 }
 
 /// Phong's inputs: the tapped `normalInterp` must be the reference vertex
 /// normals (`normalMat · inputNormal`) interpolated with the barycentrics of
-/// the tapped `vertPos`. Bound per component: the barycentric error
-/// (|δλ|·Σ|nᵢ|, see [`barycentrics`]), the f32 product with the normal
-/// matrix (3u·Σⱼ|Mₖⱼ nⱼ| per vertex) and the interpolation's own rounding
-/// (4u·κ·Σ|nᵢ|, κ the [`screen_conditioning`]).
+/// the tapped `vertPos`: within [`attribute_bound`] per component, plus the
+/// f32 product with the normal matrix (3u·Σⱼ|Mₖⱼ nⱼ| per vertex).
 fn normal_interpolation_margin(
     gpu_normal: DVec3,
     vert_pos: DVec3,
@@ -602,15 +691,21 @@ fn normal_interpolation_margin(
     normals: &[DVec3; 3],
     normal_mat: glam::DMat4,
     object_normals: &[DVec3; 3],
-    kappa: f64,
+    raster: &Raster,
 ) -> Result<(f64, DVec3), String> {
-    let (lambda, dlambda) = barycentrics(vert_pos, corners, kappa)?;
+    let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let m = glam::DMat3::from_mat4(normal_mat);
     let m_abs = glam::DMat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
     let expected: DVec3 = (0..3).map(|i| lambda[i] * normals[i]).sum();
-    let sum_abs: DVec3 = normals.iter().map(|n| n.abs()).sum();
     let product: DVec3 = object_normals.iter().map(|n| m_abs * n.abs()).sum();
-    let bound = (dlambda + 4.0 * U * kappa) * sum_abs + 3.0 * U * product + DVec3::splat(1e-30);
+    let bound = DVec3::from_array(std::array::from_fn(|k| {
+        attribute_bound(
+            [normals[0][k], normals[1][k], normals[2][k]],
+            dlambda,
+            raster,
+        ) + 3.0 * U * product[k]
+            + 1e-30
+    }));
     let margin = ((gpu_normal - expected).abs() / bound).max_element();
     Ok((margin, expected))
 }
@@ -621,24 +716,24 @@ fn normal_interpolation_margin(
 /// triangle give the expected Σ λᵢ·lightᵢ, then `other + k_d·texel·diffuse`.
 ///
 /// Bound, per channel: each vertex light carries the shading bound
-/// (`linear_tolerance` at that vertex); λ is off by |δλ| ([`barycentrics`]),
-/// which moves the value by |δλ|·Σ|cᵢ|; and the f32 interpolation itself
-/// rounds, 4u·κ·Σ|cᵢ| ([`screen_conditioning`]).
+/// (`linear_tolerance` at that vertex), plus [`attribute_bound`] for the
+/// interpolation.
 fn gouraud_expect(
     vert_pos: DVec3,
     corners: &[DVec3; 3],
     per_vertex: &[(Vec<Lit>, f64)],
     kd: DVec3,
     texel: (DVec3, DVec3),
-    kappa: f64,
+    raster: &Raster,
 ) -> Result<Expect, String> {
-    let (lambda, dlambda) = barycentrics(vert_pos, corners, kappa)?;
+    let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let (mut lo, mut hi, mut slack) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
     for k in 0..3 {
         // The interval of an interpolated part over every vertex's candidates.
         let part = |pick: fn(&Lit) -> DVec3| {
-            let (mut plo, mut phi, mut bound, mut sum_abs) = (0.0, 0.0, 0.0, 0.0);
-            for (l, (lits, e)) in lambda.iter().zip(per_vertex) {
+            let (mut plo, mut phi, mut bound) = (0.0, 0.0, 0.0);
+            let mut tops = [0.0; 3];
+            for (vertex, (l, (lits, e))) in lambda.iter().zip(per_vertex).enumerate() {
                 let (vmin, vmax) = lits
                     .iter()
                     .map(|lit| pick(lit)[k])
@@ -653,9 +748,9 @@ fn gouraud_expect(
                 plo += a;
                 phi += b;
                 bound += l.abs() * linear_tolerance(vmax, *e);
-                sum_abs += vmax.abs();
+                tops[vertex] = vmax;
             }
-            (plo, phi, bound + (dlambda + 4.0 * U * kappa) * sum_abs)
+            (plo, phi, bound + attribute_bound(tops, dlambda, raster))
         };
         let (olo, ohi, ob) = part(|l| l.other);
         let (dlo, dhi, db) = part(|l| l.diffuse);

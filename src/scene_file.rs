@@ -82,6 +82,8 @@ const MAX_SIDE: u32 = 65_536;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SceneDesc {
+    /// Present in conformance cases: what the case is about (see [`crate::conformance`]).
+    case: Option<CaseDesc>,
     output: Option<Spanned<OutputDesc>>,
     camera: Option<Spanned<CameraDesc>>,
     #[serde(default)]
@@ -90,6 +92,19 @@ struct SceneDesc {
     material: BTreeMap<String, Spanned<MaterialDesc>>,
     #[serde(default)]
     object: Vec<Spanned<ObjectDesc>>,
+}
+
+/// The `[case]` table of a conformance case file.
+#[derive(Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CaseDesc {
+    /// The lecture topic it covers, e.g. "exponent".
+    pub topic: String,
+    /// One line saying what it renders.
+    pub description: String,
+    /// "shading" (the default: every pixel against the reference) or "msaa"
+    /// (interior pixels of the 4× resolve equal the 1× render).
+    pub expect: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -224,6 +239,26 @@ enum NormalsDesc {
 enum CullDesc {
     None,
     Back,
+}
+
+/// Reads a conformance case: its `[case]` table and its scene.
+pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let scene = parse(&text, path)?;
+    let desc: SceneDesc = toml::from_str(&text).map_err(|e| Error::SceneFile {
+        path: path.to_path_buf(),
+        line: e.span().map(|s| line_of(&text, s.start)),
+        reason: e.message().to_string(),
+    })?;
+    let case = desc.case.ok_or_else(|| Error::SceneFile {
+        path: path.to_path_buf(),
+        line: None,
+        reason: "a conformance case needs a [case] table (topic, description)".into(),
+    })?;
+    Ok((case, scene))
 }
 
 /// Reads and checks a scene file; OBJ paths are relative to its folder.

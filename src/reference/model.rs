@@ -122,6 +122,12 @@ pub struct Branches {
     /// The smallest |spotCos − cos(cutoff)| over spot lights: where it is
     /// tiny, f32 may fall on the other side of the cone's edge.
     pub min_abs_spot_edge: f64,
+    /// The largest e·(0.66 + 0.4/x) over the specular `pow(x, e)` evaluated
+    /// with x > 0: the exponent the cross-check's tolerance must allow for.
+    /// pow is exp2(e·log2 x): log2's 2⁻²¹ absolute error is a relative error
+    /// ln2·e·2⁻²¹ ≈ 0.66·e·5e-7 of the result, and an error δ ≈ 2e-7 in x
+    /// (a dot of unit vectors) is e·δ/x ≈ 0.4·(e/x)·5e-7.
+    pub pow_sensitivity: f64,
 }
 
 /// A decision `shade` can be asked to take the other way, where f32 and f64
@@ -176,6 +182,7 @@ pub fn shade(
     let mut branches = Branches {
         min_abs_light_dot_normal: f64::INFINITY,
         min_abs_spot_edge: f64::INFINITY,
+        pow_sensitivity: 0.0,
     };
     for (j, light) in f.lights.iter().enumerate() {
         let mut light_dir;
@@ -224,6 +231,16 @@ pub fn shade(
                 spec_angle = reflect_dir.dot(view_dir).max(0.0);
                 // note that the exponent is different here
                 specular = spec_angle.powf(shininess / 4.0);
+            }
+            let exponent = if o.flags[0] == 2 {
+                shininess / 4.0
+            } else {
+                shininess
+            };
+            if spec_angle > 0.0 {
+                branches.pow_sensitivity = branches
+                    .pow_sensitivity
+                    .max(exponent * (0.66 + 0.4 / spec_angle));
             }
         }
         light_out.other += o.ambient_color * light.ambient

@@ -1,0 +1,443 @@
+//! `phongvk conformance`: the cross-checks as a product. A catalog of cases
+//! (`tests/conformance/*.toml`: a scene plus a `[case]` table) is rendered,
+//! each case twice, and every pixel is held to the verdict of
+//! [`crate::model_check`]; the outcome is a text summary, a JSON report, a
+//! JUnit XML file and, for each failing case, its images and a repro.
+//!
+//! Expectation kinds (`[case] expect`):
+//! - `"shading"` (default): every pixel against the reference, under
+//!   validation, and the two renders bit-identical.
+//! - `"msaa"`: the 1× render passes as above, and every interior pixel of the
+//!   4× resolve (its 3×3 neighbourhood one triangle in the 1× taps, so its
+//!   four samples lie inside that triangle) equals the 1× pixel bit for bit.
+//!
+//! The shading verdict is today's per-operation relative bound; the interval
+//! verdict derived op by op from the SPIR-V decorations is the next step
+//! (issue 4).
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::model_check::{check_model, ModelReport};
+use crate::model_render::{ModelRenderer, Target};
+use crate::model_scene::ModelScene;
+use crate::output;
+use crate::scene_file::{self, CaseDesc};
+use crate::vulkan::device::Device;
+use crate::vulkan::offscreen::{Frame, Pixels};
+use crate::vulkan::physical_device::DeviceChoice;
+
+/// How to run the suite.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// The folder of `*.toml` cases.
+    pub catalog: PathBuf,
+    /// Only cases whose name contains this.
+    pub filter: Option<String>,
+    /// Where the reports go.
+    pub out: PathBuf,
+    /// Cases run in parallel.
+    pub jobs: usize,
+    /// The device.
+    pub device: DeviceChoice,
+    /// Run with the validation layer (any message fails the case).
+    pub validate: bool,
+}
+
+/// The outcome of one case.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseOutcome {
+    /// File stem.
+    pub name: String,
+    /// `[case] topic`.
+    pub topic: String,
+    /// `[case] description`.
+    pub description: String,
+    /// Whether it passed.
+    pub passed: bool,
+    /// Pixels checked against the reference.
+    pub pixels: usize,
+    /// Failing pixels.
+    pub failures: usize,
+    /// The largest fraction of its allowance a pixel used.
+    pub worst_margin: f64,
+    /// Where that was.
+    pub worst: String,
+    /// The largest fraction of their interpolation bound the tapped inputs
+    /// (normalInterp, texCoord) used.
+    pub worst_input_margin: f64,
+    /// Whether the two renders were bit-identical.
+    pub deterministic: bool,
+    /// Validation messages.
+    pub validation: Vec<String>,
+    /// The first failures, or the error that stopped the case.
+    pub details: Vec<String>,
+    /// Wall time of the case.
+    pub seconds: f64,
+}
+
+/// Every case file of the catalog, sorted, filtered.
+pub fn catalog(options: &Options) -> Result<Vec<PathBuf>> {
+    let entries = std::fs::read_dir(&options.catalog).map_err(|source| Error::Io {
+        path: options.catalog.clone(),
+        source,
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .filter(|p| {
+            options.filter.as_ref().is_none_or(|f| {
+                p.file_stem()
+                    .is_some_and(|s| s.to_string_lossy().contains(f.as_str()))
+            })
+        })
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Error::InvalidParameter(format!(
+            "{}: no conformance case (*.toml){}",
+            options.catalog.display(),
+            options
+                .filter
+                .as_ref()
+                .map(|f| format!(" matches {f:?}"))
+                .unwrap_or_default()
+        )));
+    }
+    Ok(files)
+}
+
+/// Runs the catalog and writes the reports; `progress` is called after each case.
+pub fn run(
+    options: &Options,
+    progress: &(dyn Fn(usize, usize, &CaseOutcome) + Sync),
+) -> Result<Vec<CaseOutcome>> {
+    let files = catalog(options)?;
+    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
+        path: options.out.clone(),
+        source,
+    })?;
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let results: Mutex<Vec<(usize, CaseOutcome)>> = Mutex::new(Vec::with_capacity(files.len()));
+    std::thread::scope(|scope| {
+        for _ in 0..options.jobs.clamp(1, files.len()) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(path) = files.get(i) else { break };
+                let outcome = run_case(path, options);
+                let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+                progress(finished, files.len(), &outcome);
+                if let Ok(mut r) = results.lock() {
+                    r.push((i, outcome));
+                }
+            });
+        }
+    });
+    let mut results = results.into_inner().unwrap_or_default();
+    results.sort_by_key(|(i, _)| *i);
+    let outcomes: Vec<CaseOutcome> = results.into_iter().map(|(_, o)| o).collect();
+    write_reports(&options.out, &outcomes)?;
+    Ok(outcomes)
+}
+
+fn run_case(path: &Path, options: &Options) -> CaseOutcome {
+    let started = Instant::now();
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut outcome = CaseOutcome {
+        name: name.clone(),
+        topic: String::new(),
+        description: String::new(),
+        passed: false,
+        pixels: 0,
+        failures: 0,
+        worst_margin: 0.0,
+        worst: String::new(),
+        worst_input_margin: 0.0,
+        deterministic: false,
+        validation: Vec::new(),
+        details: Vec::new(),
+        seconds: 0.0,
+    };
+    match render_and_check(path, options, &mut outcome) {
+        Ok(()) => {}
+        Err(e) => outcome.details.push(e.to_string()),
+    }
+    outcome.passed = outcome.details.is_empty()
+        && outcome.failures == 0
+        && outcome.deterministic
+        && outcome.validation.is_empty()
+        && outcome.pixels > 0;
+    outcome.seconds = started.elapsed().as_secs_f64();
+    outcome
+}
+
+fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -> Result<()> {
+    let (case, mut scene): (CaseDesc, ModelScene) = scene_file::load_case(path)?;
+    outcome.topic = case.topic.clone();
+    outcome.description = case.description.clone();
+    let msaa = scene.msaa;
+    scene.msaa = 1;
+    let device = Device::new(&options.device, options.validate)?;
+    let messages = device.instance.messages();
+    let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps)?;
+    let first = renderer.render()?;
+    let second = renderer.render()?;
+    outcome.deterministic = first == second;
+    if !outcome.deterministic {
+        outcome
+            .details
+            .push("the two renders of the case differ".into());
+    }
+    let report = check_model(
+        &scene,
+        renderer.prepared(),
+        &renderer.draw_textures(),
+        renderer.precision(),
+        &first,
+    );
+    drop(renderer);
+    outcome.pixels = report.covered.iter().sum::<usize>() + report.background;
+    outcome.failures = report.failures.len();
+    outcome.worst_margin = report.worst_margin;
+    outcome.worst = report.worst.clone();
+    outcome.worst_input_margin = report.worst_normal_margin;
+    outcome.details.extend(
+        report
+            .failures
+            .iter()
+            .take(20)
+            .map(|f| format!("({}, {}): {}", f.x, f.y, f.reason)),
+    );
+    match case.expect.as_deref().unwrap_or("shading") {
+        "shading" => {}
+        "msaa" => {
+            scene.msaa = msaa;
+            let mut resolved_renderer = ModelRenderer::new(&device, &scene, Target::Codes)?;
+            let resolved = resolved_renderer.render()?;
+            drop(resolved_renderer);
+            let (interior, mismatches) = msaa_interior(&first, &resolved);
+            if interior == 0 {
+                outcome
+                    .details
+                    .push("msaa: no interior pixel to compare".into());
+            }
+            outcome.details.extend(mismatches.iter().take(20).map(|(x, y)| {
+                format!("({x}, {y}): an interior pixel of the {msaa}x resolve differs from the 1x render")
+            }));
+            outcome.failures += mismatches.len();
+        }
+        other => outcome.details.push(format!(
+            "unknown expect = {other:?} (\"shading\" or \"msaa\")"
+        )),
+    }
+    drop(device);
+    outcome.validation = messages.all();
+    if !outcome.passed_so_far() {
+        write_failure_artifacts(&options.out, path, outcome, &report, &first)?;
+    }
+    Ok(())
+}
+
+impl CaseOutcome {
+    fn passed_so_far(&self) -> bool {
+        self.details.is_empty()
+            && self.failures == 0
+            && self.deterministic
+            && self.validation.is_empty()
+    }
+}
+
+/// Interior pixels of a 1× taps frame (3×3 neighbourhood one draw and one
+/// triangle, or all background) and those whose resolved codes differ.
+#[must_use]
+pub fn msaa_interior(taps: &Frame, resolved: &Frame) -> (usize, Vec<(u32, u32)>) {
+    let (
+        Some(Pixels::Unorm8(one)),
+        Some(Pixels::Float(color)),
+        Some(Pixels::Float(pos)),
+        Some(Pixels::Unorm8(four)),
+    ) = (
+        taps.attachments.first(),
+        taps.attachments.get(1),
+        taps.attachments.get(2),
+        resolved.attachments.first(),
+    )
+    else {
+        return (0, Vec::new());
+    };
+    let (w, h) = (i64::from(taps.width), i64::from(taps.height));
+    let id = |x: i64, y: i64| {
+        let i = 4 * (y * w + x) as usize;
+        if pos[i + 3] == 0.0 {
+            (-1.0, -1.0)
+        } else {
+            (color[i + 3], pos[i + 3])
+        }
+    };
+    let (mut interior, mut mismatches) = (0, Vec::new());
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let centre = id(x, y);
+            if (-1..=1).all(|dy| (-1..=1).all(|dx| id(x + dx, y + dy) == centre)) {
+                interior += 1;
+                let i = 4 * (y * w + x) as usize;
+                if one[i..i + 4] != four[i..i + 4] {
+                    mismatches.push((x as u32, y as u32));
+                }
+            }
+        }
+    }
+    (interior, mismatches)
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+fn write_failure_artifacts(
+    out: &Path,
+    case: &Path,
+    outcome: &CaseOutcome,
+    report: &ModelReport,
+    frame: &Frame,
+) -> Result<()> {
+    let dir = out.join("cases").join(&outcome.name);
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    let (w, h) = (frame.width, frame.height);
+    if report.actual.len() == (w * h * 4) as usize {
+        output::write_png(&dir.join("actual.png"), w, h, &report.actual)?;
+        output::write_png(&dir.join("expected.png"), w, h, &report.expected)?;
+        output::write_png(&dir.join("difference.png"), w, h, &report.difference)?;
+        // Heat map: black = exact, green → yellow = using the allowance, red = outside it.
+        let heat: Vec<u8> = report
+            .margins
+            .iter()
+            .flat_map(|&m| {
+                if m > 1.0 {
+                    [255, 0, 0, 255]
+                } else {
+                    let t = (m.clamp(0.0, 1.0) * 255.0) as u8;
+                    [t, if m > 0.0 { 128u8.max(t) } else { 0 }, 0, 255]
+                }
+            })
+            .collect();
+        output::write_png(&dir.join("heatmap.png"), w, h, &heat)?;
+    }
+    let mut repro = format!(
+        "# Repro for conformance case {}\n# {}\n\nphongvk render {} --validate\n\nFailing pixels (x, y): reason\n",
+        outcome.name,
+        outcome.description,
+        case.canonicalize().unwrap_or_else(|_| case.to_path_buf()).display()
+    );
+    for f in &report.failures {
+        repro.push_str(&format!("({}, {}): {}\n", f.x, f.y, f.reason));
+    }
+    for d in &outcome.details {
+        repro.push_str(&format!("{d}\n"));
+    }
+    for v in &outcome.validation {
+        repro.push_str(&format!("validation: {v}\n"));
+    }
+    std::fs::write(dir.join("repro.txt"), repro).map_err(io(&dir))?;
+    std::fs::copy(case, dir.join("case.toml")).map_err(io(case))?;
+    Ok(())
+}
+
+/// The one-paragraph summary printed at the end and written to `summary.txt`.
+#[must_use]
+pub fn summary(outcomes: &[CaseOutcome]) -> String {
+    let passed = outcomes.iter().filter(|o| o.passed).count();
+    let pixels: usize = outcomes.iter().map(|o| o.pixels).sum();
+    let worst = outcomes
+        .iter()
+        .max_by(|a, b| a.worst_margin.total_cmp(&b.worst_margin));
+    let inputs = outcomes
+        .iter()
+        .max_by(|a, b| a.worst_input_margin.total_cmp(&b.worst_input_margin));
+    let mut text = format!(
+        "{passed} passed, {} failed\n{} cases, {pixels} pixels checked; worst shading margin {:.3} of its allowance{}; \
+         worst input interpolation margin {:.3}{}\n",
+        outcomes.len() - passed,
+        outcomes.len(),
+        worst.map_or(0.0, |w| w.worst_margin),
+        worst.map(|w| format!(" in {}: {}", w.name, w.worst)).unwrap_or_default(),
+        inputs.map_or(0.0, |w| w.worst_input_margin),
+        inputs.map(|w| format!(" in {}", w.name)).unwrap_or_default()
+    );
+    for o in outcomes.iter().filter(|o| !o.passed) {
+        text.push_str(&format!(
+            "FAILED {} ({}): {} failing pixel(s)\n",
+            o.name, o.topic, o.failures
+        ));
+        for d in o.details.iter().take(5) {
+            text.push_str(&format!("  {d}\n"));
+        }
+        for v in o.validation.iter().take(5) {
+            text.push_str(&format!("  validation: {v}\n"));
+        }
+    }
+    text
+}
+
+fn write_reports(out: &Path, outcomes: &[CaseOutcome]) -> Result<()> {
+    let text = summary(outcomes);
+    std::fs::write(out.join("summary.txt"), &text).map_err(io(out))?;
+    let json = serde_json::to_string_pretty(outcomes).map_err(|e| Error::Encode {
+        path: out.join("report.json"),
+        reason: e.to_string(),
+    })?;
+    std::fs::write(out.join("report.json"), json).map_err(io(out))?;
+    std::fs::write(out.join("junit.xml"), junit(outcomes)).map_err(io(out))?;
+    Ok(())
+}
+
+/// JUnit XML, as CI systems read it: one testcase per case, classname = topic.
+#[must_use]
+pub fn junit(outcomes: &[CaseOutcome]) -> String {
+    let escape = |s: &str| {
+        s.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+            .replace('"', "&quot;")
+    };
+    let failures = outcomes.iter().filter(|o| !o.passed).count();
+    let time: f64 = outcomes.iter().map(|o| o.seconds).sum();
+    let mut xml = format!(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\" time=\"{time:.3}\">\n",
+        outcomes.len()
+    );
+    for o in outcomes {
+        xml.push_str(&format!(
+            "  <testcase classname=\"{}\" name=\"{}\" time=\"{:.3}\">",
+            escape(&o.topic),
+            escape(&o.name),
+            o.seconds
+        ));
+        if !o.passed {
+            let mut body = o.details.join("\n");
+            for v in &o.validation {
+                body.push_str(&format!("\nvalidation: {v}"));
+            }
+            xml.push_str(&format!(
+                "\n    <failure message=\"{} failing pixel(s)\">{}</failure>\n  ",
+                o.failures,
+                escape(&body)
+            ));
+        }
+        xml.push_str("</testcase>\n");
+    }
+    xml.push_str("</testsuite>\n");
+    xml
+}
