@@ -2,8 +2,8 @@
 //! shaderc (built from source, so the glslang version, and with it the SPIR-V,
 //! is pinned by Cargo.lock).
 //!
-//! `lecture.frag` becomes `lecture.frag.spv`. A line `// phongvk-variant: NAME`
-//! in a shader also compiles it with `-DNAME` to `lecture.name.frag.spv`, so a
+//! `lecture.frag` becomes `lecture.frag.spv`. A line `// phongvk-variant: A B`
+//! in a shader also compiles it with `-DA -DB` to `lecture.a-b.frag.spv`, so a
 //! test-only variant shares every other line with the shader it checks.
 //!
 //! `#include "name.glsl"` pulls in a file beside the shader; such files are
@@ -41,13 +41,18 @@ fn main() {
             &compiler,
             path,
             &source,
-            None,
+            &[],
             &out_dir.join(format!("{file_name}.spv")),
         );
         for variant in variants(&source) {
             let (stem, ext) = file_name.rsplit_once('.').unwrap_or((file_name, ""));
-            let out = out_dir.join(format!("{stem}.{}.{ext}.spv", variant.to_lowercase()));
-            compile(&compiler, path, &source, Some(&variant), &out);
+            let name = variant
+                .iter()
+                .map(|m| m.to_lowercase())
+                .collect::<Vec<_>>()
+                .join("-");
+            let out = out_dir.join(format!("{stem}.{name}.{ext}.spv"));
+            compile(&compiler, path, &source, &variant, &out);
         }
     }
 }
@@ -60,11 +65,12 @@ fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
     }
 }
 
-fn variants(source: &str) -> Vec<String> {
+/// Each `// phongvk-variant: A B` line: the macros of one variant.
+fn variants(source: &str) -> Vec<Vec<String>> {
     source
         .lines()
         .filter_map(|line| line.trim().strip_prefix("// phongvk-variant:"))
-        .map(|name| name.trim().to_string())
+        .map(|names| names.split_whitespace().map(str::to_string).collect())
         .collect()
 }
 
@@ -72,7 +78,7 @@ fn compile(
     compiler: &shaderc::Compiler,
     path: &Path,
     source: &str,
-    define: Option<&str>,
+    defines: &[String],
     out: &Path,
 ) {
     let mut options = shaderc::CompileOptions::new()
@@ -94,7 +100,7 @@ fn compile(
             })
             .map_err(|e| format!("{}: {e}", path.display()))
     });
-    if let Some(name) = define {
+    for name in defines {
         options.add_macro_definition(name, Some("1"));
     }
     let kind = stage_of(path).unwrap_or_else(|| fail(&format!("{}: not a shader", path.display())));
@@ -105,9 +111,11 @@ fn compile(
             .unwrap_or_else(|e| fail(&format!("{}: cannot write: {e}", out.display()))),
         Err(e) => fail(&format!(
             "GLSL compile error{}:\n{e}",
-            define
-                .map(|d| format!(" (variant -D{d})"))
-                .unwrap_or_default()
+            if defines.is_empty() {
+                String::new()
+            } else {
+                format!(" (variant -D{})", defines.join(" -D"))
+            }
         )),
     }
 }

@@ -1,6 +1,13 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // phongvk-variant: TAPS
+// phongvk-variant: TAPS MUTANT_EXPONENT
+// phongvk-variant: TAPS MUTANT_NO_NORMALIZE
+// phongvk-variant: TAPS MUTANT_REFLECT_SIGN
+// phongvk-variant: TAPS MUTANT_MODELVIEW_NORMALS
+// phongvk-variant: TAPS MUTANT_NO_CLAMP
+// phongvk-variant: TAPS MUTANT_GAMMA_TWICE
+// phongvk-variant: TAPS MUTANT_ATTENUATION_DISTANCE
 // The full model's fragment shader: Phong shading evaluates the model here;
 // flat and Gouraud only encode the colour the vertex shader computed.
 // Twin: src/reference/model.rs (`model_frag`).
@@ -36,7 +43,11 @@ void main() {
     bool back = flags.y != 0 && !gl_FrontFacing;
     Lit light;
     if (SHADING == 2) {
+#ifdef MUTANT_NO_NORMALIZE
+        vec3 normal = normalInterp;
+#else
         vec3 normal = normalize(normalInterp);
+#endif
         light = shade(vertPos, back ? -normal : normal);
     } else if (SHADING == 1) {
         light = back ? Lit(gouraudOtherBack, gouraudDiffuseBack) : Lit(gouraudOtherFront, gouraudDiffuseFront);

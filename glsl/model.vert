@@ -1,5 +1,12 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
+// phongvk-variant: MUTANT_EXPONENT
+// phongvk-variant: MUTANT_NO_NORMALIZE
+// phongvk-variant: MUTANT_REFLECT_SIGN
+// phongvk-variant: MUTANT_MODELVIEW_NORMALS
+// phongvk-variant: MUTANT_NO_CLAMP
+// phongvk-variant: MUTANT_GAMMA_TWICE
+// phongvk-variant: MUTANT_ATTENUATION_DISTANCE
 // The full model's vertex shader: the lecture's vertex shader, plus lighting
 // per vertex for flat and Gouraud shading (SHADING 0 and 1).
 // Twin: src/reference/model.rs (`model_vert`).
@@ -30,7 +37,11 @@ void main(){
     gl_Position = projection * modelview * vec4(inputPosition, 1.0);
     vec4 vertPos4 = modelview * vec4(inputPosition, 1.0);
     vertPos = vec3(vertPos4) / vertPos4.w;
+#ifdef MUTANT_MODELVIEW_NORMALS
+    normalInterp = vec3(modelview * vec4(inputNormal, 0.0));
+#else
     normalInterp = vec3(normalMat * vec4(inputNormal, 0.0));
+#endif
     texCoord = inputTexCoord;
     Lit front = Lit(vec3(0.0), vec3(0.0));
     Lit back = front;

@@ -3,6 +3,9 @@
 // interpolations evaluate the very same function.
 // Twin: src/reference/model.rs (`shade`, `encode`), same names, same clamps,
 // same order. The model is written out in src/model.rs.
+//
+// MUTANT_* macros are the conformance self-test's deliberately wrong
+// variants (src/conformance.rs): each breaks one line the way a port could.
 
 const int MAX_LIGHTS = 32;
 
@@ -63,7 +66,11 @@ Lit shade(vec3 vertPos, vec3 normal) {
             float distance = length(lightDir);
             lightDir = normalize(lightDir);
             vec4 k = lights[j].attenuation;
+#ifdef MUTANT_ATTENUATION_DISTANCE
+            attenuation = k.w / (k.x + k.y * distance + k.z * distance);
+#else
             attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
+#endif
         }
         if (lights[j].spotParams.y != 0.0) {
             float spotCos = dot(-lightDir, lights[j].spotDirection.xyz);
@@ -73,7 +80,11 @@ Lit shade(vec3 vertPos, vec3 normal) {
             attenuation *= spotCos >= lights[j].spotDirection.w ? spot : 0.0;
         }
 
+#ifdef MUTANT_NO_CLAMP
+        float lambertian = dot(lightDir, normal);
+#else
         float lambertian = max(dot(lightDir, normal), 0.0);
+#endif
         float specular = 0.0;
 
         if (lambertian > 0.0) {
@@ -84,10 +95,18 @@ Lit shade(vec3 vertPos, vec3 normal) {
 
             // this is phong (for comparison)
             if (flags.x == 2) {
+#ifdef MUTANT_REFLECT_SIGN
+                vec3 reflectDir = reflect(lightDir, normal);
+#else
                 vec3 reflectDir = reflect(-lightDir, normal);
+#endif
                 specAngle = max(dot(reflectDir, viewDir), 0.0);
                 // note that the exponent is different here
+#ifdef MUTANT_EXPONENT
+                specular = pow(specAngle, shininess);
+#else
                 specular = pow(specAngle, shininess/4.0);
+#endif
             }
         }
         light.other += ambientColor.rgb * lights[j].ambient.rgb +
@@ -101,7 +120,11 @@ Lit shade(vec3 vertPos, vec3 normal) {
 // (float output, or an _SRGB target that encodes on store).
 vec3 encode(vec3 colorLinear) {
     if (counts.y == 1) {
+#ifdef MUTANT_GAMMA_TWICE
+        return pow(pow(colorLinear, vec3(1.0/screen.x)), vec3(1.0/screen.x));
+#else
         return pow(colorLinear, vec3(1.0/screen.x));
+#endif
     }
     if (counts.y == 2) {
         vec3 low = 12.92 * colorLinear;

@@ -441,3 +441,123 @@ pub fn junit(outcomes: &[CaseOutcome]) -> String {
     xml.push_str("</testsuite>\n");
     xml
 }
+
+/// What the self-test found for one deliberately wrong shader variant.
+#[derive(Clone, Debug, Serialize)]
+pub struct MutantOutcome {
+    /// The macro, e.g. `MUTANT_EXPONENT`.
+    pub name: String,
+    /// The bug it plants.
+    pub bug: String,
+    /// The cases that failed on it.
+    pub caught_by: Vec<String>,
+    /// The first failing pixel's reason, from the first case that caught it.
+    pub first_failure: String,
+}
+
+/// The suite's self-test: runs the catalog (shading cases) against every
+/// mutant of [`crate::vulkan::shaders::MUTANTS`] and reports which cases
+/// catch each. A suite that lets one through has no teeth for that bug.
+pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
+    use crate::vulkan::shaders::MUTANTS;
+    let files = catalog(options)?;
+    let next = AtomicUsize::new(0);
+    // Per case: for each mutant, the first failure if the case caught it.
+    let found: Mutex<Vec<(usize, Vec<Option<String>>)>> = Mutex::new(Vec::new());
+    let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..options.jobs.clamp(1, files.len()) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(path) = files.get(i) else { break };
+                match catches(path, options) {
+                    Ok(per_mutant) => {
+                        if let Ok(mut f) = found.lock() {
+                            f.push((i, per_mutant));
+                        }
+                    }
+                    Err(e) => {
+                        if let Ok(mut errs) = errors.lock() {
+                            errs.push(format!("{}: {e}", path.display()));
+                        }
+                    }
+                }
+            });
+        }
+    });
+    let errors = errors.into_inner().unwrap_or_default();
+    if !errors.is_empty() {
+        return Err(Error::InvalidParameter(format!(
+            "the self-test could not run: {}",
+            errors.join("; ")
+        )));
+    }
+    let mut found = found.into_inner().unwrap_or_default();
+    found.sort_by_key(|(i, _)| *i);
+    let name_of = |i: usize| {
+        files[i]
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    Ok(MUTANTS
+        .iter()
+        .enumerate()
+        .map(|(m, mutant)| {
+            let caught: Vec<(String, String)> = found
+                .iter()
+                .filter_map(|(i, per)| per[m].as_ref().map(|why| (name_of(*i), why.clone())))
+                .collect();
+            MutantOutcome {
+                name: mutant.name.into(),
+                bug: mutant.bug.into(),
+                first_failure: caught
+                    .first()
+                    .map(|(case, why)| format!("{case}: {why}"))
+                    .unwrap_or_default(),
+                caught_by: caught.into_iter().map(|(case, _)| case).collect(),
+            }
+        })
+        .collect())
+}
+
+/// Renders one case with every mutant; Some(first failure) where it caught one.
+fn catches(path: &Path, options: &Options) -> Result<Vec<Option<String>>> {
+    use crate::vulkan::shaders::MUTANTS;
+    let (_, mut scene) = scene_file::load_case(path)?;
+    scene.msaa = 1;
+    let device = Device::new(&options.device, options.validate)?;
+    let messages = device.instance.messages();
+    let mut out = Vec::with_capacity(MUTANTS.len());
+    for mutant in MUTANTS {
+        let mut renderer = ModelRenderer::with_shaders(
+            &device,
+            &scene,
+            Target::Taps,
+            Some((mutant.vertex, mutant.fragment_taps)),
+        )?;
+        let frame = renderer.render()?;
+        let report = check_model(
+            &scene,
+            renderer.prepared(),
+            &renderer.draw_textures(),
+            renderer.precision(),
+            &frame,
+        );
+        out.push(
+            report
+                .failures
+                .first()
+                .map(|f| format!("({}, {}): {}", f.x, f.y, f.reason)),
+        );
+    }
+    drop(device);
+    let validation = messages.all();
+    if !validation.is_empty() {
+        return Err(Error::Unsupported(format!(
+            "validation: {}",
+            validation.join(" | ")
+        )));
+    }
+    Ok(out)
+}

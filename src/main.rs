@@ -176,6 +176,10 @@ struct ConformanceArgs {
     /// Run without the validation layer (by default any validation message fails a case).
     #[arg(long)]
     no_validation: bool,
+    /// Instead of the real shaders, run the catalog against each deliberately
+    /// wrong shader variant, and fail unless every one is caught by some case.
+    #[arg(long)]
+    self_test: bool,
 }
 
 #[derive(Args)]
@@ -476,6 +480,40 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         device,
         validate: !args.no_validation,
     };
+    if args.self_test {
+        let mutants = phongvk::conformance::self_test(&options)?;
+        for m in &mutants {
+            println!(
+                "{:<28} {:<62} caught by {:>2} case(s){}",
+                m.name,
+                m.bug,
+                m.caught_by.len(),
+                m.caught_by
+                    .first()
+                    .map(|c| format!(", first {c}"))
+                    .unwrap_or_default()
+            );
+        }
+        let missed: Vec<&str> = mutants
+            .iter()
+            .filter(|m| m.caught_by.is_empty())
+            .map(|m| m.name.as_str())
+            .collect();
+        println!(
+            "{} of {} mutants caught; {:.1} s",
+            mutants.len() - missed.len(),
+            mutants.len(),
+            started.elapsed().as_secs_f64()
+        );
+        return if missed.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::InvalidParameter(format!(
+                "the suite misses {}",
+                missed.join(", ")
+            )))
+        };
+    }
     let progress = |done: usize, total: usize, o: &phongvk::conformance::CaseOutcome| {
         let verdict = if o.passed { "pass" } else { "FAIL" };
         eprintln!(

@@ -63,6 +63,18 @@ impl ModelRenderer {
     /// Prepares `scene`, creates the frame, the pipelines its objects need,
     /// the uniform blocks, and uploads the meshes.
     pub fn new(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
+        Self::with_shaders(device, scene, target, None)
+    }
+
+    /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
+    /// of the embedded `model.vert` and `model.frag` (or its TAPS variant) —
+    /// the conformance self-test's mutants.
+    pub fn with_shaders(
+        device: &Arc<Device>,
+        scene: &ModelScene,
+        target: Target,
+        replacement: Option<(&[u8], &[u8])>,
+    ) -> Result<Self> {
         let prepared = scene.prepare()?;
         let color = match (target, scene.transfer) {
             (Target::Float, _) => FLOAT_FORMAT,
@@ -118,17 +130,18 @@ impl ModelRenderer {
             device,
             &[&bindings, std::slice::from_ref(&texture_binding)],
         )?;
-        let fragment = if target == Target::Taps {
+        let default_fragment = if target == Target::Taps {
             shaders::MODEL_TAPS_FRAG
         } else {
             shaders::MODEL_FRAG
         };
+        let (vertex, fragment) = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
         let formats = outputs.formats();
         let mut pipelines = Vec::new();
         for shading in shadings_used(&prepared) {
             let desc = PipelineDesc {
                 name: &format!("model {shading:?}"),
-                vertex: shaders::MODEL_VERT,
+                vertex,
                 fragment,
                 color_formats: &formats,
                 specialization: &[shading.constant()],

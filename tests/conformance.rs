@@ -115,3 +115,34 @@ fn a_failing_case_writes_its_images_and_repro() {
         "{junit}"
     );
 }
+
+#[test]
+fn every_mutant_shader_is_caught_by_some_case() {
+    // The suite has teeth only if each deliberately wrong variant of the
+    // shaders fails at least one case of the catalog.
+    let options = Options {
+        catalog: Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance"),
+        filter: None,
+        out: Path::new(env!("CARGO_TARGET_TMPDIR")).join("self-test"),
+        jobs: 2,
+        device: DeviceChoice::Lavapipe,
+        validate: true,
+    };
+    let mutants = phongvk::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(mutants.len(), 7);
+    for m in &mutants {
+        println!(
+            "{} ({}): caught by {} case(s), e.g. {}",
+            m.name,
+            m.bug,
+            m.caught_by.len(),
+            m.first_failure
+        );
+        assert!(
+            !m.caught_by.is_empty(),
+            "{} ({}) was caught by no case",
+            m.name,
+            m.bug
+        );
+    }
+}

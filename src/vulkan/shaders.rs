@@ -64,3 +64,71 @@ pub const MODEL_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.ve
 pub const MODEL_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.frag.spv"));
 /// `glsl/model.frag` compiled with `-DTAPS`.
 pub const MODEL_TAPS_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.taps.frag.spv"));
+
+/// A deliberately wrong variant of the model shaders, for the conformance
+/// self-test: its name, what it breaks, its vertex and TAPS fragment SPIR-V.
+pub struct Mutant {
+    /// The macro, e.g. `MUTANT_EXPONENT`.
+    pub name: &'static str,
+    /// The bug it plants.
+    pub bug: &'static str,
+    /// `model.vert` with the macro.
+    pub vertex: &'static [u8],
+    /// `model.frag` with `TAPS` and the macro.
+    pub fragment_taps: &'static [u8],
+}
+
+macro_rules! mutant {
+    ($name:literal, $file:literal, $bug:literal) => {
+        Mutant {
+            name: $name,
+            bug: $bug,
+            vertex: include_bytes!(concat!(env!("OUT_DIR"), "/model.", $file, ".vert.spv")),
+            fragment_taps: include_bytes!(concat!(
+                env!("OUT_DIR"),
+                "/model.taps-",
+                $file,
+                ".frag.spv"
+            )),
+        }
+    };
+}
+
+/// Every mutant `glsl/model*.{vert,frag,glsl}` defines.
+pub const MUTANTS: &[Mutant] = &[
+    mutant!(
+        "MUTANT_EXPONENT",
+        "mutant_exponent",
+        "Phong mode uses shininess instead of shininess/4"
+    ),
+    mutant!(
+        "MUTANT_NO_NORMALIZE",
+        "mutant_no_normalize",
+        "the interpolated normal is not renormalised"
+    ),
+    mutant!(
+        "MUTANT_REFLECT_SIGN",
+        "mutant_reflect_sign",
+        "reflect(lightDir, N) instead of reflect(-lightDir, N)"
+    ),
+    mutant!(
+        "MUTANT_MODELVIEW_NORMALS",
+        "mutant_modelview_normals",
+        "normals transformed by the modelview, not the normal matrix"
+    ),
+    mutant!(
+        "MUTANT_NO_CLAMP",
+        "mutant_no_clamp",
+        "lambertian without max(…, 0)"
+    ),
+    mutant!(
+        "MUTANT_GAMMA_TWICE",
+        "mutant_gamma_twice",
+        "gamma applied twice"
+    ),
+    mutant!(
+        "MUTANT_ATTENUATION_DISTANCE",
+        "mutant_attenuation_distance",
+        "quadratic attenuation by distance, not distance²"
+    ),
+];
