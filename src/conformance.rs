@@ -217,6 +217,10 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
             .take(20)
             .map(|f| format!("({}, {}): {}", f.x, f.y, f.reason)),
     );
+    for failure in metamorphic(&device, &scene, &first)? {
+        outcome.details.push(failure);
+        outcome.failures += 1;
+    }
     match case.expect.as_deref().unwrap_or("shading") {
         "shading" => {}
         "msaa" => {
@@ -245,6 +249,88 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         write_failure_artifacts(&options.out, path, outcome, &report, &first)?;
     }
     Ok(())
+}
+
+/// The metamorphic checks, which hold exactly, on the linear-colour tap:
+///
+/// - **Channel permutation**: rotating the RGB channels of every light,
+///   material, texture and the background rotates every output channel, bit
+///   for bit (each channel is the same arithmetic on its own values).
+/// - **Doubling**: doubling every light intensity and emission doubles the
+///   linear colour, bit for bit (scaling by 2 commutes with every rounding),
+///   except where a product passed through the denormal range, which a
+///   driver may flush to zero: an absolute 2⁻¹⁰⁰ covers those.
+///
+/// Returns one message per relation that fails, naming the first pixel.
+fn metamorphic(
+    device: &std::sync::Arc<Device>,
+    scene: &ModelScene,
+    frame: &Frame,
+) -> Result<Vec<String>> {
+    let rotate = |v: glam::DVec3| glam::DVec3::new(v.y, v.z, v.x);
+    let mut permuted = scene.clone();
+    permuted.background = rotate(scene.background);
+    for light in &mut permuted.lights {
+        light.ambient = rotate(light.ambient);
+        light.diffuse = rotate(light.diffuse);
+        light.specular = rotate(light.specular);
+    }
+    for object in &mut permuted.objects {
+        let m = &mut object.material;
+        m.ambient = rotate(m.ambient);
+        m.diffuse = rotate(m.diffuse);
+        m.specular = rotate(m.specular);
+        m.emission = rotate(m.emission);
+    }
+    for texture in &mut permuted.textures {
+        for t in &mut texture.texels {
+            *t = [t[1], t[2], t[0], t[3]];
+        }
+    }
+    let mut doubled = scene.clone();
+    for light in &mut doubled.lights {
+        light.ambient *= 2.0;
+        light.diffuse *= 2.0;
+        light.specular *= 2.0;
+    }
+    for object in &mut doubled.objects {
+        object.material.emission *= 2.0;
+    }
+    let linear = |f: &Frame| match f.attachments.get(1) {
+        Some(Pixels::Float(v)) => v.clone(),
+        _ => Vec::new(),
+    };
+    let covered = |f: &Frame| match f.attachments.get(2) {
+        Some(Pixels::Float(v)) => v.chunks_exact(4).map(|p| p[3] != 0.0).collect::<Vec<_>>(),
+        _ => Vec::new(),
+    };
+    let base = linear(frame);
+    let mask = covered(frame);
+    let mut failures = Vec::new();
+    let width = frame.width as usize;
+    for (name, variant) in [("channel permutation", &permuted), ("doubling", &doubled)] {
+        let mut renderer = ModelRenderer::new(device, variant, Target::Taps)?;
+        let other = linear(&renderer.render()?);
+        drop(renderer);
+        let bad = (0..mask.len()).filter(|&i| mask[i]).find(|&i| {
+            let (a, b) = (&base[4 * i..4 * i + 3], &other[4 * i..4 * i + 3]);
+            if name == "doubling" {
+                (0..3).any(|k| (f64::from(b[k]) - 2.0 * f64::from(a[k])).abs() > 2f64.powi(-100))
+            } else {
+                b != [a[1], a[2], a[0]]
+            }
+        });
+        if let Some(i) = bad {
+            failures.push(format!(
+                "metamorphic {name} fails at ({}, {}): {:?} then {:?}",
+                i % width,
+                i / width,
+                &base[4 * i..4 * i + 3],
+                &other[4 * i..4 * i + 3]
+            ));
+        }
+    }
+    Ok(failures)
 }
 
 impl CaseOutcome {
