@@ -371,16 +371,30 @@ fn render_scene(
     choice: &DeviceChoice,
     validate: bool,
 ) -> Result<Messages> {
-    let format = FileFormat::from_path(path)?;
-    scene.validate()?;
-    let device = Device::new(choice, validate)?;
-    let messages = device.instance.messages();
-    let outputs = match format {
+    let outputs = match FileFormat::from_path(path)? {
         FileFormat::Png => Outputs::Color(COLOR_FORMAT),
         FileFormat::Exr => Outputs::Color(FLOAT_FORMAT),
     };
-    let mut renderer = Renderer::new(&device, scene, outputs)?;
-    let frame = renderer.render(scene)?;
+    scene.validate()?;
+    render_to_file(path, choice, validate, |device| {
+        let mut renderer = Renderer::new(device, scene, outputs)?;
+        let frame = renderer.render(scene)?;
+        Ok((frame, Box::new(renderer)))
+    })
+}
+
+/// Creates the device, lets `render` make a frame (and the objects it used),
+/// tears everything down (traced), then writes the file: the one path every
+/// render takes from device to disk.
+fn render_to_file(
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+    render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any>)>,
+) -> Result<Messages> {
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let (frame, renderer) = render(&device)?;
     let started = Instant::now();
     drop(renderer);
     drop(device);
@@ -439,20 +453,11 @@ fn render_model(
         FileFormat::Exr => Target::Float,
     };
     scene.validate()?;
-    let device = Device::new(choice, validate)?;
-    let messages = device.instance.messages();
-    let mut renderer = ModelRenderer::new(&device, scene, target)?;
-    let frame = renderer.render()?;
-    let started = Instant::now();
-    drop(renderer);
-    drop(device);
-    trace::step(
-        started,
-        "teardown",
-        "every object destroyed in reverse creation order",
-    );
-    write(&frame, path)?;
-    Ok(messages)
+    render_to_file(path, choice, validate, |device| {
+        let mut renderer = ModelRenderer::new(device, scene, target)?;
+        let frame = renderer.render()?;
+        Ok((frame, Box::new(renderer)))
+    })
 }
 
 fn write(frame: &Frame, path: &Path) -> Result<()> {
