@@ -73,6 +73,9 @@ pub struct CaseOutcome {
     pub worst_input_margin: f64,
     /// Whether the two renders were bit-identical.
     pub deterministic: bool,
+    /// FNV-1a 64 of every attachment of the render, to compare runs (e.g.
+    /// with `LP_NUM_THREADS=1`) without keeping the images.
+    pub frame_hash: String,
     /// Validation messages.
     pub validation: Vec<String>,
     /// The first failures, or the error that stopped the case.
@@ -163,6 +166,7 @@ fn run_case(path: &Path, options: &Options) -> CaseOutcome {
         worst: String::new(),
         worst_input_margin: 0.0,
         deterministic: false,
+        frame_hash: String::new(),
         validation: Vec::new(),
         details: Vec::new(),
         seconds: 0.0,
@@ -192,6 +196,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     let first = renderer.render()?;
     let second = renderer.render()?;
     outcome.deterministic = first == second;
+    outcome.frame_hash = frame_hash(&first);
     if !outcome.deterministic {
         outcome
             .details
@@ -340,6 +345,26 @@ impl CaseOutcome {
             && self.deterministic
             && self.validation.is_empty()
     }
+}
+
+/// FNV-1a (64-bit) over the bytes of every attachment, as hex.
+#[must_use]
+pub fn frame_hash(frame: &Frame) -> String {
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |byte: u8| {
+        hash ^= u64::from(byte);
+        hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
+    };
+    for attachment in &frame.attachments {
+        match attachment {
+            Pixels::Unorm8(bytes) => bytes.iter().copied().for_each(&mut eat),
+            Pixels::Float(values) => values
+                .iter()
+                .flat_map(|v| v.to_le_bytes())
+                .for_each(&mut eat),
+        }
+    }
+    format!("{hash:016x}")
 }
 
 /// Interior pixels of a 1× taps frame (3×3 neighbourhood one draw and one

@@ -180,6 +180,10 @@ struct ConformanceArgs {
     /// wrong shader variant, and fail unless every one is caught by some case.
     #[arg(long)]
     self_test: bool,
+    /// Also rerun the catalog in a child process with LP_NUM_THREADS=1 and
+    /// require every case to render bit-identically to this run.
+    #[arg(long)]
+    compare_threads: bool,
 }
 
 #[derive(Args)]
@@ -528,6 +532,9 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     };
     let outcomes = phongvk::conformance::run(&options, &progress)?;
     print!("{}", phongvk::conformance::summary(&outcomes));
+    if args.compare_threads {
+        compare_single_thread(args, &outcomes)?;
+    }
     println!(
         "reports in {} (summary.txt, report.json, junit.xml); {:.1} s",
         args.out.display(),
@@ -540,6 +547,79 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             "{} of {} conformance cases failed",
             outcomes.iter().filter(|o| !o.passed).count(),
             outcomes.len()
+        )))
+    }
+}
+
+/// Runs the same catalog in a child process with one llvmpipe thread and
+/// compares every case's frame hash with this run's.
+fn compare_single_thread(
+    args: &ConformanceArgs,
+    outcomes: &[phongvk::conformance::CaseOutcome],
+) -> Result<()> {
+    let out = args.out.join("single-thread");
+    let exe = std::env::current_exe().map_err(|source| Error::Io {
+        path: "phongvk".into(),
+        source,
+    })?;
+    let mut child = std::process::Command::new(&exe);
+    child
+        .args(["conformance", "--jobs", "1", "--catalog"])
+        .arg(&args.catalog)
+        .arg("--out")
+        .arg(&out);
+    if let Some(filter) = &args.filter {
+        child.args(["--filter", filter]);
+    }
+    if args.no_validation {
+        child.arg("--no-validation");
+    }
+    let status = child
+        .env("LP_NUM_THREADS", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .map_err(|source| Error::Io {
+            path: exe.clone(),
+            source,
+        })?;
+    let report = out.join("report.json");
+    let text = std::fs::read_to_string(&report).map_err(|source| Error::Io {
+        path: report.clone(),
+        source,
+    })?;
+    let single: Vec<serde_json::Value> =
+        serde_json::from_str(&text).map_err(|e| Error::Encode {
+            path: report.clone(),
+            reason: e.to_string(),
+        })?;
+    let hash_of = |name: &str| {
+        single
+            .iter()
+            .find(|o| o["name"] == name)
+            .and_then(|o| o["frame_hash"].as_str().map(str::to_string))
+    };
+    let differ: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| hash_of(&o.name).as_deref() != Some(o.frame_hash.as_str()))
+        .map(|o| o.name.as_str())
+        .collect();
+    println!(
+        "LP_NUM_THREADS=1 rerun ({}): {} of {} cases bit-identical",
+        if status.success() {
+            "passed"
+        } else {
+            "had failures"
+        },
+        outcomes.len() - differ.len(),
+        outcomes.len()
+    );
+    if differ.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "cases render differently with LP_NUM_THREADS=1: {}",
+            differ.join(", ")
         )))
     }
 }

@@ -146,3 +146,29 @@ fn every_mutant_shader_is_caught_by_some_case() {
         );
     }
 }
+
+#[test]
+fn single_threaded_lavapipe_renders_the_same_bits() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("conformance-threads-{}", std::process::id()));
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args([
+            "conformance",
+            "--filter",
+            "terms",
+            "--compare-threads",
+            "--out",
+        ])
+        .arg(&out)
+        .arg("--catalog")
+        .arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance"))
+        .output()
+        .expect("run phongvk conformance");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(
+        run.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(stdout.contains("8 of 8 cases bit-identical"), "{stdout}");
+}
