@@ -104,6 +104,9 @@ pub struct Report {
     pub ambiguous_branch: usize,
     /// The largest |code − expected code| over covered pixels.
     pub max_code_difference: u8,
+    /// The widest set of 8-bit codes the interval verdict allowed a channel
+    /// ([`crate::reference::interval`]), and where.
+    pub widest_codes: (u8, String),
     /// The worst covered pixel.
     pub worst: Option<Worst>,
     /// Every failing pixel (the first 20 are printed).
@@ -135,6 +138,12 @@ impl fmt::Display for Report {
             self.background,
             self.max_code_difference,
             self.failures.len()
+        )?;
+        writeln!(
+            f,
+            "widest allowed code set: {} codes wide at {}",
+            self.widest_codes.0 + 1,
+            self.widest_codes.1
         )?;
         if let Some(w) = &self.worst {
             writeln!(
@@ -308,6 +317,28 @@ pub fn check(scene: &Scene, frame: &Frame) -> Report {
                     fail(format!(
                         "8-bit codes {code:?} vs expected {expected:?}: {code_diff} codes apart"
                     ));
+                }
+                // The interval verdict: the float colour inside what every
+                // conforming fp32 implementation may compute, and each code
+                // one the UNORM rule allows for some value in it.
+                let allowed = crate::reference::interval::lecture_frag(normal_interp, vert_pos, &u);
+                for k in 0..3 {
+                    let (lo, hi) = crate::reference::interval::allowed_codes(allowed[k]);
+                    if hi - lo > report.widest_codes.0 {
+                        report.widest_codes = (
+                            hi - lo,
+                            format!(
+                                "({x}, {y}) channel {k}: codes {lo}..={hi} for [{}, {}]",
+                                allowed[k].lo, allowed[k].hi
+                            ),
+                        );
+                    }
+                    if !allowed[k].contains(gpu[k]) || code[k] < lo || code[k] > hi {
+                        fail(format!(
+                            "interval verdict, channel {k}: float {} code {} outside [{}, {}] (codes {lo}..={hi})",
+                            gpu[k], code[k], allowed[k].lo, allowed[k].hi
+                        ));
+                    }
                 }
                 report.max_code_difference = report.max_code_difference.max(code_diff);
                 if report.worst.as_ref().is_none_or(|w| margin > w.margin) {

@@ -178,10 +178,20 @@ fn the_check_fails_on_a_wrong_shader_parameter_and_a_wrong_pixel() {
     let i = 4 * (worst.y * frame.width + worst.x) as usize;
     color[i] *= 1.0 + 2e-3;
     let report = cross_check::check(&scene, &nudged);
+    // Both verdicts (the relative bound and the interval) name it, and no other pixel.
+    let pixels: std::collections::BTreeSet<(u32, u32)> =
+        report.failures.iter().map(|f| (f.x, f.y)).collect();
     assert_eq!(
-        report.failures.len(),
+        pixels.len(),
         1,
         "exactly the nudged pixel must fail: {report}"
+    );
+    assert!(
+        report
+            .failures
+            .iter()
+            .any(|f| f.reason.contains("interval verdict")),
+        "{report}"
     );
     assert_eq!(
         (report.failures[0].x, report.failures[0].y),

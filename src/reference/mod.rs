@@ -15,6 +15,7 @@
 //! and `normalize` of a zero vector is NaN in both, which the meshes never produce.
 
 pub mod fragment;
+pub mod interval;
 pub mod model;
 pub mod texture;
 pub mod vertex;

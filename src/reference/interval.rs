@@ -1,0 +1,432 @@
+//! Interval arithmetic over the Vulkan precision table: what every
+//! conforming implementation may compute for an expression, not one answer.
+//!
+//! Each [`Iv`] bounds the real values an f32 computation may produce. An
+//! operation takes the exact result over its input intervals, then widens
+//! it by the bound the Vulkan spec gives that operation
+//! (`appendices/spirvenv.adoc`, "Precision of core SPIR-V Instructions" and
+//! "Precision of GLSL.std.450 Instructions", the single-precision column):
+//!
+//! | op | bound |
+//! |---|---|
+//! | add, sub, mul | correctly rounded: 1 ULP (the rounding mode is not fixed) |
+//! | div | 2.5 ULP |
+//! | inversesqrt | 2 ULP |
+//! | sqrt | inherited from 1/inversesqrt |
+//! | exp2 | 3 + 2·\|x\| ULP |
+//! | log2 | 3 ULP outside [0.5, 2]; 2⁻²¹ absolute inside |
+//! | pow, dot, length, normalize, reflect | inherited from their definitions |
+//! | max, min, clamp | exact |
+//!
+//! Denormal results may be flushed to zero (the default without
+//! `shaderDenormPreserveFloat32`), so an interval reaching into the
+//! denormal range also holds 0.
+//!
+//! Reassociation and contraction (which the spec allows without
+//! `NoContraction`) only remove roundings or reorder exact sums, which the
+//! widening of every partial result by the ULP of the largest magnitude it
+//! can reach covers.
+
+/// A closed interval of reals.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Iv {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+/// One f32 ULP at magnitude |x| (the spacing of f32 values there).
+#[must_use]
+pub fn ulp(x: f64) -> f64 {
+    let a = x.abs();
+    if a < f64::from(f32::MIN_POSITIVE) {
+        return 2f64.powi(-149);
+    }
+    2f64.powi(a.log2().floor() as i32 - 23)
+}
+
+impl Iv {
+    /// The exact value `x`.
+    #[must_use]
+    pub fn point(x: f64) -> Self {
+        Iv { lo: x, hi: x }
+    }
+
+    /// Widened by `k` ULPs at each end.
+    #[must_use]
+    pub fn widen(self, k: f64) -> Self {
+        Iv {
+            lo: self.lo - k * ulp(self.lo),
+            hi: self.hi + k * ulp(self.hi),
+        }
+        .flushable()
+    }
+
+    /// Widened by an absolute amount.
+    #[must_use]
+    pub fn widen_abs(self, e: f64) -> Self {
+        Iv {
+            lo: self.lo - e,
+            hi: self.hi + e,
+        }
+        .flushable()
+    }
+
+    /// Denormal results "may be flushed to zero" (Vulkan, unless the shader
+    /// asks to preserve them): an end in the denormal range may also be 0.
+    fn flushable(self) -> Self {
+        let tiny = f64::from(f32::MIN_POSITIVE);
+        Iv {
+            lo: if self.lo > 0.0 && self.lo < tiny {
+                0.0
+            } else {
+                self.lo
+            },
+            hi: if self.hi < 0.0 && self.hi > -tiny {
+                0.0
+            } else {
+                self.hi
+            },
+        }
+    }
+
+    /// The smallest interval holding both.
+    #[must_use]
+    pub fn hull(self, other: Iv) -> Self {
+        Iv {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// Whether `x` lies inside.
+    #[must_use]
+    pub fn contains(self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// The largest magnitude inside.
+    #[must_use]
+    pub fn magnitude(self) -> f64 {
+        self.lo.abs().max(self.hi.abs())
+    }
+
+    fn from_ends(a: f64, b: f64) -> Self {
+        Iv {
+            lo: a.min(b),
+            hi: a.max(b),
+        }
+    }
+
+    /// `a + b`, correctly rounded.
+    #[must_use]
+    pub fn plus(self, b: Iv) -> Self {
+        Iv {
+            lo: self.lo + b.lo,
+            hi: self.hi + b.hi,
+        }
+        .widen(1.0)
+    }
+
+    /// `a − b`, correctly rounded.
+    #[must_use]
+    pub fn minus(self, b: Iv) -> Self {
+        Iv {
+            lo: self.lo - b.hi,
+            hi: self.hi - b.lo,
+        }
+        .widen(1.0)
+    }
+
+    fn mul_exact(self, b: Iv) -> Self {
+        let p = [
+            self.lo * b.lo,
+            self.lo * b.hi,
+            self.hi * b.lo,
+            self.hi * b.hi,
+        ];
+        Iv {
+            lo: p.iter().copied().fold(f64::INFINITY, f64::min),
+            hi: p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// `a · b`, correctly rounded.
+    #[must_use]
+    pub fn times(self, b: Iv) -> Self {
+        self.mul_exact(b).widen(1.0)
+    }
+
+    /// `a / b` within 2.5 ULP (`b` must not contain 0).
+    #[must_use]
+    pub fn over(self, b: Iv) -> Self {
+        if b.lo <= 0.0 && b.hi >= 0.0 {
+            return Iv {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+            };
+        }
+        self.mul_exact(Iv::from_ends(1.0 / b.lo, 1.0 / b.hi))
+            .widen(2.5)
+    }
+
+    /// `inversesqrt(a)` within 2 ULP.
+    #[must_use]
+    pub fn inversesqrt(self) -> Self {
+        let lo = self.lo.max(0.0);
+        Iv::from_ends(1.0 / lo.sqrt(), 1.0 / self.hi.max(0.0).sqrt()).widen(2.0)
+    }
+
+    /// `sqrt(a)`, inherited from `1.0 / inversesqrt(a)`.
+    #[must_use]
+    pub fn sqrt(self) -> Self {
+        Iv::point(1.0).over(self.inversesqrt())
+    }
+
+    /// `max(a, c)`, exact.
+    #[must_use]
+    pub fn max_c(self, c: f64) -> Self {
+        Iv {
+            lo: self.lo.max(c),
+            hi: self.hi.max(c),
+        }
+    }
+
+    /// `exp2(a)` within 3 + 2|a| ULP.
+    #[must_use]
+    pub fn exp2(self) -> Self {
+        // exp2(−∞) = 0 exactly (it is how pow(0, y) comes out 0).
+        let end = |x: f64, sign: f64| {
+            if x == f64::NEG_INFINITY {
+                0.0
+            } else {
+                let v = x.exp2();
+                v + sign * (3.0 + 2.0 * x.abs()) * ulp(v)
+            }
+        };
+        Iv {
+            lo: end(self.lo, -1.0),
+            hi: end(self.hi, 1.0),
+        }
+    }
+
+    /// `log2(a)`: 2⁻²¹ absolute inside [0.5, 2], 3 ULP outside.
+    #[must_use]
+    pub fn log2(self) -> Self {
+        // log2(0) is −∞ exactly; every other value gets its bound.
+        let bound = |x: f64, v: f64| {
+            if x <= 0.0 {
+                0.0
+            } else if (0.5..=2.0).contains(&x) {
+                2f64.powi(-21)
+            } else {
+                3.0 * ulp(v)
+            }
+        };
+        let (lo, hi) = (self.lo.max(0.0).log2(), self.hi.max(0.0).log2());
+        Iv {
+            lo: lo - bound(self.lo, lo),
+            hi: hi + bound(self.hi, hi),
+        }
+    }
+
+    /// `pow(a, y)`, inherited from `exp2(y · log2(a))`, for a ≥ 0 and y > 0
+    /// (where a = 0 gives 0 exactly: log2 0 = −∞, exp2 −∞ = 0).
+    #[must_use]
+    pub fn pow(self, y: Iv) -> Self {
+        let l = self.log2();
+        let product = l.mul_exact(y);
+        let product = Iv {
+            lo: if product.lo.is_finite() {
+                product.lo - ulp(product.lo)
+            } else {
+                f64::NEG_INFINITY
+            },
+            hi: if product.hi.is_finite() {
+                product.hi + ulp(product.hi)
+            } else {
+                product.hi
+            },
+        };
+        let e = product.exp2();
+        Iv {
+            lo: if e.lo.is_nan() { 0.0 } else { e.lo.max(0.0) },
+            hi: e.hi,
+        }
+    }
+}
+
+/// A vector of three intervals.
+pub type Iv3 = [Iv; 3];
+
+/// `dot(a, b)`, inherited from Σ aᵢbᵢ in any order: each product rounds
+/// once, each of the two additions once, at most at the largest magnitude a
+/// partial sum reaches (Σ|aᵢbᵢ|).
+#[must_use]
+pub fn dot(a: &Iv3, b: &Iv3) -> Iv {
+    let products: Vec<Iv> = (0..3).map(|i| a[i].times(b[i])).collect();
+    let sum = products.iter().fold(Iv::point(0.0), |s, p| Iv {
+        lo: s.lo + p.lo,
+        hi: s.hi + p.hi,
+    });
+    let reach: f64 = products.iter().map(|p| p.magnitude()).sum();
+    sum.widen_abs(2.0 * ulp(reach))
+}
+
+/// `normalize(v)`, inherited from `v · inversesqrt(dot(v, v))`.
+#[must_use]
+pub fn normalize(v: &Iv3) -> Iv3 {
+    let r = dot(v, v).max_c(0.0).inversesqrt();
+    [v[0].times(r), v[1].times(r), v[2].times(r)]
+}
+
+/// `length(v)`, inherited from `sqrt(dot(v, v))`.
+#[must_use]
+pub fn length(v: &Iv3) -> Iv {
+    dot(v, v).max_c(0.0).sqrt()
+}
+
+/// `reflect(i, n)`, inherited from `i − 2·dot(n, i)·n`.
+#[must_use]
+pub fn reflect(i: &Iv3, n: &Iv3) -> Iv3 {
+    let d = Iv::point(2.0).times(dot(n, i));
+    [
+        i[0].minus(d.times(n[0])),
+        i[1].minus(d.times(n[1])),
+        i[2].minus(d.times(n[2])),
+    ]
+}
+
+/// Component-wise helpers.
+#[must_use]
+pub fn sub3(a: &Iv3, b: &Iv3) -> Iv3 {
+    [a[0].minus(b[0]), a[1].minus(b[1]), a[2].minus(b[2])]
+}
+
+/// `a + b` per component.
+#[must_use]
+pub fn add3(a: &Iv3, b: &Iv3) -> Iv3 {
+    [a[0].plus(b[0]), a[1].plus(b[1]), a[2].plus(b[2])]
+}
+
+/// `−a` per component (exact).
+#[must_use]
+pub fn neg3(a: &Iv3) -> Iv3 {
+    a.map(|x| Iv {
+        lo: -x.hi,
+        hi: -x.lo,
+    })
+}
+
+/// The 8-bit codes a value in `iv` may become (clamp to [0, 1], scale by 255,
+/// either of the two nearest integers): `lo..=hi`.
+#[must_use]
+pub fn allowed_codes(iv: Iv) -> (u8, u8) {
+    let lo = (iv.lo.clamp(0.0, 1.0) * 255.0).floor() as u8;
+    let hi = (iv.hi.clamp(0.0, 1.0) * 255.0).ceil() as u8;
+    (lo, hi)
+}
+
+/// The interval twin of [`super::fragment::lecture_frag`]: every value a
+/// conforming fp32 implementation of `glsl/lecture.frag` may write to
+/// `fragColor.rgb` for these exact inputs. Where the interval of
+/// `dot(lightDir, normal)` contains 0, both sides of `if (lambertian > 0.0)`
+/// are possible, and the specular term's interval includes 0.
+#[must_use]
+pub fn lecture_frag(normal_interp: glam::DVec3, vert_pos: glam::DVec3, u: &super::Uniforms) -> Iv3 {
+    let p = |v: glam::DVec3| [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)];
+    let s = Iv::point;
+    let normal = normalize(&p(normal_interp));
+    let mut light_dir = sub3(&p(u.light_pos), &p(vert_pos));
+    let mut distance = length(&light_dir);
+    distance = distance.times(distance);
+    light_dir = normalize(&light_dir);
+
+    let light_dot_normal = dot(&light_dir, &normal);
+    let lambertian = light_dot_normal.max_c(0.0);
+    let mut specular = s(0.0);
+
+    if lambertian.hi > 0.0 {
+        let view_dir = normalize(&neg3(&p(vert_pos)));
+
+        // this is blinn phong
+        let half_dir = normalize(&add3(&light_dir, &view_dir));
+        let mut spec_angle = dot(&half_dir, &normal).max_c(0.0);
+        specular = spec_angle.pow(s(u.shininess));
+
+        // this is phong (for comparison)
+        if u.mode == 2 {
+            let reflect_dir = reflect(&neg3(&light_dir), &normal);
+            spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0);
+            // note that the exponent is different here
+            specular = spec_angle.pow(s(u.shininess).over(s(4.0)));
+        }
+        if lambertian.lo <= 0.0 {
+            // f32 may not take the branch at all.
+            specular = specular.hull(s(0.0));
+        }
+    }
+    let exponent = s(1.0).over(s(u.screen_gamma));
+    let channel = |k: usize| {
+        let (ambient, diffuse, spec, color) = (
+            s(u.ambient_color[k]),
+            s(u.diffuse_color[k]),
+            s(u.spec_color[k]),
+            s(u.light_color[k]),
+        );
+        let power = s(u.light_power);
+        let diffuse_term = diffuse
+            .times(lambertian)
+            .times(color)
+            .times(power)
+            .over(distance);
+        let spec_term = spec
+            .times(specular)
+            .times(color)
+            .times(power)
+            .over(distance);
+        let color_linear = ambient.plus(diffuse_term).plus(spec_term);
+        color_linear.max_c(0.0).pow(exponent)
+    };
+    [channel(0), channel(1), channel(2)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn f32_operations_land_inside_their_intervals() {
+        // Rust's f32 arithmetic is one conforming implementation (correctly
+        // rounded add/mul/div/sqrt): its results must lie inside.
+        let values = [0.1f32, 0.7, 1.3, 3.0, 1e-3, 40.0, 0.999];
+        for &a in &values {
+            for &b in &values {
+                let (ia, ib) = (Iv::point(a.into()), Iv::point(b.into()));
+                assert!(ia.plus(ib).contains(f64::from(a + b)));
+                assert!(ia.times(ib).contains(f64::from(a * b)));
+                assert!(ia.over(ib).contains(f64::from(a / b)));
+                assert!(ia.sqrt().contains(f64::from(a.sqrt())));
+                assert!(ia.inversesqrt().contains(f64::from(1.0 / a.sqrt())));
+                if a.powf(b).is_finite() {
+                    assert!(ia.pow(ib).contains(f64::from(a.powf(b))), "pow({a}, {b})");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn intervals_are_tight_enough_to_mean_something() {
+        // A unit-vector normalize stays within a few ULP, and pow(0.9, 16)
+        // within its inherited bound, not wider than 1e-5 relative.
+        let v = [Iv::point(0.6), Iv::point(0.0), Iv::point(0.8)];
+        let n = normalize(&v);
+        assert!(n[0].hi - n[0].lo < 1e-6, "{:?}", n[0]);
+        let p = Iv::point(0.9).pow(Iv::point(16.0));
+        assert!(p.contains(0.9f64.powi(16)));
+        assert!((p.hi - p.lo) / 0.9f64.powi(16) < 1e-4, "{p:?}");
+        assert_eq!(Iv::point(0.0).pow(Iv::point(16.0)), Iv::point(0.0));
+        assert_eq!(allowed_codes(Iv { lo: 0.5, hi: 0.5 }), (127, 128));
+    }
+}
