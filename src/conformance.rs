@@ -71,6 +71,9 @@ pub struct CaseOutcome {
     /// The largest fraction of their interpolation bound the tapped inputs
     /// (normalInterp, texCoord) used.
     pub worst_input_margin: f64,
+    /// The widest set of 8-bit codes the interval verdict allowed a channel
+    /// of a Phong pixel (the number of codes), and where.
+    pub widest_codes: (u8, String),
     /// Whether the two renders were bit-identical.
     pub deterministic: bool,
     /// FNV-1a 64 of every attachment of the render, to compare runs (e.g.
@@ -165,6 +168,7 @@ fn run_case(path: &Path, options: &Options) -> CaseOutcome {
         worst_margin: 0.0,
         worst: String::new(),
         worst_input_margin: 0.0,
+        widest_codes: (0, String::new()),
         deterministic: false,
         frame_hash: String::new(),
         validation: Vec::new(),
@@ -215,6 +219,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     outcome.worst_margin = report.worst_margin;
     outcome.worst = report.worst.clone();
     outcome.worst_input_margin = report.worst_normal_margin;
+    outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
     outcome.details.extend(
         report
             .failures
@@ -487,6 +492,12 @@ pub fn summary(outcomes: &[CaseOutcome]) -> String {
         inputs.map_or(0.0, |w| w.worst_input_margin),
         inputs.map(|w| format!(" in {}", w.name)).unwrap_or_default()
     );
+    if let Some(w) = outcomes.iter().max_by_key(|o| o.widest_codes.0) {
+        text.push_str(&format!(
+            "widest allowed set of 8-bit codes (interval verdict): {} codes, in {} at {}\n",
+            w.widest_codes.0, w.name, w.widest_codes.1
+        ));
+    }
     for o in outcomes.iter().filter(|o| !o.passed) {
         text.push_str(&format!(
             "FAILED {} ({}): {} failing pixel(s)\n",

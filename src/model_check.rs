@@ -24,6 +24,7 @@ use crate::cross_check::{
 };
 use crate::model::{Shading, Transfer};
 use crate::model_scene::{ModelScene, Prepared};
+use crate::reference::interval::{self, Iv};
 use crate::reference::model::{encode, model_vert, shade, srgb_encode, Flip, FrameU, Lit, ObjectU};
 use crate::reference::texture::{sample, Precision, SampledTexture};
 use crate::vulkan::offscreen::{Frame, Pixels};
@@ -68,6 +69,9 @@ pub struct ModelReport {
     pub difference: Vec<u8>,
     /// Per pixel, how much of its allowance it used (> 1 fails), for heat maps.
     pub margins: Vec<f32>,
+    /// The widest set of 8-bit codes the interval verdict allowed one channel
+    /// of a Phong pixel (width − 1), and where.
+    pub widest_codes: (u8, String),
 }
 
 impl ModelReport {
@@ -307,6 +311,7 @@ pub fn check_model(
                 expected = background_codes;
             } else {
                 let gpu = tap_color.truncate();
+                let mut interval_color = None;
                 match check_covered(
                     prepared,
                     &objects,
@@ -318,6 +323,7 @@ pub fn check_model(
                     taps,
                 ) {
                     Ok(v) => {
+                        interval_color = v.interval_color;
                         report.margins[i] = v.margin.max(v.input_margin) as f32;
                         report.covered[v.shading.constant() as usize] += 1;
                         report.ambiguous += usize::from(v.ambiguous);
@@ -354,6 +360,32 @@ pub fn check_model(
                     Err(reason) => reasons.push(reason),
                 }
                 expected = to_code(gpu);
+                if let Some(color) = interval_color.take() {
+                    let encoded = interval::model_encode(&color, &f);
+                    for k in 0..3 {
+                        if !color[k].contains(gpu[k]) {
+                            reasons.push(format!(
+                                "interval verdict, channel {k}: linear colour {} outside [{}, {}]",
+                                gpu[k], color[k].lo, color[k].hi
+                            ));
+                        }
+                        if !srgb_target {
+                            let (lo, hi) = interval::allowed_codes(encoded[k]);
+                            if hi - lo > report.widest_codes.0 {
+                                report.widest_codes = (
+                                    hi - lo,
+                                    format!("({x}, {y}) channel {k}: codes {lo}..={hi}"),
+                                );
+                            }
+                            if code[k] < lo || code[k] > hi {
+                                reasons.push(format!(
+                                    "interval verdict, channel {k}: code {} outside {lo}..={hi}",
+                                    code[k]
+                                ));
+                            }
+                        }
+                    }
+                }
                 let diff = (0..3)
                     .map(|k| code[k].abs_diff(expected[k]))
                     .max()
@@ -393,6 +425,8 @@ struct Verdict {
     input_margin: f64,
     input_reason: String,
     inputs: String,
+    /// Phong pixels: the interval of the linear colour (see [`interval`]).
+    interval_color: Option<interval::Iv3>,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -474,11 +508,30 @@ fn check_covered(
     );
     let texel = (t_lo.truncate(), t_hi.truncate());
     let mut ambiguous = false;
+    let mut interval_color: Option<interval::Iv3> = None;
     let expect = match shading {
         Shading::Phong => {
             let n = tap_normal.truncate().normalize();
             let (lits, exponent, amb) = candidates(vert_pos, if back { -n } else { n }, o, f);
             ambiguous = amb;
+            // The interval verdict on the same exact inputs.
+            let tap_n = tap_normal.truncate();
+            let mut n_iv =
+                interval::normalize(&[Iv::point(tap_n.x), Iv::point(tap_n.y), Iv::point(tap_n.z)]);
+            if back {
+                n_iv = interval::neg3(&n_iv);
+            }
+            let (other, diffuse) = interval::model_shade(vert_pos, &n_iv, o, f);
+            let texel_iv: interval::Iv3 = std::array::from_fn(|k| Iv {
+                lo: texel.0[k],
+                hi: texel.1[k],
+            });
+            interval_color = Some(interval::model_color(
+                &other,
+                &diffuse,
+                o.diffuse_color,
+                &texel_iv,
+            ));
             combine(&lits, o.diffuse_color, texel, exponent)
         }
         Shading::Flat | Shading::Gouraud => {
@@ -523,6 +576,7 @@ fn check_covered(
         input_margin,
         input_reason,
         inputs,
+        interval_color,
     })
 }
 

@@ -392,6 +392,124 @@ pub fn lecture_frag(normal_interp: glam::DVec3, vert_pos: glam::DVec3, u: &super
     [channel(0), channel(1), channel(2)]
 }
 
+/// The interval twin of `shade()` in `glsl/model_lighting.glsl`
+/// ([`super::model::shade`]): the (`other`, `diffuse`) parts of the light
+/// every conforming fp32 implementation may compute at these exact inputs.
+/// A branch whose condition's interval straddles its edge (`lambertian > 0`,
+/// a spot's cone) contributes the hull of both outcomes.
+#[must_use]
+pub fn model_shade(
+    vert_pos: glam::DVec3,
+    normal_in: &Iv3,
+    o: &super::model::ObjectU,
+    f: &super::model::FrameU,
+) -> (Iv3, Iv3) {
+    let p = |v: glam::DVec3| [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)];
+    let s = Iv::point;
+    let normal = *normal_in;
+    let view_dir = if f.counts[2] != 0 {
+        p(glam::DVec3::Z)
+    } else {
+        normalize(&neg3(&p(vert_pos)))
+    };
+    let shininess = s(o.shininess);
+    let mut other = p(o.emission_color);
+    let mut diffuse = [s(0.0); 3];
+    for light in &f.lights {
+        let (mut light_dir, mut attenuation);
+        if light.position.w == 0.0 {
+            light_dir = normalize(&p(light.position.truncate()));
+            attenuation = s(light.attenuation.w);
+        } else {
+            light_dir = sub3(&p(light.position.truncate()), &p(vert_pos));
+            let distance = length(&light_dir);
+            light_dir = normalize(&light_dir);
+            let k = light.attenuation;
+            let denominator = s(k.x)
+                .plus(s(k.y).times(distance))
+                .plus(s(k.z).times(distance).times(distance));
+            attenuation = s(k.w).over(denominator);
+        }
+        if light.spot_params.y != 0.0 {
+            let spot_cos = dot(&neg3(&light_dir), &p(light.spot_direction.truncate()));
+            let exponent = light.spot_params.x;
+            let spot = if exponent == 0.0 {
+                s(1.0)
+            } else {
+                spot_cos.max_c(0.0).pow(s(exponent))
+            };
+            let cut = light.spot_direction.w;
+            let inside = attenuation.times(spot);
+            attenuation = if spot_cos.lo >= cut {
+                inside
+            } else if spot_cos.hi < cut {
+                s(0.0)
+            } else {
+                inside.hull(s(0.0))
+            };
+        }
+        let lambertian = dot(&light_dir, &normal).max_c(0.0);
+        let mut specular = s(0.0);
+        if lambertian.hi > 0.0 {
+            let half_dir = normalize(&add3(&light_dir, &view_dir));
+            let mut spec_angle = dot(&half_dir, &normal).max_c(0.0);
+            specular = spec_angle.pow(shininess);
+            if o.flags[0] == 2 {
+                let reflect_dir = reflect(&neg3(&light_dir), &normal);
+                spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0);
+                specular = spec_angle.pow(shininess.over(s(4.0)));
+            }
+            if lambertian.lo <= 0.0 {
+                specular = specular.hull(s(0.0));
+            }
+        }
+        for k in 0..3 {
+            let ambient = s(o.ambient_color[k]).times(s(light.ambient[k]));
+            let spec = s(o.spec_color[k])
+                .times(specular)
+                .times(s(light.specular[k]))
+                .times(attenuation);
+            other[k] = other[k].plus(ambient.plus(spec));
+            diffuse[k] = diffuse[k].plus(lambertian.times(s(light.diffuse[k])).times(attenuation));
+        }
+    }
+    (other, diffuse)
+}
+
+/// `colorLinear = other + (diffuseColor * texel) * diffuse`, over intervals.
+#[must_use]
+pub fn model_color(other: &Iv3, diffuse: &Iv3, kd: glam::DVec3, texel: &Iv3) -> Iv3 {
+    std::array::from_fn(|k| other[k].plus(Iv::point(kd[k]).times(texel[k]).times(diffuse[k])))
+}
+
+/// The interval twin of `encode()` (none, the lecture's gamma, or the exact
+/// sRGB curve, whose branch is taken both ways where the interval straddles
+/// 0.0031308).
+#[must_use]
+pub fn model_encode(c: &Iv3, f: &super::model::FrameU) -> Iv3 {
+    let s = Iv::point;
+    match f.counts[1] {
+        1 => {
+            let exponent = s(1.0).over(s(f.screen_gamma));
+            c.map(|x| x.max_c(0.0).pow(exponent))
+        }
+        2 => c.map(|x| {
+            let low = s(12.92).times(x);
+            let high = s(1.055)
+                .times(x.max_c(0.0).pow(s(1.0).over(s(2.4))))
+                .minus(s(0.055));
+            if x.lo >= 0.0031308 {
+                high
+            } else if x.hi < 0.0031308 {
+                low
+            } else {
+                low.hull(high)
+            }
+        }),
+        _ => *c,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
