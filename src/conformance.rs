@@ -72,7 +72,7 @@ pub struct CaseOutcome {
     /// (normalInterp, texCoord) used.
     pub worst_input_margin: f64,
     /// The widest set of 8-bit codes the interval verdict allowed a channel
-    /// of a Phong pixel (the number of codes), and where.
+    /// of a pixel (the number of codes), and where.
     pub widest_codes: (u8, String),
     /// Whether the two renders were bit-identical.
     pub deterministic: bool,

@@ -70,7 +70,7 @@ pub struct ModelReport {
     /// Per pixel, how much of its allowance it used (> 1 fails), for heat maps.
     pub margins: Vec<f32>,
     /// The widest set of 8-bit codes the interval verdict allowed one channel
-    /// of a Phong pixel (width − 1), and where.
+    /// of a pixel (width − 1), and where.
     pub widest_codes: (u8, String),
 }
 
@@ -425,7 +425,8 @@ struct Verdict {
     input_margin: f64,
     input_reason: String,
     inputs: String,
-    /// Phong pixels: the interval of the linear colour (see [`interval`]).
+    /// The interval of the linear colour every conforming implementation may
+    /// compute (see [`interval`]).
     interval_color: Option<interval::Iv3>,
 }
 
@@ -508,7 +509,7 @@ fn check_covered(
     );
     let texel = (t_lo.truncate(), t_hi.truncate());
     let mut ambiguous = false;
-    let mut interval_color: Option<interval::Iv3> = None;
+    let interval_color: Option<interval::Iv3>;
     let expect = match shading {
         Shading::Phong => {
             let n = tap_normal.truncate().normalize();
@@ -521,7 +522,12 @@ fn check_covered(
             if back {
                 n_iv = interval::neg3(&n_iv);
             }
-            let (other, diffuse) = interval::model_shade(vert_pos, &n_iv, o, f);
+            let pos_iv = [
+                Iv::point(vert_pos.x),
+                Iv::point(vert_pos.y),
+                Iv::point(vert_pos.z),
+            ];
+            let (other, diffuse) = interval::model_shade(&pos_iv, &n_iv, o, f);
             let texel_iv: interval::Iv3 = std::array::from_fn(|k| Iv {
                 lo: texel.0[k],
                 hi: texel.1[k],
@@ -544,10 +550,58 @@ fn check_covered(
                     (c, e)
                 })
                 .collect();
+            // The interval verdict: the vertex shader's light at each corner
+            // as intervals (its matrix products included).
+            let texel_iv: interval::Iv3 = std::array::from_fn(|k| Iv {
+                lo: texel.0[k],
+                hi: texel.1[k],
+            });
+            let lights = corners.map(|(p, n, _)| {
+                let (_, front_lit, back_lit) = interval::model_vert(p, n, o, f);
+                if back {
+                    back_lit
+                } else {
+                    front_lit
+                }
+            });
             if shading == Shading::Flat {
+                let (other, diffuse) = &lights[0];
+                interval_color = Some(interval::model_color(
+                    other,
+                    diffuse,
+                    o.diffuse_color,
+                    &texel_iv,
+                ));
                 let (lits, e) = &per_vertex[0];
                 combine(lits, o.diffuse_color, texel, *e)
             } else {
+                let (lambda, dlambda) = barycentrics(vert_pos, &positions, &raster)?;
+                // Σ λᵢ·[loᵢ, hiᵢ], widened by the interpolation's bound.
+                let interpolate =
+                    |pick: fn(&(interval::Iv3, interval::Iv3)) -> interval::Iv3| -> interval::Iv3 {
+                        std::array::from_fn(|k| {
+                            let (mut lo, mut hi) = (0.0, 0.0);
+                            for (l, light) in lambda.iter().zip(&lights) {
+                                let v = pick(light)[k];
+                                let (a, b) = if *l >= 0.0 {
+                                    (l * v.lo, l * v.hi)
+                                } else {
+                                    (l * v.hi, l * v.lo)
+                                };
+                                lo += a;
+                                hi += b;
+                            }
+                            let tops = [0, 1, 2].map(|i| pick(&lights[i])[k].magnitude());
+                            Iv { lo, hi }.widen_abs(attribute_bound(tops, dlambda, &raster))
+                        })
+                    };
+                let (other, diffuse) = (interpolate(|l| l.0), interpolate(|l| l.1));
+                interval_color = Some(interval::model_color(
+                    &other,
+                    &diffuse,
+                    o.diffuse_color,
+                    &texel_iv,
+                ));
                 gouraud_expect(
                     vert_pos,
                     &positions,

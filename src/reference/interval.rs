@@ -399,7 +399,7 @@ pub fn lecture_frag(normal_interp: glam::DVec3, vert_pos: glam::DVec3, u: &super
 /// a spot's cone) contributes the hull of both outcomes.
 #[must_use]
 pub fn model_shade(
-    vert_pos: glam::DVec3,
+    vert_pos: &Iv3,
     normal_in: &Iv3,
     o: &super::model::ObjectU,
     f: &super::model::FrameU,
@@ -410,7 +410,7 @@ pub fn model_shade(
     let view_dir = if f.counts[2] != 0 {
         p(glam::DVec3::Z)
     } else {
-        normalize(&neg3(&p(vert_pos)))
+        normalize(&neg3(vert_pos))
     };
     let shininess = s(o.shininess);
     let mut other = p(o.emission_color);
@@ -421,7 +421,7 @@ pub fn model_shade(
             light_dir = normalize(&p(light.position.truncate()));
             attenuation = s(light.attenuation.w);
         } else {
-            light_dir = sub3(&p(light.position.truncate()), &p(vert_pos));
+            light_dir = sub3(&p(light.position.truncate()), vert_pos);
             let distance = length(&light_dir);
             light_dir = normalize(&light_dir);
             let k = light.attenuation;
@@ -508,6 +508,45 @@ pub fn model_encode(c: &Iv3, f: &super::model::FrameU) -> Iv3 {
         }),
         _ => *c,
     }
+}
+
+/// `m · v` for an exact f32 matrix and vector: each component a four-term
+/// dot product (products 1 ULP, sums at the ULP of Σ|mᵢⱼvⱼ|).
+#[must_use]
+pub fn mat_vec(m: &glam::DMat4, v: glam::DVec4) -> [Iv; 4] {
+    std::array::from_fn(|row| {
+        let terms: Vec<Iv> = (0..4)
+            .map(|col| Iv::point(m.col(col)[row]).times(Iv::point(v[col])))
+            .collect();
+        let sum = terms.iter().fold(Iv::point(0.0), |s, t| Iv {
+            lo: s.lo + t.lo,
+            hi: s.hi + t.hi,
+        });
+        let reach: f64 = terms.iter().map(|t| t.magnitude()).sum();
+        sum.widen_abs(3.0 * ulp(reach))
+    })
+}
+
+/// The interval twin of `model.vert` for flat and Gouraud shading: the
+/// vertex's `vertPos`, and its front and back light parts.
+#[must_use]
+pub fn model_vert(
+    input_position: glam::DVec3,
+    input_normal: glam::DVec3,
+    o: &super::model::ObjectU,
+    f: &super::model::FrameU,
+) -> (Iv3, (Iv3, Iv3), (Iv3, Iv3)) {
+    let vert_pos4 = mat_vec(&o.modelview, input_position.extend(1.0));
+    let vert_pos: Iv3 = std::array::from_fn(|k| vert_pos4[k].over(vert_pos4[3]));
+    let n4 = mat_vec(&o.normal_mat, input_normal.extend(0.0));
+    let normal = normalize(&[n4[0], n4[1], n4[2]]);
+    let front = model_shade(&vert_pos, &normal, o, f);
+    let back = if o.flags[1] != 0 {
+        model_shade(&vert_pos, &neg3(&normal), o, f)
+    } else {
+        front
+    };
+    (vert_pos, front, back)
 }
 
 #[cfg(test)]
