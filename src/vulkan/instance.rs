@@ -107,7 +107,7 @@ impl Instance {
             .flags(flags);
         if validate {
             create_info = create_info.push_next(&mut messenger_info);
-            if sync_validation && std::env::var("NOSYNC").is_err() {
+            if sync_validation {
                 create_info = create_info.push_next(&mut validation_features);
             }
         }
