@@ -1,6 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // phongvk-variant: TAPS
+// phongvk-variant: DIAG
+// phongvk-variant: DIAG MUTANT_EXPONENT
+// phongvk-variant: DIAG MUTANT_NO_NORMALIZE
+// phongvk-variant: DIAG MUTANT_REFLECT_SIGN
+// phongvk-variant: DIAG MUTANT_MODELVIEW_NORMALS
+// phongvk-variant: DIAG MUTANT_NO_CLAMP
+// phongvk-variant: DIAG MUTANT_GAMMA_TWICE
+// phongvk-variant: DIAG MUTANT_ATTENUATION_DISTANCE
 // phongvk-variant: TAPS MUTANT_EXPONENT
 // phongvk-variant: TAPS MUTANT_NO_NORMALIZE
 // phongvk-variant: TAPS MUTANT_REFLECT_SIGN
@@ -36,10 +44,20 @@ layout(location = 2) out vec4 tapVertPos;
 layout(location = 3) out vec4 tapNormalInterp;
 layout(location = 4) out vec4 tapTexCoord;
 #endif
+#ifdef DIAG
+layout(location = 1) out vec4 diagN;      // the normal shade() used; lambertian of light 0
+layout(location = 2) out vec4 diagL;      // lightDir; specular
+layout(location = 3) out vec4 diagV;      // viewDir; specAngle
+layout(location = 4) out vec4 diagH;      // halfDir; attenuation
+layout(location = 5) out vec4 diagColor;  // colorLinear; primitive + 1 (0 = not covered)
+#endif
 
 void main() {
     // Two-sided lighting: the back of a surface is lit as if its normal
     // pointed the other way.
+#ifdef DIAG
+    diagN = vec4(0.0);
+#endif
     bool back = flags.y != 0 && !gl_FrontFacing;
     Lit light;
     if (SHADING == 2) {
@@ -49,6 +67,9 @@ void main() {
         vec3 normal = normalize(normalInterp);
 #endif
         light = shade(vertPos, back ? -normal : normal);
+#ifdef DIAG
+        diagN = vec4(back ? -normal : normal, diagLambertian);
+#endif
     } else if (SHADING == 1) {
         light = back ? Lit(gouraudOtherBack, gouraudDiffuseBack) : Lit(gouraudOtherFront, gouraudDiffuseFront);
     } else {
@@ -66,5 +87,11 @@ void main() {
     tapNormalInterp = vec4(normalInterp, gl_FrontFacing ? 1.0 : 0.0);
     // The level of detail the sampler used (x: after clamping to the levels).
     tapTexCoord = vec4(texCoord, textureQueryLod(diffuseTexture, texCoord).x, 1.0);
+#endif
+#ifdef DIAG
+    diagL = vec4(diagLightDir, diagSpecular);
+    diagV = vec4(diagViewDir, diagSpecAngle);
+    diagH = vec4(diagHalfDir, diagAttenuation);
+    diagColor = vec4(colorLinear, float(gl_PrimitiveID + 1));
 #endif
 }

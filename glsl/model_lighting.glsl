@@ -45,6 +45,17 @@ layout(std140, set = 0, binding = 1) uniform Frame {
 //   colorLinear = light.other + (k_d * texel) * light.diffuse
 // `diffuse` is the sum of att * spot * I_d * max(N.L, 0); `other` holds the
 // emission, the ambient terms and the specular terms.
+#ifdef DIAG
+// Light 0's intermediates, written to float targets by the DIAG variant of
+// model.frag so a failing pixel can be traced to the first operation that
+// left its interval (src/conformance.rs).
+vec3 diagViewDir, diagLightDir, diagHalfDir;
+float diagLambertian, diagSpecAngle, diagSpecular, diagAttenuation;
+#define DIAG_RECORD(name, value) if (j == 0) { name = value; }
+#else
+#define DIAG_RECORD(name, value)
+#endif
+
 struct Lit {
     vec3 other;
     vec3 diffuse;
@@ -55,6 +66,11 @@ Lit shade(vec3 vertPos, vec3 normal) {
     vec3 viewDir = counts.z != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
     float shininess = specColor.w;
     Lit light = Lit(emissionColor.rgb, vec3(0.0));
+#ifdef DIAG
+    diagViewDir = viewDir;
+    diagLightDir = diagHalfDir = vec3(0.0);
+    diagLambertian = diagSpecAngle = diagSpecular = diagAttenuation = 0.0;
+#endif
     for (int j = 0; j < counts.x; ++j) {
         vec3 lightDir;
         float attenuation;
@@ -85,6 +101,9 @@ Lit shade(vec3 vertPos, vec3 normal) {
 #else
         float lambertian = max(dot(lightDir, normal), 0.0);
 #endif
+        DIAG_RECORD(diagLightDir, lightDir)
+        DIAG_RECORD(diagAttenuation, attenuation)
+        DIAG_RECORD(diagLambertian, lambertian)
         float specular = 0.0;
 
         if (lambertian > 0.0) {
@@ -92,6 +111,8 @@ Lit shade(vec3 vertPos, vec3 normal) {
             vec3 halfDir = normalize(lightDir + viewDir);
             float specAngle = max(dot(halfDir, normal), 0.0);
             specular = pow(specAngle, shininess);
+            DIAG_RECORD(diagHalfDir, halfDir)
+            DIAG_RECORD(diagSpecAngle, specAngle)
 
             // this is phong (for comparison)
             if (flags.x == 2) {
@@ -107,8 +128,10 @@ Lit shade(vec3 vertPos, vec3 normal) {
 #else
                 specular = pow(specAngle, shininess/4.0);
 #endif
+                DIAG_RECORD(diagSpecAngle, specAngle)
             }
         }
+        DIAG_RECORD(diagSpecular, specular)
         light.other += ambientColor.rgb * lights[j].ambient.rgb +
             specColor.rgb * specular * lights[j].specular.rgb * attenuation;
         light.diffuse += lambertian * lights[j].diffuse.rgb * attenuation;

@@ -213,6 +213,12 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         renderer.precision(),
         &first,
     );
+    if !report.failures.is_empty() {
+        let named = diagnosis(&device, &scene, None, &renderer, &first, &report)?;
+        outcome
+            .details
+            .extend(named.into_iter().map(|d| format!("diagnosis: {d}")));
+    }
     drop(renderer);
     outcome.pixels = report.covered.iter().sum::<usize>() + report.background;
     outcome.failures = report.failures.len();
@@ -350,6 +356,66 @@ impl CaseOutcome {
             && self.deterministic
             && self.validation.is_empty()
     }
+}
+
+/// Renders `scene` again with the DIAG variant (or `shaders`' one) and names
+/// the failing operation at up to five of the report's failing pixels.
+fn diagnosis(
+    device: &std::sync::Arc<Device>,
+    scene: &ModelScene,
+    shaders: Option<(&[u8], &[u8])>,
+    taps_renderer: &ModelRenderer,
+    taps: &Frame,
+    report: &ModelReport,
+) -> Result<Vec<String>> {
+    let mut pixels: Vec<(u32, u32)> = report.failures.iter().map(|f| (f.x, f.y)).collect();
+    pixels.dedup();
+    pixels.truncate(5);
+    let mut renderer = ModelRenderer::with_shaders(
+        device,
+        scene,
+        crate::model_render::Target::Diagnostics,
+        shaders,
+    )?;
+    let diag = renderer.render()?;
+    drop(renderer);
+    // A pixel whose inputs already failed points before the fragment shader.
+    let failed_inputs = |&&(x, y): &&(u32, u32)| {
+        report
+            .failures
+            .iter()
+            .any(|f| f.x == x && f.y == y && f.reason.contains(" inputs: "))
+    };
+    let before: Vec<(u32, u32)> = pixels.iter().filter(failed_inputs).copied().collect();
+    let after: Vec<(u32, u32)> = pixels
+        .iter()
+        .filter(|p| !failed_inputs(p))
+        .copied()
+        .collect();
+    let mut named: Vec<String> = before
+        .iter()
+        .filter_map(|&(x, y)| {
+            report
+                .failures
+                .iter()
+                .find(|f| f.x == x && f.y == y && f.reason.contains(" inputs: "))
+        })
+        .map(|f| {
+            format!(
+                "`vertex shader outputs` at ({}, {}): {}",
+                f.x, f.y, f.reason
+            )
+        })
+        .collect();
+    named.extend(crate::model_check::diagnose(
+        taps_renderer.prepared(),
+        &taps_renderer.draw_textures(),
+        taps_renderer.precision(),
+        taps,
+        &diag,
+        &after,
+    ));
+    Ok(named)
 }
 
 /// FNV-1a (64-bit) over the bytes of every attachment, as hex.
@@ -571,6 +637,8 @@ pub struct MutantOutcome {
     pub name: String,
     /// The bug it plants.
     pub bug: String,
+    /// Whether the first diagnosis names the operation the mutant breaks.
+    pub named_right: bool,
     /// The cases that failed on it.
     pub caught_by: Vec<String>,
     /// The first failing pixel's reason, from the first case that caught it.
@@ -633,6 +701,9 @@ pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
             MutantOutcome {
                 name: mutant.name.into(),
                 bug: mutant.bug.into(),
+                named_right: caught
+                    .first()
+                    .is_some_and(|(_, why)| why.contains(mutant.operation)),
                 first_failure: caught
                     .first()
                     .map(|(case, why)| format!("{case}: {why}"))
@@ -666,12 +737,22 @@ fn catches(path: &Path, options: &Options) -> Result<Vec<Option<String>>> {
             renderer.precision(),
             &frame,
         );
-        out.push(
-            report
-                .failures
-                .first()
-                .map(|f| format!("({}, {}): {}", f.x, f.y, f.reason)),
-        );
+        let named = if report.failures.is_empty() {
+            Vec::new()
+        } else {
+            diagnosis(
+                &device,
+                &scene,
+                Some((mutant.vertex, mutant.fragment_diag)),
+                &renderer,
+                &frame,
+                &report,
+            )?
+        };
+        out.push(report.failures.first().map(|f| match named.first() {
+            Some(op) => op.clone(),
+            None => format!("({}, {}): {}", f.x, f.y, f.reason),
+        }));
     }
     drop(device);
     let validation = messages.all();

@@ -502,6 +502,9 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
                     .map(|c| format!(", first {c}"))
                     .unwrap_or_default()
             );
+            if !m.first_failure.is_empty() {
+                println!("    {}", m.first_failure);
+            }
         }
         let missed: Vec<&str> = mutants
             .iter()

@@ -23,7 +23,8 @@ use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
 use crate::vulkan::offscreen::{Frame, Offscreen, Rect};
 use crate::vulkan::pipeline::{
-    Outputs, Pipeline, PipelineDesc, PipelineLayout, COLOR_FORMAT, FLOAT_FORMAT, MODEL_TAPS,
+    Outputs, Pipeline, PipelineDesc, PipelineLayout, COLOR_FORMAT, FLOAT_FORMAT, MODEL_DIAG,
+    MODEL_TAPS,
 };
 use crate::vulkan::shaders;
 use crate::vulkan::texture_image::TextureImage;
@@ -40,6 +41,9 @@ pub enum Target {
     Float,
     /// 8-bit codes plus the cross-check's taps.
     Taps,
+    /// 8-bit codes plus light 0's intermediates (the DIAG variant), to name
+    /// the first operation of a failing pixel that left its interval.
+    Diagnostics,
 }
 
 /// A scene's meshes and the model program on the device, and the frame it
@@ -81,12 +85,14 @@ impl ModelRenderer {
             (_, Transfer::SrgbTarget) => SRGB_FORMAT,
             _ => COLOR_FORMAT,
         };
-        let outputs = if target == Target::Taps {
-            Outputs::Taps(color, MODEL_TAPS)
-        } else {
-            Outputs::Color(color)
+        let outputs = match target {
+            Target::Taps => Outputs::Taps(color, MODEL_TAPS),
+            Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
+            Target::Codes | Target::Float => Outputs::Color(color),
         };
-        if target == Target::Taps && !device.physical.has_geometry_shader {
+        if matches!(target, Target::Taps | Target::Diagnostics)
+            && !device.physical.has_geometry_shader
+        {
             return Err(Error::Unsupported(format!(
                 "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
                 device.physical.name
@@ -101,7 +107,7 @@ impl ModelRenderer {
                 )))
             }
         };
-        if target == Target::Taps && scene.msaa != 1 {
+        if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
             return Err(Error::InvalidParameter(
                 "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
             ));
@@ -130,10 +136,10 @@ impl ModelRenderer {
             device,
             &[&bindings, std::slice::from_ref(&texture_binding)],
         )?;
-        let default_fragment = if target == Target::Taps {
-            shaders::MODEL_TAPS_FRAG
-        } else {
-            shaders::MODEL_FRAG
+        let default_fragment = match target {
+            Target::Taps => shaders::MODEL_TAPS_FRAG,
+            Target::Diagnostics => shaders::MODEL_DIAG_FRAG,
+            Target::Codes | Target::Float => shaders::MODEL_FRAG,
         };
         let (vertex, fragment) = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
         let formats = outputs.formats();

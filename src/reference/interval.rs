@@ -404,6 +404,57 @@ pub fn model_shade(
     o: &super::model::ObjectU,
     f: &super::model::FrameU,
 ) -> (Iv3, Iv3) {
+    shade_recording(vert_pos, normal_in, o, f, None)
+}
+
+/// Light 0's intermediates, as the DIAG variant of `model.frag` writes them.
+#[derive(Clone, Copy, Debug)]
+pub struct LightZero {
+    /// `viewDir`.
+    pub view_dir: Iv3,
+    /// `lightDir` (normalised).
+    pub light_dir: Iv3,
+    /// `halfDir` (0 where the specular branch is not taken).
+    pub half_dir: Iv3,
+    /// `lambertian`.
+    pub lambertian: Iv,
+    /// `specAngle` (the Phong one in mode 2).
+    pub spec_angle: Iv,
+    /// `specular`.
+    pub specular: Iv,
+    /// `attenuation` (spot included).
+    pub attenuation: Iv,
+}
+
+/// [`model_shade`], also returning light 0's intermediates.
+#[must_use]
+pub fn model_shade_diagnosed(
+    vert_pos: &Iv3,
+    normal_in: &Iv3,
+    o: &super::model::ObjectU,
+    f: &super::model::FrameU,
+) -> (Iv3, Iv3, LightZero) {
+    let zero = Iv::point(0.0);
+    let mut record = LightZero {
+        view_dir: [zero; 3],
+        light_dir: [zero; 3],
+        half_dir: [zero; 3],
+        lambertian: zero,
+        spec_angle: zero,
+        specular: zero,
+        attenuation: zero,
+    };
+    let (other, diffuse) = shade_recording(vert_pos, normal_in, o, f, Some(&mut record));
+    (other, diffuse, record)
+}
+
+fn shade_recording(
+    vert_pos: &Iv3,
+    normal_in: &Iv3,
+    o: &super::model::ObjectU,
+    f: &super::model::FrameU,
+    mut record: Option<&mut LightZero>,
+) -> (Iv3, Iv3) {
     let p = |v: glam::DVec3| [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)];
     let s = Iv::point;
     let normal = *normal_in;
@@ -415,7 +466,10 @@ pub fn model_shade(
     let shininess = s(o.shininess);
     let mut other = p(o.emission_color);
     let mut diffuse = [s(0.0); 3];
-    for light in &f.lights {
+    if let Some(r) = record.as_deref_mut() {
+        r.view_dir = view_dir;
+    }
+    for (j, light) in f.lights.iter().enumerate() {
         let (mut light_dir, mut attenuation);
         if light.position.w == 0.0 {
             light_dir = normalize(&p(light.position.truncate()));
@@ -450,8 +504,10 @@ pub fn model_shade(
         }
         let lambertian = dot(&light_dir, &normal).max_c(0.0);
         let mut specular = s(0.0);
+        let (mut half_seen, mut angle_seen) = ([s(0.0); 3], s(0.0));
         if lambertian.hi > 0.0 {
             let half_dir = normalize(&add3(&light_dir, &view_dir));
+            half_seen = half_dir;
             let mut spec_angle = dot(&half_dir, &normal).max_c(0.0);
             specular = spec_angle.pow(shininess);
             if o.flags[0] == 2 {
@@ -459,8 +515,21 @@ pub fn model_shade(
                 spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0);
                 specular = spec_angle.pow(shininess.over(s(4.0)));
             }
+            angle_seen = spec_angle;
             if lambertian.lo <= 0.0 {
                 specular = specular.hull(s(0.0));
+                half_seen = half_seen.map(|x| x.hull(s(0.0)));
+                angle_seen = angle_seen.hull(s(0.0));
+            }
+        }
+        if j == 0 {
+            if let Some(r) = record.as_deref_mut() {
+                r.light_dir = light_dir;
+                r.half_dir = half_seen;
+                r.lambertian = lambertian;
+                r.spec_angle = angle_seen;
+                r.specular = specular;
+                r.attenuation = attenuation;
             }
         }
         for k in 0..3 {

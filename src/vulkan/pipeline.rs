@@ -29,6 +29,8 @@ pub const FLOAT_FORMAT: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
 pub const LECTURE_TAPS: usize = 3;
 /// The model TAPS shader's: linear colour, `vertPos`, `normalInterp`, `texCoord`.
 pub const MODEL_TAPS: usize = 4;
+/// The model DIAG shader's: N, L, V, H with light 0's scalars, and the linear colour.
+pub const MODEL_DIAG: usize = 5;
 
 /// What the fragment shader writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

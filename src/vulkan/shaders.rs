@@ -62,6 +62,8 @@ impl Drop for ShaderModule {
 pub const MODEL_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.vert.spv"));
 /// `glsl/model.frag`.
 pub const MODEL_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.frag.spv"));
+/// `glsl/model.frag` compiled with `-DDIAG`: light 0's intermediates to float targets.
+pub const MODEL_DIAG_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.diag.frag.spv"));
 /// `glsl/model.frag` compiled with `-DTAPS`.
 pub const MODEL_TAPS_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.taps.frag.spv"));
 
@@ -72,21 +74,32 @@ pub struct Mutant {
     pub name: &'static str,
     /// The bug it plants.
     pub bug: &'static str,
+    /// Words the self-test's diagnosis must name for it (the operation).
+    pub operation: &'static str,
     /// `model.vert` with the macro.
     pub vertex: &'static [u8],
     /// `model.frag` with `TAPS` and the macro.
     pub fragment_taps: &'static [u8],
+    /// `model.frag` with `DIAG` and the macro.
+    pub fragment_diag: &'static [u8],
 }
 
 macro_rules! mutant {
-    ($name:literal, $file:literal, $bug:literal) => {
+    ($name:literal, $file:literal, $bug:literal, $operation:literal) => {
         Mutant {
             name: $name,
             bug: $bug,
+            operation: $operation,
             vertex: include_bytes!(concat!(env!("OUT_DIR"), "/model.", $file, ".vert.spv")),
             fragment_taps: include_bytes!(concat!(
                 env!("OUT_DIR"),
                 "/model.taps-",
+                $file,
+                ".frag.spv"
+            )),
+            fragment_diag: include_bytes!(concat!(
+                env!("OUT_DIR"),
+                "/model.diag-",
                 $file,
                 ".frag.spv"
             )),
@@ -99,36 +112,43 @@ pub const MUTANTS: &[Mutant] = &[
     mutant!(
         "MUTANT_EXPONENT",
         "mutant_exponent",
-        "Phong mode uses shininess instead of shininess/4"
+        "Phong mode uses shininess instead of shininess/4",
+        "pow(specAngle"
     ),
     mutant!(
         "MUTANT_NO_NORMALIZE",
         "mutant_no_normalize",
-        "the interpolated normal is not renormalised"
+        "the interpolated normal is not renormalised",
+        "normalize(normalInterp)"
     ),
     mutant!(
         "MUTANT_REFLECT_SIGN",
         "mutant_reflect_sign",
-        "reflect(lightDir, N) instead of reflect(-lightDir, N)"
+        "reflect(lightDir, N) instead of reflect(-lightDir, N)",
+        "specAngle"
     ),
     mutant!(
         "MUTANT_MODELVIEW_NORMALS",
         "mutant_modelview_normals",
-        "normals transformed by the modelview, not the normal matrix"
+        "normals transformed by the modelview, not the normal matrix",
+        "vertex shader outputs"
     ),
     mutant!(
         "MUTANT_NO_CLAMP",
         "mutant_no_clamp",
-        "lambertian without max(…, 0)"
+        "lambertian without max(…, 0)",
+        "lambertian"
     ),
     mutant!(
         "MUTANT_GAMMA_TWICE",
         "mutant_gamma_twice",
-        "gamma applied twice"
+        "gamma applied twice",
+        "output encoding"
     ),
     mutant!(
         "MUTANT_ATTENUATION_DISTANCE",
         "mutant_attenuation_distance",
-        "quadratic attenuation by distance, not distance²"
+        "quadratic attenuation by distance, not distance²",
+        "`attenuation`"
     ),
 ];
