@@ -16,6 +16,21 @@
 //!
 //! Then the 8-bit code must be the reference encoding of the tapped linear
 //! colour, within 1 code.
+//!
+//! Each pixel is held to two verdicts at once:
+//!
+//! - the **relative bound** of [`linear_tolerance`] (the single-light
+//!   derivation of [`crate::cross_check`], with the exponent term widened by
+//!   the pow and spot sensitivities), and
+//! - the **interval verdict** of [`crate::reference::interval`]: the value every
+//!   conforming fp32 implementation may produce, op by op from the Vulkan
+//!   precision table, and the allowed 8-bit codes that follows from it.
+//!
+//! The tapped inputs themselves (`normalInterp`, `texCoord`) are checked
+//! against the reference vertex shader interpolated with the barycentrics of
+//! the tapped `vertPos`, within the bound of the rasterizer's arithmetic
+//! (`Raster`). [`diagnose`] names the first failing operation of a pixel
+//! from the DIAG variant's intermediates.
 
 use glam::{DVec2, DVec3, DVec4};
 
