@@ -289,6 +289,7 @@ pub fn check_model(
     report.expected = vec![0; codes.len()];
     report.difference = vec![0; codes.len()];
     report.margins = vec![0.0; codes.len() / 4];
+    let mut cache = TriangleCache::new();
 
     for y in 0..frame.height {
         for x in 0..frame.width {
@@ -334,6 +335,7 @@ pub fn check_model(
                     textures,
                     precision,
                     frame,
+                    &mut cache,
                     (x, y),
                     taps,
                 ) {
@@ -445,6 +447,63 @@ struct Verdict {
     interval_color: Option<interval::Iv3>,
 }
 
+/// What the vertex stage makes of one triangle (for one side), computed once
+/// per triangle rather than once per pixel.
+struct TriangleWork {
+    corners: [(DVec3, DVec3, DVec2); 3],
+    outs: [crate::reference::model::ModelVertexOut; 3],
+    /// Flat and Gouraud: each corner's candidate lights and tolerance exponent.
+    per_vertex: Vec<(Vec<Lit>, f64)>,
+    /// Whether any corner's branch was ambiguous.
+    ambiguous: bool,
+    /// Flat and Gouraud: each corner's light as intervals.
+    lights: Option<[(interval::Iv3, interval::Iv3); 3]>,
+}
+
+type TriangleCache = std::collections::HashMap<(usize, usize, bool), TriangleWork>;
+
+fn triangle_work(
+    mesh: &crate::mesh::Mesh,
+    primitive: usize,
+    back: bool,
+    shading: Shading,
+    o: &ObjectU,
+    f: &FrameU,
+) -> Result<TriangleWork, String> {
+    let corners = triangle(mesh, primitive)
+        .ok_or_else(|| format!("primitive {primitive} is not a triangle of its mesh"))?;
+    let outs = corners.map(|(p, n, uv)| model_vert(p, n, uv, o, f, shading));
+    let (mut per_vertex, mut ambiguous, mut lights) = (Vec::new(), false, None);
+    if shading != Shading::Phong {
+        per_vertex = outs
+            .iter()
+            .map(|v| {
+                let nn = v.normal_interp.normalize();
+                let (c, e, amb) = candidates(v.vert_pos, if back { -nn } else { nn }, o, f);
+                ambiguous |= amb;
+                (c, e)
+            })
+            .collect();
+        // The interval verdict: the vertex shader's light at each corner as
+        // intervals (its matrix products included).
+        lights = Some(corners.map(|(p, n, _)| {
+            let (_, front_lit, back_lit) = interval::model_vert(p, n, o, f);
+            if back {
+                back_lit
+            } else {
+                front_lit
+            }
+        }));
+    }
+    Ok(TriangleWork {
+        corners,
+        outs,
+        per_vertex,
+        ambiguous,
+        lights,
+    })
+}
+
 #[allow(clippy::too_many_arguments)]
 fn check_covered(
     prepared: &Prepared,
@@ -453,6 +512,7 @@ fn check_covered(
     textures: &[SampledTexture],
     precision: Precision,
     frame: &Frame,
+    cache: &mut TriangleCache,
     pixel: (u32, u32),
     (tap_color, tap_pos, tap_normal, tap_tex): (DVec4, DVec4, DVec4, DVec4),
 ) -> Result<Verdict, String> {
@@ -469,9 +529,13 @@ fn check_covered(
     let mesh = &prepared.meshes[d.mesh];
     let back = o.flags[1] != 0 && !front;
     let shading = d.shading;
-    let corners = triangle(mesh, primitive)
-        .ok_or_else(|| format!("primitive {primitive} is not a triangle of its mesh"))?;
-    let outs = corners.map(|(p, n, uv)| model_vert(p, n, uv, o, f, shading));
+    let work = match cache.entry((draw, primitive, back)) {
+        std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+        std::collections::hash_map::Entry::Vacant(e) => {
+            e.insert(triangle_work(mesh, primitive, back, shading, o, f)?)
+        }
+    };
+    let (corners, outs) = (work.corners, work.outs);
     let vert_pos = tap_pos.truncate();
     let raster = Raster::new(
         &outs.map(|v| v.gl_position),
@@ -523,7 +587,7 @@ fn check_covered(
         precision,
     );
     let texel = (t_lo.truncate(), t_hi.truncate());
-    let mut ambiguous = false;
+    let ambiguous: bool;
     let interval_color: Option<interval::Iv3>;
     let expect = match shading {
         Shading::Phong => {
@@ -556,28 +620,14 @@ fn check_covered(
             combine(&lits, o.diffuse_color, texel, exponent)
         }
         Shading::Flat | Shading::Gouraud => {
-            let per_vertex: Vec<(Vec<Lit>, f64)> = outs
-                .iter()
-                .map(|v| {
-                    let nn = v.normal_interp.normalize();
-                    let (c, e, amb) = candidates(v.vert_pos, if back { -nn } else { nn }, o, f);
-                    ambiguous |= amb;
-                    (c, e)
-                })
-                .collect();
-            // The interval verdict: the vertex shader's light at each corner
-            // as intervals (its matrix products included).
+            let per_vertex = &work.per_vertex;
+            ambiguous = work.ambiguous;
+            let lights = work
+                .lights
+                .ok_or("no vertex lights for a flat or Gouraud triangle")?;
             let texel_iv: interval::Iv3 = std::array::from_fn(|k| Iv {
                 lo: texel.0[k],
                 hi: texel.1[k],
-            });
-            let lights = corners.map(|(p, n, _)| {
-                let (_, front_lit, back_lit) = interval::model_vert(p, n, o, f);
-                if back {
-                    back_lit
-                } else {
-                    front_lit
-                }
             });
             if shading == Shading::Flat {
                 let (other, diffuse) = &lights[0];
@@ -620,7 +670,7 @@ fn check_covered(
                 gouraud_expect(
                     vert_pos,
                     &positions,
-                    &per_vertex,
+                    per_vertex,
                     o.diffuse_color,
                     texel,
                     &raster,
