@@ -226,13 +226,9 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     outcome.worst = report.worst.clone();
     outcome.worst_input_margin = report.worst_normal_margin;
     outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
-    outcome.details.extend(
-        report
-            .failures
-            .iter()
-            .take(20)
-            .map(|f| format!("({}, {}): {}", f.x, f.y, f.reason)),
-    );
+    outcome
+        .details
+        .extend(report.failures.iter().take(20).map(ToString::to_string));
     for failure in metamorphic(&device, &scene, &first)? {
         outcome.details.push(failure);
         outcome.failures += 1;
@@ -400,12 +396,7 @@ fn diagnosis(
                 .iter()
                 .find(|f| f.x == x && f.y == y && f.reason.contains(" inputs: "))
         })
-        .map(|f| {
-            format!(
-                "`vertex shader outputs` at ({}, {}): {}",
-                f.x, f.y, f.reason
-            )
-        })
+        .map(|f| format!("`vertex shader outputs` at {f}"))
         .collect();
     named.extend(crate::model_check::diagnose(
         taps_renderer.prepared(),
@@ -499,9 +490,12 @@ fn write_failure_artifacts(
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
     let (w, h) = (frame.width, frame.height);
     if report.actual.len() == (w * h * 4) as usize {
-        output::write_png(&dir.join("actual.png"), w, h, &report.actual)?;
-        output::write_png(&dir.join("expected.png"), w, h, &report.expected)?;
-        output::write_png(&dir.join("difference.png"), w, h, &report.difference)?;
+        output::write_comparison(
+            &dir,
+            "",
+            (w, h),
+            [&report.actual, &report.expected, &report.difference],
+        )?;
         // Heat map: black = exact, green → yellow = using the allowance, red = outside it.
         let heat: Vec<u8> = report
             .margins
@@ -524,7 +518,10 @@ fn write_failure_artifacts(
         case.canonicalize().unwrap_or_else(|_| case.to_path_buf()).display()
     );
     for f in &report.failures {
-        repro.push_str(&format!("({}, {}): {}\n", f.x, f.y, f.reason));
+        repro.push_str(&format!(
+            "{f}
+"
+        ));
     }
     for d in &outcome.details {
         repro.push_str(&format!("{d}\n"));
@@ -751,7 +748,7 @@ fn catches(path: &Path, options: &Options) -> Result<Vec<Option<String>>> {
         };
         out.push(report.failures.first().map(|f| match named.first() {
             Some(op) => op.clone(),
-            None => format!("({}, {}): {}", f.x, f.y, f.reason),
+            None => f.to_string(),
         }));
     }
     drop(device);

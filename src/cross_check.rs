@@ -74,6 +74,12 @@ pub struct PixelFailure {
     pub reason: String,
 }
 
+impl fmt::Display for PixelFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "({}, {}): {}", self.x, self.y, self.reason)
+    }
+}
+
 /// The pixel closest to its bound (or furthest past it).
 #[derive(Clone, Debug)]
 pub struct Worst {
@@ -159,11 +165,7 @@ impl fmt::Display for Report {
             )?;
         }
         for failure in self.failures.iter().take(20) {
-            writeln!(
-                f,
-                "  FAIL ({}, {}): {}",
-                failure.x, failure.y, failure.reason
-            )?;
+            writeln!(f, "  FAIL {failure}")?;
         }
         Ok(())
     }

@@ -118,11 +118,7 @@ impl std::fmt::Display for ModelReport {
             writeln!(f, "worst: {}", self.worst)?;
         }
         for failure in self.failures.iter().take(20) {
-            writeln!(
-                f,
-                "  FAIL ({}, {}): {}",
-                failure.x, failure.y, failure.reason
-            )?;
+            writeln!(f, "  FAIL {failure}")?;
         }
         Ok(())
     }

@@ -94,15 +94,7 @@ pub struct Prepared {
 impl ModelScene {
     /// Checks every parameter before anything is sent to the GPU.
     pub fn validate(&self) -> Result<()> {
-        if !self.background.is_finite()
-            || self.background.min_element() < 0.0
-            || self.background.max_element() > 1.0
-        {
-            return Err(Error::InvalidParameter(format!(
-                "background {:?} must be finite and within 0..1",
-                self.background.to_array()
-            )));
-        }
+        crate::scene::validate_background(self.background)?;
         self.camera.validate()?;
         if self.msaa != 1 && self.msaa != 4 {
             return Err(Error::InvalidParameter(format!(

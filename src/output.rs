@@ -48,6 +48,29 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()
     })
 }
 
+/// Writes the three images of a comparison, `<prefix>actual.png`,
+/// `<prefix>expected.png` and `<prefix>difference.png`, in `dir`.
+pub fn write_comparison(
+    dir: &Path,
+    prefix: &str,
+    (width, height): (u32, u32),
+    [actual, expected, difference]: [&[u8]; 3],
+) -> Result<()> {
+    for (suffix, pixels) in [
+        ("actual", actual),
+        ("expected", expected),
+        ("difference", difference),
+    ] {
+        write_png(
+            &dir.join(format!("{prefix}{suffix}.png")),
+            width,
+            height,
+            pixels,
+        )?;
+    }
+    Ok(())
+}
+
 /// Writes RGBA f32 pixels as an OpenEXR file, atomically.
 pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<()> {
     let bytes: Vec<u8> = rgba.iter().flat_map(|v| v.to_le_bytes()).collect();

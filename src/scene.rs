@@ -170,15 +170,7 @@ impl Scene {
 
     /// Checks every parameter before anything is sent to the GPU.
     pub fn validate(&self) -> Result<()> {
-        if !self.background.is_finite()
-            || self.background.min_element() < 0.0
-            || self.background.max_element() > 1.0
-        {
-            return Err(Error::InvalidParameter(format!(
-                "background {:?} must be finite and within 0..1",
-                self.background.to_array()
-            )));
-        }
+        validate_background(self.background)?;
         for panel in &self.panels {
             panel.camera.validate()?;
             panel.lighting.validate()?;
@@ -224,5 +216,18 @@ impl Scene {
                 })
             })
             .collect()
+    }
+}
+
+/// A clear colour is stored as given: each channel finite and within 0..1.
+pub fn validate_background(background: DVec3) -> Result<()> {
+    if background.is_finite() && background.min_element() >= 0.0 && background.max_element() <= 1.0
+    {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "background {:?} must be finite and within 0..1",
+            background.to_array()
+        )))
     }
 }

@@ -33,7 +33,11 @@ fn render_taps(scene: &Scene) -> (Frame, std::sync::Arc<phongvk::vulkan::validat
 fn assert_matches_reference(name: &str, scene: &Scene) -> cross_check::Report {
     let (frame, messages) = render_taps(scene);
     let report = cross_check::check(scene, &frame);
-    let images = common::write_images(name, frame.width, frame.height, &report);
+    let images = common::write_images(
+        name,
+        (frame.width, frame.height),
+        [&report.actual, &report.expected, &report.difference],
+    );
     println!("{name}: {report}images: {}", images.display());
     assert!(
         report.passed(),

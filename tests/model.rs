@@ -57,25 +57,16 @@ fn assert_model_matches(name: &str, scene: &ModelScene) -> ModelReport {
     let rendered = render(scene);
     let (frame, messages) = (&rendered.frame, &rendered.messages);
     let report = rendered.check(scene);
-    let dir = common::output_dir();
-    for (suffix, pixels) in [
-        ("actual", &report.actual),
-        ("expected", &report.expected),
-        ("difference", &report.difference),
-    ] {
-        phongvk::output::write_png(
-            &dir.join(format!("{name}-{suffix}.png")),
-            frame.width,
-            frame.height,
-            pixels,
-        )
-        .expect("write a test image");
-    }
+    let images = common::write_images(
+        name,
+        (frame.width, frame.height),
+        [&report.actual, &report.expected, &report.difference],
+    );
     println!("{name}: {report}");
     assert!(
         report.passed(),
         "{name}: the GPU and the reference disagree\n{report}images: {}",
-        dir.join(format!("{name}-*.png")).display()
+        images.display()
     );
     common::assert_validation_clean(messages);
     report

@@ -59,20 +59,11 @@ fn every_shipped_scene_matches_the_reference() {
         );
         drop(renderer);
         drop(device);
-        let dir = common::output_dir();
-        for (suffix, pixels) in [
-            ("actual", &report.actual),
-            ("expected", &report.expected),
-            ("difference", &report.difference),
-        ] {
-            phongvk::output::write_png(
-                &dir.join(format!("scene-{name}-{suffix}.png")),
-                frame.width,
-                frame.height,
-                pixels,
-            )
-            .expect("write");
-        }
+        common::write_images(
+            &format!("scene-{name}"),
+            (frame.width, frame.height),
+            [&report.actual, &report.expected, &report.difference],
+        );
         println!("{name}: {report}");
         assert!(report.passed(), "{name}: {report}");
         common::assert_validation_clean(&messages);

@@ -98,17 +98,18 @@ pub struct DescriptorSet {
 }
 
 impl DescriptorSet {
-    /// `vkCreateDescriptorPool` + `vkAllocateDescriptorSets` + `vkUpdateDescriptorSets`.
-    pub fn new(
+    /// `vkCreateDescriptorPool` sized for one set of `types` +
+    /// `vkAllocateDescriptorSets`; the caller writes the set.
+    fn allocate(
         device: &Arc<Device>,
         layout: vk::DescriptorSetLayout,
-        bindings: &[UniformBinding<'_>],
+        types: &[vk::DescriptorType],
     ) -> Result<Self> {
         let d = &device.device;
-        let sizes: Vec<vk::DescriptorPoolSize> = bindings
+        let sizes: Vec<vk::DescriptorPoolSize> = types
             .iter()
-            .map(|b| vk::DescriptorPoolSize {
-                ty: b.descriptor_type,
+            .map(|&ty| vk::DescriptorPoolSize {
+                ty,
                 descriptor_count: 1,
             })
             .collect();
@@ -128,6 +129,17 @@ impl DescriptorSet {
             .set_layouts(std::slice::from_ref(&layout));
         this.set =
             unsafe { d.allocate_descriptor_sets(&alloc_info) }.vk("vkAllocateDescriptorSets")?[0];
+        Ok(this)
+    }
+
+    /// A set of uniform buffers: pool, set, `vkUpdateDescriptorSets`.
+    pub fn new(
+        device: &Arc<Device>,
+        layout: vk::DescriptorSetLayout,
+        bindings: &[UniformBinding<'_>],
+    ) -> Result<Self> {
+        let types: Vec<vk::DescriptorType> = bindings.iter().map(|b| b.descriptor_type).collect();
+        let this = Self::allocate(device, layout, &types)?;
         let infos: Vec<vk::DescriptorBufferInfo> = bindings
             .iter()
             .map(|b| vk::DescriptorBufferInfo {
@@ -147,12 +159,11 @@ impl DescriptorSet {
                     .buffer_info(std::slice::from_ref(info))
             })
             .collect();
-        unsafe { d.update_descriptor_sets(&writes, &[]) };
+        // SAFETY: the set and every buffer are alive; no submit uses the set yet.
+        unsafe { device.device.update_descriptor_sets(&writes, &[]) };
         Ok(this)
     }
-}
 
-impl DescriptorSet {
     /// A set whose binding 0 is one combined image sampler, in
     /// SHADER_READ_ONLY_OPTIMAL.
     pub fn with_texture(
@@ -161,27 +172,11 @@ impl DescriptorSet {
         view: vk::ImageView,
         sampler: vk::Sampler,
     ) -> Result<Self> {
-        let d = &device.device;
-        let size = vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::COMBINED_IMAGE_SAMPLER,
-            descriptor_count: 1,
-        };
-        let pool_info = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(1)
-            .pool_sizes(std::slice::from_ref(&size));
-        // SAFETY: valid device and create infos.
-        let pool =
-            unsafe { d.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool")?;
-        let mut this = DescriptorSet {
-            set: vk::DescriptorSet::null(),
-            pool,
-            device: Arc::clone(device),
-        };
-        let alloc_info = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(pool)
-            .set_layouts(std::slice::from_ref(&layout));
-        this.set =
-            unsafe { d.allocate_descriptor_sets(&alloc_info) }.vk("vkAllocateDescriptorSets")?[0];
+        let this = Self::allocate(
+            device,
+            layout,
+            &[vk::DescriptorType::COMBINED_IMAGE_SAMPLER],
+        )?;
         let image_info = vk::DescriptorImageInfo {
             sampler,
             image_view: view,
@@ -192,7 +187,12 @@ impl DescriptorSet {
             .dst_binding(0)
             .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
             .image_info(std::slice::from_ref(&image_info));
-        unsafe { d.update_descriptor_sets(std::slice::from_ref(&write), &[]) };
+        // SAFETY: the set, view and sampler are alive; no submit uses the set yet.
+        unsafe {
+            device
+                .device
+                .update_descriptor_sets(std::slice::from_ref(&write), &[])
+        };
         Ok(this)
     }
 }

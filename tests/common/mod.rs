@@ -6,7 +6,6 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use phongvk::cross_check::Report;
 use phongvk::error::{RUNTIME_PACKAGES, VALIDATION_PACKAGE};
 use phongvk::output;
 use phongvk::vulkan::device::Device;
@@ -49,20 +48,9 @@ pub fn output_dir() -> PathBuf {
 
 /// Writes `<name>-actual.png`, `-expected.png` and `-difference.png` and
 /// returns where they are.
-pub fn write_images(name: &str, width: u32, height: u32, report: &Report) -> PathBuf {
+pub fn write_images(name: &str, size: (u32, u32), images: [&[u8]; 3]) -> PathBuf {
     let dir = output_dir();
-    for (suffix, pixels) in [
-        ("actual", &report.actual),
-        ("expected", &report.expected),
-        ("difference", &report.difference),
-    ] {
-        output::write_png(
-            &dir.join(format!("{name}-{suffix}.png")),
-            width,
-            height,
-            pixels,
-        )
-        .expect("write a test image");
-    }
+    output::write_comparison(&dir, &format!("{name}-"), size, images)
+        .expect("write the test images");
     dir.join(format!("{name}-*.png"))
 }
