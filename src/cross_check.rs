@@ -55,6 +55,28 @@ pub fn tolerance(reference: f64, blinn_exponent: f64) -> f64 {
     ABSOLUTE + (RELATIVE + RELATIVE_PER_EXPONENT * blinn_exponent) * reference.abs()
 }
 
+/// Pixel `i` of an RGBA f32 attachment, widened to f64.
+#[must_use]
+pub fn rgba(v: &[f32], i: usize) -> DVec4 {
+    DVec4::new(
+        v[4 * i].into(),
+        v[4 * i + 1].into(),
+        v[4 * i + 2].into(),
+        v[4 * i + 3].into(),
+    )
+}
+
+/// Pixel `i` of an RGBA8 attachment.
+#[must_use]
+pub fn pixel_codes(codes: &[u8], i: usize) -> [u8; 4] {
+    [
+        codes[4 * i],
+        codes[4 * i + 1],
+        codes[4 * i + 2],
+        codes[4 * i + 3],
+    ]
+}
+
 /// The 8-bit code the reference expects: clamp to [0, 1], scale by 255,
 /// round to nearest (Vulkan's UNORM conversion; it may also return the other
 /// neighbour, so the check allows ±1).
@@ -225,20 +247,8 @@ pub fn check(scene: &Scene, frame: &Frame) -> Report {
     for y in 0..frame.height {
         for x in 0..frame.width {
             let i = (y * frame.width + x) as usize;
-            let px = |v: &[f32]| {
-                DVec4::new(
-                    v[4 * i].into(),
-                    v[4 * i + 1].into(),
-                    v[4 * i + 2].into(),
-                    v[4 * i + 3].into(),
-                )
-            };
-            let code = [
-                codes[4 * i],
-                codes[4 * i + 1],
-                codes[4 * i + 2],
-                codes[4 * i + 3],
-            ];
+            let px = |v: &[f32]| rgba(v, i);
+            let code = pixel_codes(codes, i);
             let gpu = px(color);
             let tap_pos = px(pos);
             let panel = scene.panels.iter().position(|p| {

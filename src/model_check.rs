@@ -35,7 +35,8 @@
 use glam::{DVec2, DVec3, DVec4};
 
 use crate::cross_check::{
-    expected_code, PixelFailure, BRANCH_AMBIGUITY, RELATIVE, RELATIVE_PER_EXPONENT,
+    expected_code, pixel_codes, rgba, PixelFailure, BRANCH_AMBIGUITY, RELATIVE,
+    RELATIVE_PER_EXPONENT,
 };
 use crate::model::{Shading, Transfer};
 use crate::model_scene::{ModelScene, Prepared};
@@ -290,20 +291,8 @@ pub fn check_model(
     for y in 0..frame.height {
         for x in 0..frame.width {
             let i = (y * frame.width + x) as usize;
-            let px = |v: &[f32]| {
-                DVec4::new(
-                    v[4 * i].into(),
-                    v[4 * i + 1].into(),
-                    v[4 * i + 2].into(),
-                    v[4 * i + 3].into(),
-                )
-            };
-            let code = [
-                codes[4 * i],
-                codes[4 * i + 1],
-                codes[4 * i + 2],
-                codes[4 * i + 3],
-            ];
+            let px = |v: &[f32]| rgba(v, i);
+            let code = pixel_codes(codes, i);
             let taps = (px(color), px(pos), px(normal), px(tex));
             let (tap_color, tap_pos, _, _) = taps;
             let mut reasons: Vec<String> = Vec::new();
@@ -946,12 +935,7 @@ pub fn diagnose(
     pixels: &[(u32, u32)],
 ) -> Vec<String> {
     let at = |frame: &Frame, k: usize, i: usize| match frame.attachments.get(k) {
-        Some(Pixels::Float(v)) => DVec4::new(
-            v[4 * i].into(),
-            v[4 * i + 1].into(),
-            v[4 * i + 2].into(),
-            v[4 * i + 3].into(),
-        ),
+        Some(Pixels::Float(v)) => rgba(v, i),
         _ => DVec4::ZERO,
     };
     let f = FrameU::from_block(&prepared.frame);
