@@ -13,6 +13,11 @@
 
 use std::path::{Path, PathBuf};
 
+// The same options as `phongvk conformance --shaders` compiles with.
+#[path = "src/glsl_compiler.rs"]
+mod glsl_compiler;
+use glsl_compiler::stage_of;
+
 fn main() {
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
     println!("cargo:rerun-if-changed=glsl");
@@ -57,14 +62,6 @@ fn main() {
     }
 }
 
-fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
-    match path.extension()?.to_str()? {
-        "vert" => Some(shaderc::ShaderKind::Vertex),
-        "frag" => Some(shaderc::ShaderKind::Fragment),
-        _ => None,
-    }
-}
-
 /// Each `// phongvk-variant: A B` line: the macros of one variant.
 fn variants(source: &str) -> Vec<Vec<String>> {
     source
@@ -81,42 +78,14 @@ fn compile(
     defines: &[String],
     out: &Path,
 ) {
-    let mut options = shaderc::CompileOptions::new()
-        .unwrap_or_else(|e| fail(&format!("shaderc: cannot create options: {e}")));
-    options.set_target_env(
-        shaderc::TargetEnv::Vulkan,
-        shaderc::EnvVersion::Vulkan1_3 as u32,
-    );
-    options.set_source_language(shaderc::SourceLanguage::GLSL);
-    options.set_warnings_as_errors();
-    // `#include "x.glsl"` is resolved beside the including file, in glsl/.
-    options.set_include_callback(|name, _kind, from, _depth| {
-        let dir = Path::new(from).parent().unwrap_or(Path::new("glsl"));
-        let path = dir.join(name);
-        std::fs::read_to_string(&path)
-            .map(|content| shaderc::ResolvedInclude {
-                resolved_name: path.display().to_string(),
-                content,
-            })
-            .map_err(|e| format!("{}: {e}", path.display()))
-    });
-    for name in defines {
-        options.add_macro_definition(name, Some("1"));
-    }
-    let kind = stage_of(path).unwrap_or_else(|| fail(&format!("{}: not a shader", path.display())));
-    // The real path as the input name makes errors read `glsl/lecture.frag:12: ...`.
-    let name = path.display().to_string();
-    match compiler.compile_into_spirv(source, kind, &name, "main", Some(&options)) {
-        Ok(artifact) => std::fs::write(out, artifact.as_binary_u8())
+    match glsl_compiler::compile(compiler, path, source, defines) {
+        Ok(spirv) => std::fs::write(out, spirv)
             .unwrap_or_else(|e| fail(&format!("{}: cannot write: {e}", out.display()))),
-        Err(e) => fail(&format!(
-            "GLSL compile error{}:\n{e}",
-            if defines.is_empty() {
-                String::new()
-            } else {
-                format!(" (variant -D{})", defines.join(" -D"))
-            }
-        )),
+        Err(e) => fail(&if defines.is_empty() {
+            e
+        } else {
+            format!("{e}\n(variant -D{})", defines.join(" -D"))
+        }),
     }
 }
 

@@ -1,19 +1,29 @@
 //! `phongvk conformance`: the cross-checks as a product. A catalog of cases
 //! (`tests/conformance/*.toml`: a scene plus a `[case]` table) is rendered,
-//! each case twice, and every pixel is held to the verdict of
-//! [`crate::model_check`]; the outcome is a text summary, a JSON report, a
-//! JUnit XML file and, for each failing case, its images and a repro.
+//! each case twice, and every pixel is held to two verdicts:
+//!
+//! - the **tap verdict** of [`crate::model_check`], on the GPU's own fragment
+//!   inputs (the TAPS variant): the relative bound and the interval verdict,
+//!   the inputs against the interpolated reference, and a diagnosis naming
+//!   the first failing operation (DIAG variant);
+//! - the **raster verdict** of [`crate::raster_check`], on the colour alone:
+//!   the reference rasterizer's coverage (full, partial, empty) and the
+//!   interval verdict on the reference's own interpolants. It is the only
+//!   verdict for the user's shaders (`--shaders DIR`), which have no taps.
+//!
+//! The interval verdicts take each kind of operation's precision column from
+//! the shaders' SPIR-V decorations ([`crate::relaxed_precision`]). The
+//! outcome is a text summary, a JSON report, a JUnit XML file and, for each
+//! failing case, its images (actual, expected, difference, heat map, for
+//! each verdict) and a repro.
 //!
 //! Expectation kinds (`[case] expect`):
 //! - `"shading"` (default): every pixel against the reference, under
 //!   validation, and the two renders bit-identical.
-//! - `"msaa"`: the 1× render passes as above, and every interior pixel of the
-//!   4× resolve (its 3×3 neighbourhood one triangle in the 1× taps, so its
+//! - `"msaa"`: the 1× render passes as above; the 4× resolve passes the
+//!   raster verdict with the standard sample positions; and every interior
+//!   pixel of it (its 3×3 neighbourhood one triangle in the 1× taps, so its
 //!   four samples lie inside that triangle) equals the 1× pixel bit for bit.
-//!
-//! The shading verdict is today's per-operation relative bound; the interval
-//! verdict derived op by op from the SPIR-V decorations is the next step
-//! (issue 4).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -27,10 +37,14 @@ use crate::model_check::{check_model, ModelReport};
 use crate::model_render::{ModelRenderer, Target};
 use crate::model_scene::ModelScene;
 use crate::output;
+use crate::raster_check::{check_raster, RasterReport};
+use crate::reference::interval::with_relaxed;
+use crate::relaxed_precision::Stages;
 use crate::scene_file::{self, CaseDesc};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 use crate::vulkan::physical_device::DeviceChoice;
+use crate::vulkan::shaders;
 
 /// How to run the suite.
 #[derive(Clone, Debug)]
@@ -47,6 +61,9 @@ pub struct Options {
     pub device: DeviceChoice,
     /// Run with the validation layer (any message fails the case).
     pub validate: bool,
+    /// The user's shaders (`--shaders DIR`), judged by the raster verdict
+    /// alone; `None` runs phongvk's own, with taps, under both verdicts.
+    pub shaders: Option<crate::user_shaders::UserShaders>,
 }
 
 /// The outcome of one case.
@@ -74,6 +91,14 @@ pub struct CaseOutcome {
     /// The widest set of 8-bit codes the interval verdict allowed a channel
     /// of a pixel (the number of codes), and where.
     pub widest_codes: (u8, String),
+    /// The kinds of operation the shaders' SPIR-V decorates
+    /// `RelaxedPrecision`, which the interval verdict bounds by the
+    /// half-precision column (empty: single precision throughout).
+    pub relaxed: Vec<String>,
+    /// Whether the tap verdict ran (phongvk's own shaders; not `--shaders`).
+    pub tap_verdict: bool,
+    /// The raster verdict, one per render judged (1×, and 4× for `msaa` cases).
+    pub raster: Vec<RasterSummary>,
     /// Whether the two renders were bit-identical.
     pub deterministic: bool,
     /// FNV-1a 64 of every attachment of the render, to compare runs (e.g.
@@ -169,6 +194,9 @@ fn run_case(path: &Path, options: &Options) -> CaseOutcome {
         worst: String::new(),
         worst_input_margin: 0.0,
         widest_codes: (0, String::new()),
+        relaxed: Vec::new(),
+        tap_verdict: false,
+        raster: Vec::new(),
         deterministic: false,
         frame_hash: String::new(),
         validation: Vec::new(),
@@ -192,11 +220,34 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     let (case, mut scene): (CaseDesc, ModelScene) = scene_file::load_case(path)?;
     outcome.topic = case.topic.clone();
     outcome.description = case.description.clone();
+    let expect = case.expect.as_deref().unwrap_or("shading");
+    if !matches!(expect, "shading" | "msaa") {
+        // Still rendered and judged as "shading", so the report has images.
+        outcome.details.push(format!(
+            "unknown expect = {expect:?} (\"shading\" or \"msaa\")"
+        ));
+    }
     let msaa = scene.msaa;
     scene.msaa = 1;
     let device = Device::new(&options.device, options.validate)?;
     let messages = device.instance.messages();
-    let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps)?;
+    // The user's shaders write only the colour: the raster verdict alone
+    // judges them. phongvk's own run with taps, for both verdicts.
+    let (target, replacement) = match &options.shaders {
+        Some(user) => (
+            Target::Codes,
+            Some((user.vertex.as_slice(), user.fragment.as_slice())),
+        ),
+        None => (Target::Taps, None),
+    };
+    // The precision column each kind of operation gets, from the SPIR-V's
+    // RelaxedPrecision decorations.
+    let relaxed = match &options.shaders {
+        Some(user) => user.relaxed,
+        None => Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
+    };
+    outcome.relaxed = relaxed.names();
+    let mut renderer = ModelRenderer::with_shaders(&device, &scene, target, replacement)?;
     let first = renderer.render()?;
     let second = renderer.render()?;
     outcome.deterministic = first == second;
@@ -206,40 +257,70 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
             .details
             .push("the two renders of the case differ".into());
     }
-    let report = check_model(
+    let textures = renderer.draw_textures();
+    let codes = color_codes(&first)?;
+    let raster = check_raster(
         &scene,
         renderer.prepared(),
-        &renderer.draw_textures(),
+        &textures,
+        renderer.raster_setup(1),
+        codes,
+        relaxed,
         renderer.precision(),
-        &first,
     );
-    if !report.failures.is_empty() {
-        let named = diagnosis(&device, &scene, None, &renderer, &first, &report)?;
+    outcome.add_raster(&raster, 1);
+    let mut report = ModelReport::default();
+    if options.shaders.is_none() {
+        // phongvk's own shaders (the only ones with taps).
+        outcome.tap_verdict = true;
+        report = with_relaxed(relaxed.fragment, || {
+            check_model(
+                &scene,
+                renderer.prepared(),
+                &textures,
+                renderer.precision(),
+                &first,
+            )
+        });
+        if !report.failures.is_empty() {
+            let named = diagnosis(&device, &scene, None, &renderer, &first, &report)?;
+            outcome
+                .details
+                .extend(named.into_iter().map(|d| format!("diagnosis: {d}")));
+        }
+        outcome.pixels += report.covered.iter().sum::<usize>() + report.background;
+        outcome.failures += report.failures.len();
+        outcome.worst_margin = report.worst_margin;
+        outcome.worst = report.worst.clone();
+        outcome.worst_input_margin = report.worst_normal_margin;
+        outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
         outcome
             .details
-            .extend(named.into_iter().map(|d| format!("diagnosis: {d}")));
+            .extend(report.failures.iter().take(20).map(ToString::to_string));
+        for failure in metamorphic(&device, &scene, &first)? {
+            outcome.details.push(failure);
+            outcome.failures += 1;
+        }
     }
-    drop(renderer);
-    outcome.pixels = report.covered.iter().sum::<usize>() + report.background;
-    outcome.failures = report.failures.len();
-    outcome.worst_margin = report.worst_margin;
-    outcome.worst = report.worst.clone();
-    outcome.worst_input_margin = report.worst_normal_margin;
-    outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
-    outcome
-        .details
-        .extend(report.failures.iter().take(20).map(ToString::to_string));
-    for failure in metamorphic(&device, &scene, &first)? {
-        outcome.details.push(failure);
-        outcome.failures += 1;
-    }
-    match case.expect.as_deref().unwrap_or("shading") {
-        "shading" => {}
-        "msaa" => {
-            scene.msaa = msaa;
-            let mut resolved_renderer = ModelRenderer::new(&device, &scene, Target::Codes)?;
-            let resolved = resolved_renderer.render()?;
-            drop(resolved_renderer);
+    let mut rasters = vec![(raster, first.clone(), 1)];
+    if expect == "msaa" {
+        scene.msaa = msaa;
+        let mut resolved_renderer =
+            ModelRenderer::with_shaders(&device, &scene, Target::Codes, replacement)?;
+        let resolved = resolved_renderer.render()?;
+        let codes = color_codes(&resolved)?;
+        let raster = check_raster(
+            &scene,
+            resolved_renderer.prepared(),
+            &resolved_renderer.draw_textures(),
+            resolved_renderer.raster_setup(msaa),
+            codes,
+            relaxed,
+            resolved_renderer.precision(),
+        );
+        drop(resolved_renderer);
+        outcome.add_raster(&raster, msaa);
+        if options.shaders.is_none() {
             let (interior, mismatches) = msaa_interior(&first, &resolved);
             if interior == 0 {
                 outcome
@@ -251,16 +332,25 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
             }));
             outcome.failures += mismatches.len();
         }
-        other => outcome.details.push(format!(
-            "unknown expect = {other:?} (\"shading\" or \"msaa\")"
-        )),
+        rasters.push((raster, resolved, msaa));
     }
+    drop(renderer);
     drop(device);
     outcome.validation = messages.all();
     if !outcome.passed_so_far() {
-        write_failure_artifacts(&options.out, path, outcome, &report, &first)?;
+        write_failure_artifacts(&options.out, path, outcome, &report, &first, &rasters)?;
     }
     Ok(())
+}
+
+/// The 8-bit colour attachment of a frame.
+fn color_codes(frame: &Frame) -> Result<&[u8]> {
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(codes)) => Ok(codes),
+        _ => Err(Error::InvalidParameter(
+            "the frame has no 8-bit colour attachment".into(),
+        )),
+    }
 }
 
 /// The metamorphic checks, which hold exactly, on the linear-colour tap:
@@ -345,7 +435,49 @@ fn metamorphic(
     Ok(failures)
 }
 
+/// The counts of one raster verdict ([`crate::raster_check`]).
+#[derive(Clone, Debug, Serialize)]
+pub struct RasterSummary {
+    /// Samples per pixel of the render judged.
+    pub samples: u32,
+    /// Pixels fully covered by one triangle.
+    pub full: usize,
+    /// Pixels on an edge or a depth tie.
+    pub partial: usize,
+    /// Pixels no triangle may touch.
+    pub empty: usize,
+    /// Pixels no bound could be derived for.
+    pub unconstrained: usize,
+    /// Failing pixels.
+    pub failures: usize,
+    /// The widest allowed code set of a full pixel's channel (number of codes), and where.
+    pub widest_codes: (u16, String),
+    /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
+    pub width_histogram: [usize; 5],
+}
+
 impl CaseOutcome {
+    fn add_raster(&mut self, r: &RasterReport, samples: u32) {
+        self.raster.push(RasterSummary {
+            samples,
+            full: r.full,
+            partial: r.partial,
+            empty: r.empty,
+            unconstrained: r.unconstrained,
+            failures: r.failures.len(),
+            widest_codes: (u16::from(r.widest_codes.0) + 1, r.widest_codes.1.clone()),
+            width_histogram: r.width_histogram,
+        });
+        self.pixels += r.full + r.partial + r.empty;
+        self.failures += r.failures.len();
+        self.details.extend(
+            r.failures
+                .iter()
+                .take(20)
+                .map(|f| format!("{samples}x: {f}")),
+        );
+    }
+
     fn passed_so_far(&self) -> bool {
         self.details.is_empty()
             && self.failures == 0
@@ -485,9 +617,50 @@ fn write_failure_artifacts(
     outcome: &CaseOutcome,
     report: &ModelReport,
     frame: &Frame,
+    rasters: &[(RasterReport, Frame, u32)],
 ) -> Result<()> {
     let dir = out.join("cases").join(&outcome.name);
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
+    for (raster, judged, samples) in rasters.iter().filter(|(r, _, _)| !r.passed()) {
+        let (w, h) = (judged.width, judged.height);
+        let Ok(actual) = color_codes(judged) else {
+            continue;
+        };
+        let difference: Vec<u8> = actual
+            .iter()
+            .zip(&raster.expected)
+            .enumerate()
+            .map(|(i, (a, e))| {
+                if i % 4 == 3 {
+                    255
+                } else {
+                    a.abs_diff(*e).saturating_mul(32)
+                }
+            })
+            .collect();
+        let prefix = format!("raster-{samples}x-");
+        output::write_comparison(
+            &dir,
+            &prefix,
+            (w, h),
+            [actual, &raster.expected, &difference],
+        )?;
+        // Heat map in codes outside the allowed set: black = inside,
+        // dark red = 1 code out, bright red = 8 or more.
+        let heat: Vec<u8> = raster
+            .margins
+            .iter()
+            .flat_map(|&m| {
+                let t = if m > 0.0 {
+                    96 + (m.min(8.0) * 19.875) as u8
+                } else {
+                    0
+                };
+                [t, 0, 0, 255]
+            })
+            .collect();
+        output::write_png(&dir.join(format!("{prefix}heatmap.png")), w, h, &heat)?;
+    }
     let (w, h) = (frame.width, frame.height);
     if report.actual.len() == (w * h * 4) as usize {
         output::write_comparison(
@@ -546,21 +719,80 @@ pub fn summary(outcomes: &[CaseOutcome]) -> String {
         .iter()
         .max_by(|a, b| a.worst_input_margin.total_cmp(&b.worst_input_margin));
     let mut text = format!(
-        "{passed} passed, {} failed\n{} cases, {pixels} pixels checked; worst shading margin {:.3} of its allowance{}; \
-         worst input interpolation margin {:.3}{}\n",
+        "{passed} passed, {} failed\n{} cases, {pixels} pixels checked\n",
         outcomes.len() - passed,
         outcomes.len(),
-        worst.map_or(0.0, |w| w.worst_margin),
-        worst.map(|w| format!(" in {}: {}", w.name, w.worst)).unwrap_or_default(),
-        inputs.map_or(0.0, |w| w.worst_input_margin),
-        inputs.map(|w| format!(" in {}", w.name)).unwrap_or_default()
     );
-    if let Some(w) = outcomes.iter().max_by_key(|o| o.widest_codes.0) {
+    if outcomes.iter().any(|o| o.tap_verdict) {
+        text.push_str(&format!(
+            "tap verdict (the GPU's own inputs): worst shading margin {:.3} of its allowance{}; \
+             worst input interpolation margin {:.3}{}\n",
+            worst.map_or(0.0, |w| w.worst_margin),
+            worst
+                .map(|w| format!(" in {}: {}", w.name, w.worst))
+                .unwrap_or_default(),
+            inputs.map_or(0.0, |w| w.worst_input_margin),
+            inputs
+                .map(|w| format!(" in {}", w.name))
+                .unwrap_or_default()
+        ));
+    } else {
+        text.push_str("tap verdict: not run (the user's shaders write no taps)\n");
+    }
+    if let Some(w) = outcomes
+        .iter()
+        .filter(|o| o.tap_verdict)
+        .max_by_key(|o| o.widest_codes.0)
+    {
         text.push_str(&format!(
             "widest allowed set of 8-bit codes (interval verdict): {} codes, in {} at {}\n",
             w.widest_codes.0, w.name, w.widest_codes.1
         ));
     }
+    let rasters: Vec<(&CaseOutcome, &RasterSummary)> = outcomes
+        .iter()
+        .flat_map(|o| o.raster.iter().map(move |r| (o, r)))
+        .collect();
+    let total =
+        |pick: fn(&RasterSummary) -> usize| rasters.iter().map(|(_, r)| pick(r)).sum::<usize>();
+    text.push_str(&format!(
+        "raster verdict (reference rasterizer, no taps): {} full, {} partial, {} empty, {} unconstrained pixels; {} failure(s)\n",
+        total(|r| r.full),
+        total(|r| r.partial),
+        total(|r| r.empty),
+        total(|r| r.unconstrained),
+        total(|r| r.failures)
+    ));
+    let histogram = rasters.iter().fold([0usize; 5], |mut h, (_, r)| {
+        for (a, b) in h.iter_mut().zip(r.width_histogram) {
+            *a += b;
+        }
+        h
+    });
+    text.push_str(&format!(
+        "allowed set per channel of the full pixels (raster verdict): 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}\n",
+        histogram[0], histogram[1], histogram[2], histogram[3], histogram[4]
+    ));
+    if let Some((o, r)) = rasters.iter().max_by_key(|(_, r)| r.widest_codes.0) {
+        text.push_str(&format!(
+            "widest allowed set of a fully covered pixel (raster verdict): {} codes, in {} ({}x) at {}\n",
+            r.widest_codes.0, o.name, r.samples, r.widest_codes.1
+        ));
+    }
+    let mut relaxed: Vec<&str> = outcomes
+        .iter()
+        .flat_map(|o| o.relaxed.iter().map(String::as_str))
+        .collect();
+    relaxed.sort_unstable();
+    relaxed.dedup();
+    text.push_str(&if relaxed.is_empty() {
+        "precision: no RelaxedPrecision in the shaders' SPIR-V; every operation bounded by the single-precision column\n".to_string()
+    } else {
+        format!(
+            "precision: RelaxedPrecision in the shaders' SPIR-V; the half-precision column bounds {}\n",
+            relaxed.join(", ")
+        )
+    });
     for o in outcomes.iter().filter(|o| !o.passed) {
         text.push_str(&format!(
             "FAILED {} ({}): {} failing pixel(s)\n",
@@ -638,6 +870,9 @@ pub struct MutantOutcome {
     pub named_right: bool,
     /// The cases that failed on it.
     pub caught_by: Vec<String>,
+    /// The cases whose raster verdict alone (no taps, as `--shaders` runs)
+    /// failed on it.
+    pub raster_caught_by: Vec<String>,
     /// The first failing pixel's reason, from the first case that caught it.
     pub first_failure: String,
 }
@@ -650,7 +885,7 @@ pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
     let files = catalog(options)?;
     let next = AtomicUsize::new(0);
     // Per case: for each mutant, the first failure if the case caught it.
-    let found: Mutex<Vec<(usize, Vec<Option<String>>)>> = Mutex::new(Vec::new());
+    let found: Mutex<Vec<(usize, Catches)>> = Mutex::new(Vec::new());
     let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
     std::thread::scope(|scope| {
         for _ in 0..options.jobs.clamp(1, files.len()) {
@@ -693,7 +928,12 @@ pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
         .map(|(m, mutant)| {
             let caught: Vec<(String, String)> = found
                 .iter()
-                .filter_map(|(i, per)| per[m].as_ref().map(|why| (name_of(*i), why.clone())))
+                .filter_map(|(i, per)| per[m].0.as_ref().map(|why| (name_of(*i), why.clone())))
+                .collect();
+            let raster_caught_by: Vec<String> = found
+                .iter()
+                .filter(|(_, per)| per[m].1)
+                .map(|(i, _)| name_of(*i))
                 .collect();
             MutantOutcome {
                 name: mutant.name.into(),
@@ -706,13 +946,18 @@ pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
                     .map(|(case, why)| format!("{case}: {why}"))
                     .unwrap_or_default(),
                 caught_by: caught.into_iter().map(|(case, _)| case).collect(),
+                raster_caught_by,
             }
         })
         .collect())
 }
 
-/// Renders one case with every mutant; Some(first failure) where it caught one.
-fn catches(path: &Path, options: &Options) -> Result<Vec<Option<String>>> {
+/// Per mutant: the full suite's first failure, and whether the raster verdict alone failed.
+type Catches = Vec<(Option<String>, bool)>;
+
+/// Renders one case with every mutant: per mutant, Some(first failure)
+/// where the full suite caught it, and whether the raster verdict alone did.
+fn catches(path: &Path, options: &Options) -> Result<Catches> {
     use crate::vulkan::shaders::MUTANTS;
     let (_, mut scene) = scene_file::load_case(path)?;
     scene.msaa = 1;
@@ -746,10 +991,23 @@ fn catches(path: &Path, options: &Options) -> Result<Vec<Option<String>>> {
                 &report,
             )?
         };
-        out.push(report.failures.first().map(|f| match named.first() {
-            Some(op) => op.clone(),
-            None => f.to_string(),
-        }));
+        // The raster verdict alone, as `--shaders` runs it: no taps.
+        let raster = check_raster(
+            &scene,
+            renderer.prepared(),
+            &renderer.draw_textures(),
+            renderer.raster_setup(1),
+            color_codes(&frame)?,
+            Stages::default(),
+            renderer.precision(),
+        );
+        out.push((
+            report.failures.first().map(|f| match named.first() {
+                Some(op) => op.clone(),
+                None => f.to_string(),
+            }),
+            !raster.passed(),
+        ));
     }
     drop(device);
     let validation = messages.all();

@@ -81,7 +81,17 @@
 //!   uploads them through a staging buffer and builds their mipmaps with
 //!   `vkCmdBlitImage` (every barrier of the upload is in [`vulkan::barriers`]).
 //! - [`reference::model`] and [`reference::texture`] are the twins of the
-//!   shaders and the sampler; [`model_check`] is the cross-check.
+//!   shaders and the sampler; [`model_check`] is the cross-check on the GPU's
+//!   own fragment inputs (taps).
+//! - [`reference::raster`] is a reference rasterizer (coverage within the
+//!   rounding of the snapped vertices, the top-left rule, 4× sample
+//!   positions, depth, interpolants with their bounds); [`raster_check`] is
+//!   the verdict that needs no taps: every pixel against the coverage and the
+//!   interval twin on the reference's own interpolants.
+//! - [`conformance`] runs the catalog of cases under both verdicts;
+//!   [`relaxed_precision`] reads which operations a shader's SPIR-V relaxes
+//!   (the interval twin then takes the half-precision column for them);
+//!   [`user_shaders`] compiles a user's own port at run time (`--shaders`).
 //!
 //! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
 //! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
@@ -91,6 +101,7 @@
 pub mod conformance;
 pub mod cross_check;
 pub mod error;
+pub mod glsl_compiler;
 pub mod lighting;
 pub mod mesh;
 pub mod model;
@@ -98,13 +109,16 @@ pub mod model_check;
 pub mod model_render;
 pub mod model_scene;
 pub mod output;
+pub mod raster_check;
 pub mod reference;
+pub mod relaxed_precision;
 pub mod render;
 pub mod scene;
 pub mod scene_file;
 pub mod texture;
 pub mod trace;
 pub mod transform;
+pub mod user_shaders;
 pub mod vulkan;
 
 pub use error::{Error, Result};

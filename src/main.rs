@@ -1,6 +1,7 @@
 //! The `phongvk` command line. With no arguments it renders the lecture's
 //! comparison panels to `lecture.png`.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -184,6 +185,11 @@ struct ConformanceArgs {
     /// require every case to render bit-identically to this run.
     #[arg(long)]
     compare_threads: bool,
+    /// Judge your own GLSL port instead of phongvk's shaders: DIR/model.vert
+    /// and DIR/model.frag, compiled at run time, keeping the interface of
+    /// glsl/model.{vert,frag}. Only the raster verdict applies (no taps).
+    #[arg(long, value_name = "DIR")]
+    shaders: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -488,7 +494,17 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         jobs: args.jobs,
         device,
         validate: !args.no_validation,
+        shaders: args
+            .shaders
+            .as_deref()
+            .map(phongvk::user_shaders::UserShaders::compile)
+            .transpose()?,
     };
+    if options.shaders.is_some() && args.self_test {
+        return Err(Error::InvalidParameter(
+            "--self-test runs phongvk's own mutants; it does not take --shaders".into(),
+        ));
+    }
     if args.self_test {
         let mutants = phongvk::conformance::self_test(&options)?;
         for m in &mutants {
@@ -505,6 +521,10 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             if !m.first_failure.is_empty() {
                 println!("    {}", m.first_failure);
             }
+            println!(
+                "    raster verdict alone (no taps): caught by {} case(s)",
+                m.raster_caught_by.len()
+            );
         }
         let missed: Vec<&str> = mutants
             .iter()
@@ -526,14 +546,48 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             )))
         };
     }
+    // On a terminal, a progress bar with the failures so far; in a log
+    // (CI), one line per case.
+    let total = phongvk::conformance::catalog(&options)?.len();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left  {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let failed = std::sync::atomic::AtomicUsize::new(0);
     let progress = |done: usize, total: usize, o: &phongvk::conformance::CaseOutcome| {
         let verdict = if o.passed { "pass" } else { "FAIL" };
-        eprintln!(
+        if !o.passed {
+            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        let line = format!(
             "[{done:>3}/{total}] {verdict} {:<28} {:>7} px  {:.2} s",
             o.name, o.pixels, o.seconds
         );
+        match &bar {
+            Some(bar) => {
+                if !o.passed {
+                    bar.println(line);
+                }
+                bar.set_message(format!(
+                    "{} failed; last {}",
+                    failed.load(std::sync::atomic::Ordering::Relaxed),
+                    o.name
+                ));
+                bar.inc(1);
+            }
+            None => eprintln!("{line}"),
+        }
     };
     let outcomes = phongvk::conformance::run(&options, &progress)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
     print!("{}", phongvk::conformance::summary(&outcomes));
     if args.compare_threads {
         compare_single_thread(args, &outcomes)?;
@@ -576,6 +630,9 @@ fn compare_single_thread(
     }
     if args.no_validation {
         child.arg("--no-validation");
+    }
+    if let Some(dir) = &args.shaders {
+        child.arg("--shaders").arg(dir);
     }
     let status = child
         .env("LP_NUM_THREADS", "1")

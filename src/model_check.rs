@@ -29,7 +29,7 @@
 //! The tapped inputs themselves (`normalInterp`, `texCoord`) are checked
 //! against the reference vertex shader interpolated with the barycentrics of
 //! the tapped `vertPos`, within the bound of the rasterizer's arithmetic
-//! (`Raster`). [`diagnose`] names the first failing operation of a pixel
+//! ([`crate::reference::raster::PlaneRounding`]). [`diagnose`] names the first failing operation of a pixel
 //! from the DIAG variant's intermediates.
 
 use glam::{DVec2, DVec3, DVec4};
@@ -42,6 +42,7 @@ use crate::model::{Shading, Transfer};
 use crate::model_scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, Iv};
 use crate::reference::model::{encode, model_vert, shade, srgb_encode, Flip, FrameU, Lit, ObjectU};
+use crate::reference::raster::PlaneRounding;
 use crate::reference::texture::{sample, Precision, SampledTexture};
 use crate::vulkan::offscreen::{Frame, Pixels};
 
@@ -253,11 +254,7 @@ pub fn check_model(
         return report;
     };
     let f = FrameU::from_block(&prepared.frame);
-    let objects: Vec<ObjectU> = prepared
-        .draws
-        .iter()
-        .map(|d| ObjectU::from_block(&d.block))
-        .collect();
+    let objects = prepared.object_uniforms();
     let srgb_target = scene.transfer == Transfer::SrgbTarget;
     let to_code = |linear: DVec3| -> [u8; 3] {
         let stored = if srgb_target {
@@ -522,12 +519,11 @@ fn check_covered(
     };
     let (corners, outs) = (work.corners, work.outs);
     let vert_pos = tap_pos.truncate();
-    let raster = Raster::new(
+    let raster = PlaneRounding::new(
         &outs.map(|v| v.gl_position),
         frame.width,
         frame.height,
-        pixel.0,
-        pixel.1,
+        DVec2::new(f64::from(pixel.0) + 0.5, f64::from(pixel.1) + 0.5),
     );
     let positions = outs.map(|v| v.vert_pos);
     // The inputs themselves, against the reference vertex shader interpolated
@@ -706,7 +702,7 @@ fn interpolation_margin(
     vert_pos: DVec3,
     corners: &[DVec3; 3],
     values: &[DVec3; 3],
-    raster: &Raster,
+    raster: &PlaneRounding,
 ) -> Result<(f64, DVec3), String> {
     let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let expected: DVec3 = (0..3).map(|i| lambda[i] * values[i]).sum();
@@ -716,99 +712,16 @@ fn interpolation_margin(
     Ok((((gpu - expected).abs() / bound).max_element(), expected))
 }
 
-/// The f32 arithmetic of perspective-correct interpolation at one pixel of
-/// one triangle, for bounding how far an interpolated value may be from the
-/// exact Σλᵢaᵢ. Vulkan states no bound on interpolation precision, so this
-/// is the bound of the arithmetic a plane-equation rasterizer does, step by
-/// step as llvmpipe does it (`lp_state_setup.c`, whose own comment warns that
-/// interpolating "wrt fb origin (0/0)" loses accuracy far from the origin):
-///
-/// - each vertex value is premultiplied by 1/w (2u);
-/// - the gradients are vertex differences times the screen-space edges over
-///   twice the area: the differences round (u each), the area itself rounds
-///   relative to |Δx₀₁Δy₂₀| + |Δx₂₀Δy₀₁| (which is large for a triangle seen
-///   edge-on), and so do the products and the sum;
-/// - the value at the framebuffer origin F₀ = f₀ − fₓx₀ − f_yy₀ and its
-///   evaluation F₀ + fₓx + f_yy at the pixel centre round relative to the
-///   magnitudes of their terms, which grow with the distance from the origin;
-/// - the interpolated a/w is divided by the interpolated 1/w (2u).
-struct Raster {
-    screen: [glam::DVec2; 3],
-    inverse_w: [f64; 3],
-    pixel: glam::DVec2,
-}
-
-impl Raster {
-    fn new(clip: &[DVec4; 3], width: u32, height: u32, x: u32, y: u32) -> Self {
-        let px = |c: DVec4| {
-            glam::DVec2::new(
-                (c.x / c.w * 0.5 + 0.5) * f64::from(width),
-                (c.y / c.w * 0.5 + 0.5) * f64::from(height),
-            )
-        };
-        Raster {
-            screen: clip.map(px),
-            inverse_w: clip.map(|c| 1.0 / c.w),
-            pixel: glam::DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5),
-        }
-    }
-
-    /// (value at the pixel, bound on its f32 error) of the plane through `f`.
-    fn plane(&self, f: [f64; 3]) -> (f64, f64) {
-        let [s0, s1, s2] = self.screen;
-        let (d1, d2) = (s1 - s0, s2 - s0);
-        let area2 = d1.perp_dot(d2);
-        if area2 == 0.0 || !area2.is_finite() {
-            return (f[0], f64::INFINITY);
-        }
-        let (g1, g2) = (f[1] - f[0], f[2] - f[0]);
-        let fx = (g1 * d2.y - g2 * d1.y) / area2;
-        let fy = (g2 * d1.x - g1 * d2.x) / area2;
-        // The area's own rounding scales both gradients.
-        let area_relative = 3.0 * U * ((d1.x * d2.y).abs() + (d1.y * d2.x).abs()) / area2.abs() + U;
-        let rounding = |ga: f64, fa: f64, da: f64, gb: f64, fb: f64, db: f64| {
-            (U * (fa.abs() + f[0].abs()) * da.abs()
-                + U * (fb.abs() + f[0].abs()) * db.abs()
-                + 3.0 * U * ((ga * da).abs() + (gb * db).abs()))
-                / area2.abs()
-        };
-        let dfx = rounding(g1, f[1], d2.y, g2, f[2], d1.y) + (U + area_relative) * fx.abs();
-        let dfy = rounding(g2, f[2], d1.x, g1, f[1], d2.x) + (U + area_relative) * fy.abs();
-        let origin = f[0] - fx * s0.x - fy * s0.y;
-        let d_origin = 3.0 * U * (f[0].abs() + (fx * s0.x).abs() + (fy * s0.y).abs())
-            + dfx * s0.x.abs()
-            + dfy * s0.y.abs();
-        let p = self.pixel;
-        let value = origin + fx * p.x + fy * p.y;
-        let error = 3.0 * U * (origin.abs() + (fx * p.x).abs() + (fy * p.y).abs())
-            + d_origin
-            + dfx * p.x.abs()
-            + dfy * p.y.abs()
-            // The premultiplied vertex values carry 2u each.
-            + 2.0 * U * (f[0].abs() + f[1].abs() + f[2].abs());
-        (value, error)
-    }
-
-    /// Bound on the f32 error of the perspective-interpolated `a` at the pixel.
-    fn error(&self, a: [f64; 3]) -> f64 {
-        let q = self.inverse_w;
-        let (n, dn) = self.plane([a[0] * q[0], a[1] * q[1], a[2] * q[2]]);
-        let (d, dd) = self.plane(q);
-        let value = n / d;
-        (dn + value.abs() * dd) / d.abs() + 2.0 * U * value.abs()
-    }
-}
-
 /// The barycentrics λ of `vert_pos` in the triangle `corners` (least
 /// squares in its plane), and the bound |δλ| on how far the f32 rounding can
 /// have moved them: the tapped `vertPos` is itself interpolated
-/// ([`Raster::error`] per component) from f32 vertex-shader outputs (3u·R
+/// ([`PlaneRounding::error`] per component) from f32 vertex-shader outputs (3u·R
 /// each, R the largest |pᵢ|), and a position error ε moves λ by ε/h, h the
 /// triangle's smallest altitude in view space.
 fn barycentrics(
     vert_pos: DVec3,
     corners: &[DVec3; 3],
-    raster: &Raster,
+    raster: &PlaneRounding,
 ) -> Result<([f64; 3], f64), String> {
     let [p0, p1, p2] = *corners;
     let (e1, e2, w) = (p1 - p0, p2 - p0, vert_pos - p0);
@@ -833,8 +746,8 @@ fn barycentrics(
 
 /// The bound on one interpolated attribute component, `values` at the three
 /// corners: the barycentric error moves it by |δλ|·Σ|aᵢ|, and its own
-/// interpolation rounds by [`Raster::error`].
-fn attribute_bound(values: [f64; 3], dlambda: f64, raster: &Raster) -> f64 {
+/// interpolation rounds by [`PlaneRounding::error`].
+fn attribute_bound(values: [f64; 3], dlambda: f64, raster: &PlaneRounding) -> f64 {
     dlambda * values.iter().map(|v| v.abs()).sum::<f64>() + raster.error(values)
 }
 
@@ -849,7 +762,7 @@ fn normal_interpolation_margin(
     normals: &[DVec3; 3],
     normal_mat: glam::DMat4,
     object_normals: &[DVec3; 3],
-    raster: &Raster,
+    raster: &PlaneRounding,
 ) -> Result<(f64, DVec3), String> {
     let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let m = glam::DMat3::from_mat4(normal_mat);
@@ -882,7 +795,7 @@ fn gouraud_expect(
     per_vertex: &[(Vec<Lit>, f64)],
     kd: DVec3,
     texel: (DVec3, DVec3),
-    raster: &Raster,
+    raster: &PlaneRounding,
 ) -> Result<Expect, String> {
     let (lambda, dlambda) = barycentrics(vert_pos, corners, raster)?;
     let (mut lo, mut hi, mut slack) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);

@@ -252,6 +252,24 @@ impl ModelRenderer {
         }
     }
 
+    /// The framebuffer and the device's rasterization precision, for the
+    /// raster verdict ([`crate::raster_check`]); `samples` as rendered.
+    #[must_use]
+    pub fn raster_setup(&self, samples: u32) -> crate::reference::raster::Setup {
+        let extent = self.offscreen.extent();
+        crate::reference::raster::Setup {
+            width: extent.width,
+            height: extent.height,
+            samples,
+            sub_pixel_bits: self
+                .offscreen
+                .device()
+                .physical
+                .limits
+                .sub_pixel_precision_bits,
+        }
+    }
+
     /// The texture each draw samples, as the GPU holds it (levels read back).
     #[must_use]
     pub fn draw_textures(&self) -> Vec<SampledTexture> {

@@ -91,6 +91,17 @@ pub struct Prepared {
     pub clear: [f32; 3],
 }
 
+impl Prepared {
+    /// Every draw's `Object` block as the reference reads it (f64).
+    #[must_use]
+    pub fn object_uniforms(&self) -> Vec<crate::reference::model::ObjectU> {
+        self.draws
+            .iter()
+            .map(|d| crate::reference::model::ObjectU::from_block(&d.block))
+            .collect()
+    }
+}
+
 impl ModelScene {
     /// Checks every parameter before anything is sent to the GPU.
     pub fn validate(&self) -> Result<()> {

@@ -316,3 +316,89 @@ fn trace_prints_every_step_in_order() {
         "the host-read barrier is traced"
     );
 }
+
+/// A copy of phongvk's model shaders in `dir`, with `line` inserted after
+/// model.frag's #extension line (a user's port, for `--shaders`).
+fn user_port(dir: &Path, line: &str) -> PathBuf {
+    let port = dir.join("port");
+    std::fs::create_dir_all(&port).expect("port folder");
+    let glsl = Path::new(env!("CARGO_MANIFEST_DIR")).join("glsl");
+    for name in ["model.vert", "model_lighting.glsl"] {
+        std::fs::copy(glsl.join(name), port.join(name)).expect("copy");
+    }
+    let extension = "#extension GL_GOOGLE_include_directive : require\n";
+    let frag = std::fs::read_to_string(glsl.join("model.frag"))
+        .expect("model.frag")
+        .replacen(extension, &format!("{extension}{line}\n"), 1);
+    std::fs::write(port.join("model.frag"), frag).expect("write");
+    port
+}
+
+fn conformance_with(dir: &Path, port: &Path, filter: &str) -> Output {
+    let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
+    phongvk(
+        dir,
+        &[
+            "conformance",
+            "--catalog",
+            catalog.to_str().expect("path"),
+            "--filter",
+            filter,
+            "--shaders",
+            port.to_str().expect("path"),
+            "--out",
+            "report",
+        ],
+    )
+}
+
+#[test]
+fn conformance_judges_a_users_shaders_by_the_raster_verdict() {
+    let dir = scratch("user-shaders");
+    // A faithful port passes, and says which verdict judged it.
+    let out = conformance_with(&dir, &user_port(&dir, ""), "exponent");
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(
+        all.contains("raster verdict") && all.contains("0 failure(s)"),
+        "{all}"
+    );
+    assert!(all.contains("no RelaxedPrecision"), "{all}");
+    // A mediump port passes on lavapipe (which computes it in fp32), judged
+    // by the half-precision column its SPIR-V asks for.
+    let out = conformance_with(
+        &dir,
+        &user_port(&dir, "precision mediump float;"),
+        "exponent",
+    );
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(all.contains("half-precision column bounds"), "{all}");
+    // A port with the wrong Phong exponent fails.
+    let out = conformance_with(
+        &dir,
+        &user_port(&dir, "#define MUTANT_EXPONENT 1"),
+        "exponent",
+    );
+    let all = text(&out);
+    assert_eq!(out.status.code(), Some(1), "{all}");
+    assert!(all.contains("FAILED exponent-"), "{all}");
+    assert!(
+        dir.join("report/cases").is_dir(),
+        "failing cases write their images"
+    );
+}
+
+#[test]
+fn a_users_shader_that_does_not_compile_names_the_file_and_line() {
+    let dir = scratch("user-shaders-bad");
+    let port = user_port(&dir, "this is not GLSL;");
+    let out = conformance_with(&dir, &port, "exponent");
+    let all = text(&out);
+    assert_eq!(out.status.code(), Some(1), "{all}");
+    assert!(
+        all.contains("model.frag:") && all.contains("error"),
+        "{all}"
+    );
+    assert!(!all.contains("panicked"), "{all}");
+}

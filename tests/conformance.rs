@@ -17,6 +17,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         jobs: 2,
         device: DeviceChoice::Lavapipe,
         validate: true,
+        shaders: None,
     };
     let outcomes = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
         panic!(
@@ -84,6 +85,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         jobs: 1,
         device: DeviceChoice::Lavapipe,
         validate: true,
+        shaders: None,
     };
     let outcomes = run(&options, &|_, _, _| {}).expect("run");
     assert_eq!(outcomes.len(), 1);
@@ -127,6 +129,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         jobs: 2,
         device: DeviceChoice::Lavapipe,
         validate: true,
+        shaders: None,
     };
     let mutants = phongvk::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(mutants.len(), 7);
@@ -141,6 +144,14 @@ fn every_mutant_shader_is_caught_by_some_case() {
         assert!(
             !m.caught_by.is_empty(),
             "{} ({}) was caught by no case",
+            m.name,
+            m.bug
+        );
+        // What `--shaders` relies on: the raster verdict, with no taps,
+        // catches each bug on its own too.
+        assert!(
+            !m.raster_caught_by.is_empty(),
+            "{} ({}) was caught by no case's raster verdict",
             m.name,
             m.bug
         );

@@ -26,6 +26,189 @@
 //! `NoContraction`) only remove roundings or reorder exact sums, which the
 //! widening of every partial result by the ULP of the largest magnitude it
 //! can reach covers.
+//!
+//! ## RelaxedPrecision: the half-precision column
+//!
+//! An operation the compiled SPIR-V decorates `RelaxedPrecision` (GLSL
+//! `mediump`) gets the table's second column ([`with_relaxed`]; the kinds of
+//! operation relaxed are read from the module by
+//! [`crate::relaxed_precision`]): ULPs of binary16 (2⁻¹⁰ relative),
+//! each operand possibly rounded to binary16 first (one ULP), exp2 within
+//! 1 + 2|x| ULP, log2 within 2⁻⁷ absolute inside [0.5, 2], division only for
+//! |y| ∈ [2⁻¹⁴, 2¹⁴], and no bound at all for a value whose magnitude
+//! reaches 2¹⁴ (SPIR-V §2.14: the minimum range is (−2¹⁴, 2¹⁴)). A composite
+//! (dot, normalize, length, reflect, pow, sqrt) that is relaxed relaxes every
+//! operation of the definition it inherits its precision from.
+
+use std::cell::Cell;
+
+/// The kinds of operation whose precision the SPIR-V decorations can relax.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Op {
+    /// OpFAdd, OpFSub.
+    Add,
+    /// OpFMul and the vector/matrix products.
+    Mul,
+    /// OpFDiv.
+    Div,
+    /// OpDot.
+    Dot,
+    /// InverseSqrt.
+    InverseSqrt,
+    /// Sqrt.
+    Sqrt,
+    /// Exp2.
+    Exp2,
+    /// Log2.
+    Log2,
+    /// Pow.
+    Pow,
+    /// Length and Distance.
+    Length,
+    /// Normalize.
+    Normalize,
+    /// Reflect.
+    Reflect,
+    /// A relaxed fragment input: the interpolated value itself is kept to binary16.
+    Inputs,
+}
+
+impl Op {
+    /// Every kind, in declaration order.
+    pub const ALL: [Op; 13] = [
+        Op::Add,
+        Op::Mul,
+        Op::Div,
+        Op::Dot,
+        Op::InverseSqrt,
+        Op::Sqrt,
+        Op::Exp2,
+        Op::Log2,
+        Op::Pow,
+        Op::Length,
+        Op::Normalize,
+        Op::Reflect,
+        Op::Inputs,
+    ];
+
+    /// The GLSL name.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Op::Add => "+/-",
+            Op::Mul => "*",
+            Op::Div => "/",
+            Op::Dot => "dot",
+            Op::InverseSqrt => "inversesqrt",
+            Op::Sqrt => "sqrt",
+            Op::Exp2 => "exp2",
+            Op::Log2 => "log2",
+            Op::Pow => "pow",
+            Op::Length => "length",
+            Op::Normalize => "normalize",
+            Op::Reflect => "reflect",
+            Op::Inputs => "inputs",
+        }
+    }
+}
+
+/// A set of [`Op`] kinds that take the half-precision column.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Relaxed(u16);
+
+impl Relaxed {
+    /// Every operation single precision.
+    pub const NONE: Relaxed = Relaxed(0);
+
+    /// `self` with `op` added.
+    #[must_use]
+    pub fn with(self, op: Op) -> Self {
+        Relaxed(self.0 | 1 << op as u8)
+    }
+
+    /// Whether `op` takes the half-precision column.
+    #[must_use]
+    pub fn contains(self, op: Op) -> bool {
+        self.0 & (1 << op as u8) != 0
+    }
+
+    /// Whether every operation is single precision.
+    #[must_use]
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The names of the relaxed kinds.
+    #[must_use]
+    pub fn names(self) -> Vec<&'static str> {
+        Op::ALL
+            .iter()
+            .filter(|op| self.contains(**op))
+            .map(|op| op.name())
+            .collect()
+    }
+}
+
+thread_local! {
+    // The interval twin reads like the GLSL it twins: which column each
+    // operation takes is set once around a whole evaluation, not passed
+    // through every call.
+    static RELAXED: Cell<Relaxed> = const { Cell::new(Relaxed::NONE) };
+    static INHERITED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Evaluates `f` with the kinds in `relaxed` bounded by the half-precision column.
+pub fn with_relaxed<R>(relaxed: Relaxed, f: impl FnOnce() -> R) -> R {
+    let previous = RELAXED.with(|r| r.replace(relaxed));
+    let result = f();
+    RELAXED.with(|r| r.set(previous));
+    result
+}
+
+/// Whether `op` takes the half-precision column here.
+fn half(op: Op) -> bool {
+    INHERITED.with(Cell::get) || RELAXED.with(Cell::get).contains(op)
+}
+
+/// A relaxed composite relaxes every operation of its definition.
+fn inherit<R>(op: Op, f: impl FnOnce() -> R) -> R {
+    if RELAXED.with(Cell::get).contains(op) && !INHERITED.with(Cell::get) {
+        INHERITED.with(|i| i.set(true));
+        let result = f();
+        INHERITED.with(|i| i.set(false));
+        result
+    } else {
+        f()
+    }
+}
+
+/// One binary16 ULP at magnitude |x| (denormal spacing below 2⁻¹⁴).
+#[must_use]
+pub fn ulp_half(x: f64) -> f64 {
+    let a = x.abs();
+    if a < 2f64.powi(-14) {
+        return 2f64.powi(-24);
+    }
+    2f64.powi(a.log2().floor() as i32 - 10)
+}
+
+/// One ULP at |x| in the column `op` takes.
+#[must_use]
+pub fn unit(x: f64, op: Op) -> f64 {
+    if half(op) {
+        ulp_half(x)
+    } else {
+        ulp(x)
+    }
+}
+
+/// A fragment input as the shader reads it: kept to binary16 where the
+/// input is relaxed.
+#[must_use]
+pub fn input(v: Iv) -> Iv {
+    v.operand(Op::Inputs)
+}
 
 /// A closed interval of reals.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,6 +254,44 @@ impl Iv {
             hi: self.hi + e,
         }
         .flushable()
+    }
+
+    /// Rounded by `k` ULPs in the column of `op`; a relaxed value reaching
+    /// 2¹⁴ in magnitude has no bound.
+    fn round(self, k: f64, op: Op) -> Self {
+        if !half(op) {
+            return self.widen(k);
+        }
+        let limit = 2f64.powi(14);
+        if !(self.lo > -limit && self.hi < limit) {
+            return Iv {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+            };
+        }
+        let tiny = 2f64.powi(-14);
+        let v = Iv {
+            lo: self.lo - k * ulp_half(self.lo),
+            hi: self.hi + k * ulp_half(self.hi),
+        };
+        // binary16 denormals may be flushed to zero too.
+        Iv {
+            lo: if v.lo > 0.0 && v.lo < tiny { 0.0 } else { v.lo },
+            hi: if v.hi < 0.0 && v.hi > -tiny {
+                0.0
+            } else {
+                v.hi
+            },
+        }
+    }
+
+    /// An operand of `op`: a relaxed operation may round it to binary16 first.
+    fn operand(self, op: Op) -> Self {
+        if half(op) {
+            self.round(1.0, op)
+        } else {
+            self
+        }
     }
 
     /// Denormal results "may be flushed to zero" (Vulkan, unless the shader
@@ -122,21 +343,23 @@ impl Iv {
     /// `a + b`, correctly rounded.
     #[must_use]
     pub fn plus(self, b: Iv) -> Self {
+        let (a, b) = (self.operand(Op::Add), b.operand(Op::Add));
         Iv {
-            lo: self.lo + b.lo,
-            hi: self.hi + b.hi,
+            lo: a.lo + b.lo,
+            hi: a.hi + b.hi,
         }
-        .widen(1.0)
+        .round(1.0, Op::Add)
     }
 
     /// `a − b`, correctly rounded.
     #[must_use]
     pub fn minus(self, b: Iv) -> Self {
+        let (a, b) = (self.operand(Op::Add), b.operand(Op::Add));
         Iv {
-            lo: self.lo - b.hi,
-            hi: self.hi - b.lo,
+            lo: a.lo - b.hi,
+            hi: a.hi - b.lo,
         }
-        .widen(1.0)
+        .round(1.0, Op::Add)
     }
 
     fn mul_exact(self, b: Iv) -> Self {
@@ -155,7 +378,9 @@ impl Iv {
     /// `a · b`, correctly rounded.
     #[must_use]
     pub fn times(self, b: Iv) -> Self {
-        self.mul_exact(b).widen(1.0)
+        self.operand(Op::Mul)
+            .mul_exact(b.operand(Op::Mul))
+            .round(1.0, Op::Mul)
     }
 
     /// `a / b` within 2.5 ULP (`b` must not contain 0).
@@ -167,21 +392,32 @@ impl Iv {
                 hi: f64::INFINITY,
             };
         }
-        self.mul_exact(Iv::from_ends(1.0 / b.lo, 1.0 / b.hi))
-            .widen(2.5)
+        let (a, b) = (self.operand(Op::Div), b.operand(Op::Div));
+        if half(Op::Div)
+            && !(b.lo.abs().min(b.hi.abs()) >= 2f64.powi(-14) && b.magnitude() <= 2f64.powi(14))
+        {
+            // The half column bounds division only for |y| in [2⁻¹⁴, 2¹⁴].
+            return Iv {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+            };
+        }
+        a.mul_exact(Iv::from_ends(1.0 / b.lo, 1.0 / b.hi))
+            .round(2.5, Op::Div)
     }
 
     /// `inversesqrt(a)` within 2 ULP.
     #[must_use]
     pub fn inversesqrt(self) -> Self {
-        let lo = self.lo.max(0.0);
-        Iv::from_ends(1.0 / lo.sqrt(), 1.0 / self.hi.max(0.0).sqrt()).widen(2.0)
+        let a = self.operand(Op::InverseSqrt);
+        Iv::from_ends(1.0 / a.lo.max(0.0).sqrt(), 1.0 / a.hi.max(0.0).sqrt())
+            .round(2.0, Op::InverseSqrt)
     }
 
     /// `sqrt(a)`, inherited from `1.0 / inversesqrt(a)`.
     #[must_use]
     pub fn sqrt(self) -> Self {
-        Iv::point(1.0).over(self.inversesqrt())
+        inherit(Op::Sqrt, || Iv::point(1.0).over(self.inversesqrt()))
     }
 
     /// `max(a, c)`, exact.
@@ -193,41 +429,50 @@ impl Iv {
         }
     }
 
-    /// `exp2(a)` within 3 + 2|a| ULP.
+    /// `exp2(a)` within 3 + 2|a| ULP (half column: 1 + 2|a|).
     #[must_use]
     pub fn exp2(self) -> Self {
+        let a = self.operand(Op::Exp2);
+        let base = if half(Op::Exp2) { 1.0 } else { 3.0 };
         // exp2(−∞) = 0 exactly (it is how pow(0, y) comes out 0).
         let end = |x: f64, sign: f64| {
             if x == f64::NEG_INFINITY {
                 0.0
             } else {
                 let v = x.exp2();
-                v + sign * (3.0 + 2.0 * x.abs()) * ulp(v)
+                v + sign * (base + 2.0 * x.abs()) * unit(v, Op::Exp2)
             }
         };
-        Iv {
-            lo: end(self.lo, -1.0),
-            hi: end(self.hi, 1.0),
-        }
+        let v = Iv {
+            lo: end(a.lo, -1.0),
+            hi: end(a.hi, 1.0),
+        };
+        v.round(0.0, Op::Exp2)
     }
 
-    /// `log2(a)`: 2⁻²¹ absolute inside [0.5, 2], 3 ULP outside.
+    /// `log2(a)`: 2⁻²¹ absolute inside [0.5, 2] (half column: 2⁻⁷), 3 ULP outside.
     #[must_use]
     pub fn log2(self) -> Self {
+        let a = self.operand(Op::Log2);
+        let inside = if half(Op::Log2) {
+            2f64.powi(-7)
+        } else {
+            2f64.powi(-21)
+        };
         // log2(0) is −∞ exactly; every other value gets its bound.
         let bound = |x: f64, v: f64| {
             if x <= 0.0 {
                 0.0
             } else if (0.5..=2.0).contains(&x) {
-                2f64.powi(-21)
+                inside
             } else {
-                3.0 * ulp(v)
+                3.0 * unit(v, Op::Log2)
             }
         };
-        let (lo, hi) = (self.lo.max(0.0).log2(), self.hi.max(0.0).log2());
+        let (lo, hi) = (a.lo.max(0.0).log2(), a.hi.max(0.0).log2());
         Iv {
-            lo: lo - bound(self.lo, lo),
-            hi: hi + bound(self.hi, hi),
+            lo: lo - bound(a.lo, lo),
+            hi: hi + bound(a.hi, hi),
         }
     }
 
@@ -235,67 +480,85 @@ impl Iv {
     /// (where a = 0 gives 0 exactly: log2 0 = −∞, exp2 −∞ = 0).
     #[must_use]
     pub fn pow(self, y: Iv) -> Self {
-        let l = self.log2();
-        let product = l.mul_exact(y);
-        let product = Iv {
-            lo: if product.lo.is_finite() {
-                product.lo - ulp(product.lo)
-            } else {
-                f64::NEG_INFINITY
-            },
-            hi: if product.hi.is_finite() {
-                product.hi + ulp(product.hi)
-            } else {
-                product.hi
-            },
-        };
-        let e = product.exp2();
-        Iv {
-            lo: if e.lo.is_nan() { 0.0 } else { e.lo.max(0.0) },
-            hi: e.hi,
-        }
+        inherit(Op::Pow, || {
+            let l = self.log2();
+            let product = l.mul_exact(y.operand(Op::Mul));
+            let product = Iv {
+                lo: if product.lo.is_finite() {
+                    product.lo - unit(product.lo, Op::Mul)
+                } else {
+                    f64::NEG_INFINITY
+                },
+                hi: if product.hi.is_finite() {
+                    product.hi + unit(product.hi, Op::Mul)
+                } else {
+                    product.hi
+                },
+            };
+            let e = product.exp2();
+            Iv {
+                lo: if e.lo.is_nan() { 0.0 } else { e.lo.max(0.0) },
+                hi: e.hi,
+            }
+        })
     }
 }
 
 /// A vector of three intervals.
 pub type Iv3 = [Iv; 3];
 
+/// The sum of already-rounded `terms`, added in any order: each of the
+/// `n − 1` additions rounds at most at the largest magnitude a partial sum
+/// can reach (Σ|tᵢ|).
+#[must_use]
+pub fn sum_of(terms: &[Iv]) -> Iv {
+    let sum = terms.iter().fold(Iv::point(0.0), |s, t| Iv {
+        lo: s.lo + t.lo,
+        hi: s.hi + t.hi,
+    });
+    let reach: f64 = terms.iter().map(|t| t.magnitude()).sum();
+    let additions = terms.len().saturating_sub(1) as f64;
+    sum.widen_abs(additions * unit(reach, Op::Add))
+        .round(0.0, Op::Add)
+}
+
 /// `dot(a, b)`, inherited from Σ aᵢbᵢ in any order: each product rounds
 /// once, each of the two additions once, at most at the largest magnitude a
 /// partial sum reaches (Σ|aᵢbᵢ|).
 #[must_use]
 pub fn dot(a: &Iv3, b: &Iv3) -> Iv {
-    let products: Vec<Iv> = (0..3).map(|i| a[i].times(b[i])).collect();
-    let sum = products.iter().fold(Iv::point(0.0), |s, p| Iv {
-        lo: s.lo + p.lo,
-        hi: s.hi + p.hi,
-    });
-    let reach: f64 = products.iter().map(|p| p.magnitude()).sum();
-    sum.widen_abs(2.0 * ulp(reach))
+    inherit(Op::Dot, || {
+        let products: Vec<Iv> = (0..3).map(|i| a[i].times(b[i])).collect();
+        sum_of(&products)
+    })
 }
 
 /// `normalize(v)`, inherited from `v · inversesqrt(dot(v, v))`.
 #[must_use]
 pub fn normalize(v: &Iv3) -> Iv3 {
-    let r = dot(v, v).max_c(0.0).inversesqrt();
-    [v[0].times(r), v[1].times(r), v[2].times(r)]
+    inherit(Op::Normalize, || {
+        let r = dot(v, v).max_c(0.0).inversesqrt();
+        [v[0].times(r), v[1].times(r), v[2].times(r)]
+    })
 }
 
 /// `length(v)`, inherited from `sqrt(dot(v, v))`.
 #[must_use]
 pub fn length(v: &Iv3) -> Iv {
-    dot(v, v).max_c(0.0).sqrt()
+    inherit(Op::Length, || dot(v, v).max_c(0.0).sqrt())
 }
 
 /// `reflect(i, n)`, inherited from `i − 2·dot(n, i)·n`.
 #[must_use]
 pub fn reflect(i: &Iv3, n: &Iv3) -> Iv3 {
-    let d = Iv::point(2.0).times(dot(n, i));
-    [
-        i[0].minus(d.times(n[0])),
-        i[1].minus(d.times(n[1])),
-        i[2].minus(d.times(n[2])),
-    ]
+    inherit(Op::Reflect, || {
+        let d = Iv::point(2.0).times(dot(n, i));
+        [
+            i[0].minus(d.times(n[0])),
+            i[1].minus(d.times(n[1])),
+            i[2].minus(d.times(n[2])),
+        ]
+    })
 }
 
 /// Component-wise helpers.
@@ -587,12 +850,7 @@ pub fn mat_vec(m: &glam::DMat4, v: glam::DVec4) -> [Iv; 4] {
         let terms: Vec<Iv> = (0..4)
             .map(|col| Iv::point(m.col(col)[row]).times(Iv::point(v[col])))
             .collect();
-        let sum = terms.iter().fold(Iv::point(0.0), |s, t| Iv {
-            lo: s.lo + t.lo,
-            hi: s.hi + t.hi,
-        });
-        let reach: f64 = terms.iter().map(|t| t.magnitude()).sum();
-        sum.widen_abs(3.0 * ulp(reach))
+        sum_of(&terms)
     })
 }
 
@@ -640,6 +898,48 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn binary16_results_land_inside_the_relaxed_intervals() {
+        // Operands rounded to binary16, the operation in f32, the result
+        // rounded to binary16: one conforming RelaxedPrecision implementation.
+        use half::f16;
+        let h = |x: f32| f16::from_f32(x).to_f32();
+        let all = Op::ALL.iter().fold(Relaxed::NONE, |r, op| r.with(*op));
+        with_relaxed(all, || {
+            let values = [0.1f32, 0.7, 1.3, 3.0, 1e-3, 40.0, 0.999];
+            for &a in &values {
+                for &b in &values {
+                    let (ia, ib) = (Iv::point(a.into()), Iv::point(b.into()));
+                    let (ha, hb) = (h(a), h(b));
+                    assert!(ia.plus(ib).contains(f64::from(h(ha + hb))), "{a} + {b}");
+                    assert!(ia.times(ib).contains(f64::from(h(ha * hb))), "{a} * {b}");
+                    assert!(ia.over(ib).contains(f64::from(h(ha / hb))), "{a} / {b}");
+                    assert!(ia.sqrt().contains(f64::from(h(ha.sqrt()))), "sqrt {a}");
+                    let p = h(h(hb * h(ha.log2())).exp2());
+                    if a <= 1.0 && b <= 40.0 {
+                        assert!(ia.pow(ib).contains(f64::from(p)), "pow({a}, {b}) = {p}");
+                    }
+                }
+            }
+        });
+    }
+
+    #[test]
+    fn the_half_column_is_the_wider_one() {
+        let relaxed = Relaxed::NONE.with(Op::Pow);
+        let single = Iv::point(0.9).pow(Iv::point(16.0));
+        let half = with_relaxed(relaxed, || Iv::point(0.9).pow(Iv::point(16.0)));
+        assert!(half.lo < single.lo && half.hi > single.hi);
+        // 2⁻⁷ absolute on log2 times 16: a factor 2^(±1/8) on the result.
+        assert!((half.hi - half.lo) / 0.9f64.powi(16) > 0.1, "{half:?}");
+        // A relaxed value past 2¹⁴ has no bound; a single one does.
+        let big = with_relaxed(Relaxed::NONE.with(Op::Mul), || {
+            Iv::point(200.0).times(Iv::point(100.0))
+        });
+        assert!(big.lo.is_infinite() && big.hi.is_infinite());
+        assert!(Iv::point(200.0).times(Iv::point(100.0)).contains(20000.0));
     }
 
     #[test]

@@ -17,6 +17,7 @@
 pub mod fragment;
 pub mod interval;
 pub mod model;
+pub mod raster;
 pub mod texture;
 pub mod vertex;
 

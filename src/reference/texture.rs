@@ -147,6 +147,136 @@ pub fn sample(
     }
 }
 
+/// The envelope of `filter` (nearest, or bilinear for the other two) on
+/// one level over every coordinate in `u × v`: a bilinear function takes
+/// its extremes over a rectangle at the rectangle's corners, so it is
+/// evaluated at the corners of the pieces the texel-centre lines cut the
+/// box into; a box wider than a few texels falls back to [`envelope`].
+#[must_use]
+pub fn level_range(
+    level: &Level,
+    nearest_filter: bool,
+    wrap: Wrap,
+    u: (f64, f64),
+    v: (f64, f64),
+    p: Precision,
+) -> (DVec4, DVec4) {
+    let (w, h) = (f64::from(level.width), f64::from(level.height));
+    let too_wide = |a: f64, b: f64, n: f64| !(a.is_finite() && b.is_finite()) || (b - a) * n > 4.0;
+    if too_wide(u.0, u.1, w) || too_wide(v.0, v.1, h) {
+        return envelope(std::slice::from_ref(level), wrap, u, v);
+    }
+    let (mut lo, mut hi) = (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
+    if nearest_filter {
+        // Every texel a coordinate in the box, moved by the sub-texel fuzz, falls in.
+        let span = |a: f64, b: f64, n: f64| {
+            ((a * n - p.sub_texel).floor() as i64)..=((b * n + p.sub_texel).floor() as i64)
+        };
+        for j in span(v.0, v.1, h) {
+            for i in span(u.0, u.1, w) {
+                let t = texel(level, i, j, wrap);
+                lo = lo.min(t);
+                hi = hi.max(t);
+            }
+        }
+        return (lo, hi);
+    }
+    // The corners of the pieces, in texel space (centres at integers after −0.5).
+    let cuts = |a: f64, b: f64, n: f64| {
+        let (x0, x1) = (a * n - 0.5, b * n - 0.5);
+        let mut xs = vec![x0, x1];
+        let mut c = x0.floor() + 1.0;
+        while c < x1 {
+            xs.push(c);
+            c += 1.0;
+        }
+        xs.into_iter().map(move |x| (x + 0.5) / n)
+    };
+    for vv in cuts(v.0, v.1, h) {
+        for uu in cuts(u.0, u.1, w) {
+            let (value, bound) = bilinear(level, uu, vv, wrap, p);
+            lo = lo.min(value - bound);
+            hi = hi.max(value + bound);
+        }
+    }
+    (lo, hi)
+}
+
+/// `texture()` over every coordinate in `u × v` and every level of detail
+/// in `lod` (before clamping to the levels): the envelope of the levels
+/// the sampler may blend there. Nearest and linear read the base level only
+/// (the sampler's `maxLod` is 0 for them).
+#[must_use]
+pub fn texture_range(
+    texture: &SampledTexture,
+    u: (f64, f64),
+    v: (f64, f64),
+    lod: (f64, f64),
+    p: Precision,
+) -> (DVec4, DVec4) {
+    let Some(base) = texture.levels.first() else {
+        return (DVec4::ZERO, DVec4::ZERO);
+    };
+    match texture.filter {
+        Filter::Nearest => level_range(base, true, texture.wrap, u, v, p),
+        Filter::Linear => level_range(base, false, texture.wrap, u, v, p),
+        Filter::Trilinear => {
+            let q = (texture.levels.len() - 1) as f64;
+            let (first, last) = if lod.0.is_nan() || lod.1.is_nan() {
+                (0.0, q)
+            } else {
+                (lod.0.clamp(0.0, q).floor(), lod.1.clamp(0.0, q).ceil())
+            };
+            let (mut lo, mut hi) = (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
+            for d in first as usize..=last as usize {
+                let (a, b) = level_range(&texture.levels[d], false, texture.wrap, u, v, p);
+                lo = lo.min(a);
+                hi = hi.max(b);
+            }
+            // The blend of two levels rounds in f32.
+            let slack = 4.0 * U * hi.abs().max(lo.abs());
+            (lo - slack, hi + slack)
+        }
+    }
+}
+
+/// Every value `texture()` may return for a coordinate anywhere in
+/// `u × v`, at any level of detail, with either filter: the envelope of the
+/// texels a nearest or bilinear footprint there can touch, on every level.
+///
+/// The raster verdict needs this because it knows the coordinate only as an
+/// interval and the level of detail not at all: the GPU derives it from
+/// differences across its 2×2 quad, which the spec lets it approximate
+/// (`chapters/textures.adoc`, "Scale Factor and Level of Detail"). A blend
+/// of levels stays inside the envelope of the levels it blends.
+#[must_use]
+pub fn envelope(levels: &[Level], wrap: Wrap, u: (f64, f64), v: (f64, f64)) -> (DVec4, DVec4) {
+    let (mut lo, mut hi) = (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
+    for level in levels {
+        // A bilinear footprint reaches half a texel beyond the coordinate,
+        // a nearest one the sub-texel fuzz: one texel either side covers both.
+        let span = |a: f64, b: f64, n: u32| -> (i64, i64) {
+            let n = f64::from(n);
+            if !(a.is_finite() && b.is_finite()) || (b - a) * n > n + 2.0 {
+                return (0, n as i64 - 1);
+            }
+            ((a * n - 1.0).floor() as i64, (b * n + 1.0).floor() as i64)
+        };
+        let (i0, i1) = span(u.0, u.1, level.width);
+        let (j0, j1) = span(v.0, v.1, level.height);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let t = texel(level, i, j, wrap);
+                lo = lo.min(t);
+                hi = hi.max(t);
+            }
+        }
+    }
+    // The weighted sums round in f32.
+    let slack = 4.0 * U * hi.abs().max(lo.abs());
+    (lo - slack, hi + slack)
+}
+
 /// The next mip level as `vkCmdBlitImage` with a linear filter makes it from
 /// an even-sized level: each texel the mean of the 2×2 block below it (the
 /// destination texel's centre falls on the corner of four source texels).
