@@ -98,6 +98,8 @@
 //! [`vulkan::draw`]; [`render`] is the lecture program.
 //! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
 
+pub mod batch;
+pub mod bench;
 pub mod conformance;
 pub mod cross_check;
 pub mod error;
@@ -109,6 +111,7 @@ pub mod model_check;
 pub mod model_render;
 pub mod model_scene;
 pub mod output;
+pub mod plot;
 pub mod raster_check;
 pub mod reference;
 pub mod relaxed_precision;

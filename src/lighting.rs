@@ -11,7 +11,7 @@ use glam::{DMat4, DVec3};
 use crate::error::{Error, Result};
 
 /// Which specular term the fragment shader uses (the lecture's `mode`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub enum Mode {
     /// `mode = 1`: `pow(max(dot(halfDir, normal), 0), shininess)`.
     BlinnPhong,

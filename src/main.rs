@@ -158,6 +158,37 @@ struct RenderArgs {
     /// Default: render.png, or the scene file's name with .png.
     #[arg(long)]
     output: Option<PathBuf>,
+    /// Render a turntable of N frames (one full turn of the camera about its
+    /// target), written as NAME-0000.png, NAME-0001.png, ...
+    #[arg(long, value_name = "N")]
+    frames: Option<u32>,
+    /// Only frames START..END of the turntable (END excluded), named as in the
+    /// whole batch: processes rendering slices write the same files.
+    #[arg(long, value_name = "START..END", requires = "frames", value_parser = phongvk::batch::parse_range)]
+    frame_range: Option<std::ops::Range<u32>>,
+    /// PNG compression: fast (the default), default (zlib's) or best.
+    #[arg(long, value_enum, default_value = "fast")]
+    png_compression: CompressionArg,
+    /// Batch: render, wait, encode, one frame at a time (no overlap), for comparison.
+    #[arg(long, requires = "frames")]
+    sequential: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CompressionArg {
+    Fast,
+    Default,
+    Best,
+}
+
+impl CompressionArg {
+    fn level(self) -> output::PngCompression {
+        match self {
+            CompressionArg::Fast => output::PngCompression::Fast,
+            CompressionArg::Default => output::PngCompression::Default,
+            CompressionArg::Best => output::PngCompression::Best,
+        }
+    }
 }
 
 #[derive(Args)]
@@ -194,19 +225,28 @@ struct ConformanceArgs {
 
 #[derive(Args)]
 struct BenchArgs {
-    /// Sphere tessellation.
+    /// The short sweep (under a minute on 2 cores), for CI.
+    #[arg(long)]
+    quick: bool,
+    /// Where bench.csv, bench.json, table.txt and bench.png go.
+    #[arg(long, default_value = "bench-report")]
+    out: PathBuf,
+    /// Instead of the sweep: one scene's steady per-frame time (the options below).
+    #[arg(long)]
+    steady: bool,
+    /// --steady: sphere tessellation.
     #[arg(long, value_name = "STACKS,SLICES", default_value = "256,128", value_parser = parse_pair)]
     sphere: (u32, u32),
-    /// Image width.
+    /// --steady: image width.
     #[arg(long, default_value_t = 1024)]
     width: u32,
-    /// Image height.
+    /// --steady: image height.
     #[arg(long, default_value_t = 1024)]
     height: u32,
-    /// Time the default job's lecture panels instead of one sphere.
+    /// --steady: time the default job's lecture panels instead of one sphere.
     #[arg(long)]
     lecture: bool,
-    /// Frames to time (after one warm-up frame).
+    /// --steady: frames to time (after one warm-up frame).
     #[arg(long, default_value_t = 21)]
     frames: u32,
 }
@@ -298,6 +338,9 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
             scene.objects.iter_mut().for_each(|o| o.shading = shading);
         }
         trace::step(started, "read the scene file", path.display());
+        if let Some(frames) = args.frames {
+            return render_frames(&scene, args, frames, &output, choice, validate);
+        }
         let messages = render_model(&scene, &output, choice, validate)?;
         println!(
             "wrote {} in {:.0} ms",
@@ -358,6 +401,11 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         "build the scene",
         format_args!("{} triangles", scene.meshes[0].triangle_count()),
     );
+    if let Some(frames) = args.frames {
+        // A batch renders with the full model (Phong shading unless asked).
+        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
+        return render_frames(&model, args, frames, &output, choice, validate);
+    }
     let messages = match shading {
         None => render_scene(&scene, &output, choice, validate)?,
         Some(shading) => render_model(
@@ -370,6 +418,75 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
     println!(
         "wrote {} in {:.0} ms",
         output.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+/// `render --frames N`: the turntable, with a progress bar on a terminal.
+fn render_frames(
+    scene: &ModelScene,
+    args: &RenderArgs,
+    frames: u32,
+    output: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let started = Instant::now();
+    let options = phongvk::batch::BatchOptions {
+        frames,
+        range: args.frame_range.clone().unwrap_or(0..frames),
+        output: output.to_path_buf(),
+        compression: args.png_compression.level(),
+        // One encoder per core the renderer leaves: lavapipe's own threads
+        // take the rest while a frame renders.
+        encoders: std::thread::available_parallelism()
+            .map_or(1, |n| n.get().saturating_sub(1).max(1)),
+        pipelining: if args.sequential {
+            phongvk::batch::Pipelining::Plain
+        } else {
+            phongvk::batch::Pipelining::Overlapped
+        },
+    };
+    phongvk::batch::validate(&options)?;
+    scene.validate()?;
+    let count = options.range.len() as u64;
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(count);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames, {per_sec}, ~{eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let report = phongvk::batch::render_batch(&device, scene, &options, &|done| {
+        if let Some(bar) = &bar {
+            bar.set_position(u64::from(done));
+        }
+    })?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    drop(device);
+    println!(
+        "wrote {} frames ({} .. {}) in {:.2} s ({:.1} frames/s); {:.0} ms in all",
+        report.frames,
+        report
+            .files
+            .first()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        report
+            .files
+            .last()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        report.seconds,
+        f64::from(report.frames) / report.seconds.max(1e-9),
         started.elapsed().as_secs_f64() * 1e3
     );
     Ok(messages)
@@ -701,7 +818,63 @@ fn devices() -> Result<()> {
     Ok(())
 }
 
+/// `phongvk bench`: the sweep of run time against error, its table, frontier,
+/// CSV, JSON and plot.
 fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    if args.steady {
+        return bench_steady(args, choice, validate);
+    }
+    let plan = if args.quick {
+        phongvk::bench::Plan::Quick
+    } else {
+        phongvk::bench::Plan::Full
+    };
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
+        path: args.out.clone(),
+        source,
+    })?;
+    let scratch = args.out.join("batch-frames");
+    let progress = |done: usize, total: usize, label: &str| {
+        eprintln!("[{done:>3}/{total}] {label}");
+    };
+    let report = phongvk::bench::run(&device, plan, &scratch, &progress)?;
+    // The batch frames were only timed.
+    let _ = std::fs::remove_dir_all(&scratch);
+    let table = phongvk::bench::table(&report);
+    print!("{table}");
+    let frontier: Vec<&str> = report
+        .measurements
+        .iter()
+        .filter(|m| m.frontier)
+        .map(|m| m.label.as_str())
+        .collect();
+    println!("Pareto frontier (main grid): {}", frontier.join("; "));
+    let io = |path: PathBuf| move |source| Error::Io { path, source };
+    let write = |name: &str, text: &str| {
+        let path = args.out.join(name);
+        std::fs::write(&path, text).map_err(io(path.clone()))
+    };
+    write("table.txt", &table)?;
+    write("bench.csv", &phongvk::bench::csv(&report))?;
+    let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Encode {
+        path: args.out.join("bench.json"),
+        reason: e.to_string(),
+    })?;
+    write("bench.json", &json)?;
+    phongvk::plot::write(&report, &args.out.join("bench.png"))?;
+    println!(
+        "{}: {} configurations in {:.1} s; wrote {}/{{table.txt,bench.csv,bench.json,bench.png}}",
+        report.device,
+        report.measurements.len(),
+        report.seconds,
+        args.out.display()
+    );
+    Ok(messages)
+}
+
+fn bench_steady(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let (stacks, slices) = args.sphere;
     let scene = if args.lecture {
         Scene::lecture(args.width, args.height)?

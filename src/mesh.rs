@@ -81,6 +81,13 @@ pub enum MeshError {
         /// What is wrong with them.
         reason: String,
     },
+    /// [`Mesh::grid`] was asked for a grid it cannot build.
+    InvalidGrid {
+        /// The requested cells per side.
+        cells: u32,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The OBJ file could not be read at all.
     Io {
         /// The file that was asked for.
@@ -110,6 +117,9 @@ impl fmt::Display for MeshError {
                 f,
                 "cannot build a UV sphere with {stacks} stacks and {slices} slices: {reason}"
             ),
+            MeshError::InvalidGrid { cells, reason } => {
+                write!(f, "cannot build a grid of {cells}x{cells} cells: {reason}")
+            }
             MeshError::Io { path, source } => {
                 write!(f, "{}: cannot read the file: {source}", path.display())
             }
@@ -230,6 +240,40 @@ impl Mesh {
                     indices.extend([top_left, bottom_left, bottom_right]);
                     indices.extend([top_left, bottom_right, top_right]);
                 }
+            }
+        }
+        Ok(Mesh { vertices, indices })
+    }
+
+    /// The square [−1, 1]² in the z = 0 plane, facing +Z, cut into `n × n`
+    /// cells of two triangles (counter-clockwise seen from +Z), texture
+    /// coordinates 0..1 with `v = 0` at the top (y = 1).
+    pub fn grid(n: u32) -> Result<Mesh, MeshError> {
+        let side = u64::from(n) + 1;
+        if n == 0 || side * side > u64::from(MAX_VERTICES) {
+            return Err(MeshError::InvalidGrid {
+                cells: n,
+                reason: format!("at least 1 cell per side and at most {MAX_VERTICES} vertices"),
+            });
+        }
+        let mut vertices = Vec::with_capacity((side * side) as usize);
+        for j in 0..=n {
+            for i in 0..=n {
+                let (u, v) = (f64::from(i) / f64::from(n), f64::from(j) / f64::from(n));
+                vertices.push(Vertex {
+                    position: [(2.0 * u - 1.0) as f32, (1.0 - 2.0 * v) as f32, 0.0],
+                    tex_coord: [u as f32, v as f32],
+                    normal: [0.0, 0.0, 1.0],
+                });
+            }
+        }
+        let mut indices = Vec::with_capacity(6 * (n * n) as usize);
+        let at = |i: u32, j: u32| j * (n + 1) + i;
+        for j in 0..n {
+            for i in 0..n {
+                // Row j is above row j + 1 (y decreases with j).
+                let (a, b, c, d) = (at(i, j + 1), at(i + 1, j + 1), at(i + 1, j), at(i, j));
+                indices.extend_from_slice(&[a, b, c, a, c, d]);
             }
         }
         Ok(Mesh { vertices, indices })

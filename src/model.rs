@@ -36,7 +36,7 @@ use crate::lighting::Mode;
 pub const MAX_LIGHTS: usize = 32;
 
 /// Where lighting is evaluated, as the lecture's "Normals interpolation" slide defines it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum Shading {
     /// Once per triangle, with the face normal.
     Flat,
@@ -229,7 +229,7 @@ impl Material {
 }
 
 /// How the linear colour becomes the stored value.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub enum Transfer {
     /// The lecture's `pow(c, 1/gamma)` in the shader, into UNORM.
     Gamma(f64),

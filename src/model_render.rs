@@ -52,15 +52,71 @@ pub struct ModelRenderer {
     meshes: Vec<MeshBuffers>,
     texture_sets: Vec<DescriptorSet>,
     textures: Vec<(TextureImage, SampledTexture)>,
-    set: DescriptorSet,
-    // Owned only: the descriptor set points at it until the renderer drops.
-    #[allow(dead_code)]
-    frame_uniform: UniformSlots,
-    objects: UniformSlots,
+    /// One set of uniform blocks per frame in flight: the host rewrites a
+    /// slot's blocks only after that slot's frame was collected.
+    uniforms: Vec<Uniforms>,
     pipelines: Vec<(Shading, Pipeline)>,
     layout: PipelineLayout,
     offscreen: Offscreen,
     prepared: Prepared,
+}
+
+/// The `Object` and `Frame` blocks of one frame slot and the descriptor set
+/// that points at them. Fields drop in reverse creation order.
+struct Uniforms {
+    set: DescriptorSet,
+    objects: UniformSlots,
+    frame: UniformSlots,
+}
+
+impl Uniforms {
+    fn new(
+        device: &Arc<Device>,
+        layout: vk::DescriptorSetLayout,
+        objects: &[ObjectBlock],
+        frame: &FrameBlock,
+    ) -> Result<Self> {
+        let object_size = std::mem::size_of::<ObjectBlock>() as u64;
+        let frame_size = std::mem::size_of::<FrameBlock>() as u64;
+        let object_slots =
+            UniformSlots::new(device, object_size, objects.len() as u32, "Object block")?;
+        let frame_slot = UniformSlots::new(device, frame_size, 1, "Frame block")?;
+        let set = DescriptorSet::new(
+            device,
+            layout,
+            &[
+                UniformBinding {
+                    binding: 0,
+                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                    buffer: &object_slots.buffer,
+                    range: object_size,
+                },
+                UniformBinding {
+                    binding: 1,
+                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER,
+                    buffer: &frame_slot.buffer,
+                    range: frame_size,
+                },
+            ],
+        )?;
+        let mut this = Uniforms {
+            set,
+            objects: object_slots,
+            frame: frame_slot,
+        };
+        this.write(objects, frame)?;
+        Ok(this)
+    }
+
+    /// Host writes to coherent memory; the next submit makes them visible
+    /// to the device (`vkQueueSubmit`'s implicit host-write ordering).
+    fn write(&mut self, objects: &[ObjectBlock], frame: &FrameBlock) -> Result<()> {
+        self.frame.write(0, frame.as_bytes())?;
+        for (i, block) in objects.iter().enumerate() {
+            self.objects.write(i as u32, block.as_bytes())?;
+        }
+        Ok(())
+    }
 }
 
 impl ModelRenderer {
@@ -68,6 +124,13 @@ impl ModelRenderer {
     /// the uniform blocks, and uploads the meshes.
     pub fn new(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
         Self::with_shaders(device, scene, target, None)
+    }
+
+    /// For a batch of frames of `scene` whose camera or lights move: two
+    /// frames in flight ([`ModelRenderer::submit`], [`ModelRenderer::collect`]),
+    /// each with its own uniform blocks and readback buffers.
+    pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
+        Self::build(device, scene, target, None, 2)
     }
 
     /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
@@ -78,6 +141,16 @@ impl ModelRenderer {
         scene: &ModelScene,
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
+    ) -> Result<Self> {
+        Self::build(device, scene, target, replacement, 1)
+    }
+
+    fn build(
+        device: &Arc<Device>,
+        scene: &ModelScene,
+        target: Target,
+        replacement: Option<(&[u8], &[u8])>,
+        frames: u32,
     ) -> Result<Self> {
         let prepared = scene.prepare()?;
         let color = match (target, scene.transfer) {
@@ -112,7 +185,14 @@ impl ModelRenderer {
                 "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
             ));
         }
-        let offscreen = Offscreen::new(device, scene.width, scene.height, outputs, samples)?;
+        let offscreen = Offscreen::with_frames_in_flight(
+            device,
+            scene.width,
+            scene.height,
+            outputs,
+            samples,
+            frames,
+        )?;
         let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
         let bindings = [
             vk::DescriptorSetLayoutBinding::default()
@@ -156,37 +236,10 @@ impl ModelRenderer {
             };
             pipelines.push((shading, Pipeline::new(device, &layout, &desc)?));
         }
-        let object_size = std::mem::size_of::<ObjectBlock>() as u64;
-        let frame_size = std::mem::size_of::<FrameBlock>() as u64;
-        let mut objects = UniformSlots::new(
-            device,
-            object_size,
-            prepared.draws.len() as u32,
-            "Object block",
-        )?;
-        let mut frame_uniform = UniformSlots::new(device, frame_size, 1, "Frame block")?;
-        frame_uniform.write(0, prepared.frame.as_bytes())?;
-        for (i, draw) in prepared.draws.iter().enumerate() {
-            objects.write(i as u32, draw.block.as_bytes())?;
-        }
-        let set = DescriptorSet::new(
-            device,
-            layout.set_layout,
-            &[
-                UniformBinding {
-                    binding: 0,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                    buffer: &objects.buffer,
-                    range: object_size,
-                },
-                UniformBinding {
-                    binding: 1,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER,
-                    buffer: &frame_uniform.buffer,
-                    range: frame_size,
-                },
-            ],
-        )?;
+        let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
+        let uniforms = (0..offscreen.frames_in_flight())
+            .map(|_| Uniforms::new(device, layout.set_layout, &blocks, &prepared.frame))
+            .collect::<Result<Vec<_>>>()?;
         // Slot 0 is the white texture of untextured materials; slot i + 1 is
         // the scene's texture i.
         let mut textures = Vec::with_capacity(scene.textures.len() + 1);
@@ -226,9 +279,7 @@ impl ModelRenderer {
             meshes,
             texture_sets,
             textures,
-            set,
-            frame_uniform,
-            objects,
+            uniforms,
             pipelines,
             layout,
             offscreen,
@@ -282,6 +333,44 @@ impl ModelRenderer {
 
     /// Renders the scene.
     pub fn render(&mut self) -> Result<Frame> {
+        self.submit(0)?;
+        self.offscreen.collect(0)
+    }
+
+    /// Rewrites frame slot `slot`'s uniform blocks for `scene`, which must be
+    /// the scene this renderer was made for with another camera or lights
+    /// (same objects, meshes and materials). The slot's last frame must have
+    /// been collected.
+    pub fn update(&mut self, slot: usize, scene: &ModelScene) -> Result<()> {
+        if scene.objects.len() != self.prepared.draws.len() {
+            return Err(Error::InvalidParameter(format!(
+                "a batch frame has {} objects, the renderer was made for {}",
+                scene.objects.len(),
+                self.prepared.draws.len()
+            )));
+        }
+        let (objects, frame) = scene.blocks()?;
+        let uniforms = self
+            .uniforms
+            .get_mut(slot)
+            .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
+        uniforms.write(&objects, &frame)
+    }
+
+    /// How many frames may be in flight (1, or 2 for [`ModelRenderer::for_batch`]).
+    #[must_use]
+    pub fn frames_in_flight(&self) -> usize {
+        self.uniforms.len()
+    }
+
+    /// Waits for the frame in `slot` and reads it back.
+    pub fn collect(&mut self, slot: usize) -> Result<Frame> {
+        self.offscreen.collect(slot)
+    }
+
+    /// Records and submits a frame in `slot` with its uniform blocks; returns
+    /// without waiting.
+    pub fn submit(&mut self, slot: usize) -> Result<()> {
         let extent = self.offscreen.extent();
         let viewport = Rect {
             x: 0,
@@ -289,8 +378,13 @@ impl ModelRenderer {
             width: extent.width,
             height: extent.height,
         };
+        let uniforms = self
+            .uniforms
+            .get(slot)
+            .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
+        let (set, stride) = (uniforms.set.set, uniforms.objects.stride);
         let offsets: Vec<[u32; 1]> = (0..self.prepared.draws.len())
-            .map(|i| [(i as u64 * self.objects.stride) as u32])
+            .map(|i| [(i as u64 * stride) as u32])
             .collect();
         let mut calls = Vec::with_capacity(self.prepared.draws.len());
         for (draw, offset) in self.prepared.draws.iter().zip(&offsets) {
@@ -305,7 +399,7 @@ impl ModelRenderer {
             calls.push(DrawCall {
                 pipeline,
                 layout: self.layout.layout,
-                set: self.set.set,
+                set,
                 texture_set: Some(self.texture_sets[draw.texture.map_or(0, |t| t + 1)].set),
                 dynamic_offsets: offset,
                 mesh: &self.meshes[draw.mesh],
@@ -313,7 +407,7 @@ impl ModelRenderer {
                 culling: Some(draw.culling),
             });
         }
-        self.offscreen.render(self.prepared.clear, |d, cmd| {
+        self.offscreen.submit(slot, self.prepared.clear, |d, cmd| {
             record_draws(d, cmd, &calls);
             Ok(())
         })

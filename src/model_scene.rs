@@ -162,13 +162,11 @@ impl ModelScene {
     pub fn prepare(&self) -> Result<Prepared> {
         self.validate()?;
         let view = self.camera.view();
-        let projection = self
-            .camera
-            .projection(f64::from(self.width) / f64::from(self.height));
+        let (blocks, frame) = self.blocks()?;
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut uploaded: Vec<((usize, bool), usize)> = Vec::new();
         let mut draws = Vec::with_capacity(self.objects.len());
-        for (index, object) in self.objects.iter().enumerate() {
+        for (object, block) in self.objects.iter().zip(blocks) {
             let flat = object.shading == Shading::Flat;
             let key = (object.mesh, flat);
             let mesh = match uploaded.iter().find(|(k, _)| *k == key) {
@@ -199,26 +197,12 @@ impl ModelScene {
             };
             draws.push(PreparedDraw {
                 mesh,
-                block: ObjectBlock::new(
-                    projection,
-                    modelview,
-                    normal_matrix(modelview),
-                    &object.material,
-                    object.mode,
-                    object.two_sided,
-                    index as u32,
-                ),
+                block,
                 shading: object.shading,
                 culling: (cull, front_face),
                 texture: object.material.texture,
             });
         }
-        let frame = FrameBlock::new(
-            &self.lights,
-            view,
-            self.transfer,
-            self.camera.ortho_height.is_some(),
-        )?;
         let clear = if self.transfer == Transfer::SrgbTarget {
             self.background.to_array().map(srgb_decode)
         } else {
@@ -230,6 +214,40 @@ impl ModelScene {
             frame,
             clear: DVec3::from_array(clear).as_vec3().to_array(),
         })
+    }
+
+    /// The uniform blocks alone, per object and for the frame, from the
+    /// current camera and lights: what a batch rewrites between frames
+    /// ([`crate::model_render::ModelRenderer::update`]).
+    pub fn blocks(&self) -> Result<(Vec<ObjectBlock>, FrameBlock)> {
+        let view = self.camera.view();
+        let projection = self
+            .camera
+            .projection(f64::from(self.width) / f64::from(self.height));
+        let objects = self
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(index, object)| {
+                let modelview = view * object.transform.matrix();
+                ObjectBlock::new(
+                    projection,
+                    modelview,
+                    normal_matrix(modelview),
+                    &object.material,
+                    object.mode,
+                    object.two_sided,
+                    index as u32,
+                )
+            })
+            .collect();
+        let frame = FrameBlock::new(
+            &self.lights,
+            view,
+            self.transfer,
+            self.camera.ortho_height.is_some(),
+        )?;
+        Ok((objects, frame))
     }
 }
 

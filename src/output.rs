@@ -39,10 +39,39 @@ impl FileFormat {
     }
 }
 
-/// Writes RGBA8 pixels as a PNG, atomically.
+/// How hard the PNG encoder works: the file size against the encoding time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PngCompression {
+    /// The `image` crate's fast deflate (what a single render writes).
+    #[default]
+    Fast,
+    /// zlib's default level.
+    Default,
+    /// The smallest files, slowest.
+    Best,
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically, with fast compression.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    write_png_with(path, width, height, rgba, PngCompression::Fast)
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically, with `compression`.
+pub fn write_png_with(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    compression: PngCompression,
+) -> Result<()> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let level = match compression {
+        PngCompression::Fast => CompressionType::Fast,
+        PngCompression::Default => CompressionType::Default,
+        PngCompression::Best => CompressionType::Best,
+    };
     write_atomically(path, |file| {
-        image::codecs::png::PngEncoder::new(file)
+        PngEncoder::new_with_quality(file, level, FilterType::Adaptive)
             .write_image(rgba, width, height, ExtendedColorType::Rgba8)
             .map_err(|e| e.to_string())
     })

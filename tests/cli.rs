@@ -402,3 +402,130 @@ fn a_users_shader_that_does_not_compile_names_the_file_and_line() {
     );
     assert!(!all.contains("panicked"), "{all}");
 }
+
+fn files_in(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .expect("list")
+        .filter_map(Result::ok)
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).expect("read"),
+            )
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
+    let base = [
+        "render", "--sphere", "16,32", "--width", "96", "--height", "64", "--eye", "0,1,3",
+        "--frames", "6", "--output", "spin.png",
+    ];
+    let whole = scratch("batch-whole");
+    let out = phongvk(&whole, &base);
+    assert!(out.status.success(), "{}", text(&out));
+    let names: Vec<String> = files_in(&whole).into_iter().map(|(n, _)| n).collect();
+    assert_eq!(
+        names,
+        (0..6)
+            .map(|k| format!("spin-{k:04}.png"))
+            .collect::<Vec<_>>()
+    );
+    // Two processes, a half each, as a job array would run them.
+    let split = scratch("batch-split");
+    for range in ["0..3", "3..6"] {
+        let mut args = base.to_vec();
+        args.extend(["--frame-range", range]);
+        let out = phongvk(&split, &args);
+        assert!(out.status.success(), "{}", text(&out));
+    }
+    assert!(
+        files_in(&whole) == files_in(&split),
+        "the halves differ from the whole"
+    );
+    // The plain loop writes the same bytes as the overlapped one.
+    let plain = scratch("batch-plain");
+    let mut args = base.to_vec();
+    args.push("--sequential");
+    let out = phongvk(&plain, &args);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(files_in(&whole) == files_in(&plain), "--sequential differs");
+    // The camera turns: consecutive frames differ, and frame 0 is the plain render.
+    let frames = files_in(&whole);
+    assert!(frames[0].1 != frames[1].1);
+    let single = scratch("batch-single");
+    let mut args: Vec<&str> = base[..base.len() - 4].to_vec();
+    args.extend(["--shading", "phong", "--output", "spin-0000.png"]);
+    let out = phongvk(&single, &args);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(
+        files_in(&single)[0].1 == frames[0].1,
+        "frame 0 differs from a single render"
+    );
+}
+
+#[test]
+fn bad_batch_options_fail_cleanly() {
+    let dir = scratch("batch-bad");
+    let base = [
+        "render", "--sphere", "8,16", "--width", "32", "--height", "32",
+    ];
+    for (extra, words) in [
+        (&["--frames", "0"][..], &["--frames"][..]),
+        (
+            &["--frames", "6", "--frame-range", "4..9"],
+            &["4..9", "0..6"],
+        ),
+        (&["--frames", "6", "--frame-range", "3..3"], &["empty"]),
+        (&["--frames", "6", "--output", "spin.exr"], &["PNG"]),
+    ] {
+        let mut args = base.to_vec();
+        args.extend_from_slice(extra);
+        assert_clean_failure(&dir, &args, words);
+    }
+}
+
+#[test]
+fn bench_quick_writes_its_table_csv_json_and_plot() {
+    let dir = scratch("bench");
+    let out = phongvk(&dir, &["bench", "--quick", "--out", "report"]);
+    let all = text(&out);
+    assert!(out.status.success(), "{all}");
+    assert!(
+        all.contains("Pareto frontier") && all.contains("×floor"),
+        "{all}"
+    );
+    for name in ["table.txt", "bench.csv", "bench.json", "bench.png"] {
+        assert!(
+            dir.join("report").join(name).is_file(),
+            "{name} missing:\n{all}"
+        );
+    }
+    assert!(
+        !dir.join("report/batch-frames").exists(),
+        "the timed batch frames are removed"
+    );
+    let csv = std::fs::read_to_string(dir.join("report/bench.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let column = |name: &str| header.iter().position(|h| *h == name).expect(name);
+    let (shape, shading, max) = (column("shape"), column("shading"), column("max_codes"));
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert!(rows.len() >= 20, "{csv}");
+    // Phong shading of a plane interpolates position and normal exactly, so
+    // only the f32 arithmetic (far below a code) and the rounding to 8 bits
+    // (half a code) separate it from the f64 ground truth.
+    let plane_phong: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[shape] == "Plane" && r[shading] == "Phong")
+        .map(|r| r[max].parse().expect("number"))
+        .collect();
+    assert!(!plane_phong.is_empty());
+    assert!(plane_phong.iter().all(|m| *m <= 1.0), "{plane_phong:?}");
+}

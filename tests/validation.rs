@@ -59,7 +59,7 @@ fn synchronization_validation_hears_a_missing_barrier() {
         "hazard readback",
     )
     .expect("buffer");
-    let commands = Commands::new(&device).expect("commands");
+    let mut commands = Commands::new(&device).expect("commands");
     let d = &device.device;
     let cmd = commands.begin().expect("begin");
     let to_general = vk::ImageMemoryBarrier2::default()

@@ -53,7 +53,8 @@ pub struct Frame {
 /// Everything needed to render frames of one size and one set of outputs.
 /// Fields are declared in reverse creation order, so they drop in it.
 pub struct Offscreen {
-    readbacks: Vec<Buffer>,
+    /// Per frame in flight, one readback buffer per colour attachment.
+    readbacks: Vec<Vec<Buffer>>,
     commands: Commands,
     depth: Image,
     /// With MSAA, the multisampled colour attachments rendering writes; the
@@ -78,8 +79,24 @@ impl Offscreen {
         outputs: Outputs,
         samples: vk::SampleCountFlags,
     ) -> Result<Self> {
+        Self::with_frames_in_flight(device, width, height, outputs, samples, 1)
+    }
+
+    /// As [`Offscreen::new`], with `frames` (1 or 2) command buffers and
+    /// readback sets, so frame k + 1 renders while the host reads frame k
+    /// ([`Offscreen::submit`], [`Offscreen::collect`]). The attachments are
+    /// shared: the barriers before rendering already order a frame after the
+    /// previous one's copy and depth writes.
+    pub fn with_frames_in_flight(
+        device: &Arc<Device>,
+        width: u32,
+        height: u32,
+        outputs: Outputs,
+        samples: vk::SampleCountFlags,
+        frames: u32,
+    ) -> Result<Self> {
         let formats = outputs.formats();
-        check_size(device, width, height, &formats)?;
+        check_size(device, width, height, &formats, frames)?;
         let limits = &device.physical.limits;
         if !(limits.framebuffer_color_sample_counts.contains(samples)
             && limits.framebuffer_depth_sample_counts.contains(samples))
@@ -127,17 +144,22 @@ impl Offscreen {
             samples,
             "depth attachment",
         )?;
-        let commands = Commands::new(device)?;
-        let mut readbacks = Vec::with_capacity(formats.len());
-        for (location, &format) in formats.iter().enumerate() {
-            readbacks.push(Buffer::new(
-                device,
-                u64::from(width) * u64::from(height) * bytes_per_pixel(format),
-                vk::BufferUsageFlags::TRANSFER_DST,
-                // Cached memory makes the host's reads of the result fast.
-                vk::MemoryPropertyFlags::HOST_CACHED,
-                &format!("readback buffer {location}"),
-            )?);
+        let frames = frames.clamp(1, 2);
+        let commands = Commands::with_slots(device, frames)?;
+        let mut readbacks = Vec::with_capacity(frames as usize);
+        for slot in 0..frames {
+            let mut set = Vec::with_capacity(formats.len());
+            for (location, &format) in formats.iter().enumerate() {
+                set.push(Buffer::new(
+                    device,
+                    u64::from(width) * u64::from(height) * bytes_per_pixel(format),
+                    vk::BufferUsageFlags::TRANSFER_DST,
+                    // Cached memory makes the host's reads of the result fast.
+                    vk::MemoryPropertyFlags::HOST_CACHED,
+                    &format!("readback buffer {location} (frame slot {slot})"),
+                )?);
+            }
+            readbacks.push(set);
         }
         Ok(Offscreen {
             readbacks,
@@ -179,9 +201,27 @@ impl Offscreen {
         background: [f32; 3],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<Frame> {
+        self.submit(0, background, record)?;
+        self.collect(0)
+    }
+
+    /// How many frames may be in flight.
+    #[must_use]
+    pub fn frames_in_flight(&self) -> usize {
+        self.readbacks.len()
+    }
+
+    /// Records and submits one frame in `slot`, which the host must have
+    /// [collected](Offscreen::collect) since its last submit; returns at once.
+    pub fn submit(
+        &mut self,
+        slot: usize,
+        background: [f32; 3],
+        record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
+    ) -> Result<()> {
         let started = Instant::now();
         let d = &self.device.device;
-        let cmd = self.commands.begin()?;
+        let cmd = self.commands.begin_slot(slot)?;
 
         // With MSAA the resolve images are written in the attachment stage too.
         let mut to_attachment: Vec<_> = self
@@ -262,7 +302,7 @@ impl Offscreen {
             .map(|c| barriers::color_attachment_to_transfer_src(c.image))
             .collect();
         barriers::record(d, cmd, "before the copy", &to_transfer, &[]);
-        for (image, readback) in self.colors.iter().zip(&self.readbacks) {
+        for (image, readback) in self.colors.iter().zip(&self.readbacks[slot]) {
             let region = whole_image_to_packed_rows(image.extent);
             unsafe {
                 d.cmd_copy_image_to_buffer(
@@ -274,19 +314,21 @@ impl Offscreen {
                 );
             }
         }
-        let to_host: Vec<_> = self
-            .readbacks
+        let to_host: Vec<_> = self.readbacks[slot]
             .iter()
             .map(|b| barriers::transfer_write_to_host_read(b.buffer))
             .collect();
         barriers::record(d, cmd, "before the host reads", &[], &to_host);
         trace::step(started, "record frame", "barriers, rendering, copies");
+        self.commands.submit(slot)
+    }
 
-        self.commands.submit_and_wait()?;
-
+    /// Waits for the frame in `slot` and reads it back.
+    pub fn collect(&mut self, slot: usize) -> Result<Frame> {
+        self.commands.wait(slot)?;
         let started = Instant::now();
-        let mut attachments = Vec::with_capacity(self.readbacks.len());
-        for (image, readback) in self.colors.iter().zip(&self.readbacks) {
+        let mut attachments = Vec::with_capacity(self.readbacks[slot].len());
+        for (image, readback) in self.colors.iter().zip(&self.readbacks[slot]) {
             let bytes = readback.read()?;
             attachments.push(if image.format == FLOAT_FORMAT {
                 Pixels::Float(
@@ -321,7 +363,13 @@ fn bytes_per_pixel(format: vk::Format) -> u64 {
 }
 
 /// Refuses sizes the device cannot render, before allocating anything.
-fn check_size(device: &Device, width: u32, height: u32, formats: &[vk::Format]) -> Result<()> {
+fn check_size(
+    device: &Device,
+    width: u32,
+    height: u32,
+    formats: &[vk::Format],
+    frames: u32,
+) -> Result<()> {
     let limits = &device.physical.limits;
     let max = limits
         .max_image_dimension2_d
@@ -333,9 +381,15 @@ fn check_size(device: &Device, width: u32, height: u32, formats: &[vk::Format]) 
             device.physical.name
         )));
     }
-    // Each colour attachment has a readback buffer of the same size; depth is 4 B.
+    // Each colour attachment has a readback buffer of the same size per
+    // frame in flight; depth is 4 B.
     let pixels = u64::from(width) * u64::from(height);
-    let needed: u64 = pixels * (4 + formats.iter().map(|&f| 2 * bytes_per_pixel(f)).sum::<u64>());
+    let copies = 1 + u64::from(frames.clamp(1, 2));
+    let needed: u64 = pixels
+        * (4 + formats
+            .iter()
+            .map(|&f| copies * bytes_per_pixel(f))
+            .sum::<u64>());
     let heaps = &device.memory_properties.memory_heaps
         [..device.memory_properties.memory_heap_count as usize];
     let largest = heaps.iter().map(|h| h.size).max().unwrap_or(0);

@@ -62,6 +62,8 @@ impl Drop for ShaderModule {
 pub const MODEL_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.vert.spv"));
 /// `glsl/model.frag`.
 pub const MODEL_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.frag.spv"));
+/// `glsl/constant.frag`: one constant colour, the benchmark's floor.
+pub const CONSTANT_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/constant.frag.spv"));
 /// `glsl/model.frag` compiled with `-DDIAG`: light 0's intermediates to float targets.
 pub const MODEL_DIAG_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.diag.frag.spv"));
 /// `glsl/model.frag` compiled with `-DTAPS`.

@@ -101,7 +101,7 @@ impl TextureImage {
             "texture readback buffer",
         )?;
 
-        let commands = Commands::new(device)?;
+        let mut commands = Commands::new(device)?;
         let d = &device.device;
         let cmd = commands.begin()?;
         barriers::record(

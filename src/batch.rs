@@ -1,0 +1,266 @@
+//! Batch rendering: a turntable of `frames` frames of one scene, each camera
+//! position rotated about the target around the up axis, written as
+//! `NAME-0000.png`, `NAME-0001.png`, … .
+//!
+//! The device, pipelines, meshes and textures are made once. Two frames are
+//! in flight ([`ModelRenderer::for_batch`]): frame k + 1 renders while the
+//! host reads frame k back, and PNG encoding runs on worker threads while
+//! the next frames render. Frame k is a pure function of (scene, k, frames),
+//! so any slice ([`BatchOptions::range`]) renders the same bytes as the
+//! whole batch: a job array can split a long render over many machines.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{sync_channel, Receiver};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+use glam::{DQuat, DVec3};
+
+use crate::error::{Error, Result};
+use crate::model_render::{ModelRenderer, Target};
+use crate::model_scene::ModelScene;
+use crate::output::{write_png_with, PngCompression};
+use crate::vulkan::device::Device;
+use crate::vulkan::offscreen::{Frame, Pixels};
+
+/// Whether the render and the encoding overlap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pipelining {
+    /// Two frames in flight and encoder threads (the default).
+    Overlapped,
+    /// Render, wait, encode, repeat: the baseline `phongvk bench` compares against.
+    Plain,
+}
+
+/// What to render and how.
+#[derive(Clone, Debug)]
+pub struct BatchOptions {
+    /// Frames in the whole turntable (one full turn).
+    pub frames: u32,
+    /// The frames this run renders, `start..end` within `0..frames`.
+    pub range: std::ops::Range<u32>,
+    /// `NAME.png`: frame k goes to `NAME-kkkk.png` ([`frame_path`]).
+    pub output: PathBuf,
+    /// PNG compression level.
+    pub compression: PngCompression,
+    /// Encoder threads (Overlapped only; at least 1).
+    pub encoders: usize,
+    /// Overlapped or plain.
+    pub pipelining: Pipelining,
+}
+
+/// What a batch did.
+#[derive(Clone, Debug)]
+pub struct BatchReport {
+    /// Frames written.
+    pub frames: u32,
+    /// From the first submit to the last file renamed into place.
+    pub seconds: f64,
+    /// The files, in frame order.
+    pub files: Vec<PathBuf>,
+}
+
+/// Parses `A..B` (half-open) for `--frame-range`.
+pub fn parse_range(text: &str) -> std::result::Result<std::ops::Range<u32>, String> {
+    let (a, b) = text
+        .split_once("..")
+        .ok_or_else(|| format!("{text:?}: expected START..END, e.g. 0..50 (END excluded)"))?;
+    let parse = |s: &str| {
+        s.trim()
+            .parse::<u32>()
+            .map_err(|e| format!("{text:?}: {s:?} is not a frame number: {e}"))
+    };
+    let (start, end) = (parse(a)?, parse(b)?);
+    if start >= end {
+        return Err(format!("{text:?}: the range is empty (END is excluded)"));
+    }
+    Ok(start..end)
+}
+
+/// `out.png` → `out-0007.png` for frame 7: at least four digits, more when
+/// `frames` needs them, so names sort in frame order.
+#[must_use]
+pub fn frame_path(output: &Path, frame: u32, frames: u32) -> PathBuf {
+    let digits = (frames.saturating_sub(1).max(1).ilog10() + 1).max(4) as usize;
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "frame".into());
+    output.with_file_name(format!("{stem}-{frame:0digits$}.png"))
+}
+
+/// Frame `frame` of `frames`: the camera's eye rotated about the target,
+/// around the up axis, by 360°·frame/frames. View-space lights turn with the
+/// camera; world-space lights stay.
+#[must_use]
+pub fn turntable(scene: &ModelScene, frame: u32, frames: u32) -> ModelScene {
+    let mut s = scene.clone();
+    let angle = std::f64::consts::TAU * f64::from(frame) / f64::from(frames.max(1));
+    let axis = scene.camera.up.try_normalize().unwrap_or(DVec3::Y);
+    let offset = scene.camera.eye - scene.camera.target;
+    s.camera.eye = scene.camera.target + DQuat::from_axis_angle(axis, angle) * offset;
+    s
+}
+
+/// Checks the options before anything is rendered or written.
+pub fn validate(options: &BatchOptions) -> Result<()> {
+    if options.frames == 0 {
+        return Err(Error::InvalidParameter(
+            "--frames must be at least 1".into(),
+        ));
+    }
+    if options.range.end > options.frames || options.range.is_empty() {
+        return Err(Error::InvalidParameter(format!(
+            "frame range {}..{} is not inside 0..{} (--frames)",
+            options.range.start, options.range.end, options.frames
+        )));
+    }
+    if crate::output::FileFormat::from_path(&options.output)? != crate::output::FileFormat::Png {
+        return Err(Error::InvalidParameter(format!(
+            "{}: a batch writes PNG frames; name the output NAME.png",
+            options.output.display()
+        )));
+    }
+    Ok(())
+}
+
+/// Renders the batch; `progress(done)` is called after each file is written.
+pub fn render_batch(
+    device: &Arc<Device>,
+    scene: &ModelScene,
+    options: &BatchOptions,
+    progress: &(dyn Fn(u32) + Sync),
+) -> Result<BatchReport> {
+    validate(options)?;
+    let started = Instant::now();
+    let mut renderer = ModelRenderer::for_batch(device, scene, Target::Codes)?;
+    let files: Vec<PathBuf> = options
+        .range
+        .clone()
+        .map(|k| frame_path(&options.output, k, options.frames))
+        .collect();
+    match options.pipelining {
+        Pipelining::Plain => {
+            for (i, k) in options.range.clone().enumerate() {
+                renderer.update(0, &turntable(scene, k, options.frames))?;
+                renderer.submit(0)?;
+                let frame = renderer.collect(0)?;
+                encode(&files[i], &frame, options.compression)?;
+                progress(i as u32 + 1);
+            }
+        }
+        Pipelining::Overlapped => overlapped(&mut renderer, scene, options, &files, progress)?,
+    }
+    Ok(BatchReport {
+        frames: files.len() as u32,
+        seconds: started.elapsed().as_secs_f64(),
+        files,
+    })
+}
+
+fn overlapped(
+    renderer: &mut ModelRenderer,
+    scene: &ModelScene,
+    options: &BatchOptions,
+    files: &[PathBuf],
+    progress: &(dyn Fn(u32) + Sync),
+) -> Result<()> {
+    let in_flight = renderer.frames_in_flight();
+    let encoders = options.encoders.max(1);
+    // Bounded, so a slow disk holds the renderer back instead of the frames
+    // piling up in memory.
+    let (to_encoders, jobs) = sync_channel::<(usize, Frame)>(encoders);
+    let jobs: Mutex<Receiver<(usize, Frame)>> = Mutex::new(jobs);
+    let written = std::sync::atomic::AtomicU32::new(0);
+    let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let rendered = std::thread::scope(|threads| -> Result<()> {
+        for _ in 0..encoders {
+            threads.spawn(|| loop {
+                let job = match jobs.lock() {
+                    Ok(receiver) => receiver.recv(),
+                    Err(_) => break,
+                };
+                let Ok((i, frame)) = job else { break };
+                match encode(&files[i], &frame, options.compression) {
+                    Ok(()) => {
+                        let done = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                        progress(done);
+                    }
+                    Err(e) => {
+                        if let Ok(mut f) = failures.lock() {
+                            f.push(e.to_string());
+                        }
+                    }
+                }
+            });
+        }
+        // Frame i renders in slot i mod 2; a slot is collected (and its frame
+        // handed to the encoders) just before it is reused, so the device
+        // always has the next frame while the host reads the last.
+        let count = files.len();
+        let result = (|| -> Result<()> {
+            for i in 0..count + in_flight {
+                let slot = i % in_flight;
+                if i >= in_flight {
+                    let frame = renderer.collect(slot)?;
+                    to_encoders
+                        .send((i - in_flight, frame))
+                        .map_err(|_| Error::InvalidParameter("the PNG encoders stopped".into()))?;
+                }
+                if i < count {
+                    let k = options.range.start + i as u32;
+                    renderer.update(slot, &turntable(scene, k, options.frames))?;
+                    renderer.submit(slot)?;
+                }
+            }
+            Ok(())
+        })();
+        drop(to_encoders);
+        result
+    });
+    // On an error, frames still in flight are waited for when the renderer drops.
+    rendered?;
+    let failures = failures.into_inner().unwrap_or_default();
+    if let Some(first) = failures.first() {
+        return Err(Error::InvalidParameter(format!(
+            "{} frame(s) could not be written; the first: {first}",
+            failures.len()
+        )));
+    }
+    Ok(())
+}
+
+fn encode(path: &Path, frame: &Frame, compression: PngCompression) -> Result<()> {
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(codes)) => {
+            write_png_with(path, frame.width, frame.height, codes, compression)
+        }
+        _ => Err(Error::InvalidParameter(
+            "a batch frame has no 8-bit colour attachment".into(),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_names_sort_in_frame_order() {
+        let out = Path::new("dir/spin.png");
+        assert_eq!(frame_path(out, 7, 100), Path::new("dir/spin-0007.png"));
+        assert_eq!(
+            frame_path(out, 12345, 20000),
+            Path::new("dir/spin-12345.png")
+        );
+        assert_eq!(frame_path(out, 3, 1), Path::new("dir/spin-0003.png"));
+    }
+
+    #[test]
+    fn ranges_are_half_open_and_checked() {
+        assert_eq!(parse_range("0..50"), Ok(0..50));
+        assert!(parse_range("5..5").is_err());
+        assert!(parse_range("7").is_err());
+        assert!(parse_range("a..3").is_err());
+    }
+}

@@ -1,0 +1,805 @@
+//! `phongvk bench`: run time against error, side by side.
+//!
+//! Every configuration renders a scene whose exact answer is known — the
+//! unit sphere, or a tilted square, lit by the lecture's light and material —
+//! and is measured twice:
+//!
+//! - **time**: steady render + readback, median and range of several frames
+//!   after one warm-up frame (lavapipe compiles the shaders at the first
+//!   draw); startup (pipelines, upload, first frame) is reported apart. Every
+//!   time is also given as a multiple of the **floor**: the same geometry
+//!   and vertex shader with a constant-colour fragment shader
+//!   (`glsl/constant.frag`), the rasterizer's own cost on this machine,
+//!   measured in the same run.
+//! - **error**: against the ground truth, computed in f64 by casting each
+//!   pixel centre's ray at the exact surface and evaluating the model there
+//!   ([`crate::reference::model::shade`]) — so tessellation, interpolation
+//!   (flat, Gouraud, Phong), MSAA and the GPU's arithmetic all count. Over
+//!   the interior pixels (the ray hits the exact surface and the pixel and
+//!   its eight neighbours are covered in the image): the largest distance in
+//!   8-bit codes from the exact value, the 99th percentile, the share of
+//!   pixels more than 1 code off, and the RMSE.
+//!
+//! The Pareto frontier is taken over the main grid at one resolution: no
+//! other configuration there is both faster and at most as wrong (largest
+//! error).
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use glam::{DMat4, DVec3, DVec4};
+use serde::Serialize;
+
+use crate::batch::{self, BatchOptions, Pipelining};
+use crate::error::{Error, Result};
+use crate::lighting::{Lighting, Mode};
+use crate::mesh::Mesh;
+use crate::model::{Light, Material, Shading, Transfer};
+use crate::model_render::{ModelRenderer, Target};
+use crate::model_scene::{ModelObject, ModelScene};
+use crate::output::PngCompression;
+use crate::reference::model::{encode, shade, srgb_encode, FrameU, ObjectU};
+use crate::render::Renderer;
+use crate::scene::Scene;
+use crate::transform::{Camera, ModelTransform};
+use crate::vulkan::device::Device;
+use crate::vulkan::offscreen::{Frame, Pixels};
+use crate::vulkan::pipeline::{Outputs, COLOR_FORMAT};
+use crate::vulkan::shaders;
+
+/// The surface with a known exact answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Shape {
+    /// The unit sphere, a UV sphere of `stacks × slices`.
+    Sphere,
+    /// The square [−1, 1]², tilted 60° back about X, a grid of `stacks × stacks` cells.
+    Plane,
+}
+
+/// Which program draws it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Program {
+    /// The full model (`glsl/model.*`).
+    Model,
+    /// The lecture's own shaders (`glsl/lecture.*`), Blinn–Phong.
+    Lecture,
+    /// The floor: `model.vert` + `constant.frag`.
+    Floor,
+}
+
+/// One point of the sweep.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Config {
+    /// The surface.
+    pub shape: Shape,
+    /// The program.
+    pub program: Program,
+    /// Shading (the model only).
+    pub shading: Shading,
+    /// Tessellation: sphere stacks × slices, or grid cells per side (twice).
+    pub tessellation: (u32, u32),
+    /// Samples per pixel.
+    pub msaa: u32,
+    /// Blinn–Phong or Phong.
+    pub mode: Mode,
+    /// The transfer function.
+    pub transfer: Transfer,
+    /// Back-face culling on.
+    pub cull: bool,
+    /// Width = height.
+    pub size: u32,
+}
+
+impl Config {
+    /// A short label for tables.
+    #[must_use]
+    pub fn label(&self) -> String {
+        let program = match self.program {
+            Program::Model => format!("{:?}", self.shading).to_lowercase(),
+            Program::Lecture => "lecture".into(),
+            Program::Floor => "floor".into(),
+        };
+        let transfer = match self.transfer {
+            Transfer::Gamma(g) => format!("gamma{g}"),
+            Transfer::Srgb => "srgb".into(),
+            Transfer::SrgbTarget => "srgb-target".into(),
+            Transfer::Linear => "linear".into(),
+        };
+        format!(
+            "{:?} {program} {}x{} msaa{} {} {transfer}{} {}px",
+            self.shape,
+            self.tessellation.0,
+            self.tessellation.1,
+            self.msaa,
+            match self.mode {
+                Mode::BlinnPhong => "blinn",
+                Mode::Phong => "phong",
+            },
+            if self.cull { " cull" } else { "" },
+            self.size
+        )
+        .to_lowercase()
+    }
+
+    /// The same geometry drawn by the floor program.
+    #[must_use]
+    pub fn floor(&self) -> Config {
+        Config {
+            program: Program::Floor,
+            shading: Shading::Phong,
+            ..*self
+        }
+    }
+}
+
+/// Error against the ground truth, in 8-bit codes, over interior pixels.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct ErrorStats {
+    /// Interior pixels compared.
+    pub pixels: usize,
+    /// The largest |code − exact·255| over the three channels.
+    pub max: f64,
+    /// Its 99th percentile.
+    pub p99: f64,
+    /// The share of pixels more than 1 code off.
+    pub over_one: f64,
+    /// Root mean square.
+    pub rmse: f64,
+}
+
+/// One measured configuration.
+#[derive(Clone, Debug, Serialize)]
+pub struct Measurement {
+    /// What was run.
+    pub config: Config,
+    /// Its label.
+    pub label: String,
+    /// Pipelines, upload and first frame, ms.
+    pub startup_ms: f64,
+    /// Steady frame: median, min, max, ms.
+    pub median_ms: f64,
+    /// Fastest steady frame.
+    pub min_ms: f64,
+    /// Slowest steady frame.
+    pub max_ms: f64,
+    /// `median_ms` over the floor's median for the same geometry.
+    pub floor_ratio: f64,
+    /// Against the ground truth.
+    pub error: ErrorStats,
+    /// Whether it is on the Pareto frontier of the main grid.
+    pub frontier: bool,
+}
+
+/// Batch throughput, overlapped against the plain loop, measured side by side.
+#[derive(Clone, Debug, Serialize)]
+pub struct BatchSpeed {
+    /// Frames each way.
+    pub frames: u32,
+    /// Image side.
+    pub size: u32,
+    /// Seconds for the plain render-then-encode loop (median of the runs).
+    pub plain_s: f64,
+    /// Seconds for the overlapped batch.
+    pub overlapped_s: f64,
+    /// plain / overlapped.
+    pub speedup: f64,
+}
+
+/// Everything one `phongvk bench` run measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct BenchReport {
+    /// The device.
+    pub device: String,
+    /// Every configuration.
+    pub measurements: Vec<Measurement>,
+    /// Batch throughput.
+    pub batch: Option<BatchSpeed>,
+    /// Wall time of the whole run, s.
+    pub seconds: f64,
+}
+
+/// How much to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Plan {
+    /// Under a minute on 2 cores: a few tessellations, fewer frames.
+    Quick,
+    /// The whole sweep (under 10 minutes on 2 cores).
+    Full,
+}
+
+/// The configurations of `plan`: the main grid (shading × tessellation ×
+/// MSAA on the sphere at 512²), then one knob at a time around a base
+/// configuration (mode, transfer, culling, resolution, the plane), and the
+/// lecture program at 1024² on a 256×128 sphere.
+#[must_use]
+pub fn configurations(plan: Plan) -> Vec<Config> {
+    let tessellations: &[(u32, u32)] = match plan {
+        Plan::Quick => &[(8, 16), (32, 64), (128, 256)],
+        Plan::Full => &[
+            (4, 8),
+            (8, 16),
+            (16, 32),
+            (32, 64),
+            (64, 128),
+            (128, 256),
+            (256, 512),
+        ],
+    };
+    let base = Config {
+        shape: Shape::Sphere,
+        program: Program::Model,
+        shading: Shading::Phong,
+        tessellation: (64, 128),
+        msaa: 1,
+        mode: Mode::BlinnPhong,
+        transfer: Transfer::Gamma(2.2),
+        cull: false,
+        size: 512,
+    };
+    let mut out = Vec::new();
+    for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
+        for &tessellation in tessellations {
+            for msaa in [1, 4] {
+                out.push(Config {
+                    shading,
+                    tessellation,
+                    msaa,
+                    ..base
+                });
+            }
+        }
+    }
+    out.push(Config {
+        mode: Mode::Phong,
+        ..base
+    });
+    out.push(Config {
+        transfer: Transfer::Srgb,
+        ..base
+    });
+    out.push(Config {
+        transfer: Transfer::SrgbTarget,
+        ..base
+    });
+    out.push(Config { cull: true, ..base });
+    out.push(Config { size: 256, ..base });
+    if plan == Plan::Full {
+        out.push(Config { size: 1024, ..base });
+    }
+    for &shading in &[Shading::Gouraud, Shading::Phong] {
+        for cells in [2, 16] {
+            out.push(Config {
+                shape: Shape::Plane,
+                shading,
+                tessellation: (cells, cells),
+                ..base
+            });
+        }
+    }
+    let lecture = Config {
+        program: Program::Lecture,
+        tessellation: (128, 256),
+        size: 1024,
+        ..base
+    };
+    out.push(lecture);
+    out.push(Config {
+        program: Program::Model,
+        ..lecture
+    });
+    out
+}
+
+/// The model scene of a configuration.
+pub fn scene(config: &Config) -> Result<ModelScene> {
+    let (mesh, transform) = match config.shape {
+        Shape::Sphere => (
+            Mesh::uv_sphere(config.tessellation.0, config.tessellation.1)?,
+            ModelTransform::default(),
+        ),
+        Shape::Plane => (
+            Mesh::grid(config.tessellation.0)?,
+            ModelTransform {
+                rotate_degrees: DVec3::new(-60.0, 0.0, 0.0),
+                ..ModelTransform::default()
+            },
+        ),
+    };
+    Ok(ModelScene {
+        width: config.size,
+        height: config.size,
+        background: DVec3::ZERO,
+        camera: Camera::default(),
+        lights: vec![Light::lecture()],
+        meshes: vec![mesh],
+        objects: vec![ModelObject {
+            name: format!("{:?}", config.shape).to_lowercase(),
+            mesh: 0,
+            transform,
+            material: Material::lecture(),
+            shading: config.shading,
+            mode: config.mode,
+            two_sided: false,
+            cull_back_faces: config.cull,
+        }],
+        transfer: config.transfer,
+        textures: Vec::new(),
+        msaa: config.msaa,
+    })
+}
+
+/// The exact encoded colour (0..1 per channel) at every pixel centre whose
+/// ray hits the exact surface, row 0 at the top.
+pub fn ground_truth(config: &Config) -> Result<Vec<Option<DVec3>>> {
+    let scene = scene(config)?;
+    let prepared = scene.prepare()?;
+    let f = FrameU::from_block(&prepared.frame);
+    let o = ObjectU::from_block(&prepared.draws[0].block);
+    let (w, h) = (scene.width, scene.height);
+    let view = scene.camera.view();
+    let modelview = view * scene.objects[0].transform.matrix();
+    let inverse = scene
+        .camera
+        .projection(f64::from(w) / f64::from(h))
+        .inverse();
+    let unproject = |x: f64, y: f64, z: f64| {
+        let p = inverse * DVec4::new(x, y, z, 1.0);
+        p.truncate() / p.w
+    };
+    let mut out = Vec::with_capacity((w * h) as usize);
+    for py in 0..h {
+        for px in 0..w {
+            let ndc_x = (f64::from(px) + 0.5) / f64::from(w) * 2.0 - 1.0;
+            let ndc_y = (f64::from(py) + 0.5) / f64::from(h) * 2.0 - 1.0;
+            let (near, far) = (unproject(ndc_x, ndc_y, 0.0), unproject(ndc_x, ndc_y, 1.0));
+            let d = (far - near).normalize();
+            out.push(hit(config.shape, &modelview, near, d).map(|(p, n)| {
+                let (lit, _) = shade(p, n, &o, &f, None);
+                let linear = lit.color_linear(o.diffuse_color, DVec3::ONE);
+                if config.transfer == Transfer::SrgbTarget {
+                    DVec3::from_array(linear.to_array().map(srgb_encode))
+                } else {
+                    encode(linear, &f)
+                }
+            }));
+        }
+    }
+    Ok(out)
+}
+
+/// Where the ray `origin + t·d` (view space) first meets the exact surface,
+/// and the unit normal there.
+fn hit(shape: Shape, modelview: &DMat4, origin: DVec3, d: DVec3) -> Option<(DVec3, DVec3)> {
+    match shape {
+        Shape::Sphere => {
+            let c = modelview.transform_point3(DVec3::ZERO);
+            let oc = origin - c;
+            let b = oc.dot(d);
+            let disc = b * b - (oc.length_squared() - 1.0);
+            if disc < 0.0 {
+                return None;
+            }
+            let t = -b - disc.sqrt();
+            (t > 0.0).then(|| {
+                let p = origin + t * d;
+                (p, (p - c).normalize())
+            })
+        }
+        Shape::Plane => {
+            let c = modelview.transform_point3(DVec3::ZERO);
+            let n = modelview.transform_vector3(DVec3::Z).normalize();
+            let denom = n.dot(d);
+            if denom.abs() < 1e-12 {
+                return None;
+            }
+            let t = n.dot(c - origin) / denom;
+            let p = origin + t * d;
+            let local = modelview.inverse().transform_point3(p);
+            (t > 0.0 && local.x.abs() <= 1.0 && local.y.abs() <= 1.0).then_some((p, n))
+        }
+    }
+}
+
+/// The error of `codes` (RGBA8) against `truth` over the interior pixels.
+#[must_use]
+pub fn error_stats(
+    truth: &[Option<DVec3>],
+    codes: &[u8],
+    width: u32,
+    background: [u8; 3],
+) -> ErrorStats {
+    let height = (truth.len() / width as usize) as u32;
+    let covered = |x: i64, y: i64| {
+        if x < 0 || y < 0 || x >= i64::from(width) || y >= i64::from(height) {
+            return false;
+        }
+        let i = (y as usize) * width as usize + x as usize;
+        codes[4 * i..4 * i + 3] != background
+    };
+    let mut errors: Vec<f64> = Vec::new();
+    for y in 0..i64::from(height) {
+        for x in 0..i64::from(width) {
+            let i = (y as usize) * width as usize + x as usize;
+            let Some(exact) = truth[i] else { continue };
+            let interior = (-1..=1).all(|dy| (-1..=1).all(|dx| covered(x + dx, y + dy)));
+            if !interior {
+                continue;
+            }
+            let e = (0..3)
+                .map(|k| (f64::from(codes[4 * i + k]) - exact[k].clamp(0.0, 1.0) * 255.0).abs())
+                .fold(0.0, f64::max);
+            errors.push(e);
+        }
+    }
+    if errors.is_empty() {
+        return ErrorStats::default();
+    }
+    let n = errors.len();
+    let rmse = (errors.iter().map(|e| e * e).sum::<f64>() / n as f64).sqrt();
+    let over_one = errors.iter().filter(|e| **e > 1.0).count() as f64 / n as f64;
+    errors.sort_by(f64::total_cmp);
+    ErrorStats {
+        pixels: n,
+        max: errors[n - 1],
+        p99: errors[((n - 1) as f64 * 0.99) as usize],
+        over_one,
+        rmse,
+    }
+}
+
+/// Renders `config` `runs` times after a warm-up; (startup ms, sorted steady ms, last frame).
+fn time_config(
+    device: &Arc<Device>,
+    config: &Config,
+    runs: usize,
+) -> Result<(f64, Vec<f64>, Frame)> {
+    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
+    let started = Instant::now();
+    let mut frame;
+    let mut times = Vec::with_capacity(runs);
+    match config.program {
+        Program::Lecture => {
+            let scene = Scene::single(
+                config.size,
+                config.size,
+                Mesh::uv_sphere(config.tessellation.0, config.tessellation.1)?,
+                ModelTransform::default(),
+                Camera::default(),
+                Lighting::default(),
+                DVec3::ZERO,
+            );
+            let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
+            frame = renderer.render(&scene)?;
+            let startup = ms(started);
+            for _ in 0..runs {
+                let t = Instant::now();
+                frame = renderer.render(&scene)?;
+                times.push(ms(t));
+            }
+            times.sort_by(f64::total_cmp);
+            Ok((startup, times, frame))
+        }
+        Program::Model | Program::Floor => {
+            let scene = scene(config)?;
+            let replacement = (config.program == Program::Floor)
+                .then_some((shaders::MODEL_VERT, shaders::CONSTANT_FRAG));
+            let mut renderer =
+                ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?;
+            frame = renderer.render()?;
+            let startup = ms(started);
+            for _ in 0..runs {
+                let t = Instant::now();
+                frame = renderer.render()?;
+                times.push(ms(t));
+            }
+            times.sort_by(f64::total_cmp);
+            Ok((startup, times, frame))
+        }
+    }
+}
+
+/// Runs the sweep of `plan` on `device`; `progress(done, total, label)` after each configuration.
+pub fn run(
+    device: &Arc<Device>,
+    plan: Plan,
+    scratch: &Path,
+    progress: &dyn Fn(usize, usize, &str),
+) -> Result<BenchReport> {
+    let started = Instant::now();
+    let runs = match plan {
+        Plan::Quick => 5,
+        Plan::Full => 11,
+    };
+    let configs = configurations(plan);
+    // The floors of every geometry the sweep draws, measured in the same run.
+    let mut floors: Vec<(Config, f64)> = Vec::new();
+    let mut truths: Vec<(Config, Vec<Option<DVec3>>)> = Vec::new();
+    let mut measurements = Vec::with_capacity(configs.len());
+    for (done, config) in configs.iter().enumerate() {
+        let floor_config = config.floor();
+        let floor_key = |c: &Config| Config {
+            shading: Shading::Phong,
+            mode: Mode::BlinnPhong,
+            transfer: Transfer::Gamma(2.2),
+            ..c.floor()
+        };
+        let floor = match floors.iter().find(|(c, _)| *c == floor_key(&floor_config)) {
+            Some((_, m)) => *m,
+            None => {
+                let (_, times, _) = time_config(device, &floor_config, runs)?;
+                let median = times[times.len() / 2];
+                floors.push((floor_key(&floor_config), median));
+                median
+            }
+        };
+        let (startup_ms, times, frame) = time_config(device, config, runs)?;
+        // The truth depends on the surface, the model and the resolution only.
+        let truth_key = Config {
+            program: Program::Model,
+            shading: Shading::Phong,
+            tessellation: (0, 0),
+            msaa: 1,
+            cull: false,
+            ..*config
+        };
+        if !truths.iter().any(|(c, _)| *c == truth_key) {
+            truths.push((truth_key, ground_truth(config)?));
+        }
+        let truth = &truths
+            .iter()
+            .find(|(c, _)| *c == truth_key)
+            .expect("just added")
+            .1;
+        let codes = match frame.attachments.first() {
+            Some(Pixels::Unorm8(c)) => c,
+            _ => return Err(Error::InvalidParameter("bench: no 8-bit frame".into())),
+        };
+        let error = error_stats(truth, codes, frame.width, [0, 0, 0]);
+        let median_ms = times[times.len() / 2];
+        measurements.push(Measurement {
+            config: *config,
+            label: config.label(),
+            startup_ms,
+            median_ms,
+            min_ms: times[0],
+            max_ms: times[times.len() - 1],
+            floor_ratio: median_ms / floor,
+            error,
+            frontier: false,
+        });
+        progress(done + 1, configs.len(), &config.label());
+    }
+    mark_frontier(&mut measurements);
+    let frames = match plan {
+        Plan::Quick => 20,
+        Plan::Full => 100,
+    };
+    let batch = Some(batch_speed(device, frames, scratch, plan)?);
+    Ok(BenchReport {
+        device: device.physical.name.clone(),
+        measurements,
+        batch,
+        seconds: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Whether `c` is a point of the main grid: the sphere, the model,
+/// Blinn–Phong, gamma 2.2, no culling, 512², any shading, tessellation and MSAA.
+#[must_use]
+pub fn in_main_grid(c: &Config) -> bool {
+    c.shape == Shape::Sphere
+        && c.program == Program::Model
+        && c.mode == Mode::BlinnPhong
+        && c.transfer == Transfer::Gamma(2.2)
+        && !c.cull
+        && c.size == 512
+}
+
+/// Marks the Pareto frontier of the main grid (sphere, model, Blinn–Phong,
+/// gamma 2.2, no culling, 512²): no other point there is faster and at most
+/// as wrong.
+fn mark_frontier(measurements: &mut [Measurement]) {
+    let points: Vec<(usize, f64, f64)> = measurements
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| in_main_grid(&m.config))
+        .map(|(i, m)| (i, m.median_ms, m.error.max))
+        .collect();
+    for &(i, t, e) in &points {
+        let dominated = points
+            .iter()
+            .any(|&(j, t2, e2)| j != i && t2 <= t && e2 <= e && (t2 < t || e2 < e));
+        measurements[i].frontier = !dominated;
+    }
+}
+
+/// Renders `frames` turntable frames at 512² both ways, in the same run,
+/// alternating, three times each: medians.
+fn batch_speed(
+    device: &Arc<Device>,
+    frames: u32,
+    scratch: &Path,
+    plan: Plan,
+) -> Result<BatchSpeed> {
+    let size = 512;
+    let config = Config {
+        shape: Shape::Sphere,
+        program: Program::Model,
+        shading: Shading::Phong,
+        tessellation: (64, 128),
+        msaa: 1,
+        mode: Mode::BlinnPhong,
+        transfer: Transfer::Gamma(2.2),
+        cull: false,
+        size,
+    };
+    let mut scene = scene(&config)?;
+    scene.camera.eye = DVec3::new(0.0, 1.0, 3.0);
+    std::fs::create_dir_all(scratch).map_err(|source| Error::Io {
+        path: scratch.to_path_buf(),
+        source,
+    })?;
+    let encoders =
+        std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
+    let repeats = if plan == Plan::Quick { 1 } else { 3 };
+    let (mut plain, mut overlapped) = (Vec::new(), Vec::new());
+    for _ in 0..repeats {
+        for pipelining in [Pipelining::Plain, Pipelining::Overlapped] {
+            let options = BatchOptions {
+                frames,
+                range: 0..frames,
+                output: scratch.join("batch.png"),
+                compression: PngCompression::Fast,
+                encoders,
+                pipelining,
+            };
+            let report = batch::render_batch(device, &scene, &options, &|_| {})?;
+            match pipelining {
+                Pipelining::Plain => plain.push(report.seconds),
+                Pipelining::Overlapped => overlapped.push(report.seconds),
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (plain_s, overlapped_s) = (median(&mut plain), median(&mut overlapped));
+    Ok(BatchSpeed {
+        frames,
+        size,
+        plain_s,
+        overlapped_s,
+        speedup: plain_s / overlapped_s,
+    })
+}
+
+/// The table, one line per configuration.
+#[must_use]
+pub fn table(report: &BenchReport) -> String {
+    let mut text = format!(
+        "{:<58} {:>9} {:>9} {:>14} {:>7} {:>7} {:>6} {:>7} {:>6} {:>8}\n",
+        "configuration",
+        "startup",
+        "median",
+        "range ms",
+        "×floor",
+        "max",
+        "p99",
+        ">1 code",
+        "rmse",
+        "frontier"
+    );
+    for m in &report.measurements {
+        text.push_str(&format!(
+            "{:<58} {:>7.1}ms {:>7.2}ms {:>6.2}..{:<6.2} {:>7.2} {:>7.2} {:>6.2} {:>6.2}% {:>6.3} {:>8}\n",
+            m.label,
+            m.startup_ms,
+            m.median_ms,
+            m.min_ms,
+            m.max_ms,
+            m.floor_ratio,
+            m.error.max,
+            m.error.p99,
+            m.error.over_one * 100.0,
+            m.error.rmse,
+            if m.frontier { "*" } else { "" }
+        ));
+    }
+    if let Some(b) = &report.batch {
+        text.push_str(&format!(
+            "batch of {} frames at {}²: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput\n",
+            b.frames, b.size, b.plain_s, b.overlapped_s, b.speedup
+        ));
+    }
+    text
+}
+
+/// The CSV file: one row per configuration.
+#[must_use]
+pub fn csv(report: &BenchReport) -> String {
+    let mut text = String::from(
+        "label,shape,program,shading,stacks,slices,msaa,mode,transfer,cull,size,startup_ms,median_ms,min_ms,max_ms,floor_ratio,pixels,max_codes,p99_codes,over_one_share,rmse_codes,frontier\n",
+    );
+    for m in &report.measurements {
+        let c = &m.config;
+        text.push_str(&format!(
+            "{},{:?},{:?},{:?},{},{},{},{:?},{:?},{},{},{:.3},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.6},{:.5},{}\n",
+            m.label,
+            c.shape,
+            c.program,
+            c.shading,
+            c.tessellation.0,
+            c.tessellation.1,
+            c.msaa,
+            c.mode,
+            c.transfer,
+            c.cull,
+            c.size,
+            m.startup_ms,
+            m.median_ms,
+            m.min_ms,
+            m.max_ms,
+            m.floor_ratio,
+            m.error.pixels,
+            m.error.max,
+            m.error.p99,
+            m.error.over_one,
+            m.error.rmse,
+            m.frontier
+        ));
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ground_truth_sees_the_sphere_where_it_is() {
+        let config = Config {
+            shape: Shape::Sphere,
+            program: Program::Model,
+            shading: Shading::Phong,
+            tessellation: (8, 16),
+            msaa: 1,
+            mode: Mode::BlinnPhong,
+            transfer: Transfer::Gamma(2.2),
+            cull: false,
+            size: 64,
+        };
+        let truth = ground_truth(&config).unwrap();
+        // The centre hits, the corner misses; the unit sphere at distance 3
+        // with a 45° field of view spans 2·asin(1/3)/45° of the height.
+        assert!(truth[32 * 64 + 32].is_some());
+        assert!(truth[0].is_none());
+        let across = (0..64).filter(|x| truth[32 * 64 + x].is_some()).count() as f64;
+        let expected = 64.0 * (1.0f64 / 3.0).asin().tan() / 22.5f64.to_radians().tan();
+        assert!((across - expected).abs() <= 2.0, "{across} vs {expected}");
+        // The plane: the tilted square covers the centre.
+        let plane = ground_truth(&Config {
+            shape: Shape::Plane,
+            ..config
+        })
+        .unwrap();
+        assert!(plane[32 * 64 + 32].is_some());
+    }
+
+    #[test]
+    fn error_stats_count_only_interior_pixels() {
+        // A 5×5 image, all covered; truth everywhere 0.5 (127.5 codes).
+        let truth = vec![Some(DVec3::splat(0.5)); 25];
+        let mut codes = vec![127u8; 100];
+        for px in codes.chunks_exact_mut(4) {
+            px[3] = 255;
+        }
+        // Only the 3×3 centre is interior; one of them 3 codes off.
+        codes[4 * 12] = 130;
+        let s = error_stats(&truth, &codes, 5, [0, 0, 0]);
+        assert_eq!(s.pixels, 9);
+        assert!((s.max - 2.5).abs() < 1e-9);
+        assert!((s.over_one - 1.0 / 9.0).abs() < 1e-9);
+    }
+}
