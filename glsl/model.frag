@@ -75,7 +75,8 @@ void main() {
     } else {
         light = back ? Lit(flatOtherBack, flatDiffuseBack) : Lit(flatOtherFront, flatDiffuseFront);
     }
-    vec3 texel = texture(diffuseTexture, texCoord).rgb;
+    // TEXTURED = 0: the material has no texture; the 1x1 white one would give 1 exactly.
+    vec3 texel = TEXTURED != 0 ? texture(diffuseTexture, texCoord).rgb : vec3(1.0);
     vec3 colorLinear = light.other + (diffuseColor.rgb * texel) * light.diffuse;
     fragColor = vec4(encode(colorLinear), 1.0);
 #ifdef TAPS

@@ -9,6 +9,22 @@
 
 const int MAX_LIGHTS = 32;
 
+// What the scene analysis knows when it builds a pipeline
+// (src/model_render.rs, `Specialization`), so the JIT never sees a branch
+// the scene cannot take. Each default reads the uniform blocks instead: the
+// generic pipeline, which every specialized one must match bit for bit
+// (tests/specialization.rs). SHADING is constant_id 0, in model.vert/.frag.
+layout(constant_id = 1) const int LIGHT_COUNT = -1;   // -1: counts.x
+layout(constant_id = 2) const int TRANSFER = -1;      // -1: counts.y
+layout(constant_id = 3) const int ORTHOGRAPHIC = -1;  // -1: counts.z
+layout(constant_id = 4) const int MODE = -1;          // -1: flags.x
+layout(constant_id = 5) const int SPECULAR = 1;       // 0: k_s = 0 for every object drawn
+layout(constant_id = 6) const int TEXTURED = 1;       // 0: untextured, texel = 1 exactly
+layout(constant_id = 7) const int KINDS_KNOWN = 0;    // 1: the three masks hold
+layout(constant_id = 8) const int POSITIONAL = 0;     // bit j: light j is a point or spot light
+layout(constant_id = 9) const int SPOT = 0;           // bit j: light j is a spot light
+layout(constant_id = 10) const int ATTENUATED = 0;    // bit j: light j's attenuation varies with distance
+
 struct Light {
     vec4 position;       // view space; w = 0: directional, shining from xyz
     vec4 ambient;        // I_a
@@ -63,7 +79,8 @@ struct Lit {
 
 Lit shade(vec3 vertPos, vec3 normal) {
     // An orthographic camera looks along -Z from everywhere.
-    vec3 viewDir = counts.z != 0 ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
+    bool orthographic = ORTHOGRAPHIC >= 0 ? ORTHOGRAPHIC != 0 : counts.z != 0;
+    vec3 viewDir = orthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
     float shininess = specColor.w;
     Lit light = Lit(emissionColor.rgb, vec3(0.0));
 #ifdef DIAG
@@ -71,12 +88,22 @@ Lit shade(vec3 vertPos, vec3 normal) {
     diagLightDir = diagHalfDir = vec3(0.0);
     diagLambertian = diagSpecAngle = diagSpecular = diagAttenuation = 0.0;
 #endif
-    for (int j = 0; j < counts.x; ++j) {
+    int lightCount = LIGHT_COUNT >= 0 ? LIGHT_COUNT : counts.x;
+    int mode = MODE >= 0 ? MODE : flags.x;
+    for (int j = 0; j < lightCount; ++j) {
+        bool positional = KINDS_KNOWN != 0 ? ((POSITIONAL >> j) & 1) != 0 : lights[j].position.w != 0.0;
+        bool spot = KINDS_KNOWN != 0 ? ((SPOT >> j) & 1) != 0 : lights[j].spotParams.y != 0.0;
+        // Without distance terms (k = (1, 0, 0, power)) the divisor is
+        // k.x + 0·d + 0·d² = k.x exactly, so length() can be skipped.
+        bool attenuated = KINDS_KNOWN != 0 ? ((ATTENUATED >> j) & 1) != 0 : true;
         vec3 lightDir;
         float attenuation;
-        if (lights[j].position.w == 0.0) {
+        if (!positional) {
             lightDir = normalize(lights[j].position.xyz);
             attenuation = lights[j].attenuation.w;
+        } else if (!attenuated) {
+            lightDir = normalize(lights[j].position.xyz - vertPos);
+            attenuation = lights[j].attenuation.w / lights[j].attenuation.x;
         } else {
             lightDir = lights[j].position.xyz - vertPos;
             float distance = length(lightDir);
@@ -88,7 +115,7 @@ Lit shade(vec3 vertPos, vec3 normal) {
             attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
 #endif
         }
-        if (lights[j].spotParams.y != 0.0) {
+        if (spot) {
             float spotCos = dot(-lightDir, lights[j].spotDirection.xyz);
             float exponent = lights[j].spotParams.x;
             // exponent 0 is a flat cone: skip pow, whose pow(0, 0) is undefined.
@@ -106,7 +133,8 @@ Lit shade(vec3 vertPos, vec3 normal) {
         DIAG_RECORD(diagLambertian, lambertian)
         float specular = 0.0;
 
-        if (lambertian > 0.0) {
+        // SPECULAR = 0: k_s = 0, so the term below is 0 · … = 0 exactly.
+        if (SPECULAR != 0 && lambertian > 0.0) {
             // this is blinn phong
             vec3 halfDir = normalize(lightDir + viewDir);
             float specAngle = max(dot(halfDir, normal), 0.0);
@@ -115,7 +143,7 @@ Lit shade(vec3 vertPos, vec3 normal) {
             DIAG_RECORD(diagSpecAngle, specAngle)
 
             // this is phong (for comparison)
-            if (flags.x == 2) {
+            if (mode == 2) {
 #ifdef MUTANT_REFLECT_SIGN
                 vec3 reflectDir = reflect(lightDir, normal);
 #else
@@ -132,8 +160,12 @@ Lit shade(vec3 vertPos, vec3 normal) {
             }
         }
         DIAG_RECORD(diagSpecular, specular)
-        light.other += ambientColor.rgb * lights[j].ambient.rgb +
-            specColor.rgb * specular * lights[j].specular.rgb * attenuation;
+        if (SPECULAR != 0) {
+            light.other += ambientColor.rgb * lights[j].ambient.rgb +
+                specColor.rgb * specular * lights[j].specular.rgb * attenuation;
+        } else {
+            light.other += ambientColor.rgb * lights[j].ambient.rgb;
+        }
         light.diffuse += lambertian * lights[j].diffuse.rgb * attenuation;
     }
     return light;
@@ -142,14 +174,15 @@ Lit shade(vec3 vertPos, vec3 normal) {
 // The output transfer: the lecture's gamma, or the exact sRGB curve, or none
 // (float output, or an _SRGB target that encodes on store).
 vec3 encode(vec3 colorLinear) {
-    if (counts.y == 1) {
+    int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
+    if (transfer == 1) {
 #ifdef MUTANT_GAMMA_TWICE
         return pow(pow(colorLinear, vec3(1.0/screen.x)), vec3(1.0/screen.x));
 #else
         return pow(colorLinear, vec3(1.0/screen.x));
 #endif
     }
-    if (counts.y == 2) {
+    if (transfer == 2) {
         vec3 low = 12.92 * colorLinear;
         vec3 high = 1.055 * pow(colorLinear, vec3(1.0/2.4)) - 0.055;
         // mix() with a bool vector selects exactly (OpSelect), no blending.

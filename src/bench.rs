@@ -89,6 +89,9 @@ pub struct Config {
     pub cull: bool,
     /// Width = height.
     pub size: u32,
+    /// The generic pipeline (light count, kinds, transfer, mode read from
+    /// the uniform blocks) instead of the specialized one.
+    pub generic: bool,
 }
 
 impl Config {
@@ -120,6 +123,7 @@ impl Config {
             self.size
         )
         .to_lowercase()
+            + if self.generic { " generic" } else { "" }
     }
 
     /// The same geometry drawn by the floor program.
@@ -174,6 +178,8 @@ pub struct Measurement {
 /// Batch throughput, overlapped against the plain loop, measured side by side.
 #[derive(Clone, Debug, Serialize)]
 pub struct BatchSpeed {
+    /// PNG compression level.
+    pub compression: String,
     /// Frames each way.
     pub frames: u32,
     /// Image side.
@@ -193,8 +199,8 @@ pub struct BenchReport {
     pub device: String,
     /// Every configuration.
     pub measurements: Vec<Measurement>,
-    /// Batch throughput.
-    pub batch: Option<BatchSpeed>,
+    /// Batch throughput, per PNG compression level.
+    pub batch: Vec<BatchSpeed>,
     /// Wall time of the whole run, s.
     pub seconds: f64,
 }
@@ -236,6 +242,7 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         transfer: Transfer::Gamma(2.2),
         cull: false,
         size: 512,
+        generic: false,
     };
     let mut out = Vec::new();
     for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
@@ -263,6 +270,10 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         ..base
     });
     out.push(Config { cull: true, ..base });
+    out.push(Config {
+        generic: true,
+        ..base
+    });
     out.push(Config { size: 256, ..base });
     if plan == Plan::Full {
         out.push(Config { size: 1024, ..base });
@@ -286,6 +297,11 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
     out.push(lecture);
     out.push(Config {
         program: Program::Model,
+        ..lecture
+    });
+    out.push(Config {
+        program: Program::Model,
+        generic: true,
         ..lecture
     });
     out
@@ -484,8 +500,11 @@ fn time_config(
             let scene = scene(config)?;
             let replacement = (config.program == Program::Floor)
                 .then_some((shaders::MODEL_VERT, shaders::CONSTANT_FRAG));
-            let mut renderer =
-                ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?;
+            let mut renderer = if config.generic && replacement.is_none() {
+                ModelRenderer::unspecialized(device, &scene, Target::Codes)?
+            } else {
+                ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?
+            };
             frame = renderer.render()?;
             let startup = ms(started);
             for _ in 0..runs {
@@ -522,6 +541,7 @@ pub fn run(
             shading: Shading::Phong,
             mode: Mode::BlinnPhong,
             transfer: Transfer::Gamma(2.2),
+            generic: false,
             ..c.floor()
         };
         let floor = match floors.iter().find(|(c, _)| *c == floor_key(&floor_config)) {
@@ -541,6 +561,7 @@ pub fn run(
             tessellation: (0, 0),
             msaa: 1,
             cull: false,
+            generic: false,
             ..*config
         };
         if !truths.iter().any(|(c, _)| *c == truth_key) {
@@ -575,7 +596,10 @@ pub fn run(
         Plan::Quick => 20,
         Plan::Full => 100,
     };
-    let batch = Some(batch_speed(device, frames, scratch, plan)?);
+    let batch = [PngCompression::Fast, PngCompression::Default]
+        .into_iter()
+        .map(|level| batch_speed(device, frames, scratch, plan, level))
+        .collect::<Result<Vec<_>>>()?;
     Ok(BenchReport {
         device: device.physical.name.clone(),
         measurements,
@@ -594,6 +618,7 @@ pub fn in_main_grid(c: &Config) -> bool {
         && c.transfer == Transfer::Gamma(2.2)
         && !c.cull
         && c.size == 512
+        && !c.generic
 }
 
 /// Marks the Pareto frontier of the main grid (sphere, model, Blinn–Phong,
@@ -621,6 +646,7 @@ fn batch_speed(
     frames: u32,
     scratch: &Path,
     plan: Plan,
+    compression: PngCompression,
 ) -> Result<BatchSpeed> {
     let size = 512;
     let config = Config {
@@ -633,6 +659,7 @@ fn batch_speed(
         transfer: Transfer::Gamma(2.2),
         cull: false,
         size,
+        generic: false,
     };
     let mut scene = scene(&config)?;
     scene.camera.eye = DVec3::new(0.0, 1.0, 3.0);
@@ -650,7 +677,7 @@ fn batch_speed(
                 frames,
                 range: 0..frames,
                 output: scratch.join("batch.png"),
-                compression: PngCompression::Fast,
+                compression,
                 encoders,
                 pipelining,
             };
@@ -667,6 +694,7 @@ fn batch_speed(
     };
     let (plain_s, overlapped_s) = (median(&mut plain), median(&mut overlapped));
     Ok(BatchSpeed {
+        compression: format!("{compression:?}").to_lowercase(),
         frames,
         size,
         plain_s,
@@ -707,10 +735,10 @@ pub fn table(report: &BenchReport) -> String {
             if m.frontier { "*" } else { "" }
         ));
     }
-    if let Some(b) = &report.batch {
+    for b in &report.batch {
         text.push_str(&format!(
-            "batch of {} frames at {}²: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput\n",
-            b.frames, b.size, b.plain_s, b.overlapped_s, b.speedup
+            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput\n",
+            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup
         ));
     }
     text
@@ -769,6 +797,7 @@ mod tests {
             transfer: Transfer::Gamma(2.2),
             cull: false,
             size: 64,
+            generic: false,
         };
         let truth = ground_truth(&config).unwrap();
         // The centre hits, the corner misses; the unit sphere at distance 3

@@ -96,6 +96,10 @@
 //! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
 //! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
 //! [`vulkan::draw`]; [`render`] is the lecture program.
+//! - [`batch`]: `render --frames N`, two frames in flight and PNG encoders
+//!   on worker threads ([`output::PngCompression`]).
+//! - [`bench`](mod@bench): run time against error, with an f64 ray-cast ground truth,
+//!   the constant-colour floor and the Pareto frontier; [`plot`] draws it.
 //! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
 
 pub mod batch;

@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::model::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
-use crate::model_scene::{shadings_used, ModelScene, Prepared};
+use crate::model_scene::{ModelScene, Prepared};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::texture::Texture;
 use crate::trace;
@@ -55,10 +55,123 @@ pub struct ModelRenderer {
     /// One set of uniform blocks per frame in flight: the host rewrites a
     /// slot's blocks only after that slot's frame was collected.
     uniforms: Vec<Uniforms>,
-    pipelines: Vec<(Shading, Pipeline)>,
+    pipelines: Vec<(Variant, Pipeline)>,
+    /// The frame's part of the specialization, which a batch may not change.
+    frame_constants: FrameConstants,
     layout: PipelineLayout,
     offscreen: Offscreen,
     prepared: Prepared,
+}
+
+/// What one draw's pipeline is specialized on, beside the frame's
+/// [`FrameConstants`]: only the variants the scene's objects use are built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Variant {
+    /// `SHADING` (constant 0).
+    pub shading: Shading,
+    /// `MODE` (constant 4): 1 Blinn–Phong, 2 Phong; −1 generic.
+    pub mode: i32,
+    /// `SPECULAR` (constant 5): whether any k_s channel is non-zero.
+    pub specular: bool,
+    /// `TEXTURED` (constant 6): whether the material has a texture.
+    pub textured: bool,
+}
+
+impl Variant {
+    /// The variant `draw` needs; `specialize = false` gives the generic
+    /// pipeline of its shading, which reads everything from the blocks.
+    #[must_use]
+    pub fn of(draw: &crate::model_scene::PreparedDraw, specialize: bool) -> Self {
+        if !specialize {
+            return Variant {
+                shading: draw.shading,
+                mode: -1,
+                specular: true,
+                textured: true,
+            };
+        }
+        Variant {
+            shading: draw.shading,
+            mode: draw.block.flags[0],
+            specular: draw.block.spec_color[..3].iter().any(|&k| k != 0.0),
+            textured: draw.texture.is_some(),
+        }
+    }
+}
+
+/// The frame's specialization constants 1–3 and 7–10 (light count,
+/// transfer, orthographic camera, and which lights are positional, spots,
+/// or attenuated with distance), from the `Frame` block; all −1/unknown
+/// for the generic pipeline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameConstants {
+    light_count: i32,
+    transfer: i32,
+    orthographic: i32,
+    kinds_known: i32,
+    positional: i32,
+    spot: i32,
+    attenuated: i32,
+}
+
+impl FrameConstants {
+    /// What `frame` lets the pipeline fix.
+    #[must_use]
+    pub fn of(frame: &FrameBlock, specialize: bool) -> Self {
+        if !specialize {
+            return FrameConstants {
+                light_count: -1,
+                transfer: -1,
+                orthographic: -1,
+                kinds_known: 0,
+                positional: 0,
+                spot: 0,
+                attenuated: 0,
+            };
+        }
+        let count = frame.counts[0].clamp(0, crate::model::MAX_LIGHTS as i32);
+        let (mut positional, mut spot, mut attenuated) = (0u32, 0u32, 0u32);
+        for (j, light) in frame.lights[..count as usize].iter().enumerate() {
+            let bit = 1u32 << j;
+            if light.position[3] != 0.0 {
+                positional |= bit;
+                let k = light.attenuation;
+                if k[1] != 0.0 || k[2] != 0.0 {
+                    attenuated |= bit;
+                }
+            }
+            if light.spot_params[1] != 0.0 {
+                spot |= bit;
+            }
+        }
+        // The masks are GLSL ints: the bit patterns travel unchanged.
+        FrameConstants {
+            light_count: count,
+            transfer: frame.counts[1],
+            orthographic: frame.counts[2],
+            kinds_known: 1,
+            positional: positional as i32,
+            spot: spot as i32,
+            attenuated: attenuated as i32,
+        }
+    }
+
+    /// Constants 0–10 for `variant`, in `constant_id` order.
+    fn constants(&self, variant: &Variant) -> [i32; 11] {
+        [
+            variant.shading.constant(),
+            self.light_count,
+            self.transfer,
+            self.orthographic,
+            variant.mode,
+            i32::from(variant.specular),
+            i32::from(variant.textured),
+            self.kinds_known,
+            self.positional,
+            self.spot,
+            self.attenuated,
+        ]
+    }
 }
 
 /// The `Object` and `Frame` blocks of one frame slot and the descriptor set
@@ -130,7 +243,14 @@ impl ModelRenderer {
     /// frames in flight ([`ModelRenderer::submit`], [`ModelRenderer::collect`]),
     /// each with its own uniform blocks and readback buffers.
     pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
-        Self::build(device, scene, target, None, 2)
+        Self::build(device, scene, target, None, 2, true)
+    }
+
+    /// With the generic pipelines, which read the light count, transfer,
+    /// mode and light kinds from the uniform blocks: what every specialized
+    /// pipeline must match (and the benchmark's comparison).
+    pub fn unspecialized(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
+        Self::build(device, scene, target, None, 1, false)
     }
 
     /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
@@ -142,7 +262,7 @@ impl ModelRenderer {
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
-        Self::build(device, scene, target, replacement, 1)
+        Self::build(device, scene, target, replacement, 1, true)
     }
 
     fn build(
@@ -151,6 +271,7 @@ impl ModelRenderer {
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
         frames: u32,
+        specialize: bool,
     ) -> Result<Self> {
         let prepared = scene.prepare()?;
         let color = match (target, scene.transfer) {
@@ -223,18 +344,25 @@ impl ModelRenderer {
         };
         let (vertex, fragment) = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
         let formats = outputs.formats();
-        let mut pipelines = Vec::new();
-        for shading in shadings_used(&prepared) {
+        // One pipeline per variant the draws use, and no other.
+        let frame_constants = FrameConstants::of(&prepared.frame, specialize);
+        let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
+        for draw in &prepared.draws {
+            let variant = Variant::of(draw, specialize);
+            if pipelines.iter().any(|(v, _)| *v == variant) {
+                continue;
+            }
+            let constants = frame_constants.constants(&variant);
             let desc = PipelineDesc {
-                name: &format!("model {shading:?}"),
+                name: &format!("model {variant:?}"),
                 vertex,
                 fragment,
                 color_formats: &formats,
-                specialization: &[shading.constant()],
+                specialization: &constants,
                 dynamic_culling: true,
                 samples,
             };
-            pipelines.push((shading, Pipeline::new(device, &layout, &desc)?));
+            pipelines.push((variant, Pipeline::new(device, &layout, &desc)?));
         }
         let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
         let uniforms = (0..offscreen.frames_in_flight())
@@ -281,6 +409,7 @@ impl ModelRenderer {
             textures,
             uniforms,
             pipelines,
+            frame_constants,
             layout,
             offscreen,
             prepared,
@@ -350,6 +479,12 @@ impl ModelRenderer {
             )));
         }
         let (objects, frame) = scene.blocks()?;
+        let specialized = self.frame_constants.kinds_known != 0;
+        if FrameConstants::of(&frame, specialized) != self.frame_constants {
+            return Err(Error::InvalidParameter(
+                "a batch frame changes the number or kinds of lights, or the transfer, that the pipelines were specialized on".into(),
+            ));
+        }
         let uniforms = self
             .uniforms
             .get_mut(slot)
@@ -388,14 +523,13 @@ impl ModelRenderer {
             .collect();
         let mut calls = Vec::with_capacity(self.prepared.draws.len());
         for (draw, offset) in self.prepared.draws.iter().zip(&offsets) {
+            let variant = Variant::of(draw, self.frame_constants.kinds_known != 0);
             let pipeline = self
                 .pipelines
                 .iter()
-                .find(|(s, _)| *s == draw.shading)
+                .find(|(v, _)| *v == variant)
                 .map(|(_, p)| p.pipeline)
-                .ok_or_else(|| {
-                    Error::InvalidParameter(format!("no pipeline for {:?} shading", draw.shading))
-                })?;
+                .ok_or_else(|| Error::InvalidParameter(format!("no pipeline for {variant:?}")))?;
             calls.push(DrawCall {
                 pipeline,
                 layout: self.layout.layout,
