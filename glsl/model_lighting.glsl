@@ -41,7 +41,8 @@ layout(std140, set = 0, binding = 0) uniform Object {
     vec4 diffuseColor;   // k_d
     vec4 specColor;      // k_s; w = shininess
     vec4 emissionColor;  // k_e
-    ivec4 flags;         // x = mode (1 Blinn-Phong, 2 Phong), y = two-sided, z = draw index
+    ivec4 flags;         // x = mode (1 Blinn-Phong, 2 Phong), y = two-sided, z = draw index,
+                         // w = bit j set: light j lights this object (the others cannot move a code)
 };
 
 // Set 1: the material's diffuse texture (a 1x1 white one when it has none,
@@ -91,6 +92,9 @@ Lit shade(vec3 vertPos, vec3 normal) {
     int lightCount = LIGHT_COUNT >= 0 ? LIGHT_COUNT : counts.x;
     int mode = MODE >= 0 ? MODE : flags.x;
     for (int j = 0; j < lightCount; ++j) {
+        if (((flags.w >> j) & 1) == 0) {
+            continue;
+        }
         bool positional = KINDS_KNOWN != 0 ? ((POSITIONAL >> j) & 1) != 0 : lights[j].position.w != 0.0;
         bool spot = KINDS_KNOWN != 0 ? ((SPOT >> j) & 1) != 0 : lights[j].spotParams.y != 0.0;
         // Without distance terms (k = (1, 0, 0, power)) the divisor is

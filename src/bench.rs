@@ -90,8 +90,11 @@ pub struct Config {
     /// Width = height.
     pub size: u32,
     /// The generic pipeline (light count, kinds, transfer, mode read from
-    /// the uniform blocks) instead of the specialized one.
+    /// the uniform blocks, every light kept) instead of the specialized one.
     pub generic: bool,
+    /// 1: the lecture's light; 2: [`lights`]' two that matter; 16: those
+    /// and the fourteen that cannot move an output code.
+    pub lights: u32,
 }
 
 impl Config {
@@ -123,6 +126,12 @@ impl Config {
             self.size
         )
         .to_lowercase()
+            + if self.lights == 1 {
+                String::new()
+            } else {
+                format!(" {}lights", self.lights)
+            }
+            .as_str()
             + if self.generic { " generic" } else { "" }
     }
 
@@ -243,6 +252,7 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         cull: false,
         size: 512,
         generic: false,
+        lights: 1,
     };
     let mut out = Vec::new();
     for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
@@ -274,6 +284,15 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         generic: true,
         ..base
     });
+    // Light culling: sixteen lights of which fourteen cannot move a code,
+    // against the two that matter, and against all sixteen evaluated.
+    for (lights, generic) in [(2, false), (16, false), (16, true)] {
+        out.push(Config {
+            lights,
+            generic,
+            ..base
+        });
+    }
     out.push(Config { size: 256, ..base });
     if plan == Plan::Full {
         out.push(Config { size: 1024, ..base });
@@ -327,7 +346,7 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
         height: config.size,
         background: DVec3::ZERO,
         camera: Camera::default(),
-        lights: vec![Light::lecture()],
+        lights: lights(config.lights),
         meshes: vec![mesh],
         objects: vec![ModelObject {
             name: format!("{:?}", config.shape).to_lowercase(),
@@ -345,11 +364,41 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
     })
 }
 
+/// The bench's light sets: `1` the lecture's light; `2` that and a dim blue
+/// directional one; `16` those two and fourteen white point lights 10⁵
+/// units away (no ambient), whose `40/d²` = 4·10⁻⁹ each cannot move a code
+/// through gamma 2.2 even all together ([`ModelScene::light_mask`] drops them).
+#[must_use]
+pub fn lights(count: u32) -> Vec<Light> {
+    let mut out = vec![Light::lecture()];
+    if count >= 2 {
+        out.push(Light {
+            position: DVec4::new(-1.0, 0.5, 1.0, 0.0),
+            ambient: DVec3::ZERO,
+            diffuse: DVec3::new(0.1, 0.2, 0.6),
+            specular: DVec3::new(0.1, 0.2, 0.6),
+            power: 1.0,
+            ..Light::lecture()
+        });
+    }
+    for i in 2..count.min(32) {
+        let angle = f64::from(i) * 0.7;
+        out.push(Light {
+            position: DVec4::new(1e5 * angle.cos(), 3e4, 1e5 * angle.sin(), 1.0),
+            space: crate::model::LightSpace::World,
+            ambient: DVec3::ZERO,
+            ..Light::lecture()
+        });
+    }
+    out
+}
+
 /// The exact encoded colour (0..1 per channel) at every pixel centre whose
 /// ray hits the exact surface, row 0 at the top.
 pub fn ground_truth(config: &Config) -> Result<Vec<Option<DVec3>>> {
     let scene = scene(config)?;
-    let prepared = scene.prepare()?;
+    // Every light, culled or not: the exact answer.
+    let prepared = scene.prepare_with(false)?;
     let f = FrameU::from_block(&prepared.frame);
     let o = ObjectU::from_block(&prepared.draws[0].block);
     let (w, h) = (scene.width, scene.height);
@@ -542,6 +591,7 @@ pub fn run(
             mode: Mode::BlinnPhong,
             transfer: Transfer::Gamma(2.2),
             generic: false,
+            lights: 1,
             ..c.floor()
         };
         let floor = match floors.iter().find(|(c, _)| *c == floor_key(&floor_config)) {
@@ -660,6 +710,7 @@ fn batch_speed(
         cull: false,
         size,
         generic: false,
+        lights: 1,
     };
     let mut scene = scene(&config)?;
     scene.camera.eye = DVec3::new(0.0, 1.0, 3.0);
@@ -798,6 +849,7 @@ mod tests {
             cull: false,
             size: 64,
             generic: false,
+            lights: 1,
         };
         let truth = ground_truth(&config).unwrap();
         // The centre hits, the corner misses; the unit sphere at distance 3

@@ -482,6 +482,30 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// A sphere holding every vertex: the centre of the bounding box and the
+    /// largest distance from it, in object space. An empty mesh gives radius 0.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (glam::DVec3, f64) {
+        let point = |v: &Vertex| glam::DVec3::from(v.position.map(f64::from));
+        let (lo, hi) = self.vertices.iter().fold(
+            (
+                glam::DVec3::splat(f64::INFINITY),
+                glam::DVec3::splat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), v| (lo.min(point(v)), hi.max(point(v))),
+        );
+        if self.vertices.is_empty() {
+            return (glam::DVec3::ZERO, 0.0);
+        }
+        let centre = (lo + hi) * 0.5;
+        let radius = self
+            .vertices
+            .iter()
+            .map(|v| (point(v) - centre).length())
+            .fold(0.0, f64::max);
+        (centre, radius)
+    }
+
     /// The same mesh moved and uniformly scaled so that its bounding box is
     /// centred on the origin and every vertex lies within radius 1: the frame
     /// the default camera at (0, 0, 3) shows whole, whatever units the file

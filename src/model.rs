@@ -303,7 +303,10 @@ pub struct ObjectBlock {
     pub spec_color: [f32; 4],
     /// `emissionColor.rgb` (k_e).
     pub emission_color: [f32; 4],
-    /// `flags`: x = mode (1 Blinn–Phong, 2 Phong), y = two-sided, z = draw index.
+    /// `flags`: x = mode (1 Blinn–Phong, 2 Phong), y = two-sided, z = draw
+    /// index, w = the lights this object is lit by (bit j: light j; all ones
+    /// unless the scene analysis dropped a light that cannot move an output
+    /// code, [`crate::model_scene::ModelScene::light_mask`]).
     pub flags: [i32; 4],
 }
 
@@ -404,11 +407,14 @@ impl ObjectBlock {
                 mode.shader_value(),
                 i32::from(two_sided),
                 draw_index as i32,
-                0,
+                ALL_LIGHTS,
             ],
         }
     }
 }
+
+/// `flags.w` when every light lights the object.
+pub const ALL_LIGHTS: i32 = -1;
 
 /// A uniform block whose bytes can be copied as they are.
 ///

@@ -180,6 +180,8 @@ struct Uniforms {
     set: DescriptorSet,
     objects: UniformSlots,
     frame: UniformSlots,
+    /// Which draws may make a fragment with these blocks (frustum culling).
+    visible: Vec<bool>,
 }
 
 impl Uniforms {
@@ -216,6 +218,7 @@ impl Uniforms {
             set,
             objects: object_slots,
             frame: frame_slot,
+            visible: vec![true; objects.len()],
         };
         this.write(objects, frame)?;
         Ok(this)
@@ -247,7 +250,8 @@ impl ModelRenderer {
     }
 
     /// With the generic pipelines, which read the light count, transfer,
-    /// mode and light kinds from the uniform blocks: what every specialized
+    /// mode and light kinds from the uniform blocks, and every light kept for
+    /// every object: the scene exactly as written, what every specialized
     /// pipeline must match (and the benchmark's comparison).
     pub fn unspecialized(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
         Self::build(device, scene, target, None, 1, false)
@@ -273,7 +277,8 @@ impl ModelRenderer {
         frames: u32,
         specialize: bool,
     ) -> Result<Self> {
-        let prepared = scene.prepare()?;
+        // The generic build keeps every light: the scene exactly as written.
+        let prepared = scene.prepare_with(specialize)?;
         let color = match (target, scene.transfer) {
             (Target::Float, _) => FLOAT_FORMAT,
             (_, Transfer::SrgbTarget) => SRGB_FORMAT,
@@ -365,9 +370,12 @@ impl ModelRenderer {
             pipelines.push((variant, Pipeline::new(device, &layout, &desc)?));
         }
         let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
-        let uniforms = (0..offscreen.frames_in_flight())
+        let mut uniforms = (0..offscreen.frames_in_flight())
             .map(|_| Uniforms::new(device, layout.set_layout, &blocks, &prepared.frame))
             .collect::<Result<Vec<_>>>()?;
+        for u in &mut uniforms {
+            u.visible = prepared.draws.iter().map(|d| d.visible).collect();
+        }
         // Slot 0 is the white texture of untextured materials; slot i + 1 is
         // the scene's texture i.
         let mut textures = Vec::with_capacity(scene.textures.len() + 1);
@@ -478,9 +486,9 @@ impl ModelRenderer {
                 self.prepared.draws.len()
             )));
         }
-        let (objects, frame) = scene.blocks()?;
         let specialized = self.frame_constants.kinds_known != 0;
-        if FrameConstants::of(&frame, specialized) != self.frame_constants {
+        let blocks = scene.blocks(specialized)?;
+        if FrameConstants::of(&blocks.frame, specialized) != self.frame_constants {
             return Err(Error::InvalidParameter(
                 "a batch frame changes the number or kinds of lights, or the transfer, that the pipelines were specialized on".into(),
             ));
@@ -489,7 +497,8 @@ impl ModelRenderer {
             .uniforms
             .get_mut(slot)
             .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
-        uniforms.write(&objects, &frame)
+        uniforms.visible = blocks.visible;
+        uniforms.write(&blocks.objects, &blocks.frame)
     }
 
     /// How many frames may be in flight (1, or 2 for [`ModelRenderer::for_batch`]).
@@ -518,11 +527,19 @@ impl ModelRenderer {
             .get(slot)
             .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
         let (set, stride) = (uniforms.set.set, uniforms.objects.stride);
+        let visible = uniforms.visible.clone();
         let offsets: Vec<[u32; 1]> = (0..self.prepared.draws.len())
             .map(|i| [(i as u64 * stride) as u32])
             .collect();
         let mut calls = Vec::with_capacity(self.prepared.draws.len());
-        for (draw, offset) in self.prepared.draws.iter().zip(&offsets) {
+        for ((draw, offset), _) in self
+            .prepared
+            .draws
+            .iter()
+            .zip(&offsets)
+            .zip(&visible)
+            .filter(|(_, seen)| **seen)
+        {
             let variant = Variant::of(draw, self.frame_constants.kinds_known != 0);
             let pipeline = self
                 .pipelines

@@ -73,6 +73,59 @@ pub struct PreparedDraw {
     /// Its material's texture as an index into [`ModelScene::textures`], or
     /// `None` for the 1×1 white texture.
     pub texture: Option<usize>,
+    /// Whether its bounding sphere reaches into the view frustum; a draw
+    /// that cannot make a fragment is not recorded ([`in_frustum`]).
+    pub visible: bool,
+}
+
+/// The uniform blocks of one frame, and which objects may be seen in it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrameBlocks {
+    /// One `Object` block per object.
+    pub objects: Vec<ObjectBlock>,
+    /// Whether each object's bounding sphere reaches into the view frustum.
+    pub visible: Vec<bool>,
+    /// The `Frame` block.
+    pub frame: FrameBlock,
+}
+
+/// Whether a view-space sphere may reach into the view frustum of
+/// `projection` (Vulkan clip volume −w ≤ x, y ≤ w, 0 ≤ z ≤ w). The six planes
+/// are sums of the projection's rows (Gribb and Hartmann); a sphere wholly
+/// outside one of them cannot make a fragment. The margin of 10⁻⁶ relative
+/// covers the f32 vertex arithmetic, so only spheres surely outside go.
+#[must_use]
+pub fn in_frustum(projection: glam::DMat4, centre: DVec3, radius: f64) -> bool {
+    let row = |i: usize| projection.row(i);
+    let planes = [
+        row(3) + row(0),
+        row(3) - row(0),
+        row(3) + row(1),
+        row(3) - row(1),
+        row(2),
+        row(3) - row(2),
+    ];
+    planes.iter().all(|p| {
+        let n = p.truncate();
+        let length = n.length();
+        if length == 0.0 || !length.is_finite() {
+            return true;
+        }
+        let distance = (n.dot(centre) + p.w) / length;
+        distance >= -radius - 1e-6 * (radius + centre.length() + 1.0)
+    })
+}
+
+/// A mesh's bounding sphere carried into view space by `modelview`: the
+/// centre transformed, the radius scaled by the Frobenius norm of the linear
+/// part (at least its largest singular value).
+#[must_use]
+pub fn view_bounds(mesh: &Mesh, modelview: glam::DMat4) -> (DVec3, f64) {
+    let (centre, radius) = mesh.bounding_sphere();
+    let m = DMat3::from_mat4(modelview);
+    let scale =
+        (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()).sqrt();
+    (modelview.transform_point3(centre), radius * scale)
 }
 
 /// Everything the GPU is given for a [`ModelScene`]; the cross-check reads
@@ -158,15 +211,27 @@ impl ModelScene {
         Ok(())
     }
 
-    /// Validates the scene and builds what the GPU draws.
+    /// Validates the scene and builds what the GPU draws, each object lit
+    /// only by the lights that can move one of its output codes
+    /// ([`ModelScene::light_mask`]).
     pub fn prepare(&self) -> Result<Prepared> {
+        self.prepare_with(true)
+    }
+
+    /// [`ModelScene::prepare`], with `cull_lights = false` keeping every
+    /// light for every object: the scene exactly as written.
+    pub fn prepare_with(&self, cull_lights: bool) -> Result<Prepared> {
         self.validate()?;
         let view = self.camera.view();
-        let (blocks, frame) = self.blocks()?;
+        let FrameBlocks {
+            objects: blocks,
+            visible,
+            frame,
+        } = self.blocks(cull_lights)?;
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut uploaded: Vec<((usize, bool), usize)> = Vec::new();
         let mut draws = Vec::with_capacity(self.objects.len());
-        for (object, block) in self.objects.iter().zip(blocks) {
+        for ((object, block), visible) in self.objects.iter().zip(blocks).zip(visible) {
             let flat = object.shading == Shading::Flat;
             let key = (object.mesh, flat);
             let mesh = match uploaded.iter().find(|(k, _)| *k == key) {
@@ -201,6 +266,7 @@ impl ModelScene {
                 shading: object.shading,
                 culling: (cull, front_face),
                 texture: object.material.texture,
+                visible,
             });
         }
         let clear = if self.transfer == Transfer::SrgbTarget {
@@ -219,18 +285,27 @@ impl ModelScene {
     /// The uniform blocks alone, per object and for the frame, from the
     /// current camera and lights: what a batch rewrites between frames
     /// ([`crate::model_render::ModelRenderer::update`]).
-    pub fn blocks(&self) -> Result<(Vec<ObjectBlock>, FrameBlock)> {
+    pub fn blocks(&self, cull_lights: bool) -> Result<FrameBlocks> {
         let view = self.camera.view();
         let projection = self
             .camera
             .projection(f64::from(self.width) / f64::from(self.height));
+        let frame = FrameBlock::new(
+            &self.lights,
+            view,
+            self.transfer,
+            self.camera.ortho_height.is_some(),
+        )?;
+        let mut visible = Vec::with_capacity(self.objects.len());
         let objects = self
             .objects
             .iter()
             .enumerate()
             .map(|(index, object)| {
                 let modelview = view * object.transform.matrix();
-                ObjectBlock::new(
+                let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
+                visible.push(in_frustum(projection, centre, radius));
+                let mut block = ObjectBlock::new(
                     projection,
                     modelview,
                     normal_matrix(modelview),
@@ -238,16 +313,101 @@ impl ModelScene {
                     object.mode,
                     object.two_sided,
                     index as u32,
-                )
+                );
+                if cull_lights {
+                    block.flags[3] = self.light_mask(&frame, &block, centre, radius);
+                }
+                block
             })
             .collect();
-        let frame = FrameBlock::new(
-            &self.lights,
-            view,
-            self.transfer,
-            self.camera.ortho_height.is_some(),
-        )?;
-        Ok((objects, frame))
+        Ok(FrameBlocks {
+            objects,
+            visible,
+            frame,
+        })
+    }
+
+    /// The largest change of a linear colour channel that moves its encoded
+    /// value by at most half a code, whatever the colour: then rounding moves
+    /// the 8-bit code by at most 1.
+    ///
+    /// - gamma g ≥ 1: `c^(1/g)` is concave, so `(c + δ)^(1/g) − c^(1/g) ≤ δ^(1/g)`:
+    ///   δ = (0.5/255)^g;
+    /// - gamma g < 1: the slope on [0, 1] is at most 1/g: δ = g·0.5/255;
+    /// - the sRGB curve (in the shader or the `_SRGB` target): the slope is at
+    ///   most 12.92 (its linear segment): δ = 0.5/255/12.92;
+    /// - none: δ = 0.5/255.
+    #[must_use]
+    pub fn code_slack(&self) -> f64 {
+        let half_code: f64 = 0.5 / 255.0;
+        match self.transfer {
+            Transfer::Gamma(g) if g >= 1.0 => half_code.powf(g),
+            Transfer::Gamma(g) => half_code * g,
+            Transfer::Srgb | Transfer::SrgbTarget => half_code / 12.92,
+            Transfer::Linear => half_code,
+        }
+    }
+
+    /// `flags.w` for one object: every light whose contribution, summed with
+    /// the others dropped, cannot exceed [`ModelScene::code_slack`] anywhere
+    /// on the object (its bounding sphere `centre`, `radius` in view space,
+    /// [`view_bounds`]) is dropped, the weakest first.
+    ///
+    /// A light adds `k_a·I_a + att·spot·(k_s·spec·I_s + λ·k_d·texel·I_d)`
+    /// per channel with `λ, spot, texel ≤ 1` and `spec = pow(N·H, n) ≤
+    /// (1 + 4u)^n` (N·H ≤ 1 up to f32 rounding), so it is at most
+    /// `k_a·I_a + att_max·((1 + 4u)^n·k_s·I_s + k_d·I_d)`, where `att_max` is
+    /// the attenuation at the sphere's nearest point to the light.
+    #[must_use]
+    pub fn light_mask(
+        &self,
+        frame: &FrameBlock,
+        block: &ObjectBlock,
+        centre: DVec3,
+        radius: f64,
+    ) -> i32 {
+        let d3 = |v: [f32; 4]| DVec3::new(v[0].into(), v[1].into(), v[2].into());
+        let (ka, kd, ks) = (
+            d3(block.ambient_color),
+            d3(block.diffuse_color),
+            d3(block.spec_color),
+        );
+        let shininess = f64::from(block.spec_color[3]);
+        let spec_max = (shininess * 4.0 / 16_777_216.0).exp();
+        let count = (frame.counts[0].max(0) as usize).min(crate::model::MAX_LIGHTS);
+        let mut bounds: Vec<(f64, usize)> = frame.lights[..count]
+            .iter()
+            .enumerate()
+            .map(|(j, light)| {
+                let k = light.attenuation.map(f64::from);
+                let att = if light.position[3] == 0.0 {
+                    k[3]
+                } else {
+                    let d = ((d3(light.position) - centre).length() - radius).max(0.0);
+                    let denominator = k[0] + k[1] * d + k[2] * d * d;
+                    if denominator > 0.0 {
+                        k[3] / denominator
+                    } else {
+                        f64::INFINITY
+                    }
+                };
+                let bound = ka * d3(light.ambient)
+                    + att.abs() * (spec_max * ks * d3(light.specular) + kd * d3(light.diffuse));
+                (bound.max_element(), j)
+            })
+            .collect();
+        bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let slack = self.code_slack();
+        let (mut dropped, mut mask) = (0.0, crate::model::ALL_LIGHTS);
+        for (bound, j) in bounds {
+            // NaN bounds (a broken light) are never dropped.
+            if bound.is_nan() || dropped + bound > slack {
+                break;
+            }
+            dropped += bound;
+            mask &= !(1 << j);
+        }
+        mask
     }
 }
 
@@ -283,4 +443,47 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
         textures: Vec::new(),
         msaa: 1,
     })
+}
+
+#[cfg(test)]
+mod frustum_tests {
+    use super::*;
+
+    #[test]
+    fn only_spheres_surely_outside_the_frustum_are_culled() {
+        let camera = Camera::default();
+        let p = camera.projection(1.0);
+        // The default camera looks down −Z from the view-space origin.
+        assert!(in_frustum(p, DVec3::new(0.0, 0.0, -3.0), 1.0));
+        assert!(
+            !in_frustum(p, DVec3::new(0.0, 0.0, 5.0), 1.0),
+            "behind the eye"
+        );
+        assert!(
+            !in_frustum(p, DVec3::new(0.0, 0.0, -500.0), 1.0),
+            "beyond the far plane"
+        );
+        assert!(
+            !in_frustum(p, DVec3::new(-40.0, 0.0, -3.0), 1.0),
+            "far to the left"
+        );
+        // Straddling the near plane, or a side plane: drawn.
+        assert!(in_frustum(p, DVec3::new(0.0, 0.0, 0.5), 1.0));
+        let edge = (22.5f64).to_radians().tan() * 3.0;
+        assert!(in_frustum(p, DVec3::new(edge + 0.5, 0.0, -3.0), 1.0));
+        assert!(!in_frustum(p, DVec3::new(edge + 1.5, 0.0, -3.0), 1.0));
+    }
+
+    #[test]
+    fn an_object_behind_the_camera_is_marked_invisible() {
+        let mut scene = lecture_sphere(32, 32, Shading::Phong).unwrap();
+        let mut behind = scene.objects[0].clone();
+        behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);
+        scene.objects.push(behind);
+        let prepared = scene.prepare().unwrap();
+        assert_eq!(
+            prepared.draws.iter().map(|d| d.visible).collect::<Vec<_>>(),
+            [true, false]
+        );
+    }
 }

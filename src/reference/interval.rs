@@ -733,6 +733,9 @@ fn shade_recording(
         r.view_dir = view_dir;
     }
     for (j, light) in f.lights.iter().enumerate() {
+        if !o.lit_by(j) {
+            continue;
+        }
         let (mut light_dir, mut attenuation);
         if light.position.w == 0.0 {
             light_dir = normalize(&p(light.position.truncate()));

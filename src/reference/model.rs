@@ -106,6 +106,12 @@ impl ObjectU {
         }
     }
 
+    /// Whether light `j` lights this object (`flags.w`, as the shader reads it).
+    #[must_use]
+    pub fn lit_by(&self, j: usize) -> bool {
+        j < 32 && (self.flags[3] >> j) & 1 != 0
+    }
+
     /// The Blinn-equivalent exponent n of the tolerance.
     #[must_use]
     pub fn blinn_exponent(&self) -> f64 {
@@ -185,6 +191,9 @@ pub fn shade(
         pow_sensitivity: 0.0,
     };
     for (j, light) in f.lights.iter().enumerate() {
+        if !o.lit_by(j) {
+            continue;
+        }
         let mut light_dir;
         let mut attenuation;
         if light.position.w == 0.0 {
