@@ -14,16 +14,18 @@ const int MAX_LIGHTS = 32;
 // the scene cannot take. Each default reads the uniform blocks instead: the
 // generic pipeline, which every specialized one must match bit for bit
 // (tests/specialization.rs). SHADING is constant_id 0, in model.vert/.frag.
-layout(constant_id = 1) const int LIGHT_COUNT = -1;   // -1: counts.x
+layout(constant_id = 1) const int LIGHT_COUNT = -1;   // -1: flags.w, or counts.x
 layout(constant_id = 2) const int TRANSFER = -1;      // -1: counts.y
 layout(constant_id = 3) const int ORTHOGRAPHIC = -1;  // -1: counts.z
 layout(constant_id = 4) const int MODE = -1;          // -1: flags.x
 layout(constant_id = 5) const int SPECULAR = 1;       // 0: k_s = 0 for every object drawn
 layout(constant_id = 6) const int TEXTURED = 1;       // 0: untextured, texel = 1 exactly
 layout(constant_id = 7) const int KINDS_KNOWN = 0;    // 1: the three masks hold
-layout(constant_id = 8) const int POSITIONAL = 0;     // bit j: light j is a point or spot light
-layout(constant_id = 9) const int SPOT = 0;           // bit j: light j is a spot light
-layout(constant_id = 10) const int ATTENUATED = 0;    // bit j: light j's attenuation varies with distance
+// Bit n describes the n-th light the object is lit by (its lightList entry).
+layout(constant_id = 8) const int POSITIONAL = 0;     // a point or spot light
+layout(constant_id = 9) const int SPOT = 0;           // a spot light
+layout(constant_id = 10) const int ATTENUATED = 0;    // its attenuation varies with distance
+layout(constant_id = 11) const int LIST_IS_PREFIX = 0; // 1: lightList[n] = n, so no lookup is needed
 
 struct Light {
     vec4 position;       // view space; w = 0: directional, shining from xyz
@@ -42,7 +44,8 @@ layout(std140, set = 0, binding = 0) uniform Object {
     vec4 specColor;      // k_s; w = shininess
     vec4 emissionColor;  // k_e
     ivec4 flags;         // x = mode (1 Blinn-Phong, 2 Phong), y = two-sided, z = draw index,
-                         // w = bit j set: light j lights this object (the others cannot move a code)
+                         // w = entries of lightList that light this object, or -1: every light
+    ivec4 lightList[MAX_LIGHTS / 4];  // the lights that can move this object's codes, 4 per ivec4
 };
 
 // Set 1: the material's diffuse texture (a 1x1 white one when it has none,
@@ -89,17 +92,18 @@ Lit shade(vec3 vertPos, vec3 normal) {
     diagLightDir = diagHalfDir = vec3(0.0);
     diagLambertian = diagSpecAngle = diagSpecular = diagAttenuation = 0.0;
 #endif
-    int lightCount = LIGHT_COUNT >= 0 ? LIGHT_COUNT : counts.x;
+    // Only the lights that can move one of this object's codes (lightList);
+    // with LIGHT_COUNT constant, the loop over them unrolls.
+    bool listed = flags.w >= 0;
+    int lightCount = LIGHT_COUNT >= 0 ? LIGHT_COUNT : (listed ? flags.w : counts.x);
     int mode = MODE >= 0 ? MODE : flags.x;
-    for (int j = 0; j < lightCount; ++j) {
-        if (((flags.w >> j) & 1) == 0) {
-            continue;
-        }
-        bool positional = KINDS_KNOWN != 0 ? ((POSITIONAL >> j) & 1) != 0 : lights[j].position.w != 0.0;
-        bool spot = KINDS_KNOWN != 0 ? ((SPOT >> j) & 1) != 0 : lights[j].spotParams.y != 0.0;
+    for (int n = 0; n < lightCount; ++n) {
+        int j = listed && LIST_IS_PREFIX == 0 ? lightList[n >> 2][n & 3] : n;
+        bool positional = KINDS_KNOWN != 0 ? ((POSITIONAL >> n) & 1) != 0 : lights[j].position.w != 0.0;
+        bool spot = KINDS_KNOWN != 0 ? ((SPOT >> n) & 1) != 0 : lights[j].spotParams.y != 0.0;
         // Without distance terms (k = (1, 0, 0, power)) the divisor is
         // k.x + 0·d + 0·d² = k.x exactly, so length() can be skipped.
-        bool attenuated = KINDS_KNOWN != 0 ? ((ATTENUATED >> j) & 1) != 0 : true;
+        bool attenuated = KINDS_KNOWN != 0 ? ((ATTENUATED >> n) & 1) != 0 : true;
         vec3 lightDir;
         float attenuation;
         if (!positional) {

@@ -658,8 +658,9 @@ pub fn run(
     })
 }
 
-/// Whether `c` is a point of the main grid: the sphere, the model,
-/// Blinn–Phong, gamma 2.2, no culling, 512², any shading, tessellation and MSAA.
+/// Whether `c` is a point of the main grid: the sphere, the model with the
+/// lecture's light, Blinn–Phong, gamma 2.2, no culling, 512², specialized,
+/// any shading, tessellation and MSAA.
 #[must_use]
 pub fn in_main_grid(c: &Config) -> bool {
     c.shape == Shape::Sphere
@@ -669,6 +670,7 @@ pub fn in_main_grid(c: &Config) -> bool {
         && !c.cull
         && c.size == 512
         && !c.generic
+        && c.lights == 1
 }
 
 /// Marks the Pareto frontier of the main grid (sphere, model, Blinn–Phong,

@@ -304,15 +304,18 @@ pub struct ObjectBlock {
     /// `emissionColor.rgb` (k_e).
     pub emission_color: [f32; 4],
     /// `flags`: x = mode (1 Blinn–Phong, 2 Phong), y = two-sided, z = draw
-    /// index, w = the lights this object is lit by (bit j: light j; all ones
-    /// unless the scene analysis dropped a light that cannot move an output
-    /// code, [`crate::model_scene::ModelScene::light_mask`]).
+    /// index, w = how many entries of `light_list` light this object, or
+    /// [`ALL_LIGHTS`] for every light of the frame in order.
     pub flags: [i32; 4],
+    /// `lightList`: the indices of the lights that can move one of this
+    /// object's codes, ascending, four per ivec4
+    /// ([`crate::model_scene::ModelScene::object_lights`]).
+    pub light_list: [[i32; 4]; MAX_LIGHTS / 4],
 }
 
 const _: () = assert!(std::mem::size_of::<LightBlock>() == 112);
 const _: () = assert!(std::mem::size_of::<FrameBlock>() == 32 + 112 * MAX_LIGHTS);
-const _: () = assert!(std::mem::size_of::<ObjectBlock>() == 272);
+const _: () = assert!(std::mem::size_of::<ObjectBlock>() == 272 + 16 * MAX_LIGHTS / 4);
 
 fn v4(v: DVec3, w: f64) -> [f32; 4] {
     v.extend(w).as_vec4().to_array()
@@ -409,11 +412,12 @@ impl ObjectBlock {
                 draw_index as i32,
                 ALL_LIGHTS,
             ],
+            light_list: [[0; 4]; MAX_LIGHTS / 4],
         }
     }
 }
 
-/// `flags.w` when every light lights the object.
+/// `flags.w` when every light of the frame lights the object, in order.
 pub const ALL_LIGHTS: i32 = -1;
 
 /// A uniform block whose bytes can be copied as they are.

@@ -145,10 +145,8 @@ fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<L
     let mut ambiguous = false;
     let mut spot_sensitivity: f64 = 0.0;
 
-    for (j, light) in f.lights.iter().enumerate() {
-        if !o.lit_by(j) {
-            continue;
-        }
+    for j in o.lights(f.lights.len()) {
+        let light = &f.lights[j];
         let light_dir = if light.position.w == 0.0 {
             light.position.truncate().normalize()
         } else {

@@ -58,6 +58,8 @@ pub struct ModelRenderer {
     pipelines: Vec<(Variant, Pipeline)>,
     /// The frame's part of the specialization, which a batch may not change.
     frame_constants: FrameConstants,
+    /// Whether objects are lit only by the lights that can move their codes.
+    cull_lights: bool,
     layout: PipelineLayout,
     offscreen: Offscreen,
     prepared: Prepared,
@@ -69,107 +71,117 @@ pub struct ModelRenderer {
 pub struct Variant {
     /// `SHADING` (constant 0).
     pub shading: Shading,
+    /// `LIGHT_COUNT` (constant 1): the lights the object is lit by; −1 generic.
+    pub lights: i32,
     /// `MODE` (constant 4): 1 Blinn–Phong, 2 Phong; −1 generic.
     pub mode: i32,
     /// `SPECULAR` (constant 5): whether any k_s channel is non-zero.
     pub specular: bool,
     /// `TEXTURED` (constant 6): whether the material has a texture.
     pub textured: bool,
+    /// `POSITIONAL`, `SPOT`, `ATTENUATED` (constants 8–10): bit n describes
+    /// the n-th light the object is lit by.
+    pub kinds: [u32; 3],
+    /// `LIST_IS_PREFIX` (constant 11): the object's lights are 0, 1, …, so
+    /// the shader need not look them up in `lightList`.
+    pub prefix: bool,
 }
 
 impl Variant {
-    /// The variant `draw` needs; `specialize = false` gives the generic
-    /// pipeline of its shading, which reads everything from the blocks.
+    /// The variant `draw` needs in `frame`; `specialize = false` gives the
+    /// generic pipeline of its shading, which reads everything from the blocks.
     #[must_use]
-    pub fn of(draw: &crate::model_scene::PreparedDraw, specialize: bool) -> Self {
+    pub fn of(
+        draw: &crate::model_scene::PreparedDraw,
+        frame: &FrameBlock,
+        specialize: bool,
+    ) -> Self {
         if !specialize {
             return Variant {
                 shading: draw.shading,
+                lights: -1,
                 mode: -1,
                 specular: true,
                 textured: true,
+                kinds: [0; 3],
+                prefix: false,
             };
+        }
+        let o = crate::reference::model::ObjectU::from_block(&draw.block);
+        let count = (frame.counts[0].max(0) as usize).min(crate::model::MAX_LIGHTS);
+        let lit = o.lights(count);
+        let mut kinds = [0u32; 3];
+        for (n, &j) in lit.iter().enumerate() {
+            let light = &frame.lights[j];
+            let bit = 1u32 << n;
+            if light.position[3] != 0.0 {
+                kinds[0] |= bit;
+                let k = light.attenuation;
+                if k[1] != 0.0 || k[2] != 0.0 {
+                    kinds[2] |= bit;
+                }
+            }
+            if light.spot_params[1] != 0.0 {
+                kinds[1] |= bit;
+            }
         }
         Variant {
             shading: draw.shading,
+            lights: lit.len() as i32,
             mode: draw.block.flags[0],
             specular: draw.block.spec_color[..3].iter().any(|&k| k != 0.0),
             textured: draw.texture.is_some(),
+            kinds,
+            prefix: lit.iter().enumerate().all(|(n, &j)| n == j),
         }
     }
 }
 
-/// The frame's specialization constants 1–3 and 7–10 (light count,
-/// transfer, orthographic camera, and which lights are positional, spots,
-/// or attenuated with distance), from the `Frame` block; all −1/unknown
-/// for the generic pipeline.
+/// The frame's specialization constants 2, 3 and 7 (transfer, orthographic
+/// camera, whether the light kinds are fixed), from the `Frame` block; −1
+/// and unknown for the generic pipeline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct FrameConstants {
-    light_count: i32,
     transfer: i32,
     orthographic: i32,
     kinds_known: i32,
-    positional: i32,
-    spot: i32,
-    attenuated: i32,
 }
 
 impl FrameConstants {
     /// What `frame` lets the pipeline fix.
     #[must_use]
     pub fn of(frame: &FrameBlock, specialize: bool) -> Self {
-        if !specialize {
-            return FrameConstants {
-                light_count: -1,
+        if specialize {
+            FrameConstants {
+                transfer: frame.counts[1],
+                orthographic: frame.counts[2],
+                kinds_known: 1,
+            }
+        } else {
+            FrameConstants {
                 transfer: -1,
                 orthographic: -1,
                 kinds_known: 0,
-                positional: 0,
-                spot: 0,
-                attenuated: 0,
-            };
-        }
-        let count = frame.counts[0].clamp(0, crate::model::MAX_LIGHTS as i32);
-        let (mut positional, mut spot, mut attenuated) = (0u32, 0u32, 0u32);
-        for (j, light) in frame.lights[..count as usize].iter().enumerate() {
-            let bit = 1u32 << j;
-            if light.position[3] != 0.0 {
-                positional |= bit;
-                let k = light.attenuation;
-                if k[1] != 0.0 || k[2] != 0.0 {
-                    attenuated |= bit;
-                }
             }
-            if light.spot_params[1] != 0.0 {
-                spot |= bit;
-            }
-        }
-        // The masks are GLSL ints: the bit patterns travel unchanged.
-        FrameConstants {
-            light_count: count,
-            transfer: frame.counts[1],
-            orthographic: frame.counts[2],
-            kinds_known: 1,
-            positional: positional as i32,
-            spot: spot as i32,
-            attenuated: attenuated as i32,
         }
     }
 
-    /// Constants 0–10 for `variant`, in `constant_id` order.
-    fn constants(&self, variant: &Variant) -> [i32; 11] {
+    /// Constants 0–11 for `variant`, in `constant_id` order (the masks are
+    /// GLSL ints: the bit patterns travel unchanged).
+    fn constants(&self, variant: &Variant) -> [i32; 12] {
         [
             variant.shading.constant(),
-            self.light_count,
+            variant.lights,
             self.transfer,
             self.orthographic,
             variant.mode,
             i32::from(variant.specular),
             i32::from(variant.textured),
             self.kinds_known,
-            self.positional,
-            self.spot,
-            self.attenuated,
+            variant.kinds[0] as i32,
+            variant.kinds[1] as i32,
+            variant.kinds[2] as i32,
+            i32::from(variant.prefix),
         ]
     }
 }
@@ -245,8 +257,11 @@ impl ModelRenderer {
     /// For a batch of frames of `scene` whose camera or lights move: two
     /// frames in flight ([`ModelRenderer::submit`], [`ModelRenderer::collect`]),
     /// each with its own uniform blocks and readback buffers.
+    /// A batch keeps every light for every object: which lights can move
+    /// an object's codes may change from frame to frame, and the pipelines
+    /// are specialized on it.
     pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
-        Self::build(device, scene, target, None, 2, true)
+        Self::build_with(device, scene, target, None, 2, true, false)
     }
 
     /// With the generic pipelines, which read the light count, transfer,
@@ -278,7 +293,27 @@ impl ModelRenderer {
         specialize: bool,
     ) -> Result<Self> {
         // The generic build keeps every light: the scene exactly as written.
-        let prepared = scene.prepare_with(specialize)?;
+        Self::build_with(
+            device,
+            scene,
+            target,
+            replacement,
+            frames,
+            specialize,
+            specialize,
+        )
+    }
+
+    fn build_with(
+        device: &Arc<Device>,
+        scene: &ModelScene,
+        target: Target,
+        replacement: Option<(&[u8], &[u8])>,
+        frames: u32,
+        specialize: bool,
+        cull_lights: bool,
+    ) -> Result<Self> {
+        let prepared = scene.prepare_with(cull_lights)?;
         let color = match (target, scene.transfer) {
             (Target::Float, _) => FLOAT_FORMAT,
             (_, Transfer::SrgbTarget) => SRGB_FORMAT,
@@ -353,7 +388,7 @@ impl ModelRenderer {
         let frame_constants = FrameConstants::of(&prepared.frame, specialize);
         let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
         for draw in &prepared.draws {
-            let variant = Variant::of(draw, specialize);
+            let variant = Variant::of(draw, &prepared.frame, specialize);
             if pipelines.iter().any(|(v, _)| *v == variant) {
                 continue;
             }
@@ -418,6 +453,7 @@ impl ModelRenderer {
             uniforms,
             pipelines,
             frame_constants,
+            cull_lights,
             layout,
             offscreen,
             prepared,
@@ -487,8 +523,22 @@ impl ModelRenderer {
             )));
         }
         let specialized = self.frame_constants.kinds_known != 0;
-        let blocks = scene.blocks(specialized)?;
-        if FrameConstants::of(&blocks.frame, specialized) != self.frame_constants {
+        let blocks = scene.blocks(self.cull_lights)?;
+        let same = FrameConstants::of(&blocks.frame, specialized) == self.frame_constants
+            && self
+                .prepared
+                .draws
+                .iter()
+                .zip(&blocks.objects)
+                .all(|(draw, block)| {
+                    let moved = crate::model_scene::PreparedDraw {
+                        block: *block,
+                        ..draw.clone()
+                    };
+                    Variant::of(&moved, &blocks.frame, specialized)
+                        == Variant::of(draw, &self.prepared.frame, specialized)
+                });
+        if !same {
             return Err(Error::InvalidParameter(
                 "a batch frame changes the number or kinds of lights, or the transfer, that the pipelines were specialized on".into(),
             ));
@@ -540,7 +590,11 @@ impl ModelRenderer {
             .zip(&visible)
             .filter(|(_, seen)| **seen)
         {
-            let variant = Variant::of(draw, self.frame_constants.kinds_known != 0);
+            let variant = Variant::of(
+                draw,
+                &self.prepared.frame,
+                self.frame_constants.kinds_known != 0,
+            );
             let pipeline = self
                 .pipelines
                 .iter()

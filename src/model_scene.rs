@@ -315,7 +315,13 @@ impl ModelScene {
                     index as u32,
                 );
                 if cull_lights {
-                    block.flags[3] = self.light_mask(&frame, &block, centre, radius);
+                    let kept = self.object_lights(&frame, &block, centre, radius);
+                    if kept.len() < frame.counts[0].max(0) as usize {
+                        block.flags[3] = kept.len() as i32;
+                        for (n, j) in kept.into_iter().enumerate() {
+                            block.light_list[n / 4][n % 4] = j as i32;
+                        }
+                    }
                 }
                 block
             })
@@ -348,10 +354,11 @@ impl ModelScene {
         }
     }
 
-    /// `flags.w` for one object: every light whose contribution, summed with
-    /// the others dropped, cannot exceed [`ModelScene::code_slack`] anywhere
-    /// on the object (its bounding sphere `centre`, `radius` in view space,
-    /// [`view_bounds`]) is dropped, the weakest first.
+    /// The lights that light one object, ascending (its `lightList`): every
+    /// light whose contribution, summed with the others dropped, cannot
+    /// exceed [`ModelScene::code_slack`] anywhere on the object (its bounding
+    /// sphere `centre`, `radius` in view space, [`view_bounds`]) is dropped,
+    /// the weakest first.
     ///
     /// A light adds `k_a·I_a + att·spot·(k_s·spec·I_s + λ·k_d·texel·I_d)`
     /// per channel with `λ, spot, texel ≤ 1` and `spec = pow(N·H, n) ≤
@@ -359,13 +366,13 @@ impl ModelScene {
     /// `k_a·I_a + att_max·((1 + 4u)^n·k_s·I_s + k_d·I_d)`, where `att_max` is
     /// the attenuation at the sphere's nearest point to the light.
     #[must_use]
-    pub fn light_mask(
+    pub fn object_lights(
         &self,
         frame: &FrameBlock,
         block: &ObjectBlock,
         centre: DVec3,
         radius: f64,
-    ) -> i32 {
+    ) -> Vec<usize> {
         let d3 = |v: [f32; 4]| DVec3::new(v[0].into(), v[1].into(), v[2].into());
         let (ka, kd, ks) = (
             d3(block.ambient_color),
@@ -398,16 +405,18 @@ impl ModelScene {
             .collect();
         bounds.sort_by(|a, b| a.0.total_cmp(&b.0));
         let slack = self.code_slack();
-        let (mut dropped, mut mask) = (0.0, crate::model::ALL_LIGHTS);
+        let mut dropped = 0.0;
+        let mut kept: Vec<usize> = Vec::with_capacity(count);
         for (bound, j) in bounds {
             // NaN bounds (a broken light) are never dropped.
-            if bound.is_nan() || dropped + bound > slack {
-                break;
+            if kept.is_empty() && !bound.is_nan() && dropped + bound <= slack {
+                dropped += bound;
+            } else {
+                kept.push(j);
             }
-            dropped += bound;
-            mask &= !(1 << j);
         }
-        mask
+        kept.sort_unstable();
+        kept
     }
 }
 

@@ -74,9 +74,9 @@ fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
         phongvk::vulkan::offscreen::Pixels::Unorm8(c) => c.clone(),
         _ => panic!("8-bit"),
     };
-    let (culled, kept, mask) = {
+    let (culled, kept, block) = {
         let mut culled = ModelRenderer::new(&device, &scene, Target::Codes).expect("renderer");
-        let mask = culled.prepared().draws[0].block.flags[3];
+        let block = culled.prepared().draws[0].block;
         let a = codes(&culled.render().expect("render"));
         let mut all =
             ModelRenderer::unspecialized(&device, &scene, Target::Codes).expect("renderer");
@@ -86,12 +86,13 @@ fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
             "the generic build keeps every light"
         );
         let b = codes(&all.render().expect("render"));
-        (a, b, mask)
+        (a, b, block)
     };
     drop(device);
     common::assert_validation_clean(&messages);
     // Exactly the two lights that matter remain.
-    assert_eq!(mask as u32 & 0xffff, 0b11, "mask {mask:#x}");
+    assert_eq!(block.flags[3], 2);
+    assert_eq!(block.light_list[0][..2], [0, 1]);
     let worst = culled
         .iter()
         .zip(&kept)

@@ -732,10 +732,8 @@ fn shade_recording(
     if let Some(r) = record.as_deref_mut() {
         r.view_dir = view_dir;
     }
-    for (j, light) in f.lights.iter().enumerate() {
-        if !o.lit_by(j) {
-            continue;
-        }
+    for j in o.lights(f.lights.len()) {
+        let light = &f.lights[j];
         let (mut light_dir, mut attenuation);
         if light.position.w == 0.0 {
             light_dir = normalize(&p(light.position.truncate()));

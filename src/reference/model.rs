@@ -58,6 +58,8 @@ pub struct ObjectU {
     pub emission_color: DVec3,
     /// `flags`.
     pub flags: [i32; 4],
+    /// `lightList`.
+    pub light_list: [[i32; 4]; crate::model::MAX_LIGHTS / 4],
 }
 
 fn d4(a: [f32; 4]) -> DVec4 {
@@ -103,13 +105,21 @@ impl ObjectU {
             shininess: b.spec_color[3].into(),
             emission_color: d4(b.emission_color).truncate(),
             flags: b.flags,
+            light_list: b.light_list,
         }
     }
 
-    /// Whether light `j` lights this object (`flags.w`, as the shader reads it).
+    /// The indices of the lights that light this object, in the shader's
+    /// order: `lightList[0..flags.w]`, or every one of `count` in order.
     #[must_use]
-    pub fn lit_by(&self, j: usize) -> bool {
-        j < 32 && (self.flags[3] >> j) & 1 != 0
+    pub fn lights(&self, count: usize) -> Vec<usize> {
+        if self.flags[3] < 0 {
+            return (0..count).collect();
+        }
+        (0..self.flags[3] as usize)
+            .map(|n| self.light_list[n / 4][n % 4] as usize)
+            .filter(|&j| j < count)
+            .collect()
     }
 
     /// The Blinn-equivalent exponent n of the tolerance.
@@ -190,10 +200,8 @@ pub fn shade(
         min_abs_spot_edge: f64::INFINITY,
         pow_sensitivity: 0.0,
     };
-    for (j, light) in f.lights.iter().enumerate() {
-        if !o.lit_by(j) {
-            continue;
-        }
+    for j in o.lights(f.lights.len()) {
+        let light = &f.lights[j];
         let mut light_dir;
         let mut attenuation;
         if light.position.w == 0.0 {
