@@ -367,7 +367,7 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
 /// The bench's light sets: `1` the lecture's light; `2` that and a dim blue
 /// directional one; `16` those two and fourteen white point lights 10⁵
 /// units away (no ambient), whose `40/d²` = 4·10⁻⁹ each cannot move a code
-/// through gamma 2.2 even all together ([`ModelScene::light_mask`] drops them).
+/// through gamma 2.2 even all together ([`ModelScene::object_lights`] drops them).
 #[must_use]
 pub fn lights(count: u32) -> Vec<Light> {
     let mut out = vec![Light::lecture()];

@@ -213,7 +213,7 @@ impl ModelScene {
 
     /// Validates the scene and builds what the GPU draws, each object lit
     /// only by the lights that can move one of its output codes
-    /// ([`ModelScene::light_mask`]).
+    /// ([`ModelScene::object_lights`]).
     pub fn prepare(&self) -> Result<Prepared> {
         self.prepare_with(true)
     }
