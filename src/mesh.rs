@@ -482,6 +482,59 @@ impl Mesh {
         self.indices.len() / 3
     }
 
+    /// Whether the mesh is closed: with vertices welded by position, every
+    /// edge of a triangle of non-zero area is shared by exactly two such
+    /// triangles, once in each direction (consistently wound, no boundary).
+    /// UV spheres duplicate their seam and pole vertices and have zero-area
+    /// pole triangles, hence the welding and the skipping.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
+        // from angle 2π is a rounding away from the one from angle 0, and a
+        // pole may be at −0 or +0.
+        let (_, radius) = self.bounding_sphere();
+        let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
+        let mut ids: std::collections::HashMap<[i64; 3], u32> = std::collections::HashMap::new();
+        let welded: Vec<u32> = self
+            .vertices
+            .iter()
+            .map(|v| {
+                let key = v.position.map(|c| (f64::from(c) / step).round() as i64);
+                let next = ids.len() as u32;
+                *ids.entry(key).or_insert(next)
+            })
+            .collect();
+        let mut edges: std::collections::HashMap<(u32, u32), i32> =
+            std::collections::HashMap::new();
+        let mut any = false;
+        for t in self.indices.chunks_exact(3) {
+            let w = [t[0], t[1], t[2]].map(|i| welded.get(i as usize).copied().unwrap_or(u32::MAX));
+            let p = [t[0], t[1], t[2]].map(|i| {
+                self.vertices
+                    .get(i as usize)
+                    .map_or(glam::DVec3::ZERO, |v| {
+                        glam::DVec3::from(v.position.map(f64::from))
+                    })
+            });
+            if (p[1] - p[0]).cross(p[2] - p[0]).length_squared() == 0.0 {
+                continue;
+            }
+            any = true;
+            for k in 0..3 {
+                let (a, b) = (w[k], w[(k + 1) % 3]);
+                if a == b {
+                    return false;
+                }
+                // +1 for a→b, −1 for b→a, on the key (min, max).
+                let (key, sign) = if a < b { ((a, b), 1) } else { ((b, a), -1) };
+                let e = edges.entry(key).or_insert(0);
+                *e += sign * 1000 + 1;
+            }
+        }
+        // Each edge: once each way (+1000+1 −1000+1 = 2).
+        any && edges.values().all(|&v| v == 2)
+    }
+
     /// A sphere holding every vertex: the centre of the bounding box and the
     /// largest distance from it, in object space. An empty mesh gives radius 0.
     #[must_use]
@@ -1956,5 +2009,22 @@ mod tests {
     fn errors_are_std_errors() {
         let error: Box<dyn std::error::Error> = Box::new(Mesh::uv_sphere(1, 1).unwrap_err());
         assert!(error.to_string().contains("stacks"));
+    }
+}
+
+#[cfg(test)]
+mod closed_tests {
+    use super::*;
+
+    #[test]
+    fn spheres_and_cubes_are_closed_grids_are_not() {
+        assert!(Mesh::uv_sphere(8, 16).unwrap().is_closed());
+        assert!(Mesh::uv_sphere(2, 3).unwrap().is_closed());
+        assert!(Mesh::cube().is_closed());
+        assert!(!Mesh::grid(4).unwrap().is_closed());
+        // A sphere with one triangle removed has a hole.
+        let mut open = Mesh::uv_sphere(8, 16).unwrap();
+        open.indices.truncate(open.indices.len() - 3);
+        assert!(!open.is_closed());
     }
 }

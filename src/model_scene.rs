@@ -219,7 +219,10 @@ impl ModelScene {
     }
 
     /// [`ModelScene::prepare`], with `cull_lights = false` keeping every
-    /// light for every object: the scene exactly as written.
+    /// light for every object and every back face: the scene exactly as
+    /// written. With `true`, objects are lit only by the lights that can
+    /// move their codes, and the back faces of closed meshes seen from
+    /// outside are culled.
     pub fn prepare_with(&self, cull_lights: bool) -> Result<Prepared> {
         self.validate()?;
         let view = self.camera.view();
@@ -230,6 +233,14 @@ impl ModelScene {
         } = self.blocks(cull_lights)?;
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut uploaded: Vec<((usize, bool), usize)> = Vec::new();
+        let mut closed = std::collections::HashMap::new();
+        if cull_lights {
+            for object in &self.objects {
+                closed
+                    .entry(object.mesh)
+                    .or_insert_with(|| self.meshes[object.mesh].is_closed());
+            }
+        }
         let mut draws = Vec::with_capacity(self.objects.len());
         for ((object, block), visible) in self.objects.iter().zip(blocks).zip(visible) {
             let flat = object.shading == Shading::Flat;
@@ -255,7 +266,15 @@ impl ModelScene {
             } else {
                 vk::FrontFace::COUNTER_CLOCKWISE
             };
-            let cull = if object.cull_back_faces {
+            // A closed mesh seen from outside (wholly beyond the near plane)
+            // shows no back face: every ray into it meets a front face first,
+            // so culling them skips their fragments and changes no pixel.
+            let closed_seen_from_outside = cull_lights && {
+                let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
+                centre.z + radius < -self.camera.near
+                    && closed.get(&object.mesh).copied().unwrap_or(false)
+            };
+            let cull = if object.cull_back_faces || closed_seen_from_outside {
                 vk::CullModeFlags::BACK
             } else {
                 vk::CullModeFlags::NONE

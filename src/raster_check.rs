@@ -607,6 +607,11 @@ fn level_of_detail(
     (rho_lo.log2() - slack, rho_hi.log2() + slack)
 }
 
+/// Whether every component is a finite interval.
+fn bounded(v: &Iv3) -> bool {
+    v.iter().all(|c| c.lo.is_finite() && c.hi.is_finite())
+}
+
 /// The allowed codes of triangle `t`'s fragment at `p`, or `None` where no
 /// bound follows (anything passes).
 #[allow(clippy::too_many_arguments)]
@@ -671,7 +676,14 @@ fn candidate_codes(
         let (other, diffuse) = match shading {
             Shading::Phong => {
                 let pos = interpolate3(&corners.vert_pos);
-                let n = interval::normalize(&interpolate3(&corners.normal));
+                let normal = interpolate3(&corners.normal);
+                // An unbounded input (a triangle too thin for its rounding)
+                // bounds nothing; the arithmetic on infinities would make up
+                // a narrow interval out of NaNs.
+                if !bounded(&pos) || !bounded(&normal) {
+                    return None;
+                }
+                let n = interval::normalize(&normal);
                 let n = if back { interval::neg3(&n) } else { n };
                 interval::model_shade(&pos, &n, o, f)
             }
@@ -683,10 +695,14 @@ fn candidate_codes(
                     pick(0)
                 } else {
                     let parts = [pick(0), pick(1), pick(2)];
-                    (
+                    let lit = (
                         interpolate3(&parts.map(|l| l.0)),
                         interpolate3(&parts.map(|l| l.1)),
-                    )
+                    );
+                    if !bounded(&lit.0) || !bounded(&lit.1) {
+                        return None;
+                    }
+                    lit
                 }
             }
         };

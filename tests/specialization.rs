@@ -1,18 +1,25 @@
-//! The scene analysis' specialized pipelines (light count, kinds, transfer,
-//! mode, specular and texture fixed as constants) render exactly what the
-//! generic pipelines render, which read all of it from the uniform blocks:
-//! every attachment of the taps (8-bit codes, the linear colour in f32, the
-//! fragment inputs) bit for bit, on every case of the conformance catalog.
+//! The scene analysis' optimized pipelines (light count, kinds, transfer,
+//! mode, specular and texture fixed as constants; lights that cannot move a
+//! code left out; back faces of closed meshes seen from outside culled)
+//! against the generic ones, which read all of it from the uniform blocks
+//! and draw everything: every attachment of the taps (8-bit codes, the
+//! linear colour in f32, the fragment inputs) bit for bit on every case of
+//! the conformance catalog, except where the generic render shows a back
+//! face of a closed mesh — a silhouette pixel whose back-facing triangle
+//! won the depth test by interpolation rounding, which culling hands to the
+//! front face.
 
 mod common;
 
 use std::path::Path;
 
+use phongvk::cross_check::rgba;
 use phongvk::model_render::{ModelRenderer, Target};
 use phongvk::scene_file::load_case;
+use phongvk::vulkan::offscreen::Pixels;
 
 #[test]
-fn specialized_pipelines_render_the_generic_bits() {
+fn optimized_pipelines_render_the_generic_bits_except_culled_back_faces() {
     let (device, messages) = common::validated_device();
     let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
     let mut cases: Vec<_> = std::fs::read_dir(&catalog)
@@ -22,30 +29,59 @@ fn specialized_pipelines_render_the_generic_bits() {
         .collect();
     cases.sort();
     assert!(cases.len() >= 60);
-    let mut differ = Vec::new();
+    let (mut wrong, mut back_faces, mut pixels) = (Vec::new(), 0usize, 0usize);
     for path in &cases {
+        let name = path
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
         let (_, mut scene) = load_case(path).unwrap_or_else(|e| panic!("{e}"));
         scene.msaa = 1;
-        let specialized = ModelRenderer::new(&device, &scene, Target::Taps)
+        let optimized = ModelRenderer::new(&device, &scene, Target::Taps)
             .and_then(|mut r| r.render())
-            .expect("specialized render");
+            .expect("optimized render");
         let generic = ModelRenderer::unspecialized(&device, &scene, Target::Taps)
             .and_then(|mut r| r.render())
             .expect("generic render");
-        if specialized != generic {
-            differ.push(
-                path.file_stem()
-                    .unwrap_or_default()
-                    .to_string_lossy()
-                    .into_owned(),
-            );
+        let Some(Pixels::Float(normal)) = generic.attachments.get(3) else {
+            panic!("taps");
+        };
+        let n = (generic.width * generic.height) as usize;
+        pixels += n;
+        for i in 0..n {
+            let same = optimized
+                .attachments
+                .iter()
+                .zip(&generic.attachments)
+                .all(|(a, b)| match (a, b) {
+                    (Pixels::Unorm8(a), Pixels::Unorm8(b)) => {
+                        a[4 * i..4 * i + 4] == b[4 * i..4 * i + 4]
+                    }
+                    (Pixels::Float(a), Pixels::Float(b)) => a[4 * i..4 * i + 4]
+                        .iter()
+                        .zip(&b[4 * i..4 * i + 4])
+                        .all(|(x, y)| x.to_bits() == y.to_bits()),
+                    _ => false,
+                });
+            if same {
+                continue;
+            }
+            // tapNormalInterp.w = gl_FrontFacing.
+            if rgba(normal, i).w == 0.0 {
+                back_faces += 1;
+            } else {
+                wrong.push(format!("{name} pixel {i}"));
+            }
         }
     }
     drop(device);
     common::assert_validation_clean(&messages);
+    println!("{back_faces} of {pixels} pixels changed, each a back face the generic render showed");
     assert!(
-        differ.is_empty(),
-        "specialized differs from generic in {differ:?}"
+        wrong.is_empty(),
+        "optimized differs from generic at {:?}",
+        &wrong[..wrong.len().min(20)]
     );
 }
 

@@ -297,6 +297,14 @@ impl Iv {
     /// Denormal results "may be flushed to zero" (Vulkan, unless the shader
     /// asks to preserve them): an end in the denormal range may also be 0.
     fn flushable(self) -> Self {
+        // ∞ − ∞ or 0·∞ from an unbounded input: the result is unbounded too,
+        // not the narrow interval NaN comparisons would make of it.
+        if self.lo.is_nan() || self.hi.is_nan() {
+            return Iv {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+            };
+        }
         let tiny = f64::from(f32::MIN_POSITIVE);
         Iv {
             lo: if self.lo > 0.0 && self.lo < tiny {
@@ -925,6 +933,25 @@ mod tests {
                 }
             }
         });
+    }
+
+    #[test]
+    fn unbounded_inputs_give_unbounded_results() {
+        // The raster verdict's inputs are unbounded on a triangle too thin
+        // for its rounding; the model on them must bound nothing (it once
+        // made 2-code sets out of NaNs).
+        let all = Iv {
+            lo: f64::NEG_INFINITY,
+            hi: f64::INFINITY,
+        };
+        let n = normalize(&[all; 3]);
+        assert!(
+            n.iter().all(|c| c.lo.is_infinite() && c.hi.is_infinite()),
+            "{n:?}"
+        );
+        let d = dot(&[all; 3], &[Iv::point(1.0); 3]);
+        assert!(d.lo.is_infinite() && d.hi.is_infinite());
+        assert_eq!(allowed_codes(all.max_c(0.0)), (0, 255));
     }
 
     #[test]
