@@ -141,6 +141,9 @@ impl Config {
         Config {
             program: Program::Floor,
             shading: Shading::Phong,
+            // The lecture program draws every face, the model culls the back
+            // faces of a closed mesh: the floor draws what the program draws.
+            generic: self.generic || self.program == Program::Lecture,
             ..*self
         }
     }
@@ -549,8 +552,13 @@ fn time_config(
             let scene = scene(config)?;
             let replacement = (config.program == Program::Floor)
                 .then_some((shaders::MODEL_VERT, shaders::CONSTANT_FRAG));
-            let mut renderer = if config.generic && replacement.is_none() {
-                ModelRenderer::unspecialized(device, &scene, Target::Codes)?
+            let mut renderer = if config.generic {
+                ModelRenderer::with_shaders_unspecialized(
+                    device,
+                    &scene,
+                    Target::Codes,
+                    replacement,
+                )?
             } else {
                 ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?
             };
@@ -590,7 +598,6 @@ pub fn run(
             shading: Shading::Phong,
             mode: Mode::BlinnPhong,
             transfer: Transfer::Gamma(2.2),
-            generic: false,
             lights: 1,
             ..c.floor()
         };

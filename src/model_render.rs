@@ -272,6 +272,18 @@ impl ModelRenderer {
         Self::build(device, scene, target, None, 1, false)
     }
 
+    /// [`ModelRenderer::with_shaders`], unoptimized as [`ModelRenderer::unspecialized`]
+    /// (every light, every back face): the benchmark's floor for a program
+    /// that draws every face.
+    pub fn with_shaders_unspecialized(
+        device: &Arc<Device>,
+        scene: &ModelScene,
+        target: Target,
+        replacement: Option<(&[u8], &[u8])>,
+    ) -> Result<Self> {
+        Self::build(device, scene, target, replacement, 1, false)
+    }
+
     /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
     /// of the embedded `model.vert` and `model.frag` (or its TAPS variant) —
     /// the conformance self-test's mutants.
