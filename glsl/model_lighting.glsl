@@ -26,6 +26,7 @@ layout(constant_id = 8) const int POSITIONAL = 0;     // a point or spot light
 layout(constant_id = 9) const int SPOT = 0;           // a spot light
 layout(constant_id = 10) const int ATTENUATED = 0;    // its attenuation varies with distance
 layout(constant_id = 11) const int LIST_IS_PREFIX = 0; // 1: lightList[n] = n, so no lookup is needed
+layout(constant_id = 12) const int INFINITE_VIEWER = -1; // -1: counts.w
 
 struct Light {
     vec4 position;       // view space; w = 0: directional, shining from xyz
@@ -35,6 +36,7 @@ struct Light {
     vec4 attenuation;    // constant, linear, quadratic, power
     vec4 spotDirection;  // unit view-space direction; w = cos(cutoff)
     vec4 spotParams;     // x = exponent, y = 1 for a spot light
+    vec4 halfDir;        // infinite viewer, directional light: normalize(L + (0,0,1)), from the CPU
 };
 
 layout(std140, set = 0, binding = 0) uniform Object {
@@ -54,7 +56,8 @@ layout(std140, set = 0, binding = 0) uniform Object {
 layout(set = 1, binding = 0) uniform sampler2D diffuseTexture;
 
 layout(std140, set = 0, binding = 1) uniform Frame {
-    ivec4 counts;        // x = light count, y = transfer (0 none, 1 gamma, 2 sRGB), z = orthographic
+    ivec4 counts;        // x = light count, y = transfer (0 none, 1 gamma, 2 sRGB), z = orthographic,
+                         // w = infinite viewer
     vec4 screen;         // x = screenGamma
     Light lights[MAX_LIGHTS];
 };
@@ -84,7 +87,10 @@ struct Lit {
 Lit shade(vec3 vertPos, vec3 normal) {
     // An orthographic camera looks along -Z from everywhere.
     bool orthographic = ORTHOGRAPHIC >= 0 ? ORTHOGRAPHIC != 0 : counts.z != 0;
-    vec3 viewDir = orthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
+    // An infinite viewer (opt-in, OpenGL's LOCAL_VIEWER = false) sees along
+    // +Z from everywhere, like an orthographic camera.
+    bool infiniteViewer = INFINITE_VIEWER >= 0 ? INFINITE_VIEWER != 0 : counts.w != 0;
+    vec3 viewDir = orthographic || infiniteViewer ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
     float shininess = specColor.w;
     Lit light = Lit(emissionColor.rgb, vec3(0.0));
 #ifdef DIAG
@@ -144,7 +150,10 @@ Lit shade(vec3 vertPos, vec3 normal) {
         // SPECULAR = 0: k_s = 0, so the term below is 0 · … = 0 exactly.
         if (SPECULAR != 0 && lambertian > 0.0) {
             // this is blinn phong
-            vec3 halfDir = normalize(lightDir + viewDir);
+            // With an infinite viewer a directional light's H is one
+            // constant, computed once on the CPU.
+            vec3 halfDir = infiniteViewer && !positional ? lights[j].halfDir.xyz
+                                                         : normalize(lightDir + viewDir);
             float specAngle = max(dot(halfDir, normal), 0.0);
             specular = pow(specAngle, shininess);
             DIAG_RECORD(diagHalfDir, halfDir)

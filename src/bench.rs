@@ -93,8 +93,11 @@ pub struct Config {
     /// the uniform blocks, every light kept) instead of the specialized one.
     pub generic: bool,
     /// 1: the lecture's light; 2: [`lights`]' two that matter; 16: those
-    /// and the fourteen that cannot move an output code.
+    /// and the fourteen that cannot move an output code; 0: one directional
+    /// light.
     pub lights: u32,
+    /// The opt-in infinite viewer (the ground truth keeps the local one).
+    pub infinite_viewer: bool,
 }
 
 impl Config {
@@ -126,13 +129,18 @@ impl Config {
             self.size
         )
         .to_lowercase()
-            + if self.lights == 1 {
-                String::new()
-            } else {
-                format!(" {}lights", self.lights)
+            + match self.lights {
+                1 => String::new(),
+                0 => " directional".into(),
+                n => format!(" {n}lights"),
             }
             .as_str()
             + if self.generic { " generic" } else { "" }
+            + if self.infinite_viewer {
+                " infinite-viewer"
+            } else {
+                ""
+            }
     }
 
     /// The same geometry drawn by the floor program.
@@ -256,6 +264,7 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         size: 512,
         generic: false,
         lights: 1,
+        infinite_viewer: false,
     };
     let mut out = Vec::new();
     for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
@@ -293,6 +302,14 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
         out.push(Config {
             lights,
             generic,
+            ..base
+        });
+    }
+    // The infinite viewer against the local one, a directional light.
+    for infinite_viewer in [false, true] {
+        out.push(Config {
+            lights: 0,
+            infinite_viewer,
             ..base
         });
     }
@@ -348,7 +365,10 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
         width: config.size,
         height: config.size,
         background: DVec3::ZERO,
-        camera: Camera::default(),
+        camera: Camera {
+            infinite_viewer: config.infinite_viewer,
+            ..Camera::default()
+        },
         lights: lights(config.lights),
         meshes: vec![mesh],
         objects: vec![ModelObject {
@@ -373,6 +393,13 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
 /// through gamma 2.2 even all together ([`ModelScene::object_lights`] drops them).
 #[must_use]
 pub fn lights(count: u32) -> Vec<Light> {
+    if count == 0 {
+        return vec![Light {
+            position: DVec4::new(1.0, 1.0, 1.0, 0.0),
+            power: 1.0,
+            ..Light::lecture()
+        }];
+    }
     let mut out = vec![Light::lecture()];
     if count >= 2 {
         out.push(Light {
@@ -399,8 +426,9 @@ pub fn lights(count: u32) -> Vec<Light> {
 /// The exact encoded colour (0..1 per channel) at every pixel centre whose
 /// ray hits the exact surface, row 0 at the top.
 pub fn ground_truth(config: &Config) -> Result<Vec<Option<DVec3>>> {
-    let scene = scene(config)?;
-    // Every light, culled or not: the exact answer.
+    let mut scene = scene(config)?;
+    // The local viewer and every light, culled or not: the exact answer.
+    scene.camera.infinite_viewer = false;
     let prepared = scene.prepare_with(false)?;
     let f = FrameU::from_block(&prepared.frame);
     let o = ObjectU::from_block(&prepared.draws[0].block);
@@ -599,6 +627,7 @@ pub fn run(
             mode: Mode::BlinnPhong,
             transfer: Transfer::Gamma(2.2),
             lights: 1,
+            infinite_viewer: false,
             ..c.floor()
         };
         let floor = match floors.iter().find(|(c, _)| *c == floor_key(&floor_config)) {
@@ -619,6 +648,7 @@ pub fn run(
             msaa: 1,
             cull: false,
             generic: false,
+            infinite_viewer: false,
             ..*config
         };
         if !truths.iter().any(|(c, _)| *c == truth_key) {
@@ -678,6 +708,7 @@ pub fn in_main_grid(c: &Config) -> bool {
         && c.size == 512
         && !c.generic
         && c.lights == 1
+        && !c.infinite_viewer
 }
 
 /// Marks the Pareto frontier of the main grid (sphere, model, Blinn–Phong,
@@ -720,6 +751,7 @@ fn batch_speed(
         size,
         generic: false,
         lights: 1,
+        infinite_viewer: false,
     };
     let mut scene = scene(&config)?;
     scene.camera.eye = DVec3::new(0.0, 1.0, 3.0);
@@ -859,6 +891,7 @@ mod tests {
             size: 64,
             generic: false,
             lights: 1,
+            infinite_viewer: false,
         };
         let truth = ground_truth(&config).unwrap();
         // The centre hits, the corner misses; the unit sphere at distance 3

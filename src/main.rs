@@ -370,6 +370,7 @@ fn render(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         ortho_height: None,
         near: args.near,
         far: args.far,
+        infinite_viewer: false,
     };
     let transform = ModelTransform {
         scale: args.scale,

@@ -271,13 +271,17 @@ pub struct LightBlock {
     pub spot_direction: [f32; 4],
     /// `spotParams`: x = exponent, y = 1 for a spot light.
     pub spot_params: [f32; 4],
+    /// `halfDir`: with an infinite viewer, a directional light's constant
+    /// half vector normalize(L + (0, 0, 1)), from f64; zero otherwise.
+    pub half_dir: [f32; 4],
 }
 
 /// The `Frame` block of `glsl/model_lighting.glsl` (binding 1).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrameBlock {
-    /// `counts`: x = light count, y = transfer code, z = 1 for an orthographic camera.
+    /// `counts`: x = light count, y = transfer code, z = 1 for an
+    /// orthographic camera, w = 1 for an infinite viewer.
     pub counts: [i32; 4],
     /// `screen`: x = gamma.
     pub screen: [f32; 4],
@@ -313,8 +317,8 @@ pub struct ObjectBlock {
     pub light_list: [[i32; 4]; MAX_LIGHTS / 4],
 }
 
-const _: () = assert!(std::mem::size_of::<LightBlock>() == 112);
-const _: () = assert!(std::mem::size_of::<FrameBlock>() == 32 + 112 * MAX_LIGHTS);
+const _: () = assert!(std::mem::size_of::<LightBlock>() == 128);
+const _: () = assert!(std::mem::size_of::<FrameBlock>() == 32 + 128 * MAX_LIGHTS);
 const _: () = assert!(std::mem::size_of::<ObjectBlock>() == 272 + 16 * MAX_LIGHTS / 4);
 
 fn v4(v: DVec3, w: f64) -> [f32; 4] {
@@ -346,6 +350,7 @@ impl LightBlock {
                 0.0,
                 0.0,
             ],
+            half_dir: [0.0; 4],
         }
     }
 }
@@ -357,6 +362,7 @@ impl FrameBlock {
         view: DMat4,
         transfer: Transfer,
         orthographic: bool,
+        infinite_viewer: bool,
     ) -> Result<Self> {
         if lights.len() > MAX_LIGHTS {
             return Err(Error::InvalidParameter(format!(
@@ -367,6 +373,16 @@ impl FrameBlock {
         let mut blocks = [LightBlock::default(); MAX_LIGHTS];
         for (block, light) in blocks.iter_mut().zip(lights) {
             *block = LightBlock::new(light, view);
+            if infinite_viewer && block.position[3] == 0.0 {
+                // Once per light, in f64: the lecture's "H computed once".
+                let l = DVec3::new(
+                    block.position[0].into(),
+                    block.position[1].into(),
+                    block.position[2].into(),
+                )
+                .normalize();
+                block.half_dir = v4((l + DVec3::Z).normalize(), 0.0);
+            }
         }
         let gamma = if let Transfer::Gamma(g) = transfer {
             g
@@ -378,7 +394,7 @@ impl FrameBlock {
                 lights.len() as i32,
                 transfer.shader_code(),
                 i32::from(orthographic),
-                0,
+                i32::from(infinite_viewer),
             ],
             screen: [gamma as f32, 0.0, 0.0, 0.0],
             lights: blocks,

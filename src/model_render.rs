@@ -145,6 +145,7 @@ pub struct FrameConstants {
     transfer: i32,
     orthographic: i32,
     kinds_known: i32,
+    infinite_viewer: i32,
 }
 
 impl FrameConstants {
@@ -156,19 +157,21 @@ impl FrameConstants {
                 transfer: frame.counts[1],
                 orthographic: frame.counts[2],
                 kinds_known: 1,
+                infinite_viewer: frame.counts[3],
             }
         } else {
             FrameConstants {
                 transfer: -1,
                 orthographic: -1,
                 kinds_known: 0,
+                infinite_viewer: -1,
             }
         }
     }
 
     /// Constants 0–11 for `variant`, in `constant_id` order (the masks are
     /// GLSL ints: the bit patterns travel unchanged).
-    fn constants(&self, variant: &Variant) -> [i32; 12] {
+    fn constants(&self, variant: &Variant) -> [i32; 13] {
         [
             variant.shading.constant(),
             variant.lights,
@@ -182,6 +185,7 @@ impl FrameConstants {
             variant.kinds[1] as i32,
             variant.kinds[2] as i32,
             i32::from(variant.prefix),
+            self.infinite_viewer,
         ]
     }
 }

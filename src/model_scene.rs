@@ -314,6 +314,7 @@ impl ModelScene {
             view,
             self.transfer,
             self.camera.ortho_height.is_some(),
+            self.camera.infinite_viewer && self.camera.ortho_height.is_none(),
         )?;
         let mut visible = Vec::with_capacity(self.objects.len());
         let objects = self

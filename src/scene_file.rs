@@ -23,6 +23,8 @@
 //! fov_y = 45                   # degrees; or ortho_height = 2.5 for an orthographic camera
 //! near = 0.1
 //! far = 100
+//! infinite_viewer = false       # true: the view direction is +Z everywhere (OpenGL's
+//!                               # LOCAL_VIEWER = false), H once per directional light
 //!
 //! [[light]]                    # up to 32; the defaults are the lecture's light
 //! position = [1, 1, 1, 1]      # homogeneous: w = 1 point, w = 0 directional ([x, y, z] means w = 1)
@@ -137,6 +139,7 @@ struct CameraDesc {
     ortho_height: Option<f64>,
     near: Option<f64>,
     far: Option<f64>,
+    infinite_viewer: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -343,6 +346,7 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
             ortho_height: c.ortho_height,
             near: c.near.unwrap_or(camera.near),
             far: c.far.unwrap_or(camera.far),
+            infinite_viewer: c.infinite_viewer.unwrap_or(false),
         };
         if c.fov_y.is_some() && c.ortho_height.is_some() {
             return Err(error(

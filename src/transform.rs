@@ -36,6 +36,11 @@ pub struct Camera {
     pub near: f64,
     /// Far clip distance (> near).
     pub far: f64,
+    /// The lecture's optimisation (OpenGL's `LOCAL_VIEWER = false`): the
+    /// specular term takes the view direction as +Z everywhere, as if the
+    /// eye were infinitely far, so a directional light's half vector is one
+    /// constant, computed on the CPU. Opt-in: it changes the model.
+    pub infinite_viewer: bool,
 }
 
 impl Default for Camera {
@@ -48,6 +53,7 @@ impl Default for Camera {
             ortho_height: None,
             near: 0.1,
             far: 100.0,
+            infinite_viewer: false,
         }
     }
 }

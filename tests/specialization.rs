@@ -103,6 +103,7 @@ fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
         size: 128,
         generic: false,
         lights: 16,
+        infinite_viewer: false,
     };
     assert_eq!(lights(16).len(), 16);
     let scene = scene(&config).expect("scene");

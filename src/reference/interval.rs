@@ -729,7 +729,8 @@ fn shade_recording(
     let p = |v: glam::DVec3| [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)];
     let s = Iv::point;
     let normal = *normal_in;
-    let view_dir = if f.counts[2] != 0 {
+    let infinite_viewer = f.counts[3] != 0;
+    let view_dir = if f.counts[2] != 0 || infinite_viewer {
         p(glam::DVec3::Z)
     } else {
         normalize(&neg3(vert_pos))
@@ -778,7 +779,11 @@ fn shade_recording(
         let mut specular = s(0.0);
         let (mut half_seen, mut angle_seen) = ([s(0.0); 3], s(0.0));
         if lambertian.hi > 0.0 {
-            let half_dir = normalize(&add3(&light_dir, &view_dir));
+            let half_dir = if infinite_viewer && light.position.w == 0.0 {
+                p(light.half_dir)
+            } else {
+                normalize(&add3(&light_dir, &view_dir))
+            };
             half_seen = half_dir;
             let mut spec_angle = dot(&half_dir, &normal).max_c(0.0);
             specular = spec_angle.pow(shininess);

@@ -24,6 +24,8 @@ pub struct LightU {
     pub spot_direction: DVec4,
     /// `spotParams` (x = exponent, y = spot flag).
     pub spot_params: DVec4,
+    /// `halfDir` (an infinite viewer's constant H of a directional light).
+    pub half_dir: DVec3,
 }
 
 /// The `Frame` block, widened.
@@ -84,6 +86,7 @@ impl FrameU {
                     attenuation: d4(l.attenuation),
                     spot_direction: d4(l.spot_direction),
                     spot_params: d4(l.spot_params),
+                    half_dir: d4(l.half_dir).truncate(),
                 })
                 .collect(),
         }
@@ -184,8 +187,10 @@ pub fn shade(
     f: &FrameU,
     flip: Option<Flip>,
 ) -> (Lit, Branches) {
-    // An orthographic camera looks along -Z from everywhere.
-    let view_dir = if f.counts[2] != 0 {
+    // An orthographic camera looks along -Z from everywhere; so does an
+    // infinite viewer.
+    let infinite_viewer = f.counts[3] != 0;
+    let view_dir = if f.counts[2] != 0 || infinite_viewer {
         DVec3::Z
     } else {
         (-vert_pos).normalize()
@@ -238,7 +243,11 @@ pub fn shade(
 
         if (lambertian > 0.0) != (flip == Some(Flip::Specular(j))) {
             // this is blinn phong
-            let half_dir = (light_dir + view_dir).normalize();
+            let half_dir = if infinite_viewer && light.position.w == 0.0 {
+                light.half_dir
+            } else {
+                (light_dir + view_dir).normalize()
+            };
             let mut spec_angle = half_dir.dot(normal).max(0.0);
             specular = spec_angle.powf(shininess);
 
