@@ -60,6 +60,13 @@ pub struct BatchReport {
     pub files: Vec<PathBuf>,
 }
 
+/// One PNG encoder per core the renderer leaves (at least one): lavapipe's
+/// own threads take the rest while a frame renders.
+#[must_use]
+pub fn default_encoders() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1))
+}
+
 /// Parses `A..B` (half-open) for `--frame-range`.
 pub fn parse_range(text: &str) -> std::result::Result<std::ops::Range<u32>, String> {
     let (a, b) = text

@@ -101,6 +101,23 @@ pub struct Config {
 }
 
 impl Config {
+    /// The sweep's base point: the unit sphere, 64×128, the model with the
+    /// lecture's light, Phong shading, Blinn–Phong, gamma 2.2, 1×, 512².
+    pub const BASE: Config = Config {
+        shape: Shape::Sphere,
+        program: Program::Model,
+        shading: Shading::Phong,
+        tessellation: (64, 128),
+        msaa: 1,
+        mode: Mode::BlinnPhong,
+        transfer: Transfer::Gamma(2.2),
+        cull: false,
+        size: 512,
+        generic: false,
+        lights: 1,
+        infinite_viewer: false,
+    };
+
     /// A short label for tables.
     #[must_use]
     pub fn label(&self) -> String {
@@ -252,20 +269,7 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
             (256, 512),
         ],
     };
-    let base = Config {
-        shape: Shape::Sphere,
-        program: Program::Model,
-        shading: Shading::Phong,
-        tessellation: (64, 128),
-        msaa: 1,
-        mode: Mode::BlinnPhong,
-        transfer: Transfer::Gamma(2.2),
-        cull: false,
-        size: 512,
-        generic: false,
-        lights: 1,
-        infinite_viewer: false,
-    };
+    let base = Config::BASE;
     let mut out = Vec::new();
     for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
         for &tessellation in tessellations {
@@ -738,29 +742,15 @@ fn batch_speed(
     plan: Plan,
     compression: PngCompression,
 ) -> Result<BatchSpeed> {
-    let size = 512;
-    let config = Config {
-        shape: Shape::Sphere,
-        program: Program::Model,
-        shading: Shading::Phong,
-        tessellation: (64, 128),
-        msaa: 1,
-        mode: Mode::BlinnPhong,
-        transfer: Transfer::Gamma(2.2),
-        cull: false,
-        size,
-        generic: false,
-        lights: 1,
-        infinite_viewer: false,
-    };
+    let config = Config::BASE;
+    let size = config.size;
     let mut scene = scene(&config)?;
     scene.camera.eye = DVec3::new(0.0, 1.0, 3.0);
     std::fs::create_dir_all(scratch).map_err(|source| Error::Io {
         path: scratch.to_path_buf(),
         source,
     })?;
-    let encoders =
-        std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1));
+    let encoders = batch::default_encoders();
     let repeats = if plan == Plan::Quick { 1 } else { 3 };
     let (mut plain, mut overlapped) = (Vec::new(), Vec::new());
     for _ in 0..repeats {
@@ -880,18 +870,9 @@ mod tests {
     #[test]
     fn the_ground_truth_sees_the_sphere_where_it_is() {
         let config = Config {
-            shape: Shape::Sphere,
-            program: Program::Model,
-            shading: Shading::Phong,
             tessellation: (8, 16),
-            msaa: 1,
-            mode: Mode::BlinnPhong,
-            transfer: Transfer::Gamma(2.2),
-            cull: false,
             size: 64,
-            generic: false,
-            lights: 1,
-            infinite_viewer: false,
+            ..Config::BASE
         };
         let truth = ground_truth(&config).unwrap();
         // The centre hits, the corner misses; the unit sphere at distance 3

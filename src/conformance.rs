@@ -302,7 +302,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
             outcome.failures += 1;
         }
     }
-    let mut rasters = vec![(raster, first.clone(), 1)];
+    let mut resolved_raster = None;
     if expect == "msaa" {
         scene.msaa = msaa;
         let mut resolved_renderer =
@@ -332,13 +332,16 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
             }));
             outcome.failures += mismatches.len();
         }
-        rasters.push((raster, resolved, msaa));
+        resolved_raster = Some((raster, resolved, msaa));
     }
     drop(renderer);
     drop(device);
     outcome.validation = messages.all();
     if !outcome.passed_so_far() {
-        write_failure_artifacts(&options.out, path, outcome, &report, &first, &rasters)?;
+        let rasters: Vec<_> = std::iter::once((raster, first, 1))
+            .chain(resolved_raster)
+            .collect();
+        write_failure_artifacts(&options.out, path, outcome, &report, &rasters)?;
     }
     Ok(())
 }
@@ -616,10 +619,13 @@ fn write_failure_artifacts(
     case: &Path,
     outcome: &CaseOutcome,
     report: &ModelReport,
-    frame: &Frame,
     rasters: &[(RasterReport, Frame, u32)],
 ) -> Result<()> {
     let dir = out.join("cases").join(&outcome.name);
+    // The first is the 1× render the tap verdict judged too.
+    let Some((_, frame, _)) = rasters.first() else {
+        return Ok(());
+    };
     std::fs::create_dir_all(&dir).map_err(io(&dir))?;
     for (raster, judged, samples) in rasters.iter().filter(|(r, _, _)| !r.passed()) {
         let (w, h) = (judged.width, judged.height);

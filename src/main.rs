@@ -439,10 +439,7 @@ fn render_frames(
         range: args.frame_range.clone().unwrap_or(0..frames),
         output: output.to_path_buf(),
         compression: args.png_compression.level(),
-        // One encoder per core the renderer leaves: lavapipe's own threads
-        // take the rest while a frame renders.
-        encoders: std::thread::available_parallelism()
-            .map_or(1, |n| n.get().saturating_sub(1).max(1)),
+        encoders: phongvk::batch::default_encoders(),
         pipelining: if args.sequential {
             phongvk::batch::Pipelining::Plain
         } else {

@@ -56,6 +56,11 @@ pub struct ModelRenderer {
     /// slot's blocks only after that slot's frame was collected.
     uniforms: Vec<Uniforms>,
     pipelines: Vec<(Variant, Pipeline)>,
+    /// Each draw's variant (the key of its pipeline in `pipelines`), found
+    /// once; a batch frame must keep them.
+    variants: Vec<Variant>,
+    /// Whether the pipelines are specialized (or generic).
+    specialized: bool,
     /// The frame's part of the specialization, which a batch may not change.
     frame_constants: FrameConstants,
     /// Whether objects are lit only by the lights that can move their codes.
@@ -265,7 +270,7 @@ impl ModelRenderer {
     /// an object's codes may change from frame to frame, and the pipelines
     /// are specialized on it.
     pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
-        Self::build_with(device, scene, target, None, 2, true, false)
+        Self::build(device, scene, target, None, 2, true, false)
     }
 
     /// With the generic pipelines, which read the light count, transfer,
@@ -273,7 +278,7 @@ impl ModelRenderer {
     /// every object: the scene exactly as written, what every specialized
     /// pipeline must match (and the benchmark's comparison).
     pub fn unspecialized(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
-        Self::build(device, scene, target, None, 1, false)
+        Self::with_shaders_unspecialized(device, scene, target, None)
     }
 
     /// [`ModelRenderer::with_shaders`], unoptimized as [`ModelRenderer::unspecialized`]
@@ -285,7 +290,8 @@ impl ModelRenderer {
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
-        Self::build(device, scene, target, replacement, 1, false)
+        // The generic build keeps every light and back face too.
+        Self::build(device, scene, target, replacement, 1, false, false)
     }
 
     /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
@@ -297,30 +303,10 @@ impl ModelRenderer {
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
-        Self::build(device, scene, target, replacement, 1, true)
+        Self::build(device, scene, target, replacement, 1, true, true)
     }
 
     fn build(
-        device: &Arc<Device>,
-        scene: &ModelScene,
-        target: Target,
-        replacement: Option<(&[u8], &[u8])>,
-        frames: u32,
-        specialize: bool,
-    ) -> Result<Self> {
-        // The generic build keeps every light: the scene exactly as written.
-        Self::build_with(
-            device,
-            scene,
-            target,
-            replacement,
-            frames,
-            specialize,
-            specialize,
-        )
-    }
-
-    fn build_with(
         device: &Arc<Device>,
         scene: &ModelScene,
         target: Target,
@@ -402,9 +388,13 @@ impl ModelRenderer {
         let formats = outputs.formats();
         // One pipeline per variant the draws use, and no other.
         let frame_constants = FrameConstants::of(&prepared.frame, specialize);
+        let variants: Vec<Variant> = prepared
+            .draws
+            .iter()
+            .map(|draw| Variant::of(draw, &prepared.frame, specialize))
+            .collect();
         let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
-        for draw in &prepared.draws {
-            let variant = Variant::of(draw, &prepared.frame, specialize);
+        for &variant in &variants {
             if pipelines.iter().any(|(v, _)| *v == variant) {
                 continue;
             }
@@ -468,6 +458,8 @@ impl ModelRenderer {
             textures,
             uniforms,
             pipelines,
+            variants,
+            specialized: specialize,
             frame_constants,
             cull_lights,
             layout,
@@ -538,21 +530,20 @@ impl ModelRenderer {
                 self.prepared.draws.len()
             )));
         }
-        let specialized = self.frame_constants.kinds_known != 0;
         let blocks = scene.blocks(self.cull_lights)?;
-        let same = FrameConstants::of(&blocks.frame, specialized) == self.frame_constants
+        let same = FrameConstants::of(&blocks.frame, self.specialized) == self.frame_constants
             && self
                 .prepared
                 .draws
                 .iter()
                 .zip(&blocks.objects)
-                .all(|(draw, block)| {
+                .zip(&self.variants)
+                .all(|((draw, block), variant)| {
                     let moved = crate::model_scene::PreparedDraw {
                         block: *block,
                         ..draw.clone()
                     };
-                    Variant::of(&moved, &blocks.frame, specialized)
-                        == Variant::of(draw, &self.prepared.frame, specialized)
+                    Variant::of(&moved, &blocks.frame, self.specialized) == *variant
                 });
         if !same {
             return Err(Error::InvalidParameter(
@@ -593,28 +584,23 @@ impl ModelRenderer {
             .get(slot)
             .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
         let (set, stride) = (uniforms.set.set, uniforms.objects.stride);
-        let visible = uniforms.visible.clone();
         let offsets: Vec<[u32; 1]> = (0..self.prepared.draws.len())
             .map(|i| [(i as u64 * stride) as u32])
             .collect();
         let mut calls = Vec::with_capacity(self.prepared.draws.len());
-        for ((draw, offset), _) in self
+        for (((draw, offset), variant), _) in self
             .prepared
             .draws
             .iter()
             .zip(&offsets)
-            .zip(&visible)
+            .zip(&self.variants)
+            .zip(&uniforms.visible)
             .filter(|(_, seen)| **seen)
         {
-            let variant = Variant::of(
-                draw,
-                &self.prepared.frame,
-                self.frame_constants.kinds_known != 0,
-            );
             let pipeline = self
                 .pipelines
                 .iter()
-                .find(|(v, _)| *v == variant)
+                .find(|(v, _)| v == variant)
                 .map(|(_, p)| p.pipeline)
                 .ok_or_else(|| Error::InvalidParameter(format!("no pipeline for {variant:?}")))?;
             calls.push(DrawCall {

@@ -85,6 +85,8 @@ pub struct FrameBlocks {
     pub objects: Vec<ObjectBlock>,
     /// Whether each object's bounding sphere reaches into the view frustum.
     pub visible: Vec<bool>,
+    /// Each object's bounding sphere in view space ([`view_bounds`]).
+    pub bounds: Vec<(DVec3, f64)>,
     /// The `Frame` block.
     pub frame: FrameBlock,
 }
@@ -229,6 +231,7 @@ impl ModelScene {
         let FrameBlocks {
             objects: blocks,
             visible,
+            bounds,
             frame,
         } = self.blocks(cull_lights)?;
         let mut meshes: Vec<Mesh> = Vec::new();
@@ -242,7 +245,9 @@ impl ModelScene {
             }
         }
         let mut draws = Vec::with_capacity(self.objects.len());
-        for ((object, block), visible) in self.objects.iter().zip(blocks).zip(visible) {
+        for (index, ((object, block), visible)) in
+            self.objects.iter().zip(blocks).zip(visible).enumerate()
+        {
             let flat = object.shading == Shading::Flat;
             let key = (object.mesh, flat);
             let mesh = match uploaded.iter().find(|(k, _)| *k == key) {
@@ -270,7 +275,7 @@ impl ModelScene {
             // shows no back face: every ray into it meets a front face first,
             // so culling them skips their fragments and changes no pixel.
             let closed_seen_from_outside = cull_lights && {
-                let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
+                let (centre, radius) = bounds[index];
                 centre.z + radius < -self.camera.near
                     && closed.get(&object.mesh).copied().unwrap_or(false)
             };
@@ -317,6 +322,7 @@ impl ModelScene {
             self.camera.infinite_viewer && self.camera.ortho_height.is_none(),
         )?;
         let mut visible = Vec::with_capacity(self.objects.len());
+        let mut bounds = Vec::with_capacity(self.objects.len());
         let objects = self
             .objects
             .iter()
@@ -325,6 +331,7 @@ impl ModelScene {
                 let modelview = view * object.transform.matrix();
                 let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
                 visible.push(in_frustum(projection, centre, radius));
+                bounds.push((centre, radius));
                 let mut block = ObjectBlock::new(
                     projection,
                     modelview,
@@ -349,6 +356,7 @@ impl ModelScene {
         Ok(FrameBlocks {
             objects,
             visible,
+            bounds,
             frame,
         })
     }
@@ -438,15 +446,6 @@ impl ModelScene {
         kept.sort_unstable();
         kept
     }
-}
-
-/// The shadings a prepared scene uses, each once, in a fixed order.
-#[must_use]
-pub fn shadings_used(prepared: &Prepared) -> Vec<Shading> {
-    [Shading::Flat, Shading::Gouraud, Shading::Phong]
-        .into_iter()
-        .filter(|s| prepared.draws.iter().any(|d| d.shading == *s))
-        .collect()
 }
 
 /// The lecture's sphere as a one-object model scene (a test and an example).

@@ -202,6 +202,27 @@ pub fn check_raster(
         empty_pixels: vec![false; pixels],
         ..RasterReport::default()
     };
+    // Triangle t's allowed codes at point p, in the fragment stage's
+    // precision; `exact` takes the interpolated inputs as exact (to say why
+    // a set is wide).
+    let codes_at = |t: usize, p: DVec2, exact: bool| -> Option<Codes> {
+        let (tri, corners) = &triangles[t];
+        with_relaxed(relaxed.fragment, || {
+            candidate_codes(
+                tri,
+                corners,
+                &objects[tri.draw],
+                prepared.draws[tri.draw].shading,
+                &textures[tri.draw],
+                &f,
+                srgb_target,
+                p,
+                &setup,
+                precision,
+                exact,
+            )
+        })
+    };
     for y in 0..setup.height {
         for x in 0..setup.width {
             let i = (y * setup.width + x) as usize;
@@ -220,22 +241,7 @@ pub fn check_raster(
                 if let Some((_, c)) = shaded.iter().find(|(u, _)| *u == t) {
                     return *c;
                 }
-                let (tri, corners) = &triangles[t];
-                let c = with_relaxed(relaxed.fragment, || {
-                    candidate_codes(
-                        tri,
-                        corners,
-                        &objects[tri.draw],
-                        prepared.draws[tri.draw].shading,
-                        &textures[tri.draw],
-                        &f,
-                        srgb_target,
-                        centre,
-                        &setup,
-                        precision,
-                        false,
-                    )
-                });
+                let c = codes_at(t, centre, false);
                 shaded.push((t, c));
                 c
             };
@@ -319,24 +325,7 @@ pub fn check_raster(
                         // Why so wide: the same set with the reference's
                         // interpolants taken as exact.
                         let why = full_owner
-                            .and_then(|t| {
-                                let (tri, corners) = &triangles[t];
-                                with_relaxed(relaxed.fragment, || {
-                                    candidate_codes(
-                                        tri,
-                                        corners,
-                                        &objects[tri.draw],
-                                        prepared.draws[tri.draw].shading,
-                                        &textures[tri.draw],
-                                        &f,
-                                        srgb_target,
-                                        centre,
-                                        &setup,
-                                        precision,
-                                        true,
-                                    )
-                                })
-                            })
+                            .and_then(|t| codes_at(t, centre, true))
                             .map(|c| {
                                 let (a, b) = c[k];
                                 if b - a < hi - lo {

@@ -87,23 +87,13 @@ fn optimized_pipelines_render_the_generic_bits_except_culled_back_faces() {
 
 #[test]
 fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
-    use phongvk::bench::{lights, scene, Config, Program, Shape};
-    use phongvk::lighting::Mode;
-    use phongvk::model::{Shading, Transfer};
+    use phongvk::bench::{lights, scene, Config};
     let (device, messages) = common::validated_device();
     let config = Config {
-        shape: Shape::Sphere,
-        program: Program::Model,
-        shading: Shading::Phong,
         tessellation: (32, 64),
-        msaa: 1,
-        mode: Mode::BlinnPhong,
-        transfer: Transfer::Gamma(2.2),
-        cull: false,
         size: 128,
-        generic: false,
         lights: 16,
-        infinite_viewer: false,
+        ..Config::BASE
     };
     assert_eq!(lights(16).len(), 16);
     let scene = scene(&config).expect("scene");
