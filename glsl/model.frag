@@ -64,7 +64,7 @@ void main() {
 #ifdef MUTANT_NO_NORMALIZE
         vec3 normal = normalInterp;
 #else
-        vec3 normal = normalize(normalInterp);
+        vec3 normal = safeNormalize(normalInterp);
 #endif
         light = shade(vertPos, back ? -normal : normal);
 #ifdef DIAG

@@ -46,7 +46,7 @@ void main(){
     Lit front = Lit(vec3(0.0), vec3(0.0));
     Lit back = front;
     if (SHADING != 2) {
-        vec3 normal = normalize(normalInterp);
+        vec3 normal = safeNormalize(normalInterp);
         front = shade(vertPos, normal);
         back = flags.y != 0 ? shade(vertPos, -normal) : front;
     }

@@ -62,6 +62,50 @@ layout(std140, set = 0, binding = 1) uniform Frame {
     Light lights[MAX_LIGHTS];
 };
 
+// Guards against the hazards of the textbook formulas
+// (../shared/notes/precision.md §2), twinned in src/reference/model.rs and
+// src/reference/interval.rs. Each is written so that an ordinary input takes
+// the textbook operation unchanged, bit for bit (tests/guards.rs shows each
+// unguarded formula failing on its hazard).
+
+// normalize(v) is v·inversesqrt(dot(v, v)) (the spec's inherited formula):
+// a zero vector gives 0·∞ = NaN — interpolated normals that cancel, the light
+// or the eye at the fragment, L + V = 0 — and dot(v, v) leaves f32's range
+// for |v| below 2⁻⁶³ or above 2⁶³. A zero (or NaN) vector stays zero, so it
+// lights nothing; a tiny or huge one is first scaled by a power of two,
+// which is exact; every other vector takes normalize() itself.
+const float NORMALIZE_TINY = 8.6736174e-19;   // 2⁻⁶⁰
+const float NORMALIZE_HUGE = 1.1529215e18;    // 2⁶⁰
+vec3 safeNormalize(vec3 v) {
+    float m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    if (!(m > 0.0)) {
+        return vec3(0.0);
+    }
+    float scale = m < NORMALIZE_TINY ? 1.8446744e19 : (m > NORMALIZE_HUGE ? 5.421011e-20 : 1.0);  // 2⁶⁴, 2⁻⁶⁴
+    return normalize(v * scale);
+}
+
+// pow(x, y) is exp2(y·log2 x), and GLSL.std.450 leaves pow(0, y ≤ 0)
+// undefined: lavapipe returns 0, C and Rust 1. phongvk defines x⁰ = 1 for
+// every x (shininess 0: the specular colour wherever the surface is lit)
+// and 0^y = 0 for y > 0, and never calls pow with a zero base.
+float safePow(float x, float y) {
+    return y == 0.0 ? 1.0 : (x > 0.0 ? pow(x, y) : 0.0);
+}
+
+// The light at or inside the surface: distance → 0 makes k.w / (k.z·d²)
+// infinite, and lambertian = 0 times ∞ is NaN (0·x/0). A point light is a
+// ball of radius 0.01 (Filament's 1 cm): the divisor is at least 10⁻⁴.
+const float ATTENUATION_DIVISOR_MIN = 1.0e-4;
+
+// The terminator: the lecture's specular term exists only where
+// lambertian > 0, so it jumps from (N·H)^s to 0 where N·L crosses 0 — just
+// where f32 and f64 may disagree on the sign of N·L. Over the last 2⁻¹⁶ of
+// N·L the term ramps down to 0 instead, so a sign error δ moves it by at
+// most 65536·δ·specular: with δ ≈ 3·10⁻⁷ (a dot of unit vectors), 2 % of
+// the term where the hard edge moves all of it.
+const float TERMINATOR_RAMP = 65536.0;
+
 // The light at view-space point vertPos with unit normal `normal`, in two
 // parts, so a texture can modulate k_d per pixel even where the lighting was
 // evaluated per vertex:
@@ -90,7 +134,7 @@ Lit shade(vec3 vertPos, vec3 normal) {
     // An infinite viewer (opt-in, OpenGL's LOCAL_VIEWER = false) sees along
     // +Z from everywhere, like an orthographic camera.
     bool infiniteViewer = INFINITE_VIEWER >= 0 ? INFINITE_VIEWER != 0 : counts.w != 0;
-    vec3 viewDir = orthographic || infiniteViewer ? vec3(0.0, 0.0, 1.0) : normalize(-vertPos);
+    vec3 viewDir = orthographic || infiniteViewer ? vec3(0.0, 0.0, 1.0) : safeNormalize(-vertPos);
     float shininess = specColor.w;
     Lit light = Lit(emissionColor.rgb, vec3(0.0));
 #ifdef DIAG
@@ -113,27 +157,27 @@ Lit shade(vec3 vertPos, vec3 normal) {
         vec3 lightDir;
         float attenuation;
         if (!positional) {
-            lightDir = normalize(lights[j].position.xyz);
+            lightDir = safeNormalize(lights[j].position.xyz);
             attenuation = lights[j].attenuation.w;
         } else if (!attenuated) {
-            lightDir = normalize(lights[j].position.xyz - vertPos);
-            attenuation = lights[j].attenuation.w / lights[j].attenuation.x;
+            lightDir = safeNormalize(lights[j].position.xyz - vertPos);
+            attenuation = lights[j].attenuation.w / max(lights[j].attenuation.x, ATTENUATION_DIVISOR_MIN);
         } else {
             lightDir = lights[j].position.xyz - vertPos;
             float distance = length(lightDir);
-            lightDir = normalize(lightDir);
+            lightDir = safeNormalize(lightDir);
             vec4 k = lights[j].attenuation;
 #ifdef MUTANT_ATTENUATION_DISTANCE
-            attenuation = k.w / (k.x + k.y * distance + k.z * distance);
+            attenuation = k.w / max(k.x + k.y * distance + k.z * distance, ATTENUATION_DIVISOR_MIN);
 #else
-            attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
+            attenuation = k.w / max(k.x + k.y * distance + k.z * distance * distance, ATTENUATION_DIVISOR_MIN);
 #endif
         }
         if (spot) {
             float spotCos = dot(-lightDir, lights[j].spotDirection.xyz);
             float exponent = lights[j].spotParams.x;
-            // exponent 0 is a flat cone: skip pow, whose pow(0, 0) is undefined.
-            float spot = exponent == 0.0 ? 1.0 : pow(max(spotCos, 0.0), exponent);
+            // exponent 0 is a flat cone (safePow: x⁰ = 1).
+            float spot = safePow(max(spotCos, 0.0), exponent);
             attenuation *= spotCos >= lights[j].spotDirection.w ? spot : 0.0;
         }
 
@@ -153,9 +197,11 @@ Lit shade(vec3 vertPos, vec3 normal) {
             // With an infinite viewer a directional light's H is one
             // constant, computed once on the CPU.
             vec3 halfDir = infiniteViewer && !positional ? lights[j].halfDir.xyz
-                                                         : normalize(lightDir + viewDir);
-            float specAngle = max(dot(halfDir, normal), 0.0);
-            specular = pow(specAngle, shininess);
+                                                         : safeNormalize(lightDir + viewDir);
+            // Clamped to 1 as well: a dot of unit vectors may round above 1,
+            // and (1 + 2⁻²³)^s grows without bound with the shininess s.
+            float specAngle = clamp(dot(halfDir, normal), 0.0, 1.0);
+            specular = safePow(specAngle, shininess);
             DIAG_RECORD(diagHalfDir, halfDir)
             DIAG_RECORD(diagSpecAngle, specAngle)
 
@@ -166,15 +212,16 @@ Lit shade(vec3 vertPos, vec3 normal) {
 #else
                 vec3 reflectDir = reflect(-lightDir, normal);
 #endif
-                specAngle = max(dot(reflectDir, viewDir), 0.0);
+                specAngle = clamp(dot(reflectDir, viewDir), 0.0, 1.0);
                 // note that the exponent is different here
 #ifdef MUTANT_EXPONENT
-                specular = pow(specAngle, shininess);
+                specular = safePow(specAngle, shininess);
 #else
-                specular = pow(specAngle, shininess/4.0);
+                specular = safePow(specAngle, shininess/4.0);
 #endif
                 DIAG_RECORD(diagSpecAngle, specAngle)
             }
+            specular *= min(lambertian * TERMINATOR_RAMP, 1.0);
         }
         DIAG_RECORD(diagSpecular, specular)
         if (SPECULAR != 0) {
@@ -190,7 +237,12 @@ Lit shade(vec3 vertPos, vec3 normal) {
 
 // The output transfer: the lecture's gamma, or the exact sRGB curve, or none
 // (float output, or an _SRGB target that encodes on store).
-vec3 encode(vec3 colorLinear) {
+vec3 encodeUnclamped(vec3 colorLinear) {
+    // Every term is ≥ 0, but interpolation may undershoot 0 by a rounding
+    // (Gouraud's plane equations on tiny positive vertex values: −5·10⁻³⁸,
+    // found by the stress suite), and pow of a negative number is NaN.
+    // Exact for every c ≥ 0.
+    colorLinear = max(colorLinear, vec3(0.0));
     int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
     if (transfer == 1) {
 #ifdef MUTANT_GAMMA_TWICE
@@ -206,4 +258,18 @@ vec3 encode(vec3 colorLinear) {
         return mix(low, high, greaterThanEqual(colorLinear, vec3(0.0031308)));
     }
     return colorLinear;
+}
+
+// Intensities far above 1 (HDR, up to 10³¹ here) stay finite through the
+// transfer (both curves grow slower than c). A display transfer (gamma, the
+// sRGB curve) is clamped per channel after it, exactly as the UNORM store
+// clamps, so the codes are the same and a float target sees them too; with
+// none (linear float output, or an _SRGB target, which clamps) the HDR
+// values are kept. Clamping before the transfer would cost determinism:
+// pow(1, 1/2.2) may be 1 − 3·10⁻⁷ (log2's 2⁻²¹ absolute error), code 254
+// where a saturated channel is surely 255.
+vec3 encode(vec3 colorLinear) {
+    int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
+    vec3 encoded = encodeUnclamped(colorLinear);
+    return transfer != 0 ? min(encoded, vec3(1.0)) : encoded;
 }

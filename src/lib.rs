@@ -92,6 +92,9 @@
 //!   [`relaxed_precision`] reads which operations a shader's SPIR-V relaxes
 //!   (the interval twin then takes the half-precision column for them);
 //!   [`user_shaders`] compiles a user's own port at run time (`--shaders`).
+//! - [`stress`] draws randomized scenes at the hazards of the formulas (the
+//!   guards of `glsl/model_lighting.glsl`) and judges each finite, within its
+//!   derived bound, and stable under a tiny perturbation.
 //!
 //! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
 //! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
@@ -122,6 +125,7 @@ pub mod relaxed_precision;
 pub mod render;
 pub mod scene;
 pub mod scene_file;
+pub mod stress;
 pub mod texture;
 pub mod trace;
 pub mod transform;

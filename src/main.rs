@@ -64,6 +64,31 @@ enum Command {
     Bench(BenchArgs),
     /// Run the conformance suite: every case of the catalog against the Rust reference.
     Conformance(ConformanceArgs),
+    /// Run the stress suite: randomized scenes at the hazards of the lighting
+    /// formulas (lights at the surface, shininess 0..1e5, scales 1e-6..1e6,
+    /// offsets to 1e7, intensities to 1e6, degenerate meshes, grazing light),
+    /// each judged finite, within its derived bound, and stable.
+    Stress(StressArgs),
+}
+
+#[derive(Args)]
+struct StressArgs {
+    /// Scenes to draw (the full run is 10 000; CI runs a few hundred).
+    #[arg(long, default_value_t = 10_000)]
+    scenes: u32,
+    /// The proptest seed: the same seed draws the same scenes.
+    #[arg(long, default_value_t = 1)]
+    seed: u8,
+    /// Workers, each with its own device.
+    #[arg(long, default_value_t = 1)]
+    jobs: usize,
+    /// Run without the validation layer (by default any validation message,
+    /// a handle left at exit included, fails the run).
+    #[arg(long)]
+    no_validation: bool,
+    /// Also write the report as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -281,6 +306,7 @@ fn run(cli: Cli) -> Result<()> {
         Some(Command::Devices) => return devices(),
         Some(Command::Bench(args)) => bench(&args, &choice, validate)?,
         Some(Command::Conformance(args)) => return conformance(&args, choice),
+        Some(Command::Stress(args)) => return stress(&args, choice),
     };
     let messages = messages.all();
     if !messages.is_empty() {
@@ -293,6 +319,58 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 type Messages = Arc<phongvk::vulkan::validation::Messages>;
+
+fn stress(args: &StressArgs, device: DeviceChoice) -> Result<()> {
+    let options = phongvk::stress::Options {
+        scenes: args.scenes,
+        seed: args.seed,
+        jobs: args.jobs,
+        device,
+        validate: !args.no_validation,
+    };
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(u64::from(args.scenes));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} scenes, {elapsed} elapsed, ~{eta} left",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let step = (args.scenes / 20).max(1) as usize;
+    let progress = |done: usize| match &bar {
+        Some(bar) => bar.set_position(done as u64),
+        None if done % step == 0 => eprintln!("[{done}/{}] scenes", args.scenes),
+        None => {}
+    };
+    let report = phongvk::stress::run(&options, &progress)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    print!("{report}");
+    for message in report.validation.iter().take(10) {
+        eprintln!("validation: {message}");
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::to_vec_pretty(&report)
+            .map_err(|e| Error::InvalidParameter(format!("stress report as JSON: {e}")))?;
+        phongvk::output::write_bytes(path, &json)?;
+    }
+    if report.passed() {
+        Ok(())
+    } else {
+        Err(Error::Unsupported(format!(
+            "the stress suite failed: {} scene(s), {} validation message(s)",
+            report
+                .classes
+                .iter()
+                .map(|(_, c)| c.failures)
+                .sum::<usize>(),
+            report.validation.len()
+        )))
+    }
+}
 
 fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();

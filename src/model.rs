@@ -35,6 +35,33 @@ use crate::lighting::Mode;
 /// How many lights one scene may have (the `lights` array in `glsl/model_lighting.glsl`).
 pub const MAX_LIGHTS: usize = 32;
 
+/// The largest intensity, power, attenuation factor or material colour a
+/// scene may give. With the attenuation divisor at least 10⁻⁴
+/// (`ATTENUATION_DIVISOR_MIN`), one light's term is at most
+/// 10⁹·10⁹·10⁹/10⁻⁴ = 10³¹, and 32 of them stay far below f32's 3.4·10³⁸:
+/// the shader's sums never overflow, so no ∞ can meet a 0.
+pub const INTENSITY_MAX: f64 = 1e9;
+
+/// The largest shininess (and spot exponent): x^s for x ≤ 1 needs no more,
+/// and the spec's pow error, 3 + 2·|s·log2 x| ULP, grows with s.
+pub const SHININESS_MAX: f64 = 1e6;
+
+/// How far from the camera (view space, per component) a light or an
+/// object may lie: distances stay below 2·10¹⁵, so d² stays far inside f32
+/// and `length()` never overflows.
+pub const VIEW_DISTANCE_MAX: f64 = 1e15;
+
+/// Checks that `value` is finite and within `0..=max`.
+fn bounded(what: &str, name: &str, value: f64, max: f64) -> Result<()> {
+    if value.is_finite() && (0.0..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "{what}: {name} {value} must be finite and within 0..={max:e}"
+        )))
+    }
+}
+
 /// Where lighting is evaluated, as the lecture's "Normals interpolation" slide defines it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 pub enum Shading {
@@ -137,17 +164,22 @@ impl Light {
             ("diffuse", self.diffuse),
             ("specular", self.specular),
         ] {
-            if !c.is_finite() || c.min_element() < 0.0 {
-                return bad(format!("{name} {:?} must be finite and >= 0", c.to_array()));
+            if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > INTENSITY_MAX {
+                return bad(format!(
+                    "{name} {:?} must be finite and within 0..={INTENSITY_MAX:e}",
+                    c.to_array()
+                ));
             }
         }
-        if !(self.power.is_finite() && self.power >= 0.0) {
-            return bad(format!("power {} must be finite and >= 0", self.power));
-        }
+        bounded(what, "power", self.power, INTENSITY_MAX)?;
         let a = self.attenuation;
-        if !a.is_finite() || a.min_element() < 0.0 || a.max_element() == 0.0 {
+        if !a.is_finite()
+            || a.min_element() < 0.0
+            || a.max_element() == 0.0
+            || a.max_element() > INTENSITY_MAX
+        {
             return bad(format!(
-                "attenuation {:?} must be finite, >= 0 and not all zero (it divides)",
+                "attenuation {:?} must be finite, within 0..={INTENSITY_MAX:e} and not all zero (it divides)",
                 a.to_array()
             ));
         }
@@ -160,12 +192,7 @@ impl Light {
         if self.is_spot() && self.spot_direction.length_squared() == 0.0 {
             return bad("a spot light needs a non-zero spot direction".into());
         }
-        if !(self.spot_exponent.is_finite() && self.spot_exponent >= 0.0) {
-            return bad(format!(
-                "spot exponent {} must be finite and >= 0",
-                self.spot_exponent
-            ));
-        }
+        bounded(what, "spot exponent", self.spot_exponent, SHININESS_MAX)?;
         Ok(())
     }
 }
@@ -181,7 +208,8 @@ pub struct Material {
     pub specular: DVec3,
     /// `k_e`, added once.
     pub emission: DVec3,
-    /// The exponent `s` (> 0).
+    /// The exponent `s` (0..=[`SHININESS_MAX`]; 0 gives the specular colour
+    /// wherever the surface is lit, `safePow`'s x⁰ = 1).
     pub shininess: f64,
     /// Index into [`crate::model_scene::ModelScene::textures`] of a diffuse
     /// texture that modulates `k_d` (`k_d × texel`), or none.
@@ -202,8 +230,8 @@ impl Material {
         }
     }
 
-    /// Rejects negative or non-finite colours and a shininess ≤ 0 (for
-    /// which `pow(0, s)` is undefined); `what` names the material.
+    /// Rejects negative, non-finite or huge colours and a shininess outside
+    /// 0..=[`SHININESS_MAX`]; `what` names the material.
     pub fn validate(&self, what: &str) -> Result<()> {
         for (name, c) in [
             ("ambient", self.ambient),
@@ -211,20 +239,14 @@ impl Material {
             ("specular", self.specular),
             ("emission", self.emission),
         ] {
-            if !c.is_finite() || c.min_element() < 0.0 {
+            if !c.is_finite() || c.min_element() < 0.0 || c.max_element() > INTENSITY_MAX {
                 return Err(Error::InvalidParameter(format!(
-                    "{what}: {name} {:?} must be finite and >= 0",
+                    "{what}: {name} {:?} must be finite and within 0..={INTENSITY_MAX:e}",
                     c.to_array()
                 )));
             }
         }
-        if !(self.shininess.is_finite() && self.shininess > 0.0) {
-            return Err(Error::InvalidParameter(format!(
-                "{what}: shininess {} must be finite and > 0",
-                self.shininess
-            )));
-        }
-        Ok(())
+        bounded(what, "shininess", self.shininess, SHININESS_MAX)
     }
 }
 
@@ -371,8 +393,17 @@ impl FrameBlock {
             )));
         }
         let mut blocks = [LightBlock::default(); MAX_LIGHTS];
-        for (block, light) in blocks.iter_mut().zip(lights) {
+        for (i, (block, light)) in blocks.iter_mut().zip(lights).enumerate() {
             *block = LightBlock::new(light, view);
+            let position = DVec4::from_array(block.position.map(f64::from));
+            let distance = position.abs().max_element();
+            if distance.is_nan() || distance > VIEW_DISTANCE_MAX {
+                return Err(Error::InvalidParameter(format!(
+                    "light {}: its view-space position {:?} lies beyond {VIEW_DISTANCE_MAX:e} from the camera (f32 lighting needs d² to fit)",
+                    i + 1,
+                    position.to_array()
+                )));
+            }
             if infinite_viewer && block.position[3] == 0.0 {
                 // Once per light, in f64: the lecture's "H computed once".
                 let l = DVec3::new(

@@ -41,7 +41,9 @@ use crate::cross_check::{
 use crate::model::{Shading, Transfer};
 use crate::model_scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, Iv};
-use crate::reference::model::{encode, model_vert, shade, srgb_encode, Flip, FrameU, Lit, ObjectU};
+use crate::reference::model::{
+    encode, model_vert, safe_normalize, shade, srgb_encode, Flip, FrameU, Lit, ObjectU,
+};
 use crate::reference::raster::PlaneRounding;
 use crate::reference::texture::{sample, Precision, SampledTexture};
 use crate::vulkan::offscreen::{Frame, Pixels};
@@ -148,9 +150,9 @@ fn candidates(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> (Vec<L
     for j in o.lights(f.lights.len()) {
         let light = &f.lights[j];
         let light_dir = if light.position.w == 0.0 {
-            light.position.truncate().normalize()
+            safe_normalize(light.position.truncate())
         } else {
-            (light.position.truncate() - vert_pos).normalize()
+            safe_normalize(light.position.truncate() - vert_pos)
         };
         if light_dir.dot(normal).abs() < BRANCH_AMBIGUITY {
             ambiguous = true;
@@ -461,7 +463,7 @@ fn triangle_work(
         per_vertex = outs
             .iter()
             .map(|v| {
-                let nn = v.normal_interp.normalize();
+                let nn = safe_normalize(v.normal_interp);
                 let (c, e, amb) = candidates(v.vert_pos, if back { -nn } else { nn }, o, f);
                 ambiguous |= amb;
                 (c, e)
@@ -573,13 +575,16 @@ fn check_covered(
     let interval_color: Option<interval::Iv3>;
     let expect = match shading {
         Shading::Phong => {
-            let n = tap_normal.truncate().normalize();
+            let n = safe_normalize(tap_normal.truncate());
             let (lits, exponent, amb) = candidates(vert_pos, if back { -n } else { n }, o, f);
             ambiguous = amb;
             // The interval verdict on the same exact inputs.
             let tap_n = tap_normal.truncate();
-            let mut n_iv =
-                interval::normalize(&[Iv::point(tap_n.x), Iv::point(tap_n.y), Iv::point(tap_n.z)]);
+            let mut n_iv = interval::safe_normalize(&[
+                Iv::point(tap_n.x),
+                Iv::point(tap_n.y),
+                Iv::point(tap_n.z),
+            ]);
             if back {
                 n_iv = interval::neg3(&n_iv);
             }
@@ -875,7 +880,7 @@ pub fn diagnose(
         let o = ObjectU::from_block(&d.block);
         let back = o.flags[1] != 0 && normal.w == 0.0;
         let pi = |v: DVec3| [Iv::point(v.x), Iv::point(v.y), Iv::point(v.z)];
-        let mut n = interval::normalize(&pi(normal.truncate()));
+        let mut n = interval::safe_normalize(&pi(normal.truncate()));
         if back {
             n = interval::neg3(&n);
         }

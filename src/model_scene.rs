@@ -327,9 +327,18 @@ impl ModelScene {
             .objects
             .iter()
             .enumerate()
-            .map(|(index, object)| {
+            .map(|(index, object)| -> Result<ObjectBlock> {
                 let modelview = view * object.transform.matrix();
                 let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
+                let reach = centre.abs().max_element() + radius;
+                if reach.is_nan() || reach > crate::model::VIEW_DISTANCE_MAX {
+                    return Err(Error::InvalidParameter(format!(
+                        "object {:?} reaches {:e} from the camera in view space, beyond {:e} (f32 lighting needs d² to fit)",
+                        object.name,
+                        reach,
+                        crate::model::VIEW_DISTANCE_MAX
+                    )));
+                }
                 visible.push(in_frustum(projection, centre, radius));
                 bounds.push((centre, radius));
                 let mut block = ObjectBlock::new(
@@ -350,9 +359,9 @@ impl ModelScene {
                         }
                     }
                 }
-                block
+                Ok(block)
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
         Ok(FrameBlocks {
             objects,
             visible,

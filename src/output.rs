@@ -110,6 +110,13 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<(
     })
 }
 
+/// Writes `bytes` (a report) atomically.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomically(path, |file| {
+        file.write_all(bytes).map_err(|e| e.to_string())
+    })
+}
+
 fn write_atomically(
     path: &Path,
     encode: impl FnOnce(&mut BufWriter<std::fs::File>) -> std::result::Result<(), String>,

@@ -68,6 +68,9 @@ pub struct RasterReport {
     pub empty_pixels: Vec<bool>,
     /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
     pub width_histogram: [usize; 5],
+    /// Per pixel: a full pixel's allowed codes per channel (the set nearest
+    /// the GPU's), or `None` (the stress suite's stability check).
+    pub full_sets: Vec<Option<Codes>>,
 }
 
 impl RasterReport {
@@ -99,7 +102,7 @@ impl std::fmt::Display for RasterReport {
 }
 
 /// Allowed codes per channel, inclusive.
-type Codes = [(u8, u8); 3];
+pub type Codes = [(u8, u8); 3];
 
 /// What may own one sample.
 enum SampleState {
@@ -200,6 +203,7 @@ pub fn check_raster(
         margins: vec![0.0; pixels],
         owners: vec![None; pixels],
         empty_pixels: vec![false; pixels],
+        full_sets: vec![None; pixels],
         ..RasterReport::default()
     };
     // Triangle t's allowed codes at point p, in the fragment stage's
@@ -312,6 +316,7 @@ pub fn check_raster(
                 judge_resolved(&sets, code)
             };
             if kind == "full" {
+                report.full_sets[i] = Some(nearest);
                 for (k, (lo, hi)) in nearest.iter().enumerate() {
                     let bin = match hi - lo {
                         0 => 0,
@@ -672,7 +677,7 @@ fn candidate_codes(
                 if !bounded(&pos) || !bounded(&normal) {
                     return None;
                 }
-                let n = interval::normalize(&normal);
+                let n = interval::safe_normalize(&normal);
                 let n = if back { interval::neg3(&n) } else { n };
                 interval::model_shade(&pos, &n, o, f)
             }

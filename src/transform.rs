@@ -12,7 +12,12 @@
 //!   digits that the shader's view-space arithmetic needs.
 //! - The **normal matrix** is the inverse transpose of the modelview's upper
 //!   3×3: a normal must stay perpendicular to the surface, and under a
-//!   non-uniform scale the modelview itself does not keep it so.
+//!   non-uniform scale the modelview itself does not keep it so. It is built
+//!   from the cofactor matrix, which needs no 1/det ([`normal_matrix`]).
+//! - **Camera-relative**: the modelview `V · M` is multiplied in f64 before
+//!   the one rounding, so an object 10⁷ from the origin but near the camera
+//!   gets a small, accurate modelview: precision follows the distance to the
+//!   camera, not to the origin (`tests/guards.rs` shows an f32 `V · M` losing it).
 
 use glam::{DMat3, DMat4, DVec3};
 
@@ -222,12 +227,39 @@ impl ModelTransform {
 /// The inverse transpose of the upper 3×3 of `modelview`, in a `mat4` with a
 /// zero translation, as the lecture's `normalMat * vec4(inputNormal, 0.0)` reads it.
 ///
+/// Only its directions matter, since the shaders normalise what it makes. It
+/// is the cofactor matrix cof(M) = det(M)·M⁻ᵀ (columns b×c, c×a, a×b of
+/// M = (a, b, c)) times 1/det — glam's `inverse().transpose()` bit for bit —
+/// wherever that keeps its entries well inside f32 (2⁻⁶⁰..2⁶⁰). Where 1/det
+/// would leave that range (a near-singular M, e.g. a scale of 10⁻¹³ on every
+/// axis, or one exactly singular) it is cof(M)·sign(det), scaled by a power
+/// of two to a largest entry near 1: the same directions (Filament's
+/// `getTransformForNormals`), with no division to overflow.
+///
 /// A mirror (negative determinant) needs no special case: the inverse transpose
 /// of a reflection is the same reflection, so the normal mirrors with the surface.
 #[must_use]
 pub fn normal_matrix(modelview: DMat4) -> DMat4 {
-    let upper = DMat3::from_mat4(modelview);
-    DMat4::from_mat3(upper.inverse().transpose())
+    let m = DMat3::from_mat4(modelview);
+    let cofactor = DMat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    );
+    let det = m.z_axis.dot(cofactor.z_axis);
+    let largest = |a: &DMat3| a.to_cols_array().iter().fold(0.0f64, |l, x| l.max(x.abs()));
+    let inverse_transpose = cofactor * det.recip();
+    let l = largest(&inverse_transpose);
+    if l.is_finite() && (2f64.powi(-60)..=2f64.powi(60)).contains(&l) {
+        return DMat4::from_mat3(inverse_transpose);
+    }
+    let c = largest(&cofactor);
+    if !(c > 0.0 && c.is_finite()) {
+        // Rank ≤ 1: no direction is defined; zero normals light nothing.
+        return DMat4::from_mat3(DMat3::ZERO);
+    }
+    let sign = if det < 0.0 { -1.0 } else { 1.0 };
+    DMat4::from_mat3(cofactor * (sign * 2f64.powi(-(c.log2().round() as i32))))
 }
 
 #[cfg(test)]

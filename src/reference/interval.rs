@@ -437,6 +437,62 @@ impl Iv {
         }
     }
 
+    /// `min(a, c)`, exact.
+    #[must_use]
+    pub fn min_c(self, c: f64) -> Self {
+        Iv {
+            lo: self.lo.min(c),
+            hi: self.hi.min(c),
+        }
+    }
+
+    /// `a · 2ᵏ`, exact (no f32 range is left here).
+    #[must_use]
+    pub fn scaled_exact(self, power_of_two: f64) -> Self {
+        Iv {
+            lo: self.lo * power_of_two,
+            hi: self.hi * power_of_two,
+        }
+    }
+
+    /// The smallest |x| inside.
+    #[must_use]
+    pub fn min_magnitude(self) -> f64 {
+        if self.lo <= 0.0 && self.hi >= 0.0 {
+            0.0
+        } else {
+            self.lo.abs().min(self.hi.abs())
+        }
+    }
+
+    /// `safePow(a, y)` of `model_lighting.glsl`: 1 where y may be 0, 0
+    /// where a may be 0 (or flushed to it), `pow` over the rest.
+    #[must_use]
+    pub fn safe_pow(self, y: Iv) -> Self {
+        let mut out: Option<Iv> = None;
+        let mut add = |v: Iv| out = Some(out.map_or(v, |o| o.hull(v)));
+        if y.lo <= 0.0 && y.hi >= 0.0 {
+            add(Iv::point(1.0));
+        }
+        if y.hi > 0.0 {
+            if self.lo <= 0.0 {
+                add(Iv::point(0.0));
+            }
+            if self.hi > 0.0 {
+                let x = Iv {
+                    lo: self.lo.max(0.0),
+                    hi: self.hi,
+                };
+                let y = Iv {
+                    lo: y.lo.max(0.0),
+                    hi: y.hi,
+                };
+                add(x.pow(y));
+            }
+        }
+        out.unwrap_or(Iv::point(1.0))
+    }
+
     /// `exp2(a)` within 3 + 2|a| ULP (half column: 1 + 2|a|).
     #[must_use]
     pub fn exp2(self) -> Self {
@@ -548,6 +604,39 @@ pub fn normalize(v: &Iv3) -> Iv3 {
         let r = dot(v, v).max_c(0.0).inversesqrt();
         [v[0].times(r), v[1].times(r), v[2].times(r)]
     })
+}
+
+/// `safeNormalize(v)` of `model_lighting.glsl`: zero where every component
+/// may be zero (or a denormal, which may be flushed), `normalize` of the
+/// exactly prescaled vector for each scale the largest component may select.
+#[must_use]
+pub fn safe_normalize(v: &Iv3) -> Iv3 {
+    use super::model::{NORMALIZE_HUGE, NORMALIZE_TINY};
+    let (tiny, huge) = (f64::from(NORMALIZE_TINY), f64::from(NORMALIZE_HUGE));
+    let m_lo = v.iter().map(|c| c.min_magnitude()).fold(0.0, f64::max);
+    let m_hi = v.iter().map(|c| c.magnitude()).fold(0.0, f64::max);
+    let mut out: Option<Iv3> = None;
+    let mut add = |n: Iv3| {
+        out = Some(match out {
+            None => n,
+            Some(o) => std::array::from_fn(|k| o[k].hull(n[k])),
+        });
+    };
+    if m_lo < f64::from(f32::MIN_POSITIVE) {
+        add([Iv::point(0.0); 3]);
+    }
+    if m_hi > 0.0 {
+        for (scale, reachable) in [
+            (2f64.powi(64), m_lo < tiny),
+            (2f64.powi(-64), m_hi > huge),
+            (1.0, m_hi >= tiny && m_lo <= huge),
+        ] {
+            if reachable {
+                add(normalize(&v.map(|c| c.scaled_exact(scale))));
+            }
+        }
+    }
+    out.unwrap_or([Iv::point(0.0); 3])
 }
 
 /// `length(v)`, inherited from `sqrt(dot(v, v))`.
@@ -733,7 +822,7 @@ fn shade_recording(
     let view_dir = if f.counts[2] != 0 || infinite_viewer {
         p(glam::DVec3::Z)
     } else {
-        normalize(&neg3(vert_pos))
+        safe_normalize(&neg3(vert_pos))
     };
     let shininess = s(o.shininess);
     let mut other = p(o.emission_color);
@@ -745,26 +834,23 @@ fn shade_recording(
         let light = &f.lights[j];
         let (mut light_dir, mut attenuation);
         if light.position.w == 0.0 {
-            light_dir = normalize(&p(light.position.truncate()));
+            light_dir = safe_normalize(&p(light.position.truncate()));
             attenuation = s(light.attenuation.w);
         } else {
             light_dir = sub3(&p(light.position.truncate()), vert_pos);
             let distance = length(&light_dir);
-            light_dir = normalize(&light_dir);
+            light_dir = safe_normalize(&light_dir);
             let k = light.attenuation;
             let denominator = s(k.x)
                 .plus(s(k.y).times(distance))
-                .plus(s(k.z).times(distance).times(distance));
+                .plus(s(k.z).times(distance).times(distance))
+                .max_c(super::model::ATTENUATION_DIVISOR_MIN.into());
             attenuation = s(k.w).over(denominator);
         }
         if light.spot_params.y != 0.0 {
             let spot_cos = dot(&neg3(&light_dir), &p(light.spot_direction.truncate()));
             let exponent = light.spot_params.x;
-            let spot = if exponent == 0.0 {
-                s(1.0)
-            } else {
-                spot_cos.max_c(0.0).pow(s(exponent))
-            };
+            let spot = spot_cos.max_c(0.0).safe_pow(s(exponent));
             let cut = light.spot_direction.w;
             let inside = attenuation.times(spot);
             attenuation = if spot_cos.lo >= cut {
@@ -782,15 +868,22 @@ fn shade_recording(
             let half_dir = if infinite_viewer && light.position.w == 0.0 {
                 p(light.half_dir)
             } else {
-                normalize(&add3(&light_dir, &view_dir))
+                safe_normalize(&add3(&light_dir, &view_dir))
             };
             half_seen = half_dir;
-            let mut spec_angle = dot(&half_dir, &normal).max_c(0.0);
-            specular = spec_angle.pow(shininess);
+            let mut spec_angle = dot(&half_dir, &normal).max_c(0.0).min_c(1.0);
+            specular = spec_angle.safe_pow(shininess);
             if o.flags[0] == 2 {
                 let reflect_dir = reflect(&neg3(&light_dir), &normal);
-                spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0);
-                specular = spec_angle.pow(shininess.over(s(4.0)));
+                spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0).min_c(1.0);
+                specular = spec_angle.safe_pow(shininess.over(s(4.0)));
+            }
+            // The terminator ramp; ×65536 is exact, and ×1.0 changes nothing.
+            let ramp = lambertian
+                .scaled_exact(super::model::TERMINATOR_RAMP)
+                .min_c(1.0);
+            if ramp.lo < 1.0 {
+                specular = specular.times(ramp);
             }
             angle_seen = spec_angle;
             if lambertian.lo <= 0.0 {
@@ -834,6 +927,9 @@ pub fn model_color(other: &Iv3, diffuse: &Iv3, kd: glam::DVec3, texel: &Iv3) -> 
 #[must_use]
 pub fn model_encode(c: &Iv3, f: &super::model::FrameU) -> Iv3 {
     let s = Iv::point;
+    // Interpolation may undershoot 0: clamped there first. HDR: a display
+    // transfer is clamped per channel after it.
+    let c = &c.map(|x| x.max_c(0.0));
     match f.counts[1] {
         1 => {
             let exponent = s(1.0).over(s(f.screen_gamma));
@@ -852,8 +948,9 @@ pub fn model_encode(c: &Iv3, f: &super::model::FrameU) -> Iv3 {
                 low.hull(high)
             }
         }),
-        _ => *c,
+        _ => return *c,
     }
+    .map(|x| x.min_c(1.0))
 }
 
 /// `m · v` for an exact f32 matrix and vector: each component a four-term
@@ -880,7 +977,7 @@ pub fn model_vert(
     let vert_pos4 = mat_vec(&o.modelview, input_position.extend(1.0));
     let vert_pos: Iv3 = std::array::from_fn(|k| vert_pos4[k].over(vert_pos4[3]));
     let n4 = mat_vec(&o.normal_mat, input_normal.extend(0.0));
-    let normal = normalize(&[n4[0], n4[1], n4[2]]);
+    let normal = safe_normalize(&[n4[0], n4[1], n4[2]]);
     let front = model_shade(&vert_pos, &normal, o, f);
     let back = if o.flags[1] != 0 {
         model_shade(&vert_pos, &neg3(&normal), o, f)

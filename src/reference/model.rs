@@ -132,6 +132,42 @@ impl ObjectU {
     }
 }
 
+// The guards of `model_lighting.glsl`, same names, same thresholds (the f32
+// values of its literals); why each exists is written there.
+
+/// `NORMALIZE_TINY`: 2⁻⁶⁰.
+pub const NORMALIZE_TINY: f32 = 8.673_617_4e-19;
+/// `NORMALIZE_HUGE`: 2⁶⁰.
+pub const NORMALIZE_HUGE: f32 = 1.152_921_5e18;
+/// `ATTENUATION_DIVISOR_MIN`: a point light is a ball of radius 0.01.
+pub const ATTENUATION_DIVISOR_MIN: f32 = 1.0e-4;
+/// `TERMINATOR_RAMP`: the specular term ramps to 0 over the last 2⁻¹⁶ of N·L.
+pub const TERMINATOR_RAMP: f64 = 65536.0;
+
+/// `safeNormalize()`: a zero (or NaN) vector stays zero; every other one is
+/// normalised (the shader's power-of-two prescale of tiny and huge vectors
+/// is exact, and f64 needs none).
+#[must_use]
+pub fn safe_normalize(v: DVec3) -> DVec3 {
+    if v.is_nan() || v.abs().max_element() == 0.0 {
+        return DVec3::ZERO;
+    }
+    v.normalize()
+}
+
+/// `safePow()`: x⁰ = 1 for every x, 0^y = 0 for y > 0, and `pow` is never
+/// called with a zero base.
+#[must_use]
+pub fn safe_pow(x: f64, y: f64) -> f64 {
+    if y == 0.0 {
+        1.0
+    } else if x > 0.0 {
+        x.powf(y)
+    } else {
+        0.0
+    }
+}
+
 /// How `shade` decided the specular branch of each light, for the cross-check.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Branches {
@@ -193,7 +229,7 @@ pub fn shade(
     let view_dir = if f.counts[2] != 0 || infinite_viewer {
         DVec3::Z
     } else {
-        (-vert_pos).normalize()
+        safe_normalize(-vert_pos)
     };
     let shininess = o.shininess;
     let mut light_out = Lit {
@@ -210,24 +246,22 @@ pub fn shade(
         let mut light_dir;
         let mut attenuation;
         if light.position.w == 0.0 {
-            light_dir = light.position.truncate().normalize();
+            light_dir = safe_normalize(light.position.truncate());
             attenuation = light.attenuation.w;
         } else {
             light_dir = light.position.truncate() - vert_pos;
             let distance = light_dir.length();
-            light_dir = light_dir.normalize();
+            light_dir = safe_normalize(light_dir);
             let k = light.attenuation;
-            attenuation = k.w / (k.x + k.y * distance + k.z * distance * distance);
+            attenuation = k.w
+                / (k.x + k.y * distance + k.z * distance * distance)
+                    .max(ATTENUATION_DIVISOR_MIN.into());
         }
         if light.spot_params.y != 0.0 {
             let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
             let exponent = light.spot_params.x;
-            // exponent 0 is a flat cone: skip pow, whose pow(0, 0) is undefined.
-            let spot = if exponent == 0.0 {
-                1.0
-            } else {
-                spot_cos.max(0.0).powf(exponent)
-            };
+            // exponent 0 is a flat cone (safe_pow: x⁰ = 1).
+            let spot = safe_pow(spot_cos.max(0.0), exponent);
             let edge = spot_cos - light.spot_direction.w;
             branches.min_abs_spot_edge = branches.min_abs_spot_edge.min(edge.abs());
             let inside = (edge >= 0.0) != (flip == Some(Flip::SpotEdge(j)));
@@ -246,18 +280,19 @@ pub fn shade(
             let half_dir = if infinite_viewer && light.position.w == 0.0 {
                 light.half_dir
             } else {
-                (light_dir + view_dir).normalize()
+                safe_normalize(light_dir + view_dir)
             };
-            let mut spec_angle = half_dir.dot(normal).max(0.0);
-            specular = spec_angle.powf(shininess);
+            let mut spec_angle = half_dir.dot(normal).clamp(0.0, 1.0);
+            specular = safe_pow(spec_angle, shininess);
 
             // this is phong (for comparison)
             if o.flags[0] == 2 {
                 let reflect_dir = reflect(-light_dir, normal);
-                spec_angle = reflect_dir.dot(view_dir).max(0.0);
+                spec_angle = reflect_dir.dot(view_dir).clamp(0.0, 1.0);
                 // note that the exponent is different here
-                specular = spec_angle.powf(shininess / 4.0);
+                specular = safe_pow(spec_angle, shininess / 4.0);
             }
+            specular *= (lambertian * TERMINATOR_RAMP).min(1.0);
             let exponent = if o.flags[0] == 2 {
                 shininess / 4.0
             } else {
@@ -279,9 +314,12 @@ pub fn shade(
 /// `encode()`: the output transfer of the frame.
 #[must_use]
 pub fn encode(color_linear: DVec3, f: &FrameU) -> DVec3 {
+    // Interpolation may undershoot 0: clamped there first. HDR: a display
+    // transfer is clamped per channel after it.
+    let color_linear = color_linear.max(DVec3::ZERO);
     match f.counts[1] {
-        1 => color_linear.powf(1.0 / f.screen_gamma),
-        2 => DVec3::from_array(color_linear.to_array().map(srgb_encode)),
+        1 => color_linear.powf(1.0 / f.screen_gamma).min(DVec3::ONE),
+        2 => DVec3::from_array(color_linear.to_array().map(srgb_encode)).min(DVec3::ONE),
         _ => color_linear,
     }
 }
@@ -333,7 +371,7 @@ pub fn model_vert(
     };
     let (mut front, mut back) = (zero, zero);
     if shading != Shading::Phong {
-        let normal = normal_interp.normalize();
+        let normal = safe_normalize(normal_interp);
         front = shade(vert_pos, normal, o, f, None).0;
         back = if o.flags[1] != 0 {
             shade(vert_pos, -normal, o, f, None).0

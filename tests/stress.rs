@@ -1,0 +1,82 @@
+//! The stress suite's short run (`phongvk stress --scenes 10000` is the full
+//! one): randomized scenes at every hazard, on lavapipe under validation.
+
+use phongvk::error::{RUNTIME_PACKAGES, VALIDATION_PACKAGE};
+use phongvk::stress::{run, Options, HAZARDS};
+use phongvk::vulkan::physical_device::DeviceChoice;
+
+#[test]
+fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
+    let options = Options {
+        scenes: 210,
+        seed: 3,
+        jobs: 1,
+        device: DeviceChoice::Lavapipe,
+        validate: true,
+    };
+    let report = run(&options, &|_| {}).unwrap_or_else(|e| {
+        panic!(
+            "the stress suite needs lavapipe and the validation layer: {e}\n\
+             install: apt-get install {RUNTIME_PACKAGES} {VALIDATION_PACKAGE}"
+        )
+    });
+    println!("{report}");
+    assert!(
+        report.passed(),
+        "{report}\n{}",
+        report.validation.join("\n")
+    );
+    assert_eq!(report.scenes, 210);
+    assert_eq!(report.classes.len(), HAZARDS.len());
+    for (hazard, class) in &report.classes {
+        // Every class was drawn and judged on real pixels, and the stability
+        // check compared some.
+        assert!(class.scenes >= 10, "{hazard:?}: {} scenes", class.scenes);
+        assert!(class.full_pixels > 0, "{hazard:?}: no full pixel");
+        assert!(class.stable_pixels > 0, "{hazard:?}: nothing compared");
+        assert_eq!(class.non_finite, 0, "{hazard:?}");
+    }
+}
+
+/// The scenes the first full run found failing (shrunk by proptest): Gouraud
+/// interpolation undershot 0 by 5·10⁻³⁸ where the vertex colours were tiny,
+/// `pow` of the negative value was NaN, and lavapipe's `min(NaN, 1)` made
+/// the channel 255 where the reference allowed 0..=1. Fixed by clamping
+/// the linear colour at 0 before the transfer (glsl/model_lighting.glsl).
+#[test]
+fn the_scenes_the_stress_suite_found_stay_fixed() {
+    use phongvk::lighting::Mode;
+    use phongvk::model::Shading;
+    use phongvk::stress::{check_case, Hazard, StressCase};
+    let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
+        .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
+    let messages = device.instance.messages();
+    let found = [
+        StressCase {
+            hazard: Hazard::Shininess,
+            shading: Shading::Gouraud,
+            mode: Mode::BlinnPhong,
+            transfer: 0,
+            two_sided: false,
+            knobs: [0.5655735423682757, 0.0, 0.0],
+            direction: [0.0, 0.0, 0.0],
+            exact: false,
+        },
+        StressCase {
+            hazard: Hazard::Scale,
+            shading: Shading::Gouraud,
+            mode: Mode::BlinnPhong,
+            transfer: 0,
+            two_sided: false,
+            knobs: [0.9383141172298549, 0.0, 0.8912333306911786],
+            direction: [0.3844422319198479, 0.6712548361801753, -0.5566614404579512],
+            exact: false,
+        },
+    ];
+    for case in &found {
+        let class = check_case(&device, case).unwrap_or_else(|e| panic!("{case:?}: {e}"));
+        assert!(class.full_pixels > 0, "{case:?}");
+    }
+    drop(device);
+    assert!(messages.all().is_empty(), "{:?}", messages.all());
+}

@@ -1,0 +1,57 @@
+//! Under load: a long batch reuses one renderer frame after frame; its
+//! process memory stays flat, and the validation layer's object tracking
+//! finds every Vulkan handle destroyed when the device goes.
+
+mod common;
+
+use glam::DVec3;
+use phongvk::model::Shading;
+use phongvk::model_render::{ModelRenderer, Target};
+use phongvk::model_scene::lecture_sphere;
+
+fn resident_kib() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
+    let pages: u64 = statm
+        .split_whitespace()
+        .nth(1)
+        .and_then(|p| p.parse().ok())
+        .expect("resident pages");
+    pages * 4
+}
+
+#[test]
+fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {
+    let (device, messages) = common::validated_device();
+    let mut scene = lecture_sphere(64, 64, Shading::Phong).expect("scene");
+    let mut renderer = ModelRenderer::for_batch(&device, &scene, Target::Codes).expect("renderer");
+    let slots = renderer.frames_in_flight();
+    let mut frame = |renderer: &mut ModelRenderer, n: usize| {
+        // A turntable: the camera circles the sphere.
+        let angle = n as f64 * 0.01;
+        scene.camera.eye = DVec3::new(3.0 * angle.sin(), 0.0, 3.0 * angle.cos());
+        let slot = n % slots;
+        renderer.update(slot, &scene).expect("update");
+        renderer.submit(slot).expect("submit");
+        let f = renderer.collect(slot).expect("collect");
+        assert_eq!(f.width, 64);
+    };
+    // Warm-up: allocators, the JIT and the validation layer's tables settle.
+    for n in 0..300 {
+        frame(&mut renderer, n);
+    }
+    let before = resident_kib();
+    for n in 300..3300 {
+        frame(&mut renderer, n);
+    }
+    let after = resident_kib();
+    // 3000 frames: a leak of even 1 KiB per frame would show as 3 MiB.
+    println!("resident memory: {before} KiB after 300 frames, {after} KiB after 3300");
+    assert!(
+        after <= before + 2048,
+        "resident memory grew from {before} KiB to {after} KiB over 3000 frames"
+    );
+    drop(renderer);
+    drop(device);
+    // vkDestroyDevice with a live child is a validation error: none left.
+    common::assert_validation_clean(&messages);
+}
