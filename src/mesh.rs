@@ -659,9 +659,17 @@ pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
                 format!("cannot read the MTL file: {source}"),
                 tobj::LoadError::OpenFileFailed,
             )),
-            Ok(text) => {
-                tobj::load_mtl_buf(&mut &text[..]).map_err(|e| (tobj_reason(e).to_owned(), e))
-            }
+            Ok(text) => match short_colour_line(&text) {
+                // tobj 4.0.5 panics on these (an unwrap in parse_float3);
+                // found by tests/fuzz_parsers.rs, so refused first, by line.
+                Some((line, key)) => Err((
+                    format!("line {line}: `{key}` needs three numbers (r g b)"),
+                    tobj::LoadError::MaterialParseError,
+                )),
+                None => {
+                    tobj::load_mtl_buf(&mut &text[..]).map_err(|e| (tobj_reason(e).to_owned(), e))
+                }
+            },
         };
         match result {
             Ok(materials) => {
@@ -1170,6 +1178,26 @@ fn parse_position<'a>(mut words: impl Iterator<Item = &'a str>) -> Result<(), to
         (Some(_), Some(_)) if words.next().is_some() => Err(E::ColorParseError),
         (Some(_), Some(_)) => Ok(()),
     }
+}
+
+/// The first MTL line (1-based) whose colour (`Ka`, `Kd`, `Ks`, `Ke`) has
+/// fewer than three words after the keyword, and the keyword.
+fn short_colour_line(text: &[u8]) -> Option<(usize, &'static str)> {
+    for (index, line) in lines(text) {
+        let Ok(line) = line else { continue };
+        let mut words = line.split_whitespace();
+        let key = match words.next() {
+            Some("Ka") => "Ka",
+            Some("Kd") => "Kd",
+            Some("Ks") => "Ks",
+            Some("Ke") => "Ke",
+            _ => continue,
+        };
+        if words.take(3).count() < 3 {
+            return Some((index, key));
+        }
+    }
+    None
 }
 
 /// How many colour components tobj keeps from a valid `v` line: of r g b, those

@@ -71,6 +71,9 @@ fn toml_lines() -> impl Strategy<Value = String> {
         "(eye|target|up|position|color|diffuse|ambient|specular) = \\[[-0-9., e]{0,24}\\]",
         "(mesh|material|shading|mode|space|kind|filter|wrap) = \"[a-z./]{0,12}\"",
         "(power|shininess|fov_y|near|far|gamma|crease_degrees) = -?[0-9.e+]{1,8}",
+        // Extreme magnitudes, for the limits and the guards behind them.
+        "(scale|translate|rotate|attenuation|emission) = \\[-?[0-9]{1,3}e-?[0-9]{1,3}, -?[0-9.e]{1,6}, [-0-9.e]{1,6}\\]",
+        "(power|shininess|spot_exponent|spot_cutoff) = -?[0-9]{1,3}e-?[0-9]{1,3}",
         "(two_sided|cull_back_faces|infinite_viewer) = (true|false|1)",
         "[ -~]{0,30}",
     ]
@@ -124,8 +127,10 @@ fn scene_garbage_gives_a_scene_or_an_error() {
         .run(&lines(toml_lines()), |text| {
             let path = dir.join("s.toml");
             std::fs::write(&path, &text).expect("write");
-            no_panic("scene_file::load", &text, || {
-                phongvk::scene_file::load(&path)
+            // Parsed, then validated and prepared (the CPU side of a
+            // render: matrices, normal matrices, light lists, limits).
+            no_panic("scene_file::load + prepare", &text, || {
+                phongvk::scene_file::load(&path).and_then(|scene| scene.prepare())
             })
         })
         .expect("scene fuzzing");
@@ -164,4 +169,133 @@ fn texture_garbage_gives_an_image_or_an_error() {
             })
         })
         .expect("texture fuzzing");
+}
+
+/// A valid scene with extreme numbers written into it (huge, tiny, zero,
+/// negative zero, NaN, ±∞, in TOML's own spelling): loading and preparing it
+/// (the CPU side of a render: matrices, normal matrices, light lists, the
+/// limits) gives an error or blocks whose every float is finite — nothing
+/// non-finite reaches the GPU.
+#[test]
+fn extreme_values_in_a_valid_scene_give_finite_blocks_or_an_error() {
+    let dir = scratch("extreme");
+    let base = include_str!("conformance/normals-nonuniform.toml");
+    let value = || {
+        prop_oneof![
+            2 => "-?[1-9]e-?[0-9]{1,3}",
+            6 => "-?[0-9]{1,2}\\.[0-9]{1,3}",
+            1 => Just("nan".to_string()),
+            1 => Just("inf".to_string()),
+            1 => Just("-inf".to_string()),
+            1 => Just("0".to_string()),
+            1 => Just("-0.0".to_string()),
+        ]
+    };
+    let strategy = prop::collection::vec((0usize..8, value(), value(), value()), 1..5);
+    let (prepared_count, refused) = (
+        std::sync::atomic::AtomicUsize::new(0),
+        std::sync::atomic::AtomicUsize::new(0),
+    );
+    runner(1500)
+        .run(&strategy, |edits| {
+            let mut text = base.to_string();
+            let mut appended = String::new();
+            for (key, a, b, c) in edits {
+                let (old, new) = match key {
+                    0 => ("scale = [1, 3, 0.5]", format!("scale = [{a}, {b}, {c}]")),
+                    1 => ("rotate = [0, 30, 20]", format!("rotate = [{a}, {b}, {c}]")),
+                    2 => (
+                        "position = [1, 1, 1, 1]",
+                        format!("position = [{a}, {b}, {c}, 1]"),
+                    ),
+                    3 => ("power = 40", format!("power = {a}")),
+                    4 => ("shininess = 16", format!("shininess = {a}")),
+                    5 => ("eye = [0, 0, 7]", format!("eye = [{a}, {b}, {c}]")),
+                    6 => (
+                        "diffuse = [0.5, 0, 0]",
+                        format!("diffuse = [{a}, {b}, {c}]"),
+                    ),
+                    _ => {
+                        appended = format!("translate = [{a}, {b}, {c}]\n");
+                        ("", String::new())
+                    }
+                };
+                if !old.is_empty() {
+                    text = text.replacen(old, &new, 1);
+                }
+            }
+            text.push_str(&appended);
+            let path = dir.join("extreme.toml");
+            std::fs::write(&path, &text).expect("write");
+            let outcome = std::panic::catch_unwind(|| {
+                phongvk::scene_file::load(&path).and_then(|scene| scene.prepare())
+            })
+            .map_err(|_| TestCaseError::fail(format!("load + prepare panicked on:\n{text}")))?;
+            let counter = if outcome.is_ok() {
+                &prepared_count
+            } else {
+                &refused
+            };
+            counter.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            if let Ok(prepared) = outcome {
+                let frame = &prepared.frame;
+                let lights = frame.lights[..frame.counts[0] as usize]
+                    .iter()
+                    .flat_map(|l| {
+                        [
+                            l.position,
+                            l.ambient,
+                            l.diffuse,
+                            l.specular,
+                            l.attenuation,
+                            l.spot_direction,
+                        ]
+                        .into_iter()
+                        .flatten()
+                    });
+                let objects = prepared.draws.iter().flat_map(|d| {
+                    let b = &d.block;
+                    b.projection
+                        .into_iter()
+                        .chain(b.modelview)
+                        .chain(b.normal_mat)
+                        .chain(b.diffuse_color)
+                        .chain(b.spec_color)
+                });
+                let bad: Vec<f32> = lights.chain(objects).filter(|x| !x.is_finite()).collect();
+                prop_assert!(bad.is_empty(), "non-finite {bad:?} uploaded for:\n{text}");
+            }
+            Ok(())
+        })
+        .expect("extreme-value fuzzing");
+    let (ok, refused) = (prepared_count.into_inner(), refused.into_inner());
+    println!("{ok} scenes prepared, {refused} refused with an error");
+    // Both outcomes occur: the generator reaches past the limits and inside them.
+    assert!(ok > 50 && refused > 50, "{ok} prepared, {refused} refused");
+}
+
+/// Found by the long fuzzing run: tobj 4.0.5 panics (an `unwrap` in its
+/// `parse_float3`) on an MTL colour with fewer than three numbers. The
+/// loader refuses it first, naming the MTL file and line.
+#[test]
+fn a_short_mtl_colour_is_an_error_naming_the_line_not_a_panic() {
+    let dir = scratch("short-colour");
+    std::fs::write(
+        dir.join("m.obj"),
+        "mtllib m.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .expect("write");
+    for (colour, line) in [("Kd 1.0", 3), ("Ka", 3), ("Ks 0.5 0.5", 3), ("Ke 1 2", 3)] {
+        std::fs::write(dir.join("m.mtl"), format!("newmtl red\nNs 10\n{colour}\n")).expect("write");
+        let outcome =
+            std::panic::catch_unwind(|| phongvk::mesh::load_obj_parts(&dir.join("m.obj")));
+        let error = outcome
+            .unwrap_or_else(|_| panic!("{colour:?} panicked"))
+            .expect_err(colour)
+            .to_string();
+        assert!(
+            error.contains("m.mtl") && error.contains(&format!("line {line}")),
+            "{colour:?}: {error}"
+        );
+    }
 }

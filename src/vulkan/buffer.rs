@@ -13,7 +13,7 @@ use ash::vk;
 
 use super::device::Device;
 use super::memory;
-use crate::error::{Result, VkResultExt};
+use crate::error::{Error, Result, VkResultExt};
 use crate::trace;
 
 /// A buffer, its memory and the mapping of that memory.
@@ -39,6 +39,19 @@ impl Buffer {
         what: &str,
     ) -> Result<Self> {
         let started = Instant::now();
+        // Refused before anything is allocated, with the limit named: a
+        // huge mesh must not end in an out-of-memory error of some later call.
+        let heaps = &device.memory_properties.memory_heaps
+            [..device.memory_properties.memory_heap_count as usize];
+        let largest = heaps.iter().map(|h| h.size).max().unwrap_or(0);
+        if size > largest {
+            return Err(Error::InvalidParameter(format!(
+                "{what}: {} MiB exceed the largest memory heap of {}, {} MiB",
+                size >> 20,
+                device.physical.name,
+                largest >> 20
+            )));
+        }
         let d = &device.device;
         let info = vk::BufferCreateInfo::default()
             .size(size.max(1))
