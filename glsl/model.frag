@@ -16,6 +16,9 @@
 // phongvk-variant: TAPS MUTANT_NO_CLAMP
 // phongvk-variant: TAPS MUTANT_GAMMA_TWICE
 // phongvk-variant: TAPS MUTANT_ATTENUATION_DISTANCE
+// phongvk-variant: TAPS UNGUARDED_POW
+// phongvk-variant: TAPS UNGUARDED_ATTENUATION
+// phongvk-variant: TAPS UNGUARDED_NEGATIVE
 // The full model's fragment shader: Phong shading evaluates the model here;
 // flat and Gouraud only encode the colour the vertex shader computed.
 // Twin: src/reference/model.rs (`model_frag`).

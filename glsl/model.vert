@@ -7,6 +7,9 @@
 // phongvk-variant: MUTANT_NO_CLAMP
 // phongvk-variant: MUTANT_GAMMA_TWICE
 // phongvk-variant: MUTANT_ATTENUATION_DISTANCE
+// phongvk-variant: UNGUARDED_POW
+// phongvk-variant: UNGUARDED_ATTENUATION
+// phongvk-variant: UNGUARDED_NEGATIVE
 // The full model's vertex shader: the lecture's vertex shader, plus lighting
 // per vertex for flat and Gouraud shading (SHADING 0 and 1).
 // Twin: src/reference/model.rs (`model_vert`).

@@ -6,6 +6,8 @@
 //
 // MUTANT_* macros are the conformance self-test's deliberately wrong
 // variants (src/conformance.rs): each breaks one line the way a port could.
+// UNGUARDED_* macros take one guard out again, for the stress suite's
+// self-test (tests/stress.rs): it must fail on that guard's hazard.
 
 const int MAX_LIGHTS = 32;
 
@@ -90,13 +92,21 @@ vec3 safeNormalize(vec3 v) {
 // every x (shininess 0: the specular colour wherever the surface is lit)
 // and 0^y = 0 for y > 0, and never calls pow with a zero base.
 float safePow(float x, float y) {
+#ifdef UNGUARDED_POW
+    return pow(x, y);
+#else
     return y == 0.0 ? 1.0 : (x > 0.0 ? pow(x, y) : 0.0);
+#endif
 }
 
 // The light at or inside the surface: distance → 0 makes k.w / (k.z·d²)
 // infinite, and lambertian = 0 times ∞ is NaN (0·x/0). A point light is a
 // ball of radius 0.01 (Filament's 1 cm): the divisor is at least 10⁻⁴.
+#ifdef UNGUARDED_ATTENUATION
+const float ATTENUATION_DIVISOR_MIN = 0.0;  // max(d, 0) = d: the textbook divisor
+#else
 const float ATTENUATION_DIVISOR_MIN = 1.0e-4;
+#endif
 
 // The terminator: the lecture's specular term exists only where
 // lambertian > 0, so it jumps from (N·H)^s to 0 where N·L crosses 0 — just
@@ -242,7 +252,9 @@ vec3 encodeUnclamped(vec3 colorLinear) {
     // (Gouraud's plane equations on tiny positive vertex values: −5·10⁻³⁸,
     // found by the stress suite), and pow of a negative number is NaN.
     // Exact for every c ≥ 0.
+#ifndef UNGUARDED_NEGATIVE
     colorLinear = max(colorLinear, vec3(0.0));
+#endif
     int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
     if (transfer == 1) {
 #ifdef MUTANT_GAMMA_TWICE

@@ -89,6 +89,15 @@ struct StressArgs {
     /// Also write the report as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
+    /// Only this hazard (LightAtSurface, Shininess, Scale, FarOffset,
+    /// Intensity, DegenerateMesh, Grazing); repeatable.
+    #[arg(long)]
+    hazard: Vec<String>,
+    /// The suite's self-test: judge the shaders with one guard taken out
+    /// (UNGUARDED_POW, UNGUARDED_ATTENUATION, UNGUARDED_NEGATIVE); the run
+    /// should fail on that guard's hazard.
+    #[arg(long, value_name = "NAME")]
+    unguarded: Option<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -321,12 +330,26 @@ fn run(cli: Cli) -> Result<()> {
 type Messages = Arc<phongvk::vulkan::validation::Messages>;
 
 fn stress(args: &StressArgs, device: DeviceChoice) -> Result<()> {
+    let hazards = args
+        .hazard
+        .iter()
+        .map(|name| {
+            phongvk::stress::Hazard::from_name(name).ok_or_else(|| {
+                Error::InvalidParameter(format!(
+                    "--hazard {name:?}: not one of {:?}",
+                    phongvk::stress::HAZARDS
+                ))
+            })
+        })
+        .collect::<Result<Vec<_>>>()?;
     let options = phongvk::stress::Options {
         scenes: args.scenes,
         seed: args.seed,
         jobs: args.jobs,
         device,
         validate: !args.no_validation,
+        hazards,
+        unguarded: args.unguarded.clone(),
     };
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(u64::from(args.scenes));

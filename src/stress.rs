@@ -100,9 +100,20 @@ pub struct StressCase {
     pub exact: bool,
 }
 
-fn case_strategy() -> impl Strategy<Value = StressCase> {
+impl Hazard {
+    /// The hazard named `name` (as printed, e.g. `LightAtSurface`), if any.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Hazard> {
+        HAZARDS
+            .iter()
+            .copied()
+            .find(|h| format!("{h:?}").eq_ignore_ascii_case(name))
+    }
+}
+
+fn case_strategy(hazards: Vec<Hazard>) -> impl Strategy<Value = StressCase> {
     (
-        prop::sample::select(HAZARDS.to_vec()),
+        prop::sample::select(hazards),
         prop::sample::select(vec![Shading::Flat, Shading::Gouraud, Shading::Phong]),
         any::<bool>(),
         0u8..3,
@@ -152,6 +163,8 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
     };
     light.position = DVec3::new(1.5, 1.0, 1.5).extend(1.0);
     let perturb = 1.0 + 2f64.powi(-20);
+    // The camera looks at the object from +Z, or from −Z (`behind`).
+    let mut behind = false;
     match case.hazard {
         Hazard::LightAtSurface => {
             // Height above (+) or below (−) the unit sphere, relative to its
@@ -182,6 +195,16 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
             } else {
                 log_range(k0, -6.0, 5.0)
             };
+            if case.exact && k1 > 0.0 {
+                // Shininess 0 where pow's base is exactly 0: a square lit
+                // from its front by a grazing light and seen from behind
+                // (one-sided), so H·N < 0 < L·N — pow(0, 0) itself.
+                mesh = Mesh::grid(4)?;
+                behind = true;
+                light.position = DVec3::new(1.0, 0.0, 0.05 + 0.1 * (k2 + 1.0)).extend(0.0);
+                light.power = 1.0;
+                light.attenuation = DVec3::new(1.0, 0.0, 0.0);
+            }
             if variant == 1 {
                 light.position.x *= perturb;
             }
@@ -253,7 +276,7 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
         height: SIZE,
         background: DVec3::ZERO,
         camera: Camera {
-            eye: translate + DVec3::new(0.0, 0.0, 3.0 * size),
+            eye: translate + DVec3::new(0.0, 0.0, if behind { -3.0 } else { 3.0 } * size),
             target: translate,
             near: 0.5 * size,
             far: 10.0 * size,
@@ -370,7 +393,9 @@ impl std::fmt::Display for StressReport {
             "widest set",
             "stability"
         )?;
-        for (hazard, c) in &self.classes {
+        // Classes a run was restricted away from (`--hazard`) are left out.
+        let drawn = || self.classes.iter().filter(|(_, c)| c.scenes > 0);
+        for (hazard, c) in drawn() {
             writeln!(
                 f,
                 "{:<15} {:>6} {:>8} {:>10} {:>11} {:>9} ({:>3.0} %) {:>5.1} codes {:>4} codes {:>3} codes / {:<6}",
@@ -393,7 +418,7 @@ impl std::fmt::Display for StressReport {
              and the stability check; worst error: GPU code to the middle of its set on the \
              well-conditioned pixels; stability: the largest code change under the perturbation / pixels compared"
         )?;
-        for (hazard, c) in &self.classes {
+        for (hazard, c) in drawn() {
             writeln!(f, "{hazard:?}: widest set at {}", c.widest_where)?;
             if !c.first_failure.is_empty() {
                 writeln!(f, "    first failure: {}", c.first_failure)?;
@@ -423,7 +448,33 @@ pub struct Options {
     pub device: DeviceChoice,
     /// Run with the validation layer.
     pub validate: bool,
+    /// Only these hazards (empty: all).
+    pub hazards: Vec<Hazard>,
+    /// Judge a variant with one guard taken out instead of the real shaders
+    /// (a name from [`shaders::UNGUARDED`]): the suite's self-test.
+    pub unguarded: Option<String>,
 }
+
+/// The vertex and TAPS fragment SPIR-V of the unguarded variant `name`.
+fn unguarded_shaders(name: &str) -> Result<(&'static [u8], &'static [u8])> {
+    shaders::UNGUARDED
+        .iter()
+        .find(|u| u.name == name)
+        .map(|u| (u.vertex, u.fragment_taps))
+        .ok_or_else(|| {
+            Error::InvalidParameter(format!(
+                "no unguarded variant {name:?}; there are {}",
+                shaders::UNGUARDED
+                    .iter()
+                    .map(|u| u.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })
+}
+
+/// The shaders a run judges: phongvk's own, or an unguarded variant.
+type Replacement = Option<(&'static [u8], &'static [u8])>;
 
 /// The process's resident set size in KiB (Linux), or 0.
 fn resident_kib() -> u64 {
@@ -439,8 +490,13 @@ struct Judged {
     report: RasterReport,
 }
 
-fn render_and_judge(device: &Arc<Device>, relaxed: Stages, scene: &ModelScene) -> Result<Judged> {
-    let mut renderer = ModelRenderer::new(device, scene, Target::Taps)?;
+fn render_and_judge(
+    device: &Arc<Device>,
+    relaxed: Stages,
+    replacement: Replacement,
+    scene: &ModelScene,
+) -> Result<Judged> {
+    let mut renderer = ModelRenderer::with_shaders(device, scene, Target::Taps, replacement)?;
     let frame = renderer.render()?;
     let Some(Pixels::Unorm8(codes)) = frame.attachments.first() else {
         return Err(Error::InvalidParameter(
@@ -466,10 +522,24 @@ pub fn check_case(
     device: &Arc<Device>,
     case: &StressCase,
 ) -> std::result::Result<ClassReport, String> {
+    check_case_with(device, case, None)
+}
+
+/// [`check_case`] with the shaders of an unguarded variant (a name from
+/// [`shaders::UNGUARDED`]), or phongvk's own.
+pub fn check_case_with(
+    device: &Arc<Device>,
+    case: &StressCase,
+    unguarded: Option<&str>,
+) -> std::result::Result<ClassReport, String> {
     let relaxed = Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)
         .map_err(|e| format!("reading the SPIR-V: {e}"))?;
+    let replacement = unguarded
+        .map(unguarded_shaders)
+        .transpose()
+        .map_err(|e| e.to_string())?;
     let mut class = ClassReport::default();
-    judge(device, relaxed, case, &mut class)?;
+    judge(device, relaxed, replacement, case, &mut class)?;
     Ok(class)
 }
 
@@ -477,14 +547,16 @@ pub fn check_case(
 fn judge(
     device: &Arc<Device>,
     relaxed: Stages,
+    replacement: Replacement,
     case: &StressCase,
     class: &mut ClassReport,
 ) -> std::result::Result<(), String> {
     let a = scene(case, 0).map_err(|e| format!("scene: {e}"))?;
     let b = scene(case, 1).map_err(|e| format!("perturbed scene: {e}"))?;
-    let first = render_and_judge(device, relaxed, &a).map_err(|e| format!("render: {e}"))?;
-    let second =
-        render_and_judge(device, relaxed, &b).map_err(|e| format!("perturbed render: {e}"))?;
+    let first =
+        render_and_judge(device, relaxed, replacement, &a).map_err(|e| format!("render: {e}"))?;
+    let second = render_and_judge(device, relaxed, replacement, &b)
+        .map_err(|e| format!("perturbed render: {e}"))?;
     let mut problems = Vec::new();
     for (name, judged) in [("scene", &first), ("perturbed", &second)] {
         let bad: usize = judged
@@ -598,6 +670,16 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
     let done = std::sync::atomic::AtomicUsize::new(0);
     // The precision column of each operation, from the SPIR-V (none relaxed).
     let relaxed = Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?;
+    let replacement: Replacement = options
+        .unguarded
+        .as_deref()
+        .map(unguarded_shaders)
+        .transpose()?;
+    let hazards = if options.hazards.is_empty() {
+        HAZARDS.to_vec()
+    } else {
+        options.hazards.clone()
+    };
     let outcomes: Vec<Result<WorkerOutcome>> = std::thread::scope(|scope| {
         let handles: Vec<_> = per_job
             .iter()
@@ -605,6 +687,7 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
             .map(|(job, &cases)| {
                 let classes = &classes;
                 let done = &done;
+                let hazards = &hazards;
                 scope.spawn(move || -> Result<WorkerOutcome> {
                     let device = Device::new(&options.device, options.validate)?;
                     let messages = device.instance.messages();
@@ -622,9 +705,12 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
                     );
                     let early_memory = std::sync::atomic::AtomicU64::new(0);
                     let seen = std::sync::atomic::AtomicUsize::new(0);
-                    let result = runner.run(&case_strategy(), |case| {
+                    // After the first failure proptest only shrinks it: those
+                    // reruns are not drawn scenes.
+                    let shrinking = std::sync::atomic::AtomicBool::new(false);
+                    let result = runner.run(&case_strategy(hazards.clone()), |case| {
                         let mut class = ClassReport::default();
-                        let outcome = judge(&device, relaxed, &case, &mut class);
+                        let outcome = judge(&device, relaxed, replacement, &case, &mut class);
                         let n = seen.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                         if n == (cases as usize / 10).max(1) {
                             early_memory
@@ -632,7 +718,10 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
                         }
                         // Shrinking re-runs failing variants; only the drawn
                         // cases count.
-                        if n <= cases as usize {
+                        if !shrinking.load(std::sync::atomic::Ordering::Relaxed) {
+                            if outcome.is_err() {
+                                shrinking.store(true, std::sync::atomic::Ordering::Relaxed);
+                            }
                             if let Ok(mut all) = classes.lock() {
                                 let entry = &mut all
                                     .iter_mut()

@@ -13,6 +13,8 @@ fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
         jobs: 1,
         device: DeviceChoice::Lavapipe,
         validate: true,
+        hazards: Vec::new(),
+        unguarded: None,
     };
     let report = run(&options, &|_| {}).unwrap_or_else(|e| {
         panic!(
@@ -76,6 +78,74 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
     for case in &found {
         let class = check_case(&device, case).unwrap_or_else(|e| panic!("{case:?}: {e}"));
         assert!(class.full_pixels > 0, "{case:?}");
+    }
+    drop(device);
+    assert!(messages.all().is_empty(), "{:?}", messages.all());
+}
+
+/// The suite's self-test: with one guard taken out (the `UNGUARDED_*`
+/// variants of the shaders), a scene at that guard's hazard fails, and with
+/// phongvk's shaders it passes — the checks can fail, and each of these
+/// guards is what makes them pass on the device.
+#[test]
+fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
+    use phongvk::lighting::Mode;
+    use phongvk::model::Shading;
+    use phongvk::stress::{check_case_with, Hazard, StressCase};
+    use phongvk::vulkan::shaders::UNGUARDED;
+    let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
+        .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
+    let messages = device.instance.messages();
+    let case = |hazard, shading, knobs, exact| StressCase {
+        hazard,
+        shading,
+        mode: Mode::BlinnPhong,
+        transfer: 0,
+        two_sided: false,
+        knobs,
+        direction: [0.0; 3],
+        exact,
+    };
+    let hazards = [
+        // Shininess 0 on a square seen from behind, lit from the front:
+        // H·N < 0, so pow(0, 0) — lavapipe's 0 against the defined 1.
+        (
+            "UNGUARDED_POW",
+            case(Hazard::Shininess, Shading::Phong, [0.0, 0.5, 0.0], true),
+        ),
+        // The light exactly at a vertex, lit per vertex: 40 / 0 · 0 = NaN.
+        (
+            "UNGUARDED_ATTENUATION",
+            case(
+                Hazard::LightAtSurface,
+                Shading::Gouraud,
+                [0.3, 0.0, 0.0],
+                true,
+            ),
+        ),
+        // The stress suite's own find: Gouraud undershoot, pow(−5e-38) = NaN.
+        (
+            "UNGUARDED_NEGATIVE",
+            case(
+                Hazard::Shininess,
+                Shading::Gouraud,
+                [0.5655735423682757, 0.0, 0.0],
+                false,
+            ),
+        ),
+    ];
+    for unguarded in UNGUARDED {
+        let (_, scene) = hazards
+            .iter()
+            .find(|(name, _)| *name == unguarded.name)
+            .unwrap_or_else(|| panic!("{} has no hazard scene here", unguarded.name));
+        check_case_with(&device, scene, None)
+            .unwrap_or_else(|e| panic!("guarded, {scene:?} must pass: {e}"));
+        let failure = check_case_with(&device, scene, Some(unguarded.name)).expect_err(&format!(
+            "{} ({}) must fail on {scene:?}",
+            unguarded.name, unguarded.guard
+        ));
+        println!("{}: {}", unguarded.name, &failure[..failure.len().min(300)]);
     }
     drop(device);
     assert!(messages.all().is_empty(), "{:?}", messages.all());

@@ -109,6 +109,54 @@ macro_rules! mutant {
     };
 }
 
+/// A guard of `glsl/model_lighting.glsl` taken out again: the stress
+/// suite's self-test must fail on the hazard it guards.
+pub struct Unguarded {
+    /// The macro, e.g. `UNGUARDED_POW`.
+    pub name: &'static str,
+    /// The guard it removes.
+    pub guard: &'static str,
+    /// `model.vert` with the macro.
+    pub vertex: &'static [u8],
+    /// `model.frag` with `TAPS` and the macro.
+    pub fragment_taps: &'static [u8],
+}
+
+macro_rules! unguarded {
+    ($name:literal, $file:literal, $guard:literal) => {
+        Unguarded {
+            name: $name,
+            guard: $guard,
+            vertex: include_bytes!(concat!(env!("OUT_DIR"), "/model.", $file, ".vert.spv")),
+            fragment_taps: include_bytes!(concat!(
+                env!("OUT_DIR"),
+                "/model.taps-",
+                $file,
+                ".frag.spv"
+            )),
+        }
+    };
+}
+
+/// Every guard that has an `UNGUARDED_*` variant.
+pub const UNGUARDED: &[Unguarded] = &[
+    unguarded!(
+        "UNGUARDED_POW",
+        "unguarded_pow",
+        "safePow: pow(0, 0) left to the driver"
+    ),
+    unguarded!(
+        "UNGUARDED_ATTENUATION",
+        "unguarded_attenuation",
+        "the attenuation divisor not kept ≥ 1e-4"
+    ),
+    unguarded!(
+        "UNGUARDED_NEGATIVE",
+        "unguarded_negative",
+        "the linear colour not clamped at 0 before the transfer"
+    ),
+];
+
 /// Every mutant `glsl/model*.{vert,frag,glsl}` defines.
 pub const MUTANTS: &[Mutant] = &[
     mutant!(
