@@ -247,7 +247,16 @@ Lit shade(vec3 vertPos, vec3 normal) {
 
 // The output transfer: the lecture's gamma, or the exact sRGB curve, or none
 // (float output, or an _SRGB target that encodes on store).
-vec3 encodeUnclamped(vec3 colorLinear) {
+//
+// Intensities far above 1 (HDR, up to 10³¹ here) stay finite through the
+// transfer (both curves grow slower than c). A display transfer (gamma, the
+// sRGB curve) is clamped per channel after it, exactly as the UNORM store
+// clamps, so the codes are the same and a float target sees them too; with
+// none (linear float output, or an _SRGB target, which clamps) the HDR
+// values are kept. Clamping before the transfer would cost determinism:
+// pow(1, 1/2.2) may be 1 − 3·10⁻⁷ (log2's 2⁻²¹ absolute error), code 254
+// where a saturated channel is surely 255.
+vec3 encode(vec3 colorLinear) {
     // Every term is ≥ 0, but interpolation may undershoot 0 by a rounding
     // (Gouraud's plane equations on tiny positive vertex values: −5·10⁻³⁸,
     // found by the stress suite), and pow of a negative number is NaN.
@@ -258,30 +267,16 @@ vec3 encodeUnclamped(vec3 colorLinear) {
     int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
     if (transfer == 1) {
 #ifdef MUTANT_GAMMA_TWICE
-        return pow(pow(colorLinear, vec3(1.0/screen.x)), vec3(1.0/screen.x));
+        return min(pow(pow(colorLinear, vec3(1.0/screen.x)), vec3(1.0/screen.x)), vec3(1.0));
 #else
-        return pow(colorLinear, vec3(1.0/screen.x));
+        return min(pow(colorLinear, vec3(1.0/screen.x)), vec3(1.0));
 #endif
     }
     if (transfer == 2) {
         vec3 low = 12.92 * colorLinear;
         vec3 high = 1.055 * pow(colorLinear, vec3(1.0/2.4)) - 0.055;
         // mix() with a bool vector selects exactly (OpSelect), no blending.
-        return mix(low, high, greaterThanEqual(colorLinear, vec3(0.0031308)));
+        return min(mix(low, high, greaterThanEqual(colorLinear, vec3(0.0031308))), vec3(1.0));
     }
     return colorLinear;
-}
-
-// Intensities far above 1 (HDR, up to 10³¹ here) stay finite through the
-// transfer (both curves grow slower than c). A display transfer (gamma, the
-// sRGB curve) is clamped per channel after it, exactly as the UNORM store
-// clamps, so the codes are the same and a float target sees them too; with
-// none (linear float output, or an _SRGB target, which clamps) the HDR
-// values are kept. Clamping before the transfer would cost determinism:
-// pow(1, 1/2.2) may be 1 − 3·10⁻⁷ (log2's 2⁻²¹ absolute error), code 254
-// where a saturated channel is surely 255.
-vec3 encode(vec3 colorLinear) {
-    int transfer = TRANSFER >= 0 ? TRANSFER : counts.y;
-    vec3 encoded = encodeUnclamped(colorLinear);
-    return transfer != 0 ? min(encoded, vec3(1.0)) : encoded;
 }

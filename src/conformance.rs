@@ -347,7 +347,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
 }
 
 /// The 8-bit colour attachment of a frame.
-fn color_codes(frame: &Frame) -> Result<&[u8]> {
+pub fn color_codes(frame: &Frame) -> Result<&[u8]> {
     match frame.attachments.first() {
         Some(Pixels::Unorm8(codes)) => Ok(codes),
         _ => Err(Error::InvalidParameter(

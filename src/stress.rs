@@ -31,6 +31,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use serde::Serialize;
 
+use crate::conformance::color_codes;
 use crate::error::{Error, Result};
 use crate::lighting::Mode;
 use crate::mesh::Mesh;
@@ -185,9 +186,6 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
                 )
             };
             light.position = (u * (1.0 + h)).extend(1.0);
-            if variant == 1 {
-                light.position.x *= perturb;
-            }
         }
         Hazard::Shininess => {
             material.shininess = if case.exact {
@@ -205,9 +203,6 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
                 light.power = 1.0;
                 light.attenuation = DVec3::new(1.0, 0.0, 0.0);
             }
-            if variant == 1 {
-                light.position.x *= perturb;
-            }
         }
         Hazard::Scale => {
             scale = DVec3::new(
@@ -220,9 +215,6 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
             // constant attenuation, so the picture does not fade with it.
             light.attenuation = DVec3::new(1.0, 0.0, 0.0);
             light.power = 1.0;
-            if variant == 1 {
-                light.position.x *= perturb;
-            }
         }
         Hazard::FarOffset => {
             if variant == 0 {
@@ -236,15 +228,9 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
             light.specular = DVec3::splat(i);
             light.ambient = DVec3::splat(log_range(k1, -3.0, 6.0));
             light.power = log_range(k2, 0.0, 6.0);
-            if variant == 1 {
-                light.position.x *= perturb;
-            }
         }
         Hazard::DegenerateMesh => {
             degrade(&mut mesh, ((k0 + 1.0) * 12.0) as usize, k1);
-            if variant == 1 {
-                light.position.x *= perturb;
-            }
         }
         Hazard::Grazing => {
             // From +X, tilted by ±10⁻⁸..10⁻²: the terminator runs down the
@@ -254,9 +240,15 @@ pub fn scene(case: &StressCase, variant: u8) -> Result<ModelScene> {
             light.power = 1.0;
             light.attenuation = DVec3::new(1.0, 0.0, 0.0);
             material.shininess = log_range(k2, 0.0, 2.0);
-            if variant == 1 {
-                light.position.z *= perturb;
-            }
+        }
+    }
+    if variant == 1 {
+        match case.hazard {
+            // Its twin is the same scene at the origin (above).
+            Hazard::FarOffset => {}
+            // The tilt is what grazes.
+            Hazard::Grazing => light.position.z *= perturb,
+            _ => light.position.x *= perturb,
         }
     }
     let size = scale.abs().max_element();
@@ -477,7 +469,8 @@ fn unguarded_shaders(name: &str) -> Result<(&'static [u8], &'static [u8])> {
 type Replacement = Option<(&'static [u8], &'static [u8])>;
 
 /// The process's resident set size in KiB (Linux), or 0.
-fn resident_kib() -> u64 {
+#[must_use]
+pub fn resident_kib() -> u64 {
     std::fs::read_to_string("/proc/self/statm")
         .ok()
         .and_then(|s| s.split_whitespace().nth(1)?.parse::<u64>().ok())
@@ -498,11 +491,7 @@ fn render_and_judge(
 ) -> Result<Judged> {
     let mut renderer = ModelRenderer::with_shaders(device, scene, Target::Taps, replacement)?;
     let frame = renderer.render()?;
-    let Some(Pixels::Unorm8(codes)) = frame.attachments.first() else {
-        return Err(Error::InvalidParameter(
-            "the taps frame has no 8-bit colour attachment".into(),
-        ));
-    };
+    let codes = color_codes(&frame)?;
     let report = check_raster(
         scene,
         renderer.prepared(),
@@ -516,18 +505,10 @@ fn render_and_judge(
 }
 
 /// Renders and judges one case on `device` (its scene and the perturbed
-/// twin): the figures, or the failed checks named. The regression tests
-/// replay the scenes a run found this way.
+/// twin) with phongvk's shaders (`None`) or an unguarded variant (a name
+/// from [`shaders::UNGUARDED`]): the figures, or the failed checks named.
+/// The regression tests replay the scenes a run found this way.
 pub fn check_case(
-    device: &Arc<Device>,
-    case: &StressCase,
-) -> std::result::Result<ClassReport, String> {
-    check_case_with(device, case, None)
-}
-
-/// [`check_case`] with the shaders of an unguarded variant (a name from
-/// [`shaders::UNGUARDED`]), or phongvk's own.
-pub fn check_case_with(
     device: &Arc<Device>,
     case: &StressCase,
     unguarded: Option<&str>,
@@ -579,11 +560,11 @@ fn judge(
             ));
         }
     }
-    let codes = |j: &Judged| match j.frame.attachments.first() {
-        Some(Pixels::Unorm8(c)) => c.clone(),
-        _ => Vec::new(),
-    };
-    let (ca, cb) = (codes(&first), codes(&second));
+    // render_and_judge read these codes already.
+    let (ca, cb) = (
+        color_codes(&first.frame).unwrap_or_default(),
+        color_codes(&second.frame).unwrap_or_default(),
+    );
     for (i, set) in first.report.full_sets.iter().enumerate() {
         let Some(set) = set else { continue };
         class.full_pixels += 1;

@@ -76,7 +76,7 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
         },
     ];
     for case in &found {
-        let class = check_case(&device, case).unwrap_or_else(|e| panic!("{case:?}: {e}"));
+        let class = check_case(&device, case, None).unwrap_or_else(|e| panic!("{case:?}: {e}"));
         assert!(class.full_pixels > 0, "{case:?}");
     }
     drop(device);
@@ -91,7 +91,7 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
 fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
     use phongvk::lighting::Mode;
     use phongvk::model::Shading;
-    use phongvk::stress::{check_case_with, Hazard, StressCase};
+    use phongvk::stress::{check_case, Hazard, StressCase};
     use phongvk::vulkan::shaders::UNGUARDED;
     let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
         .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
@@ -139,9 +139,9 @@ fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
             .iter()
             .find(|(name, _)| *name == unguarded.name)
             .unwrap_or_else(|| panic!("{} has no hazard scene here", unguarded.name));
-        check_case_with(&device, scene, None)
+        check_case(&device, scene, None)
             .unwrap_or_else(|e| panic!("guarded, {scene:?} must pass: {e}"));
-        let failure = check_case_with(&device, scene, Some(unguarded.name)).expect_err(&format!(
+        let failure = check_case(&device, scene, Some(unguarded.name)).expect_err(&format!(
             "{} ({}) must fail on {scene:?}",
             unguarded.name, unguarded.guard
         ));

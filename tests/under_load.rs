@@ -8,16 +8,7 @@ use glam::DVec3;
 use phongvk::model::Shading;
 use phongvk::model_render::{ModelRenderer, Target};
 use phongvk::model_scene::lecture_sphere;
-
-fn resident_kib() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
-    let pages: u64 = statm
-        .split_whitespace()
-        .nth(1)
-        .and_then(|p| p.parse().ok())
-        .expect("resident pages");
-    pages * 4
-}
+use phongvk::stress::resident_kib;
 
 #[test]
 fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {

@@ -41,9 +41,7 @@ impl Buffer {
         let started = Instant::now();
         // Refused before anything is allocated, with the limit named: a
         // huge mesh must not end in an out-of-memory error of some later call.
-        let heaps = &device.memory_properties.memory_heaps
-            [..device.memory_properties.memory_heap_count as usize];
-        let largest = heaps.iter().map(|h| h.size).max().unwrap_or(0);
+        let largest = device.largest_heap();
         if size > largest {
             return Err(Error::InvalidParameter(format!(
                 "{what}: {} MiB exceed the largest memory heap of {}, {} MiB",

@@ -97,6 +97,18 @@ impl Device {
         }))
     }
 
+    /// The size of the largest memory heap: nothing bigger can be allocated,
+    /// so sizes beyond it are refused before any allocation.
+    #[must_use]
+    pub fn largest_heap(&self) -> vk::DeviceSize {
+        let p = &self.memory_properties;
+        p.memory_heaps[..p.memory_heap_count as usize]
+            .iter()
+            .map(|h| h.size)
+            .max()
+            .unwrap_or(0)
+    }
+
     /// Checks that `format` can be used with `features` in optimal tiling.
     pub fn require_format(
         &self,

@@ -390,9 +390,7 @@ fn check_size(
             .iter()
             .map(|&f| copies * bytes_per_pixel(f))
             .sum::<u64>());
-    let heaps = &device.memory_properties.memory_heaps
-        [..device.memory_properties.memory_heap_count as usize];
-    let largest = heaps.iter().map(|h| h.size).max().unwrap_or(0);
+    let largest = device.largest_heap();
     if needed > largest {
         return Err(Error::InvalidParameter(format!(
             "image size {width}x{height} needs {} MiB of attachments and readback buffers; \

@@ -86,25 +86,22 @@ pub struct Mutant {
     pub fragment_diag: &'static [u8],
 }
 
+/// The SPIR-V build.rs wrote as `OUT_DIR/NAME` (NAME given in parts).
+macro_rules! spv {
+    ($($part:literal),+) => {
+        include_bytes!(concat!(env!("OUT_DIR"), "/", $($part),+))
+    };
+}
+
 macro_rules! mutant {
     ($name:literal, $file:literal, $bug:literal, $operation:literal) => {
         Mutant {
             name: $name,
             bug: $bug,
             operation: $operation,
-            vertex: include_bytes!(concat!(env!("OUT_DIR"), "/model.", $file, ".vert.spv")),
-            fragment_taps: include_bytes!(concat!(
-                env!("OUT_DIR"),
-                "/model.taps-",
-                $file,
-                ".frag.spv"
-            )),
-            fragment_diag: include_bytes!(concat!(
-                env!("OUT_DIR"),
-                "/model.diag-",
-                $file,
-                ".frag.spv"
-            )),
+            vertex: spv!("model.", $file, ".vert.spv"),
+            fragment_taps: spv!("model.taps-", $file, ".frag.spv"),
+            fragment_diag: spv!("model.diag-", $file, ".frag.spv"),
         }
     };
 }
@@ -127,13 +124,8 @@ macro_rules! unguarded {
         Unguarded {
             name: $name,
             guard: $guard,
-            vertex: include_bytes!(concat!(env!("OUT_DIR"), "/model.", $file, ".vert.spv")),
-            fragment_taps: include_bytes!(concat!(
-                env!("OUT_DIR"),
-                "/model.taps-",
-                $file,
-                ".frag.spv"
-            )),
+            vertex: spv!("model.", $file, ".vert.spv"),
+            fragment_taps: spv!("model.taps-", $file, ".frag.spv"),
         }
     };
 }
