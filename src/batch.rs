@@ -60,11 +60,16 @@ pub struct BatchReport {
     pub files: Vec<PathBuf>,
 }
 
-/// One PNG encoder per core the renderer leaves (at least one): lavapipe's
-/// own threads take the rest while a frame renders.
+/// One PNG encoder per core. lavapipe's raster threads already take every
+/// core while a frame rasterizes, but not while it records, bins, copies or
+/// waits, and an encoder waits too, on `fsync`; with one encoder fewer than
+/// cores a 100-frame 512² batch here (2 cores) was encode-bound: 1.97 s at
+/// default compression against 1.53 s with two (three or four: no further
+/// gain beyond the noise). Frames queued for the encoders are bounded by
+/// their number.
 #[must_use]
 pub fn default_encoders() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get().saturating_sub(1).max(1))
+    std::thread::available_parallelism().map_or(1, |n| n.get().max(1))
 }
 
 /// Parses `A..B` (half-open) for `--frame-range`.

@@ -9,8 +9,11 @@
 //!   draw); startup (pipelines, upload, first frame) is reported apart. Every
 //!   time is also given as a multiple of the **floor**: the same geometry
 //!   and vertex shader with a constant-colour fragment shader
-//!   (`glsl/constant.frag`), the rasterizer's own cost on this machine,
-//!   measured in the same run.
+//!   (`glsl/constant.frag`), drawing the same faces, the rasterizer's own
+//!   cost on this machine. A configuration and its floor are timed side by
+//!   side, frame for frame in turn, so the shared
+//!   machine's load drifts alike over both and the ratio holds where the
+//!   absolute times do not.
 //! - **error**: against the ground truth, computed in f64 by casting each
 //!   pixel centre's ray at the exact surface and evaluating the model there
 //!   ([`crate::reference::model::shade`]) — so tessellation, interpolation
@@ -166,9 +169,10 @@ impl Config {
         Config {
             program: Program::Floor,
             shading: Shading::Phong,
-            // The lecture program draws every face, the model culls the back
-            // faces of a closed mesh: the floor draws what the program draws.
-            generic: self.generic || self.program == Program::Lecture,
+            // Both programs cull the back faces of a closed mesh seen from
+            // outside, the generic build keeps them: the floor draws what
+            // the program draws.
+            generic: self.generic,
             ..*self
         }
     }
@@ -204,7 +208,9 @@ pub struct Measurement {
     pub min_ms: f64,
     /// Slowest steady frame.
     pub max_ms: f64,
-    /// `median_ms` over the floor's median for the same geometry.
+    /// The floor's median, timed side by side with this configuration.
+    pub floor_ms: f64,
+    /// `median_ms` over `floor_ms`.
     pub floor_ratio: f64,
     /// Against the ground truth.
     pub error: ErrorStats,
@@ -227,6 +233,43 @@ pub struct BatchSpeed {
     pub overlapped_s: f64,
     /// plain / overlapped.
     pub speedup: f64,
+    /// Seconds for the same frames rendered and read back, two in flight,
+    /// with no PNG written: no overlapped batch can be faster.
+    pub render_only_s: f64,
+    /// plain / render only: the most overlapping can gain here.
+    pub ceiling: f64,
+}
+
+/// Two configurations timed side by side, and how far their images differ.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// What is compared.
+    pub what: String,
+    /// The first configuration's label.
+    pub a: String,
+    /// The second's.
+    pub b: String,
+    /// Their medians, ms.
+    pub a_ms: f64,
+    /// The second's median, ms.
+    pub b_ms: f64,
+    /// `a_ms / b_ms`.
+    pub ratio: f64,
+    /// The largest difference of one channel's code between the two images.
+    pub max_code_difference: u8,
+    /// Pixels whose codes differ at all.
+    pub pixels_differing: usize,
+}
+
+/// One of the targets, as this run measured it.
+#[derive(Clone, Debug, Serialize)]
+pub struct TargetCheck {
+    /// The target.
+    pub target: String,
+    /// What was measured.
+    pub measured: String,
+    /// Whether the measurement meets the target.
+    pub met: bool,
 }
 
 /// Everything one `phongvk bench` run measured.
@@ -236,8 +279,12 @@ pub struct BenchReport {
     pub device: String,
     /// Every configuration.
     pub measurements: Vec<Measurement>,
+    /// Pairs timed side by side.
+    pub comparisons: Vec<Comparison>,
     /// Batch throughput, per PNG compression level.
     pub batch: Vec<BatchSpeed>,
+    /// The targets, checked against the figures above.
+    pub targets: Vec<TargetCheck>,
     /// Wall time of the whole run, s.
     pub seconds: f64,
 }
@@ -333,11 +380,17 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
     }
     let lecture = Config {
         program: Program::Lecture,
-        tessellation: (128, 256),
-        size: 1024,
+        tessellation: LECTURE_TESSELLATION,
+        size: LECTURE_SIZE,
         ..base
     };
     out.push(lecture);
+    // The same pixels from 224 large triangles: the lecture shader's own
+    // cost, with hardly any rasterizer work beside it.
+    out.push(Config {
+        tessellation: (8, 16),
+        ..lecture
+    });
     out.push(Config {
         program: Program::Model,
         ..lecture
@@ -349,6 +402,11 @@ pub fn configurations(plan: Plan) -> Vec<Config> {
     });
     out
 }
+
+/// The lecture target's sphere: 128 stacks × 256 slices (65 280 triangles).
+pub const LECTURE_TESSELLATION: (u32, u32) = (128, 256);
+/// The lecture target's image side.
+pub const LECTURE_SIZE: u32 = 1024;
 
 /// The model scene of a configuration.
 pub fn scene(config: &Config) -> Result<ModelScene> {
@@ -433,7 +491,7 @@ pub fn ground_truth(config: &Config) -> Result<Vec<Option<DVec3>>> {
     let mut scene = scene(config)?;
     // The local viewer and every light, culled or not: the exact answer.
     scene.camera.infinite_viewer = false;
-    let prepared = scene.prepare_with(false)?;
+    let prepared = scene.prepare_with(false, false)?;
     let f = FrameU::from_block(&prepared.frame);
     let o = ObjectU::from_block(&prepared.draws[0].block);
     let (w, h) = (scene.width, scene.height);
@@ -549,62 +607,135 @@ pub fn error_stats(
 }
 
 /// Renders `config` `runs` times after a warm-up; (startup ms, sorted steady ms, last frame).
-fn time_config(
-    device: &Arc<Device>,
-    config: &Config,
-    runs: usize,
-) -> Result<(f64, Vec<f64>, Frame)> {
-    let ms = |t: Instant| t.elapsed().as_secs_f64() * 1e3;
-    let started = Instant::now();
-    let mut frame;
-    let mut times = Vec::with_capacity(runs);
-    match config.program {
-        Program::Lecture => {
-            let scene = Scene::single(
-                config.size,
-                config.size,
-                Mesh::uv_sphere(config.tessellation.0, config.tessellation.1)?,
-                ModelTransform::default(),
-                Camera::default(),
-                Lighting::default(),
-                DVec3::ZERO,
-            );
-            let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
-            frame = renderer.render(&scene)?;
-            let startup = ms(started);
-            for _ in 0..runs {
-                let t = Instant::now();
-                frame = renderer.render(&scene)?;
-                times.push(ms(t));
+/// A configuration's renderer, ready to draw steady frames.
+enum Subject {
+    /// The lecture program renders a [`Scene`].
+    Lecture(Box<(Scene, Renderer)>),
+    /// The model program (or the floor) renders its own prepared scene.
+    Model(Box<ModelRenderer>),
+}
+
+impl Subject {
+    /// Builds `config`'s renderer and draws its first frame (lavapipe
+    /// compiles the shaders at the first draw); returns it and that startup, ms.
+    fn new(device: &Arc<Device>, config: &Config) -> Result<(Self, f64)> {
+        let started = Instant::now();
+        let mut subject = match config.program {
+            Program::Lecture => {
+                let scene = Scene::single(
+                    config.size,
+                    config.size,
+                    Mesh::uv_sphere(config.tessellation.0, config.tessellation.1)?,
+                    ModelTransform::default(),
+                    Camera::default(),
+                    Lighting::default(),
+                    DVec3::ZERO,
+                );
+                let renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
+                Subject::Lecture(Box::new((scene, renderer)))
             }
-            times.sort_by(f64::total_cmp);
-            Ok((startup, times, frame))
-        }
-        Program::Model | Program::Floor => {
-            let scene = scene(config)?;
-            let replacement = (config.program == Program::Floor)
-                .then_some((shaders::MODEL_VERT, shaders::CONSTANT_FRAG));
-            let mut renderer = if config.generic {
-                ModelRenderer::with_shaders_unspecialized(
-                    device,
-                    &scene,
-                    Target::Codes,
-                    replacement,
-                )?
-            } else {
-                ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?
-            };
-            frame = renderer.render()?;
-            let startup = ms(started);
-            for _ in 0..runs {
-                let t = Instant::now();
-                frame = renderer.render()?;
-                times.push(ms(t));
+            Program::Model | Program::Floor => {
+                let scene = scene(config)?;
+                let replacement = (config.program == Program::Floor)
+                    .then_some((shaders::MODEL_VERT, shaders::CONSTANT_FRAG));
+                Subject::Model(Box::new(if config.generic {
+                    ModelRenderer::with_shaders_unspecialized(
+                        device,
+                        &scene,
+                        Target::Codes,
+                        replacement,
+                    )?
+                } else {
+                    ModelRenderer::with_shaders(device, &scene, Target::Codes, replacement)?
+                }))
             }
-            times.sort_by(f64::total_cmp);
-            Ok((startup, times, frame))
+        };
+        subject.frame()?;
+        Ok((subject, started.elapsed().as_secs_f64() * 1e3))
+    }
+
+    /// Renders one frame and reads it back.
+    fn frame(&mut self) -> Result<Frame> {
+        match self {
+            Subject::Lecture(lecture) => {
+                let (scene, renderer) = &mut **lecture;
+                renderer.render(scene)
+            }
+            Subject::Model(renderer) => renderer.render(),
         }
     }
+}
+
+/// Times `subjects` side by side: `runs` rounds, each one frame of every
+/// subject in turn, so a change of the machine's load falls on all of them
+/// alike. Returns each subject's frame times (ms, sorted) and its last frame.
+fn side_by_side(subjects: &mut [Subject], runs: usize) -> Result<Vec<(Vec<f64>, Frame)>> {
+    let mut times = vec![Vec::with_capacity(runs); subjects.len()];
+    let mut frames = Vec::with_capacity(subjects.len());
+    for run in 0..runs.max(1) {
+        for (i, subject) in subjects.iter_mut().enumerate() {
+            let t = Instant::now();
+            let frame = subject.frame()?;
+            times[i].push(t.elapsed().as_secs_f64() * 1e3);
+            if run + 1 == runs.max(1) {
+                frames.push(frame);
+            }
+        }
+    }
+    Ok(times
+        .into_iter()
+        .map(|mut t| {
+            t.sort_by(f64::total_cmp);
+            t
+        })
+        .zip(frames)
+        .collect())
+}
+
+fn median(sorted: &[f64]) -> f64 {
+    sorted[sorted.len() / 2]
+}
+
+fn codes(frame: &Frame) -> Result<&[u8]> {
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(c)) => Ok(c),
+        _ => Err(Error::InvalidParameter("bench: no 8-bit frame".into())),
+    }
+}
+
+/// Times `a` against `b` side by side and compares their images.
+fn compare(
+    device: &Arc<Device>,
+    what: &str,
+    (a, b): (&Config, &Config),
+    runs: usize,
+) -> Result<Comparison> {
+    let mut subjects = [Subject::new(device, a)?.0, Subject::new(device, b)?.0];
+    let timed = side_by_side(&mut subjects, runs)?;
+    let (a_codes, b_codes) = (codes(&timed[0].1)?, codes(&timed[1].1)?);
+    let mut max_code_difference = 0;
+    let mut pixels_differing = 0;
+    for (p, q) in a_codes.chunks_exact(4).zip(b_codes.chunks_exact(4)) {
+        let d = p
+            .iter()
+            .zip(q)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        max_code_difference = max_code_difference.max(d);
+        pixels_differing += usize::from(d > 0);
+    }
+    let (a_ms, b_ms) = (median(&timed[0].0), median(&timed[1].0));
+    Ok(Comparison {
+        what: what.to_string(),
+        a: a.label(),
+        b: b.label(),
+        a_ms,
+        b_ms,
+        ratio: a_ms / b_ms,
+        max_code_difference,
+        pixels_differing,
+    })
 }
 
 /// Runs the sweep of `plan` on `device`; `progress(done, total, label)` after each configuration.
@@ -620,30 +751,14 @@ pub fn run(
         Plan::Full => 11,
     };
     let configs = configurations(plan);
-    // The floors of every geometry the sweep draws, measured in the same run.
-    let mut floors: Vec<(Config, f64)> = Vec::new();
     let mut truths: Vec<(Config, Vec<Option<DVec3>>)> = Vec::new();
     let mut measurements = Vec::with_capacity(configs.len());
     for (done, config) in configs.iter().enumerate() {
-        let floor_config = config.floor();
-        let floor_key = |c: &Config| Config {
-            shading: Shading::Phong,
-            mode: Mode::BlinnPhong,
-            transfer: Transfer::Gamma(2.2),
-            lights: 1,
-            infinite_viewer: false,
-            ..c.floor()
-        };
-        let floor = match floors.iter().find(|(c, _)| *c == floor_key(&floor_config)) {
-            Some((_, m)) => *m,
-            None => {
-                let (_, times, _) = time_config(device, &floor_config, runs)?;
-                let median = times[times.len() / 2];
-                floors.push((floor_key(&floor_config), median));
-                median
-            }
-        };
-        let (startup_ms, times, frame) = time_config(device, config, runs)?;
+        let (subject, startup_ms) = Subject::new(device, config)?;
+        let (floor, _) = Subject::new(device, &config.floor())?;
+        let mut timed = side_by_side(&mut [subject, floor], runs)?;
+        let (floor_times, _) = timed.pop().expect("two subjects");
+        let (times, frame) = timed.pop().expect("two subjects");
         // The truth depends on the surface, the model and the resolution only.
         let truth_key = Config {
             program: Program::Model,
@@ -663,12 +778,8 @@ pub fn run(
             .find(|(c, _)| *c == truth_key)
             .expect("just added")
             .1;
-        let codes = match frame.attachments.first() {
-            Some(Pixels::Unorm8(c)) => c,
-            _ => return Err(Error::InvalidParameter("bench: no 8-bit frame".into())),
-        };
-        let error = error_stats(truth, codes, frame.width, [0, 0, 0]);
-        let median_ms = times[times.len() / 2];
+        let error = error_stats(truth, codes(&frame)?, frame.width, [0, 0, 0]);
+        let (median_ms, floor_ms) = (median(&times), median(&floor_times));
         measurements.push(Measurement {
             config: *config,
             label: config.label(),
@@ -676,13 +787,29 @@ pub fn run(
             median_ms,
             min_ms: times[0],
             max_ms: times[times.len() - 1],
-            floor_ratio: median_ms / floor,
+            floor_ms,
+            floor_ratio: median_ms / floor_ms,
             error,
             frontier: false,
         });
         progress(done + 1, configs.len(), &config.label());
     }
     mark_frontier(&mut measurements);
+    let comparisons = vec![compare(
+        device,
+        "light culling: sixteen lights, fourteen of which cannot move a code, against the two that matter",
+        (
+            &Config {
+                lights: 16,
+                ..Config::BASE
+            },
+            &Config {
+                lights: 2,
+                ..Config::BASE
+            },
+        ),
+        runs * 3,
+    )?];
     let frames = match plan {
         Plan::Quick => 20,
         Plan::Full => 100,
@@ -691,12 +818,83 @@ pub fn run(
         .into_iter()
         .map(|level| batch_speed(device, frames, scratch, plan, level))
         .collect::<Result<Vec<_>>>()?;
+    let targets = targets(&measurements, &comparisons, &batch);
     Ok(BenchReport {
         device: device.physical.name.clone(),
         measurements,
+        comparisons,
         batch,
+        targets,
         seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+/// The targets, read off the figures of one run.
+#[must_use]
+pub fn targets(
+    measurements: &[Measurement],
+    comparisons: &[Comparison],
+    batch: &[BatchSpeed],
+) -> Vec<TargetCheck> {
+    let mut out = Vec::new();
+    if let Some(m) = measurements.iter().find(|m| {
+        m.config.program == Program::Lecture
+            && m.config.tessellation == LECTURE_TESSELLATION
+            && m.config.size == LECTURE_SIZE
+    }) {
+        out.push(TargetCheck {
+            target: format!(
+                "the lecture shader at {0}x{0} on a {1}x{2} sphere costs at most 1.3x the floor",
+                LECTURE_SIZE, LECTURE_TESSELLATION.1, LECTURE_TESSELLATION.0
+            ),
+            measured: format!(
+                "{:.2} ms against the floor's {:.2} ms: {:.2}x",
+                m.median_ms, m.floor_ms, m.floor_ratio
+            ),
+            met: m.floor_ratio <= 1.3,
+        });
+    }
+    for c in comparisons
+        .iter()
+        .filter(|c| c.what.starts_with("light culling"))
+    {
+        out.push(TargetCheck {
+            target: "16 lights of which 14 cannot move a code render in at most 1.15x the time of the 2 that matter, images within 1 code".into(),
+            measured: format!(
+                "{:.2} ms against {:.2} ms: {:.3}x; images differ by at most {} code(s), {} pixel(s)",
+                c.a_ms, c.b_ms, c.ratio, c.max_code_difference, c.pixels_differing
+            ),
+            met: c.ratio <= 1.15 && c.max_code_difference <= 1,
+        });
+    }
+    for b in batch {
+        out.push(TargetCheck {
+            target: format!(
+                "a batch of {} frames at {}x{} to PNG ({} compression) reaches at least 1.7x the plain loop's throughput",
+                b.frames, b.size, b.size, b.compression
+            ),
+            measured: format!(
+                "plain {:.2} s, overlapped {:.2} s: {:.2}x (rendering alone, no PNG: {:.2} s, so at most {:.2}x)",
+                b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.ceiling
+            ),
+            met: b.speedup >= 1.7,
+        });
+    }
+    let best = measurements
+        .iter()
+        .filter(|m| m.frontier)
+        .min_by(|a, b| a.error.max.total_cmp(&b.error.max));
+    if let Some(m) = best {
+        out.push(TargetCheck {
+            target: "the frontier contains a configuration at most 1 code from the ground truth on every interior pixel".into(),
+            measured: format!(
+                "{}: largest error {:.2} codes over {} interior pixels",
+                m.label, m.error.max, m.error.pixels
+            ),
+            met: m.error.max <= 1.0,
+        });
+    }
+    out
 }
 
 /// Whether `c` is a point of the main grid: the sphere, the model with the
@@ -752,8 +950,9 @@ fn batch_speed(
     })?;
     let encoders = batch::default_encoders();
     let repeats = if plan == Plan::Quick { 1 } else { 3 };
-    let (mut plain, mut overlapped) = (Vec::new(), Vec::new());
+    let (mut plain, mut overlapped, mut render_only) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..repeats {
+        render_only.push(render_only_seconds(device, &scene, frames)?);
         for pipelining in [Pipelining::Plain, Pipelining::Overlapped] {
             let options = BatchOptions {
                 frames,
@@ -775,6 +974,7 @@ fn batch_speed(
         v[v.len() / 2]
     };
     let (plain_s, overlapped_s) = (median(&mut plain), median(&mut overlapped));
+    let render_only_s = median(&mut render_only);
     Ok(BatchSpeed {
         compression: format!("{compression:?}").to_lowercase(),
         frames,
@@ -782,7 +982,30 @@ fn batch_speed(
         plain_s,
         overlapped_s,
         speedup: plain_s / overlapped_s,
+        render_only_s,
+        ceiling: plain_s / render_only_s,
     })
+}
+
+/// The batch's frames with the batch's renderer, two in flight as the
+/// overlapped batch has them, each read back and dropped: its time bounds
+/// any overlapped batch from below.
+fn render_only_seconds(device: &Arc<Device>, scene: &ModelScene, frames: u32) -> Result<f64> {
+    let started = Instant::now();
+    let mut renderer = ModelRenderer::for_batch(device, scene, Target::Codes)?;
+    let in_flight = renderer.frames_in_flight();
+    let count = frames as usize;
+    for i in 0..count + in_flight {
+        let slot = i % in_flight;
+        if i >= in_flight {
+            renderer.collect(slot)?;
+        }
+        if i < count {
+            renderer.update(slot, &batch::turntable(scene, i as u32, frames))?;
+            renderer.submit(slot)?;
+        }
+    }
+    Ok(started.elapsed().as_secs_f64())
 }
 
 /// The table, one line per configuration.
@@ -817,10 +1040,25 @@ pub fn table(report: &BenchReport) -> String {
             if m.frontier { "*" } else { "" }
         ));
     }
+    for c in &report.comparisons {
+        text.push_str(&format!(
+            "{}: {} {:.2} ms against {} {:.2} ms, side by side: {:.3}×; images differ by at most {} code(s) ({} pixels)\n",
+            c.what, c.a, c.a_ms, c.b, c.b_ms, c.ratio, c.max_code_difference, c.pixels_differing
+        ));
+    }
     for b in &report.batch {
         text.push_str(&format!(
-            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput\n",
-            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup
+            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput (rendering alone {:.2} s: at most {:.2}×)\n",
+            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.ceiling
+        ));
+    }
+    text.push_str("targets:\n");
+    for t in &report.targets {
+        text.push_str(&format!(
+            "  [{}] {}: {}\n",
+            if t.met { "met" } else { "NOT met" },
+            t.target,
+            t.measured
         ));
     }
     text
@@ -830,12 +1068,12 @@ pub fn table(report: &BenchReport) -> String {
 #[must_use]
 pub fn csv(report: &BenchReport) -> String {
     let mut text = String::from(
-        "label,shape,program,shading,stacks,slices,msaa,mode,transfer,cull,size,startup_ms,median_ms,min_ms,max_ms,floor_ratio,pixels,max_codes,p99_codes,over_one_share,rmse_codes,frontier\n",
+        "label,shape,program,shading,stacks,slices,msaa,mode,transfer,cull,size,startup_ms,median_ms,min_ms,max_ms,floor_ms,floor_ratio,pixels,max_codes,p99_codes,over_one_share,rmse_codes,frontier\n",
     );
     for m in &report.measurements {
         let c = &m.config;
         text.push_str(&format!(
-            "{},{:?},{:?},{:?},{},{},{},{:?},{:?},{},{},{:.3},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.6},{:.5},{}\n",
+            "{},{:?},{:?},{:?},{},{},{},{:?},{:?},{},{},{:.3},{:.4},{:.4},{:.4},{:.4},{:.4},{},{:.4},{:.4},{:.6},{:.5},{}\n",
             m.label,
             c.shape,
             c.program,
@@ -851,6 +1089,7 @@ pub fn csv(report: &BenchReport) -> String {
             m.median_ms,
             m.min_ms,
             m.max_ms,
+            m.floor_ms,
             m.floor_ratio,
             m.error.pixels,
             m.error.max,

@@ -494,45 +494,73 @@ impl Mesh {
         // pole may be at −0 or +0.
         let (_, radius) = self.bounding_sphere();
         let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
-        let mut ids: std::collections::HashMap<[i64; 3], u32> = std::collections::HashMap::new();
-        let welded: Vec<u32> = self
+        // Sorting and counting, not hashing: this runs at the start of every
+        // render of a closed mesh.
+        let n = self.vertices.len();
+        let mut keyed: Vec<([i64; 3], u32)> = self
             .vertices
             .iter()
-            .map(|v| {
-                let key = v.position.map(|c| (f64::from(c) / step).round() as i64);
-                let next = ids.len() as u32;
-                *ids.entry(key).or_insert(next)
-            })
+            .zip(0u32..)
+            .map(|(v, i)| (v.position.map(|c| (f64::from(c) / step).round() as i64), i))
             .collect();
-        let mut edges: std::collections::HashMap<(u32, u32), i32> =
-            std::collections::HashMap::new();
-        let mut any = false;
+        keyed.sort_unstable();
+        let mut welded = vec![0u32; n];
+        let mut id = 0u32;
+        for (k, &(key, i)) in keyed.iter().enumerate() {
+            if k > 0 && keyed[k - 1].0 != key {
+                id += 1;
+            }
+            welded[i as usize] = id;
+        }
+        // Each directed edge as (min, max, whether it runs min → max), bucketed
+        // by min (a counting sort): then each bucket is a vertex's few edges.
+        let mut edges: Vec<(u32, u32, bool)> = Vec::with_capacity(self.indices.len());
         for t in self.indices.chunks_exact(3) {
-            let w = [t[0], t[1], t[2]].map(|i| welded.get(i as usize).copied().unwrap_or(u32::MAX));
-            let p = [t[0], t[1], t[2]].map(|i| {
-                self.vertices
-                    .get(i as usize)
-                    .map_or(glam::DVec3::ZERO, |v| {
-                        glam::DVec3::from(v.position.map(f64::from))
-                    })
-            });
+            if t.iter().any(|&i| i as usize >= n) {
+                return false;
+            }
+            let w = [t[0], t[1], t[2]].map(|i| welded[i as usize]);
+            let p = [t[0], t[1], t[2]]
+                .map(|i| glam::DVec3::from(self.vertices[i as usize].position.map(f64::from)));
             if (p[1] - p[0]).cross(p[2] - p[0]).length_squared() == 0.0 {
                 continue;
             }
-            any = true;
             for k in 0..3 {
                 let (a, b) = (w[k], w[(k + 1) % 3]);
                 if a == b {
                     return false;
                 }
-                // +1 for a→b, −1 for b→a, on the key (min, max).
-                let (key, sign) = if a < b { ((a, b), 1) } else { ((b, a), -1) };
-                let e = edges.entry(key).or_insert(0);
-                *e += sign * 1000 + 1;
+                edges.push((a.min(b), a.max(b), a < b));
             }
         }
-        // Each edge: once each way (+1000+1 −1000+1 = 2).
-        any && edges.values().all(|&v| v == 2)
+        let mut start = vec![0usize; id as usize + 2];
+        for &(lo, _, _) in &edges {
+            start[lo as usize + 1] += 1;
+        }
+        for v in 1..start.len() {
+            start[v] += start[v - 1];
+        }
+        let mut fill = start.clone();
+        let mut bucketed = vec![(0u32, false); edges.len()];
+        for &(lo, hi, forward) in &edges {
+            bucketed[fill[lo as usize]] = (hi, forward);
+            fill[lo as usize] += 1;
+        }
+        // Within each bucket, sorted, every edge must be exactly the pair
+        // (hi, backward), (hi, forward).
+        !edges.is_empty()
+            && start.windows(2).all(|range| {
+                let bucket = &mut bucketed[range[0]..range[1]];
+                bucket.sort_unstable();
+                bucket.len() % 2 == 0
+                    && bucket
+                        .chunks_exact(2)
+                        .all(|p| p[0].0 == p[1].0 && !p[0].1 && p[1].1)
+                    && bucket
+                        .chunks_exact(2)
+                        .zip(bucket.chunks_exact(2).skip(1))
+                        .all(|(p, q)| p[0].0 != q[0].0)
+            })
     }
 
     /// A sphere holding every vertex: the centre of the bounding box and the
@@ -2054,5 +2082,18 @@ mod closed_tests {
         let mut open = Mesh::uv_sphere(8, 16).unwrap();
         open.indices.truncate(open.indices.len() - 3);
         assert!(!open.is_closed());
+        // One triangle turned over: its edges now run the same way as their
+        // neighbours' (each edge still used twice, but not once each way).
+        let mut flipped = Mesh::cube();
+        flipped.indices.swap(0, 1);
+        assert!(!flipped.is_closed());
+        // A triangle drawn twice: three edges used three times.
+        let mut doubled = Mesh::cube();
+        doubled.indices.extend_from_within(0..3);
+        assert!(!doubled.is_closed());
+        // An index past the vertices: not a mesh that can be closed.
+        let mut broken = Mesh::cube();
+        broken.indices[0] = broken.vertices.len() as u32;
+        assert!(!broken.is_closed());
     }
 }

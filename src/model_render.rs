@@ -46,6 +46,35 @@ pub enum Target {
     Diagnostics,
 }
 
+/// The exact skips a build makes (each changes no output code).
+#[derive(Clone, Copy, Debug)]
+struct Skips {
+    /// Light each object only by the lights that can move its codes
+    /// ([`ModelScene::object_lights`]); the pipelines are specialized on it.
+    lights: bool,
+    /// Cull the back faces of closed meshes seen from outside
+    /// ([`crate::model_scene::culling`]): dynamic state, decided each frame.
+    closed_back_faces: bool,
+}
+
+impl Skips {
+    const ALL: Skips = Skips {
+        lights: true,
+        closed_back_faces: true,
+    };
+    /// The scene exactly as written: the generic pipelines' reference.
+    const NONE: Skips = Skips {
+        lights: false,
+        closed_back_faces: false,
+    };
+    /// A batch's camera moves: which lights matter may change, and the
+    /// pipelines cannot, but the cull mode can.
+    const BATCH: Skips = Skips {
+        lights: false,
+        closed_back_faces: true,
+    };
+}
+
 /// A scene's meshes and the model program on the device, and the frame it
 /// renders into. Fields drop in reverse creation order.
 pub struct ModelRenderer {
@@ -203,6 +232,8 @@ struct Uniforms {
     frame: UniformSlots,
     /// Which draws may make a fragment with these blocks (frustum culling).
     visible: Vec<bool>,
+    /// Each draw's cull mode and front face with these blocks' camera.
+    culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
 }
 
 impl Uniforms {
@@ -240,6 +271,10 @@ impl Uniforms {
             objects: object_slots,
             frame: frame_slot,
             visible: vec![true; objects.len()],
+            culling: vec![
+                (vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
+                objects.len()
+            ],
         };
         this.write(objects, frame)?;
         Ok(this)
@@ -268,9 +303,10 @@ impl ModelRenderer {
     /// each with its own uniform blocks and readback buffers.
     /// A batch keeps every light for every object: which lights can move
     /// an object's codes may change from frame to frame, and the pipelines
-    /// are specialized on it.
+    /// are specialized on it. Back faces of closed meshes seen from outside
+    /// are culled, decided again each frame (the cull mode is dynamic state).
     pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
-        Self::build(device, scene, target, None, 2, true, false)
+        Self::build(device, scene, target, None, 2, true, Skips::BATCH)
     }
 
     /// With the generic pipelines, which read the light count, transfer,
@@ -291,7 +327,7 @@ impl ModelRenderer {
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
         // The generic build keeps every light and back face too.
-        Self::build(device, scene, target, replacement, 1, false, false)
+        Self::build(device, scene, target, replacement, 1, false, Skips::NONE)
     }
 
     /// The same with other shaders: `Some((vertex, fragment))` SPIR-V in place
@@ -303,7 +339,7 @@ impl ModelRenderer {
         target: Target,
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
-        Self::build(device, scene, target, replacement, 1, true, true)
+        Self::build(device, scene, target, replacement, 1, true, Skips::ALL)
     }
 
     fn build(
@@ -313,9 +349,9 @@ impl ModelRenderer {
         replacement: Option<(&[u8], &[u8])>,
         frames: u32,
         specialize: bool,
-        cull_lights: bool,
+        skips: Skips,
     ) -> Result<Self> {
-        let prepared = scene.prepare_with(cull_lights)?;
+        let prepared = scene.prepare_with(skips.lights, skips.closed_back_faces)?;
         let color = match (target, scene.transfer) {
             (Target::Float, _) => FLOAT_FORMAT,
             (_, Transfer::SrgbTarget) => SRGB_FORMAT,
@@ -416,6 +452,7 @@ impl ModelRenderer {
             .collect::<Result<Vec<_>>>()?;
         for u in &mut uniforms {
             u.visible = prepared.draws.iter().map(|d| d.visible).collect();
+            u.culling = prepared.draws.iter().map(|d| d.culling).collect();
         }
         // Slot 0 is the white texture of untextured materials; slot i + 1 is
         // the scene's texture i.
@@ -461,7 +498,7 @@ impl ModelRenderer {
             variants,
             specialized: specialize,
             frame_constants,
-            cull_lights,
+            cull_lights: skips.lights,
             layout,
             offscreen,
             prepared,
@@ -530,7 +567,7 @@ impl ModelRenderer {
                 self.prepared.draws.len()
             )));
         }
-        let blocks = scene.blocks(self.cull_lights)?;
+        let blocks = scene.blocks(self.cull_lights, &self.prepared.closed)?;
         let same = FrameConstants::of(&blocks.frame, self.specialized) == self.frame_constants
             && self
                 .prepared
@@ -555,6 +592,7 @@ impl ModelRenderer {
             .get_mut(slot)
             .ok_or_else(|| Error::InvalidParameter(format!("frame slot {slot} does not exist")))?;
         uniforms.visible = blocks.visible;
+        uniforms.culling = blocks.culling;
         uniforms.write(&blocks.objects, &blocks.frame)
     }
 
@@ -588,12 +626,13 @@ impl ModelRenderer {
             .map(|i| [(i as u64 * stride) as u32])
             .collect();
         let mut calls = Vec::with_capacity(self.prepared.draws.len());
-        for (((draw, offset), variant), _) in self
+        for ((((draw, offset), variant), &culling), _) in self
             .prepared
             .draws
             .iter()
             .zip(&offsets)
             .zip(&self.variants)
+            .zip(&uniforms.culling)
             .zip(&uniforms.visible)
             .filter(|(_, seen)| **seen)
         {
@@ -611,7 +650,7 @@ impl ModelRenderer {
                 dynamic_offsets: offset,
                 mesh: &self.meshes[draw.mesh],
                 viewport,
-                culling: Some(draw.culling),
+                culling: Some(culling),
             });
         }
         self.offscreen.submit(slot, self.prepared.clear, |d, cmd| {

@@ -87,6 +87,9 @@ pub struct FrameBlocks {
     pub visible: Vec<bool>,
     /// Each object's bounding sphere in view space ([`view_bounds`]).
     pub bounds: Vec<(DVec3, f64)>,
+    /// Each object's cull mode and front face in this frame
+    /// ([`culling`]).
+    pub culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
     /// The `Frame` block.
     pub frame: FrameBlock,
 }
@@ -130,6 +133,36 @@ pub fn view_bounds(mesh: &Mesh, modelview: glam::DMat4) -> (DVec3, f64) {
     (modelview.transform_point3(centre), radius * scale)
 }
 
+/// The cull mode and front face of an object drawn with `modelview`: its
+/// back faces are culled if it asks for it (`cull_back_faces`), or if its
+/// mesh is `closed` and seen from outside — its bounding sphere (`centre`,
+/// `radius`, view space, [`view_bounds`]) wholly beyond the near plane
+/// `near`. Then every ray into it meets a front face first, so culling the
+/// back faces skips their fragments and changes no pixel.
+#[must_use]
+pub fn culling(
+    cull_back_faces: bool,
+    closed: bool,
+    modelview: glam::DMat4,
+    (centre, radius): (DVec3, f64),
+    near: f64,
+) -> (vk::CullModeFlags, vk::FrontFace) {
+    // A mirroring transform turns counter-clockwise triangles clockwise.
+    let mirrored = DMat3::from_mat4(modelview).determinant() < 0.0;
+    let front_face = if mirrored {
+        vk::FrontFace::CLOCKWISE
+    } else {
+        vk::FrontFace::COUNTER_CLOCKWISE
+    };
+    let seen_from_outside = closed && centre.z + radius < -near;
+    let cull = if cull_back_faces || seen_from_outside {
+        vk::CullModeFlags::BACK
+    } else {
+        vk::CullModeFlags::NONE
+    };
+    (cull, front_face)
+}
+
 /// Everything the GPU is given for a [`ModelScene`]; the cross-check reads
 /// the same, so both sides see one set of f32 values.
 #[derive(Clone, Debug, PartialEq)]
@@ -144,6 +177,10 @@ pub struct Prepared {
     /// The clear colour given to the colour attachments (for an `_SRGB`
     /// target, the linear value that encodes to [`ModelScene::background`]).
     pub clear: [f32; 3],
+    /// Per scene mesh, whether its back faces may be culled where it is seen
+    /// from outside: it is closed ([`Mesh::is_closed`]), and culling was asked
+    /// for. A batch re-decides the culling each frame from this.
+    pub closed: Vec<bool>,
 }
 
 impl Prepared {
@@ -217,36 +254,37 @@ impl ModelScene {
     /// only by the lights that can move one of its output codes
     /// ([`ModelScene::object_lights`]).
     pub fn prepare(&self) -> Result<Prepared> {
-        self.prepare_with(true)
+        self.prepare_with(true, true)
     }
 
     /// [`ModelScene::prepare`], with `cull_lights = false` keeping every
-    /// light for every object and every back face: the scene exactly as
-    /// written. With `true`, objects are lit only by the lights that can
-    /// move their codes, and the back faces of closed meshes seen from
-    /// outside are culled.
-    pub fn prepare_with(&self, cull_lights: bool) -> Result<Prepared> {
+    /// light for every object and `cull_closed = false` every back face:
+    /// both false, the scene exactly as written. With `cull_lights`, objects
+    /// are lit only by the lights that can move their codes; with
+    /// `cull_closed`, the back faces of closed meshes seen from outside are
+    /// culled ([`culling`]).
+    pub fn prepare_with(&self, cull_lights: bool, cull_closed: bool) -> Result<Prepared> {
         self.validate()?;
-        let view = self.camera.view();
+        // Closedness is a property of the mesh, found once (it welds the
+        // vertices): a batch keeps it and re-decides the culling each frame.
+        let mut closed = vec![false; self.meshes.len()];
+        if cull_closed {
+            for object in &self.objects {
+                closed[object.mesh] = self.meshes[object.mesh].is_closed();
+            }
+        }
         let FrameBlocks {
             objects: blocks,
             visible,
-            bounds,
+            culling,
             frame,
-        } = self.blocks(cull_lights)?;
+            ..
+        } = self.blocks(cull_lights, &closed)?;
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut uploaded: Vec<((usize, bool), usize)> = Vec::new();
-        let mut closed = std::collections::HashMap::new();
-        if cull_lights {
-            for object in &self.objects {
-                closed
-                    .entry(object.mesh)
-                    .or_insert_with(|| self.meshes[object.mesh].is_closed());
-            }
-        }
         let mut draws = Vec::with_capacity(self.objects.len());
-        for (index, ((object, block), visible)) in
-            self.objects.iter().zip(blocks).zip(visible).enumerate()
+        for (((object, block), visible), culling) in
+            self.objects.iter().zip(blocks).zip(visible).zip(culling)
         {
             let flat = object.shading == Shading::Flat;
             let key = (object.mesh, flat);
@@ -263,32 +301,11 @@ impl ModelScene {
                     meshes.len() - 1
                 }
             };
-            let modelview = view * object.transform.matrix();
-            // A mirroring transform turns counter-clockwise triangles clockwise.
-            let mirrored = DMat3::from_mat4(modelview).determinant() < 0.0;
-            let front_face = if mirrored {
-                vk::FrontFace::CLOCKWISE
-            } else {
-                vk::FrontFace::COUNTER_CLOCKWISE
-            };
-            // A closed mesh seen from outside (wholly beyond the near plane)
-            // shows no back face: every ray into it meets a front face first,
-            // so culling them skips their fragments and changes no pixel.
-            let closed_seen_from_outside = cull_lights && {
-                let (centre, radius) = bounds[index];
-                centre.z + radius < -self.camera.near
-                    && closed.get(&object.mesh).copied().unwrap_or(false)
-            };
-            let cull = if object.cull_back_faces || closed_seen_from_outside {
-                vk::CullModeFlags::BACK
-            } else {
-                vk::CullModeFlags::NONE
-            };
             draws.push(PreparedDraw {
                 mesh,
                 block,
                 shading: object.shading,
-                culling: (cull, front_face),
+                culling,
                 texture: object.material.texture,
                 visible,
             });
@@ -303,13 +320,16 @@ impl ModelScene {
             draws,
             frame,
             clear: DVec3::from_array(clear).as_vec3().to_array(),
+            closed,
         })
     }
 
     /// The uniform blocks alone, per object and for the frame, from the
     /// current camera and lights: what a batch rewrites between frames
-    /// ([`crate::model_render::ModelRenderer::update`]).
-    pub fn blocks(&self, cull_lights: bool) -> Result<FrameBlocks> {
+    /// ([`crate::model_render::ModelRenderer::update`]). `closed[mesh]`:
+    /// whether that mesh's back faces may be culled where it is seen from
+    /// outside ([`Prepared::closed`]).
+    pub fn blocks(&self, cull_lights: bool, closed: &[bool]) -> Result<FrameBlocks> {
         let view = self.camera.view();
         let projection = self
             .camera
@@ -323,6 +343,7 @@ impl ModelScene {
         )?;
         let mut visible = Vec::with_capacity(self.objects.len());
         let mut bounds = Vec::with_capacity(self.objects.len());
+        let mut culling = Vec::with_capacity(self.objects.len());
         let objects = self
             .objects
             .iter()
@@ -341,6 +362,14 @@ impl ModelScene {
                 }
                 visible.push(in_frustum(projection, centre, radius));
                 bounds.push((centre, radius));
+                let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
+                culling.push(crate::model_scene::culling(
+                    object.cull_back_faces,
+                    is_closed,
+                    modelview,
+                    (centre, radius),
+                    self.camera.near,
+                ));
                 let mut block = ObjectBlock::new(
                     projection,
                     modelview,
@@ -366,6 +395,7 @@ impl ModelScene {
             objects,
             visible,
             bounds,
+            culling,
             frame,
         })
     }

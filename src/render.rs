@@ -12,6 +12,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::lighting::LectureBlock;
+use crate::mesh::Mesh;
 use crate::scene::Scene;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
@@ -25,6 +26,9 @@ use crate::vulkan::shaders;
 /// A scene's meshes and the lecture program on the device, and the frame it
 /// renders into. Fields drop in reverse creation order.
 pub struct Renderer {
+    /// Per scene mesh, whether it is closed: its back faces are culled
+    /// wherever it is seen from outside ([`Scene::culling`]).
+    closed: Vec<bool>,
     meshes: Vec<MeshBuffers>,
     set: DescriptorSet,
     uniforms: UniformSlots,
@@ -66,7 +70,7 @@ impl Renderer {
                 fragment,
                 color_formats: &outputs.formats(),
                 specialization: &[],
-                dynamic_culling: false,
+                dynamic_culling: true,
                 samples: vk::SampleCountFlags::TYPE_1,
             },
         )?;
@@ -94,7 +98,19 @@ impl Renderer {
             "upload meshes",
             format_args!("{} meshes, {triangles} triangles", meshes.len()),
         );
+        let started = Instant::now();
+        let closed: Vec<bool> = scene.meshes.iter().map(Mesh::is_closed).collect();
+        trace::step(
+            started,
+            "find closed meshes",
+            format_args!(
+                "{} of {} closed: their back faces are culled where seen from outside",
+                closed.iter().filter(|c| **c).count(),
+                closed.len()
+            ),
+        );
         Ok(Renderer {
+            closed,
             meshes,
             set,
             uniforms,
@@ -110,6 +126,7 @@ impl Renderer {
         let mut offsets = Vec::new();
         let mut meshes = Vec::new();
         let mut viewports = Vec::new();
+        let culling = scene.culling(&self.closed);
         for (i, (mesh, block, viewport)) in scene.draws().into_iter().enumerate() {
             let mesh = self.meshes.get(mesh).ok_or_else(|| {
                 Error::InvalidParameter(format!(
@@ -131,7 +148,7 @@ impl Renderer {
                 dynamic_offsets: &offsets[i],
                 mesh: meshes[i],
                 viewport: viewports[i],
-                culling: None,
+                culling: culling.get(i).copied(),
             })
             .collect();
         let background = scene.background.as_vec3().to_array();

@@ -4,6 +4,7 @@
 //! The default job is [`Scene::lecture`]: the lecture's comparison panels in
 //! one picture.
 
+use ash::vk;
 use glam::DVec3;
 
 use crate::error::{Error, Result};
@@ -217,6 +218,29 @@ impl Scene {
             })
             .collect()
     }
+
+    /// Each draw's cull mode and front face, in [`Scene::draws`]' order:
+    /// the back faces of a closed mesh seen from outside are culled
+    /// ([`crate::model_scene::culling`]). `closed[mesh]`: whether that mesh
+    /// is closed ([`Mesh::is_closed`]).
+    #[must_use]
+    pub fn culling(&self, closed: &[bool]) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
+        self.panels
+            .iter()
+            .flat_map(|panel| {
+                panel.objects.iter().map(move |object| {
+                    let modelview = panel.camera.view() * object.transform.matrix();
+                    crate::model_scene::culling(
+                        false,
+                        closed.get(object.mesh).copied().unwrap_or(false),
+                        modelview,
+                        crate::model_scene::view_bounds(&self.meshes[object.mesh], modelview),
+                        panel.camera.near,
+                    )
+                })
+            })
+            .collect()
+    }
 }
 
 /// A clear colour is stored as given: each channel finite and within 0..1.
@@ -229,5 +253,45 @@ pub fn validate_background(background: DVec3) -> Result<()> {
             "background {:?} must be finite and within 0..1",
             background.to_array()
         )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn back_faces_are_culled_only_on_closed_meshes_seen_from_outside() {
+        let scene = |mesh: Mesh, scale: f64| {
+            Scene::single(
+                8,
+                8,
+                mesh,
+                ModelTransform {
+                    scale: DVec3::splat(scale),
+                    ..ModelTransform::default()
+                },
+                Camera::default(),
+                Lighting::default(),
+                DVec3::ZERO,
+            )
+        };
+        let sphere = Mesh::uv_sphere(8, 16).unwrap();
+        let closed = [true];
+        let outside = scene(sphere.clone(), 1.0);
+        assert_eq!(outside.culling(&closed)[0].0, vk::CullModeFlags::BACK);
+        // The camera at distance 3 inside a sphere of radius 10 sees its back faces.
+        let inside = scene(sphere, 10.0);
+        assert_eq!(inside.culling(&closed)[0].0, vk::CullModeFlags::NONE);
+        // An open mesh keeps both sides.
+        let grid = scene(Mesh::grid(2).unwrap(), 1.0);
+        assert_eq!(grid.culling(&[false])[0].0, vk::CullModeFlags::NONE);
+        // A mirror turns the winding: the front face is then clockwise.
+        let mut mirrored = outside.clone();
+        mirrored.panels[0].objects[0].transform.scale.x = -1.0;
+        assert_eq!(
+            mirrored.culling(&closed)[0],
+            (vk::CullModeFlags::BACK, vk::FrontFace::CLOCKWISE)
+        );
     }
 }

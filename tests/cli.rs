@@ -495,7 +495,7 @@ fn bench_quick_writes_its_table_csv_json_and_plot() {
     let all = text(&out);
     assert!(out.status.success(), "{all}");
     assert!(
-        all.contains("Pareto frontier") && all.contains("×floor"),
+        all.contains("Pareto frontier") && all.contains("×floor") && all.contains("targets:"),
         "{all}"
     );
     for name in ["table.txt", "bench.csv", "bench.json", "bench.png"] {
