@@ -236,7 +236,14 @@ pub struct BatchSpeed {
     /// Seconds for the same frames rendered and read back, two in flight,
     /// with no PNG written: no overlapped batch can be faster.
     pub render_only_s: f64,
-    /// plain / render only: the most overlapping can gain here.
+    /// CPU seconds (all threads) the plain loop used: the batch's work,
+    /// which no schedule on `cores` cores finishes in less than
+    /// `plain_cpu_s / cores`.
+    pub plain_cpu_s: f64,
+    /// Cores the process may use.
+    pub cores: usize,
+    /// plain / max(render only, plain CPU / cores): about the most
+    /// overlapping can gain here (each term is a separate, noisy run).
     pub ceiling: f64,
 }
 
@@ -874,8 +881,8 @@ pub fn targets(
                 b.frames, b.size, b.size, b.compression
             ),
             measured: format!(
-                "plain {:.2} s, overlapped {:.2} s: {:.2}x (rendering alone, no PNG: {:.2} s, so at most {:.2}x)",
-                b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.ceiling
+                "plain {:.2} s, overlapped {:.2} s: {:.2}x (rendering alone, no PNG: {:.2} s; the work: {:.2} CPU s on {} cores; a ceiling of about {:.2}x)",
+                b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.plain_cpu_s, b.cores, b.ceiling
             ),
             met: b.speedup >= 1.7,
         });
@@ -951,6 +958,7 @@ fn batch_speed(
     let encoders = batch::default_encoders();
     let repeats = if plan == Plan::Quick { 1 } else { 3 };
     let (mut plain, mut overlapped, mut render_only) = (Vec::new(), Vec::new(), Vec::new());
+    let mut plain_cpu = Vec::new();
     for _ in 0..repeats {
         render_only.push(render_only_seconds(device, &scene, frames)?);
         for pipelining in [Pipelining::Plain, Pipelining::Overlapped] {
@@ -962,9 +970,13 @@ fn batch_speed(
                 encoders,
                 pipelining,
             };
+            let cpu = process_cpu_seconds();
             let report = batch::render_batch(device, &scene, &options, &|_| {})?;
             match pipelining {
-                Pipelining::Plain => plain.push(report.seconds),
+                Pipelining::Plain => {
+                    plain.push(report.seconds);
+                    plain_cpu.push(process_cpu_seconds() - cpu);
+                }
                 Pipelining::Overlapped => overlapped.push(report.seconds),
             }
         }
@@ -975,6 +987,8 @@ fn batch_speed(
     };
     let (plain_s, overlapped_s) = (median(&mut plain), median(&mut overlapped));
     let render_only_s = median(&mut render_only);
+    let plain_cpu_s = median(&mut plain_cpu);
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
     Ok(BatchSpeed {
         compression: format!("{compression:?}").to_lowercase(),
         frames,
@@ -983,8 +997,25 @@ fn batch_speed(
         overlapped_s,
         speedup: plain_s / overlapped_s,
         render_only_s,
-        ceiling: plain_s / render_only_s,
+        plain_cpu_s,
+        cores,
+        ceiling: plain_s / render_only_s.max(plain_cpu_s / cores as f64),
     })
+}
+
+/// CPU seconds this process has used, all threads, user and system
+/// (`/proc/self/stat` fields 14 and 15, in the kernel's fixed 100 ticks per
+/// second); 0 where it cannot be read.
+fn process_cpu_seconds() -> f64 {
+    std::fs::read_to_string("/proc/self/stat")
+        .ok()
+        .and_then(|s| {
+            // The command name may hold spaces: the fields follow its ')'.
+            let fields: Vec<&str> = s.rsplit_once(')')?.1.split_whitespace().collect();
+            let ticks = |i: usize| fields.get(i)?.parse::<f64>().ok();
+            Some((ticks(11)? + ticks(12)?) / 100.0)
+        })
+        .unwrap_or(0.0)
 }
 
 /// The batch's frames with the batch's renderer, two in flight as the
@@ -1048,8 +1079,8 @@ pub fn table(report: &BenchReport) -> String {
     }
     for b in &report.batch {
         text.push_str(&format!(
-            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput (rendering alone {:.2} s: at most {:.2}×)\n",
-            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.ceiling
+            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput (rendering alone {:.2} s, the plain loop's CPU {:.2} s on {} cores: a ceiling of about {:.2}×)\n",
+            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.plain_cpu_s, b.cores, b.ceiling
         ));
     }
     text.push_str("targets:\n");
