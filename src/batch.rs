@@ -10,6 +10,7 @@
 //! whole batch: a job array can split a long render over many machines.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::mpsc::{sync_channel, Receiver};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -183,27 +184,22 @@ fn overlapped(
     // piling up in memory.
     let (to_encoders, jobs) = sync_channel::<(usize, Frame)>(encoders);
     let jobs: Mutex<Receiver<(usize, Frame)>> = Mutex::new(jobs);
-    let written = std::sync::atomic::AtomicU32::new(0);
+    let written = AtomicU32::new(0);
     let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
     let rendered = std::thread::scope(|threads| -> Result<()> {
         for _ in 0..encoders {
-            threads.spawn(|| loop {
-                let job = match jobs.lock() {
-                    Ok(receiver) => receiver.recv(),
-                    Err(_) => break,
-                };
-                let Ok((i, frame)) = job else { break };
-                match encode(&files[i], &frame, options.compression) {
-                    Ok(()) => {
-                        let done = written.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-                        progress(done);
-                    }
-                    Err(e) => {
-                        if let Ok(mut f) = failures.lock() {
-                            f.push(e.to_string());
-                        }
-                    }
+            threads.spawn(|| {
+                if let Err(e) = yield_to_the_renderer() {
+                    eprintln!("warning: a PNG encoder keeps its priority: {e}");
                 }
+                encode_jobs(
+                    &jobs,
+                    files,
+                    options.compression,
+                    &written,
+                    &failures,
+                    progress,
+                );
             });
         }
         // Frame i renders in slot i mod 2; a slot is collected (and its frame
@@ -240,6 +236,55 @@ fn overlapped(
         )));
     }
     Ok(())
+}
+
+/// One encoder thread: takes frames off `jobs` until the renderer hangs up,
+/// writes each, and counts it in `written` (or its error in `failures`).
+fn encode_jobs(
+    jobs: &Mutex<Receiver<(usize, Frame)>>,
+    files: &[PathBuf],
+    compression: PngCompression,
+    written: &AtomicU32,
+    failures: &Mutex<Vec<String>>,
+    progress: &(dyn Fn(u32) + Sync),
+) {
+    loop {
+        let job = match jobs.lock() {
+            Ok(receiver) => receiver.recv(),
+            Err(_) => break,
+        };
+        let Ok((i, frame)) = job else { break };
+        match encode(&files[i], &frame, compression) {
+            Ok(()) => progress(written.fetch_add(1, Ordering::Relaxed) + 1),
+            Err(e) => {
+                if let Ok(mut f) = failures.lock() {
+                    f.push(e.to_string());
+                }
+            }
+        }
+    }
+}
+
+/// Lowers the calling thread to nice 19. lavapipe's raster threads keep
+/// every core busy while a frame rasterizes, but not while it is recorded,
+/// binned and copied (one thread): an encoder at the lowest priority runs in
+/// those gaps instead of taking a share of the cores from the rasterizer.
+/// Linux keeps a nice value per thread, so this thread alone is lowered.
+/// A 100-frame 512² batch here (2 cores, two encoders, medians of 5 runs
+/// alternating): fast compression 0.86 s → 0.71 s; default compression, where
+/// the encoders are the bottleneck and run whenever the renderer waits for
+/// them, 1.47 s → 1.53 s, within the runs' spread.
+fn yield_to_the_renderer() -> std::result::Result<(), String> {
+    // SAFETY: plain system calls on the calling thread's id; no pointers.
+    let result = unsafe { libc::setpriority(libc::PRIO_PROCESS, libc::gettid() as libc::id_t, 19) };
+    if result == 0 {
+        Ok(())
+    } else {
+        Err(format!(
+            "setpriority(this thread, 19): {}",
+            std::io::Error::last_os_error()
+        ))
+    }
 }
 
 fn encode(path: &Path, frame: &Frame, compression: PngCompression) -> Result<()> {
