@@ -178,7 +178,6 @@ fn overlapped(
     files: &[PathBuf],
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<()> {
-    let in_flight = renderer.frames_in_flight();
     let encoders = options.encoders.max(1);
     // Bounded, so a slow disk holds the renderer back instead of the frames
     // piling up in memory.
@@ -202,27 +201,17 @@ fn overlapped(
                 );
             });
         }
-        // Frame i renders in slot i mod 2; a slot is collected (and its frame
-        // handed to the encoders) just before it is reused, so the device
-        // always has the next frame while the host reads the last.
-        let count = files.len();
-        let result = (|| -> Result<()> {
-            for i in 0..count + in_flight {
-                let slot = i % in_flight;
-                if i >= in_flight {
-                    let frame = renderer.collect(slot)?;
-                    to_encoders
-                        .send((i - in_flight, frame))
-                        .map_err(|_| Error::InvalidParameter("the PNG encoders stopped".into()))?;
-                }
-                if i < count {
-                    let k = options.range.start + i as u32;
-                    renderer.update(slot, &turntable(scene, k, options.frames))?;
-                    renderer.submit(slot)?;
-                }
-            }
-            Ok(())
-        })();
+        let result = render_in_flight(
+            renderer,
+            scene,
+            options.range.clone(),
+            options.frames,
+            |i, frame| {
+                to_encoders
+                    .send((i, frame))
+                    .map_err(|_| Error::InvalidParameter("the PNG encoders stopped".into()))
+            },
+        );
         drop(to_encoders);
         result
     });
@@ -234,6 +223,34 @@ fn overlapped(
             "{} frame(s) could not be written; the first: {first}",
             failures.len()
         )));
+    }
+    Ok(())
+}
+
+/// Renders the turntable frames `range` (of `frames`) with every frame slot
+/// of `renderer` in flight, handing the i-th of them to `each` as it is read
+/// back. Frame i renders in slot i mod slots; a slot is collected just
+/// before it is reused, so the device always has the next frame while the
+/// host reads the last.
+pub fn render_in_flight(
+    renderer: &mut ModelRenderer,
+    scene: &ModelScene,
+    range: std::ops::Range<u32>,
+    frames: u32,
+    mut each: impl FnMut(usize, Frame) -> Result<()>,
+) -> Result<()> {
+    let in_flight = renderer.frames_in_flight();
+    let count = range.len();
+    for i in 0..count + in_flight {
+        let slot = i % in_flight;
+        if i >= in_flight {
+            each(i - in_flight, renderer.collect(slot)?)?;
+        }
+        if i < count {
+            let k = range.start + i as u32;
+            renderer.update(slot, &turntable(scene, k, frames))?;
+            renderer.submit(slot)?;
+        }
     }
     Ok(())
 }

@@ -35,6 +35,7 @@ use glam::{DMat4, DVec3, DVec4};
 use serde::Serialize;
 
 use crate::batch::{self, BatchOptions, Pipelining};
+use crate::conformance::color_codes;
 use crate::error::{Error, Result};
 use crate::lighting::{Lighting, Mode};
 use crate::mesh::Mesh;
@@ -47,7 +48,7 @@ use crate::render::Renderer;
 use crate::scene::Scene;
 use crate::transform::{Camera, ModelTransform};
 use crate::vulkan::device::Device;
-use crate::vulkan::offscreen::{Frame, Pixels};
+use crate::vulkan::offscreen::Frame;
 use crate::vulkan::pipeline::{Outputs, COLOR_FORMAT};
 use crate::vulkan::shaders;
 
@@ -689,25 +690,16 @@ fn side_by_side(subjects: &mut [Subject], runs: usize) -> Result<Vec<(Vec<f64>, 
             }
         }
     }
-    Ok(times
-        .into_iter()
-        .map(|mut t| {
-            t.sort_by(f64::total_cmp);
-            t
-        })
-        .zip(frames)
-        .collect())
+    Ok(times.into_iter().map(sorted).zip(frames).collect())
+}
+
+fn sorted(mut values: Vec<f64>) -> Vec<f64> {
+    values.sort_by(f64::total_cmp);
+    values
 }
 
 fn median(sorted: &[f64]) -> f64 {
     sorted[sorted.len() / 2]
-}
-
-fn codes(frame: &Frame) -> Result<&[u8]> {
-    match frame.attachments.first() {
-        Some(Pixels::Unorm8(c)) => Ok(c),
-        _ => Err(Error::InvalidParameter("bench: no 8-bit frame".into())),
-    }
 }
 
 /// Times `a` against `b` side by side and compares their images.
@@ -719,7 +711,7 @@ fn compare(
 ) -> Result<Comparison> {
     let mut subjects = [Subject::new(device, a)?.0, Subject::new(device, b)?.0];
     let timed = side_by_side(&mut subjects, runs)?;
-    let (a_codes, b_codes) = (codes(&timed[0].1)?, codes(&timed[1].1)?);
+    let (a_codes, b_codes) = (color_codes(&timed[0].1)?, color_codes(&timed[1].1)?);
     let mut max_code_difference = 0;
     let mut pixels_differing = 0;
     for (p, q) in a_codes.chunks_exact(4).zip(b_codes.chunks_exact(4)) {
@@ -785,7 +777,7 @@ pub fn run(
             .find(|(c, _)| *c == truth_key)
             .expect("just added")
             .1;
-        let error = error_stats(truth, codes(&frame)?, frame.width, [0, 0, 0]);
+        let error = error_stats(truth, color_codes(&frame)?, frame.width, [0, 0, 0]);
         let (median_ms, floor_ms) = (median(&times), median(&floor_times));
         measurements.push(Measurement {
             config: *config,
@@ -981,13 +973,9 @@ fn batch_speed(
             }
         }
     }
-    let median = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let (plain_s, overlapped_s) = (median(&mut plain), median(&mut overlapped));
-    let render_only_s = median(&mut render_only);
-    let plain_cpu_s = median(&mut plain_cpu);
+    let (plain_s, overlapped_s) = (median(&sorted(plain)), median(&sorted(overlapped)));
+    let render_only_s = median(&sorted(render_only));
+    let plain_cpu_s = median(&sorted(plain_cpu));
     let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
     Ok(BatchSpeed {
         compression: format!("{compression:?}").to_lowercase(),
@@ -1024,18 +1012,7 @@ fn process_cpu_seconds() -> f64 {
 fn render_only_seconds(device: &Arc<Device>, scene: &ModelScene, frames: u32) -> Result<f64> {
     let started = Instant::now();
     let mut renderer = ModelRenderer::for_batch(device, scene, Target::Codes)?;
-    let in_flight = renderer.frames_in_flight();
-    let count = frames as usize;
-    for i in 0..count + in_flight {
-        let slot = i % in_flight;
-        if i >= in_flight {
-            renderer.collect(slot)?;
-        }
-        if i < count {
-            renderer.update(slot, &batch::turntable(scene, i as u32, frames))?;
-            renderer.submit(slot)?;
-        }
-    }
+    batch::render_in_flight(&mut renderer, scene, 0..frames, frames, |_, _| Ok(()))?;
     Ok(started.elapsed().as_secs_f64())
 }
 

@@ -318,8 +318,8 @@ impl ModelRenderer {
     }
 
     /// [`ModelRenderer::with_shaders`], unoptimized as [`ModelRenderer::unspecialized`]
-    /// (every light, every back face): the benchmark's floor for a program
-    /// that draws every face.
+    /// (every light, every back face): the benchmark's generic
+    /// configurations, and their floors.
     pub fn with_shaders_unspecialized(
         device: &Arc<Device>,
         scene: &ModelScene,

@@ -85,8 +85,6 @@ pub struct FrameBlocks {
     pub objects: Vec<ObjectBlock>,
     /// Whether each object's bounding sphere reaches into the view frustum.
     pub visible: Vec<bool>,
-    /// Each object's bounding sphere in view space ([`view_bounds`]).
-    pub bounds: Vec<(DVec3, f64)>,
     /// Each object's cull mode and front face in this frame
     /// ([`culling`]).
     pub culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
@@ -135,16 +133,16 @@ pub fn view_bounds(mesh: &Mesh, modelview: glam::DMat4) -> (DVec3, f64) {
 
 /// The cull mode and front face of an object drawn with `modelview`: its
 /// back faces are culled if it asks for it (`cull_back_faces`), or if its
-/// mesh is `closed` and seen from outside — its bounding sphere (`centre`,
-/// `radius`, view space, [`view_bounds`]) wholly beyond the near plane
-/// `near`. Then every ray into it meets a front face first, so culling the
-/// back faces skips their fragments and changes no pixel.
+/// mesh is closed — `closed_bounds` is then `Some` of its bounding sphere
+/// in view space ([`view_bounds`]) — and seen from outside: that sphere
+/// wholly beyond the near plane `near`. Then every ray into it meets a front
+/// face first, so culling the back faces skips their fragments and changes
+/// no pixel.
 #[must_use]
 pub fn culling(
     cull_back_faces: bool,
-    closed: bool,
+    closed_bounds: Option<(DVec3, f64)>,
     modelview: glam::DMat4,
-    (centre, radius): (DVec3, f64),
     near: f64,
 ) -> (vk::CullModeFlags, vk::FrontFace) {
     // A mirroring transform turns counter-clockwise triangles clockwise.
@@ -154,7 +152,7 @@ pub fn culling(
     } else {
         vk::FrontFace::COUNTER_CLOCKWISE
     };
-    let seen_from_outside = closed && centre.z + radius < -near;
+    let seen_from_outside = closed_bounds.is_some_and(|(centre, radius)| centre.z + radius < -near);
     let cull = if cull_back_faces || seen_from_outside {
         vk::CullModeFlags::BACK
     } else {
@@ -278,7 +276,6 @@ impl ModelScene {
             visible,
             culling,
             frame,
-            ..
         } = self.blocks(cull_lights, &closed)?;
         let mut meshes: Vec<Mesh> = Vec::new();
         let mut uploaded: Vec<((usize, bool), usize)> = Vec::new();
@@ -342,7 +339,6 @@ impl ModelScene {
             self.camera.infinite_viewer && self.camera.ortho_height.is_none(),
         )?;
         let mut visible = Vec::with_capacity(self.objects.len());
-        let mut bounds = Vec::with_capacity(self.objects.len());
         let mut culling = Vec::with_capacity(self.objects.len());
         let objects = self
             .objects
@@ -361,13 +357,11 @@ impl ModelScene {
                     )));
                 }
                 visible.push(in_frustum(projection, centre, radius));
-                bounds.push((centre, radius));
                 let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
                 culling.push(crate::model_scene::culling(
                     object.cull_back_faces,
-                    is_closed,
+                    is_closed.then_some((centre, radius)),
                     modelview,
-                    (centre, radius),
                     self.camera.near,
                 ));
                 let mut block = ObjectBlock::new(
@@ -394,7 +388,6 @@ impl ModelScene {
         Ok(FrameBlocks {
             objects,
             visible,
-            bounds,
             culling,
             frame,
         })

@@ -230,13 +230,12 @@ impl Scene {
             .flat_map(|panel| {
                 panel.objects.iter().map(move |object| {
                     let modelview = panel.camera.view() * object.transform.matrix();
-                    crate::model_scene::culling(
-                        false,
-                        closed.get(object.mesh).copied().unwrap_or(false),
-                        modelview,
-                        crate::model_scene::view_bounds(&self.meshes[object.mesh], modelview),
-                        panel.camera.near,
-                    )
+                    // Only a closed mesh's bounds matter (a pass over its vertices).
+                    let closed_bounds =
+                        closed.get(object.mesh).copied().unwrap_or(false).then(|| {
+                            crate::model_scene::view_bounds(&self.meshes[object.mesh], modelview)
+                        });
+                    crate::model_scene::culling(false, closed_bounds, modelview, panel.camera.near)
                 })
             })
             .collect()
