@@ -105,31 +105,17 @@
 //!   the constant-colour floor and the Pareto frontier; [`plot`] draws it.
 //! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
 
-pub mod batch;
 pub mod bench;
-pub mod conformance;
-pub mod cross_check;
 pub mod error;
 pub mod glsl_compiler;
-pub mod lighting;
+pub mod lecture;
 pub mod mesh;
 pub mod model;
-pub mod model_check;
-pub mod model_render;
-pub mod model_scene;
 pub mod output;
-pub mod plot;
-pub mod raster_check;
 pub mod reference;
-pub mod relaxed_precision;
-pub mod render;
-pub mod scene;
-pub mod scene_file;
-pub mod stress;
-pub mod texture;
+pub mod suite;
 pub mod trace;
 pub mod transform;
-pub mod user_shaders;
 pub mod vulkan;
 
 pub use error::{Error, Result};

@@ -11,15 +11,15 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use glam::DVec3;
 
 use phongvk::error::{Error, Result};
-use phongvk::lighting::{Lighting, Mode};
+use phongvk::lecture::lighting::{Lighting, Mode};
 use phongvk::mesh::Mesh;
-use phongvk::model::{Light, Material, Shading, Transfer};
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::model_scene::{ModelObject, ModelScene};
+use phongvk::model::params::{Light, Material, Shading, Transfer};
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene::{ModelObject, ModelScene};
 use phongvk::output::{self, FileFormat};
-use phongvk::render::Renderer;
-use phongvk::scene::Scene;
-use phongvk::scene_file;
+use phongvk::lecture::render::Renderer;
+use phongvk::lecture::scene::Scene;
+use phongvk::model::scene_file;
 use phongvk::trace;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::device::Device;
@@ -198,7 +198,7 @@ struct RenderArgs {
     frames: Option<u32>,
     /// Only frames START..END of the turntable (END excluded), named as in the
     /// whole batch: processes rendering slices write the same files.
-    #[arg(long, value_name = "START..END", requires = "frames", value_parser = phongvk::batch::parse_range)]
+    #[arg(long, value_name = "START..END", requires = "frames", value_parser = phongvk::model::batch::parse_range)]
     frame_range: Option<std::ops::Range<u32>>,
     /// PNG compression: fast (the default), default (zlib's) or best.
     #[arg(long, value_enum, default_value = "fast")]
@@ -334,15 +334,15 @@ fn stress(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         .hazard
         .iter()
         .map(|name| {
-            phongvk::stress::Hazard::from_name(name).ok_or_else(|| {
+            phongvk::suite::stress::Hazard::from_name(name).ok_or_else(|| {
                 Error::InvalidParameter(format!(
                     "--hazard {name:?}: not one of {:?}",
-                    phongvk::stress::HAZARDS
+                    phongvk::suite::stress::HAZARDS
                 ))
             })
         })
         .collect::<Result<Vec<_>>>()?;
-    let options = phongvk::stress::Options {
+    let options = phongvk::suite::stress::Options {
         scenes: args.scenes,
         seed: args.seed,
         jobs: args.jobs,
@@ -367,7 +367,7 @@ fn stress(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         None if done % step == 0 => eprintln!("[{done}/{}] scenes", args.scenes),
         None => {}
     };
-    let report = phongvk::stress::run(&options, &progress)?;
+    let report = phongvk::suite::stress::run(&options, &progress)?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
@@ -535,19 +535,19 @@ fn render_frames(
     validate: bool,
 ) -> Result<Messages> {
     let started = Instant::now();
-    let options = phongvk::batch::BatchOptions {
+    let options = phongvk::model::batch::BatchOptions {
         frames,
         range: args.frame_range.clone().unwrap_or(0..frames),
         output: output.to_path_buf(),
         compression: args.png_compression.level(),
-        encoders: phongvk::batch::default_encoders(),
+        encoders: phongvk::model::batch::default_encoders(),
         pipelining: if args.sequential {
-            phongvk::batch::Pipelining::Plain
+            phongvk::model::batch::Pipelining::Plain
         } else {
-            phongvk::batch::Pipelining::Overlapped
+            phongvk::model::batch::Pipelining::Overlapped
         },
     };
-    phongvk::batch::validate(&options)?;
+    phongvk::model::batch::validate(&options)?;
     scene.validate()?;
     let count = options.range.len() as u64;
     let bar = std::io::stderr().is_terminal().then(|| {
@@ -562,7 +562,7 @@ fn render_frames(
     });
     let device = Device::new(choice, validate)?;
     let messages = device.instance.messages();
-    let report = phongvk::batch::render_batch(&device, scene, &options, &|done| {
+    let report = phongvk::model::batch::render_batch(&device, scene, &options, &|done| {
         if let Some(bar) = &bar {
             bar.set_position(u64::from(done));
         }
@@ -703,7 +703,7 @@ fn write(frame: &Frame, path: &Path) -> Result<()> {
 
 fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     let started = Instant::now();
-    let options = phongvk::conformance::Options {
+    let options = phongvk::suite::conformance::Options {
         catalog: args.catalog.clone(),
         filter: args.filter.clone(),
         out: args.out.clone(),
@@ -713,7 +713,7 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         shaders: args
             .shaders
             .as_deref()
-            .map(phongvk::user_shaders::UserShaders::compile)
+            .map(phongvk::suite::user_shaders::UserShaders::compile)
             .transpose()?,
     };
     if options.shaders.is_some() && args.self_test {
@@ -722,7 +722,7 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         ));
     }
     if args.self_test {
-        let mutants = phongvk::conformance::self_test(&options)?;
+        let mutants = phongvk::suite::conformance::self_test(&options)?;
         for m in &mutants {
             println!(
                 "{:<28} {:<62} caught by {:>2} case(s){}",
@@ -764,7 +764,7 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     }
     // On a terminal, a progress bar with the failures so far; in a log
     // (CI), one line per case.
-    let total = phongvk::conformance::catalog(&options)?.len();
+    let total = phongvk::suite::conformance::catalog(&options)?.len();
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(total as u64);
         bar.set_style(
@@ -776,7 +776,7 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         bar
     });
     let failed = std::sync::atomic::AtomicUsize::new(0);
-    let progress = |done: usize, total: usize, o: &phongvk::conformance::CaseOutcome| {
+    let progress = |done: usize, total: usize, o: &phongvk::suite::conformance::CaseOutcome| {
         let verdict = if o.passed { "pass" } else { "FAIL" };
         if !o.passed {
             failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
@@ -800,11 +800,11 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             None => eprintln!("{line}"),
         }
     };
-    let outcomes = phongvk::conformance::run(&options, &progress)?;
+    let outcomes = phongvk::suite::conformance::run(&options, &progress)?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    print!("{}", phongvk::conformance::summary(&outcomes));
+    print!("{}", phongvk::suite::conformance::summary(&outcomes));
     if args.compare_threads {
         compare_single_thread(args, &outcomes)?;
     }
@@ -828,7 +828,7 @@ fn conformance(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
 /// compares every case's frame hash with this run's.
 fn compare_single_thread(
     args: &ConformanceArgs,
-    outcomes: &[phongvk::conformance::CaseOutcome],
+    outcomes: &[phongvk::suite::conformance::CaseOutcome],
 ) -> Result<()> {
     let out = args.out.join("single-thread");
     let exe = std::env::current_exe().map_err(|source| Error::Io {
@@ -962,7 +962,7 @@ fn bench(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Mess
         reason: e.to_string(),
     })?;
     write("bench.json", &json)?;
-    phongvk::plot::write(&report, &args.out.join("bench.png"))?;
+    phongvk::bench::plot::write(&report, &args.out.join("bench.png"))?;
     println!(
         "{}: {} configurations in {:.1} s; wrote {}/{{table.txt,bench.csv,bench.json,bench.png}}",
         report.device,

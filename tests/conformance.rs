@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use phongvk::conformance::{run, Options};
+use phongvk::suite::conformance::{run, Options};
 use phongvk::vulkan::physical_device::DeviceChoice;
 
 #[test]
@@ -24,7 +24,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
             "{e}\ninstall: apt-get install libvulkan1 mesa-vulkan-drivers vulkan-validationlayers"
         )
     });
-    let summary = phongvk::conformance::summary(&outcomes);
+    let summary = phongvk::suite::conformance::summary(&outcomes);
     println!("{summary}");
     assert!(
         outcomes.len() >= 60,
@@ -131,7 +131,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         validate: true,
         shaders: None,
     };
-    let mutants = phongvk::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
+    let mutants = phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(mutants.len(), 7);
     for m in &mutants {
         println!(

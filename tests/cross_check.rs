@@ -1,18 +1,18 @@
 //! The GPU against the Rust reference, pixel by pixel, under validation.
 //!
 //! Every test renders with the TAPS pipeline, so the reference runs on the
-//! GPU's own fragment inputs (see `phongvk::cross_check` for the tolerance and
+//! GPU's own fragment inputs (see `phongvk::lecture::cross_check` for the tolerance and
 //! its derivation), and ends by asserting the validation layer stayed silent.
 
 mod common;
 
 use glam::DVec3;
 
-use phongvk::cross_check;
-use phongvk::lighting::{Lighting, Mode};
+use phongvk::lecture::cross_check;
+use phongvk::lecture::lighting::{Lighting, Mode};
 use phongvk::mesh::Mesh;
-use phongvk::render::Renderer;
-use phongvk::scene::Scene;
+use phongvk::lecture::render::Renderer;
+use phongvk::lecture::scene::Scene;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, LECTURE_TAPS};

@@ -130,7 +130,7 @@ fn scene_garbage_gives_a_scene_or_an_error() {
             // Parsed, then validated and prepared (the CPU side of a
             // render: matrices, normal matrices, light lists, limits).
             no_panic("scene_file::load + prepare", &text, || {
-                phongvk::scene_file::load(&path).and_then(|scene| scene.prepare())
+                phongvk::model::scene_file::load(&path).and_then(|scene| scene.prepare())
             })
         })
         .expect("scene fuzzing");
@@ -138,7 +138,7 @@ fn scene_garbage_gives_a_scene_or_an_error() {
 
 #[test]
 fn texture_garbage_gives_an_image_or_an_error() {
-    use phongvk::texture::{Filter, Texture, Wrap};
+    use phongvk::model::texture::{Filter, Texture, Wrap};
     let dir = scratch("png");
     // A valid PNG, then cut and flipped bytes of it, and random bytes.
     let good = dir.join("good.png");
@@ -228,7 +228,7 @@ fn extreme_values_in_a_valid_scene_give_finite_blocks_or_an_error() {
             let path = dir.join("extreme.toml");
             std::fs::write(&path, &text).expect("write");
             let outcome = std::panic::catch_unwind(|| {
-                phongvk::scene_file::load(&path).and_then(|scene| scene.prepare())
+                phongvk::model::scene_file::load(&path).and_then(|scene| scene.prepare())
             })
             .map_err(|_| TestCaseError::fail(format!("load + prepare panicked on:\n{text}")))?;
             let counter = if outcome.is_ok() {

@@ -8,7 +8,7 @@
 //! `tests/stress.rs`.
 
 use glam::{DMat3, DMat4, DVec3, Mat3, Vec3};
-use phongvk::model::{Light, Material, INTENSITY_MAX};
+use phongvk::model::params::{Light, Material, INTENSITY_MAX};
 use phongvk::reference::interval::{self, Iv};
 use phongvk::reference::model::{
     safe_normalize, safe_pow, ATTENUATION_DIVISOR_MIN, NORMALIZE_HUGE, NORMALIZE_TINY,

@@ -6,19 +6,19 @@ mod common;
 
 use glam::{DVec3, DVec4};
 
-use phongvk::lighting::Mode;
+use phongvk::lecture::lighting::Mode;
 use phongvk::mesh::Mesh;
-use phongvk::model::{Light, LightSpace, Material, Shading, Transfer};
-use phongvk::model_check::{check_model, ModelReport};
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::model_scene::{lecture_sphere, ModelObject, ModelScene};
+use phongvk::model::params::{Light, LightSpace, Material, Shading, Transfer};
+use phongvk::suite::tap_verdict::{check_model, ModelReport};
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene::{lecture_sphere, ModelObject, ModelScene};
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::Frame;
 
 /// A frame rendered with the taps, and everything its check needs.
 struct Rendered {
     frame: Frame,
-    prepared: phongvk::model_scene::Prepared,
+    prepared: phongvk::model::scene::Prepared,
     textures: Vec<phongvk::reference::texture::SampledTexture>,
     precision: phongvk::reference::texture::Precision,
     messages: std::sync::Arc<phongvk::vulkan::validation::Messages>,
@@ -358,7 +358,7 @@ fn msaa_4_changes_only_the_edges() {
     // pixel whose 3×3 neighbourhood is one triangle in the 1× taps (its four
     // samples then lie inside that triangle: the triangle is convex) must come
     // out of the 4× resolve bit for bit as in the 1× image
-    // (`phongvk::conformance::msaa_interior`); anti-aliasing must change some
+    // (`phongvk::suite::conformance::msaa_interior`); anti-aliasing must change some
     // of the others.
     let mut scene = many_lights_scene();
     let taps = render(&scene);
@@ -369,7 +369,7 @@ fn msaa_4_changes_only_the_edges() {
     let resolved = renderer.render().expect("render 4x");
     drop(renderer);
     drop(device);
-    let (interior, mismatches) = phongvk::conformance::msaa_interior(&taps.frame, &resolved);
+    let (interior, mismatches) = phongvk::suite::conformance::msaa_interior(&taps.frame, &resolved);
     let phongvk::vulkan::offscreen::Pixels::Unorm8(one) = &taps.frame.attachments[0] else {
         panic!("codes")
     };

@@ -1,4 +1,4 @@
-//! The raster verdict ([`phongvk::raster_check`]): the reference rasterizer
+//! The raster verdict ([`phongvk::suite::raster_verdict`]): the reference rasterizer
 //! agrees with lavapipe's own coverage, and the verdict fails the images a
 //! wrong rasterizer or a wrong shader would make.
 
@@ -6,13 +6,13 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::cross_check::rgba;
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::raster_check::{check_raster, RasterReport};
-use phongvk::scene_file::load_case;
+use phongvk::lecture::cross_check::rgba;
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::suite::raster_verdict::{check_raster, RasterReport};
+use phongvk::model::scene_file::load_case;
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 
-fn case(name: &str) -> phongvk::model_scene::ModelScene {
+fn case(name: &str) -> phongvk::model::scene::ModelScene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/conformance")
         .join(format!("{name}.toml"));
@@ -28,7 +28,7 @@ fn codes(frame: &Frame) -> Vec<u8> {
 
 /// The raster verdict of `image` rendered by `renderer`, judged with `samples`.
 fn verdict(
-    scene: &phongvk::model_scene::ModelScene,
+    scene: &phongvk::model::scene::ModelScene,
     renderer: &ModelRenderer,
     image: &[u8],
     samples: u32,
@@ -39,7 +39,7 @@ fn verdict(
         &renderer.draw_textures(),
         renderer.raster_setup(samples),
         image,
-        phongvk::relaxed_precision::Stages::default(),
+        phongvk::suite::relaxed_precision::Stages::default(),
         renderer.precision(),
     )
 }

@@ -5,9 +5,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use phongvk::model_check::check_model;
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::scene_file;
+use phongvk::suite::tap_verdict::check_model;
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene_file;
 
 fn scenes() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
@@ -231,9 +231,9 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
             .expect("object");
         let mut wrong = honest.clone();
         match change {
-            "wrap clamp" => wrong[index].wrap = phongvk::texture::Wrap::Clamp,
-            "wrap mirror" => wrong[index].wrap = phongvk::texture::Wrap::Mirror,
-            _ => wrong[index].filter = phongvk::texture::Filter::Linear,
+            "wrap clamp" => wrong[index].wrap = phongvk::model::texture::Wrap::Clamp,
+            "wrap mirror" => wrong[index].wrap = phongvk::model::texture::Wrap::Mirror,
+            _ => wrong[index].filter = phongvk::model::texture::Filter::Linear,
         }
         let report = check_model(&scene, renderer.prepared(), &wrong, precision, &frame);
         assert!(
@@ -249,7 +249,7 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
 #[test]
 fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
     use phongvk::reference::texture::{box_downsample, Level};
-    use phongvk::texture::{Filter, Texture, Wrap};
+    use phongvk::model::texture::{Filter, Texture, Wrap};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textures/test-card.png");
     let texture = Texture::load(&path, Filter::Trilinear, Wrap::Repeat).expect("texture");
     let (device, messages) = common::validated_device();

@@ -13,9 +13,9 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::cross_check::rgba;
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::scene_file::load_case;
+use phongvk::lecture::cross_check::rgba;
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene_file::load_case;
 use phongvk::vulkan::offscreen::Pixels;
 
 #[test]
@@ -150,13 +150,13 @@ fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
 fn an_object_outside_the_frustum_is_skipped_and_changes_no_bit() {
     use glam::DVec3;
     let (device, messages) = common::validated_device();
-    let scene = phongvk::model_scene::lecture_sphere(64, 64, phongvk::model::Shading::Phong)
+    let scene = phongvk::model::scene::lecture_sphere(64, 64, phongvk::model::params::Shading::Phong)
         .expect("scene");
     let mut with_hidden = scene.clone();
     let mut behind = with_hidden.objects[0].clone();
     behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);
     with_hidden.objects.push(behind);
-    let render = |s: &phongvk::model_scene::ModelScene| {
+    let render = |s: &phongvk::model::scene::ModelScene| {
         let mut r = ModelRenderer::new(&device, s, Target::Codes).expect("renderer");
         let visible: Vec<bool> = r.prepared().draws.iter().map(|d| d.visible).collect();
         (r.render().expect("render").attachments, visible)

@@ -2,7 +2,7 @@
 //! one): randomized scenes at every hazard, on lavapipe under validation.
 
 use phongvk::error::{RUNTIME_PACKAGES, VALIDATION_PACKAGE};
-use phongvk::stress::{run, Options, HAZARDS};
+use phongvk::suite::stress::{run, Options, HAZARDS};
 use phongvk::vulkan::physical_device::DeviceChoice;
 
 #[test]
@@ -47,9 +47,9 @@ fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
 /// the linear colour at 0 before the transfer (glsl/model_lighting.glsl).
 #[test]
 fn the_scenes_the_stress_suite_found_stay_fixed() {
-    use phongvk::lighting::Mode;
-    use phongvk::model::Shading;
-    use phongvk::stress::{check_case, Hazard, StressCase};
+    use phongvk::lecture::lighting::Mode;
+    use phongvk::model::params::Shading;
+    use phongvk::suite::stress::{check_case, Hazard, StressCase};
     let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
         .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
     let messages = device.instance.messages();
@@ -89,9 +89,9 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
 /// guards is what makes them pass on the device.
 #[test]
 fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
-    use phongvk::lighting::Mode;
-    use phongvk::model::Shading;
-    use phongvk::stress::{check_case, Hazard, StressCase};
+    use phongvk::lecture::lighting::Mode;
+    use phongvk::model::params::Shading;
+    use phongvk::suite::stress::{check_case, Hazard, StressCase};
     use phongvk::vulkan::shaders::UNGUARDED;
     let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
         .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));

@@ -5,10 +5,10 @@
 mod common;
 
 use glam::DVec3;
-use phongvk::model::Shading;
-use phongvk::model_render::{ModelRenderer, Target};
-use phongvk::model_scene::lecture_sphere;
-use phongvk::stress::resident_kib;
+use phongvk::model::params::Shading;
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene::lecture_sphere;
+use phongvk::suite::stress::resident_kib;
 
 #[test]
 fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {

@@ -84,7 +84,7 @@ pub fn reflect(i: DVec3, n: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lighting::{LectureBlock, LectureUniforms, Lighting, Mode};
+    use crate::lecture::lighting::{LectureBlock, LectureUniforms, Lighting, Mode};
     use glam::DMat4;
 
     fn uniforms(lighting: Lighting) -> Uniforms {

@@ -11,7 +11,7 @@
 //!
 //! Two GLSL behaviours are written out instead of borrowed from Rust, because
 //! Rust differs: `pow(0, y)` is 0 for the y > 0 the parameters allow (Rust's
-//! `powf` agrees there; y ≤ 0 is rejected by [`crate::lighting::Lighting::validate`]),
+//! `powf` agrees there; y ≤ 0 is rejected by [`crate::lecture::lighting::Lighting::validate`]),
 //! and `normalize` of a zero vector is NaN in both, which the meshes never produce.
 
 pub mod fragment;
@@ -23,7 +23,7 @@ pub mod vertex;
 
 use glam::{DMat4, DVec3};
 
-use crate::lighting::{LectureBlock, Mode};
+use crate::lecture::lighting::{LectureBlock, Mode};
 
 /// The `Lecture` block as f64, exactly the f32 values the GPU reads.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,11 +1,11 @@
 //! Twin of `glsl/model_lighting.glsl`, `glsl/model.vert` and `glsl/model.frag`:
-//! the full reflection model of [`crate::model`], in f64, on the f32 values
+//! the full reflection model of [`crate::model::params`], in f64, on the f32 values
 //! the GPU reads (the uploaded blocks, widened without change).
 
 use glam::{DMat4, DVec3, DVec4};
 
 use super::fragment::reflect;
-use crate::model::{FrameBlock, ObjectBlock, Shading};
+use crate::model::params::{FrameBlock, ObjectBlock, Shading};
 
 /// One light of the `Frame` block, widened.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,7 +61,7 @@ pub struct ObjectU {
     /// `flags`.
     pub flags: [i32; 4],
     /// `lightList`.
-    pub light_list: [[i32; 4]; crate::model::MAX_LIGHTS / 4],
+    pub light_list: [[i32; 4]; crate::model::params::MAX_LIGHTS / 4],
 }
 
 fn d4(a: [f32; 4]) -> DVec4 {

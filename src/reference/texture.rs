@@ -14,7 +14,7 @@
 
 use glam::DVec4;
 
-use crate::texture::{Filter, Wrap};
+use crate::model::texture::{Filter, Wrap};
 
 /// One mip level: width, height, texels (row 0 at the top).
 #[derive(Clone, Debug, PartialEq)]

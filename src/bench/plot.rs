@@ -7,7 +7,7 @@ use std::path::Path;
 
 use crate::bench::{BenchReport, Program};
 use crate::error::Result;
-use crate::model::Shading;
+use crate::model::params::Shading;
 
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 640;

@@ -6,11 +6,11 @@ use glam::{DMat3, DVec3};
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::lighting::Mode;
+use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
-use crate::model::{FrameBlock, Light, Material, ObjectBlock, Shading, Transfer};
+use crate::model::params::{FrameBlock, Light, Material, ObjectBlock, Shading, Transfer};
 use crate::reference::model::srgb_decode;
-use crate::texture::Texture;
+use crate::model::texture::Texture;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
 
 /// One mesh placed in the world, with how it is lit.
@@ -45,7 +45,7 @@ pub struct ModelScene {
     pub background: DVec3,
     /// The camera; its aspect is the image's.
     pub camera: Camera,
-    /// The lights (at most [`crate::model::MAX_LIGHTS`]).
+    /// The lights (at most [`crate::model::params::MAX_LIGHTS`]).
     pub lights: Vec<Light>,
     /// The meshes objects refer to.
     pub meshes: Vec<Mesh>,
@@ -195,7 +195,7 @@ impl Prepared {
 impl ModelScene {
     /// Checks every parameter before anything is sent to the GPU.
     pub fn validate(&self) -> Result<()> {
-        crate::scene::validate_background(self.background)?;
+        crate::lecture::scene::validate_background(self.background)?;
         self.camera.validate()?;
         if self.msaa != 1 && self.msaa != 4 {
             return Err(Error::InvalidParameter(format!(
@@ -213,11 +213,11 @@ impl ModelScene {
         for (i, light) in self.lights.iter().enumerate() {
             light.validate(&format!("light {}", i + 1))?;
         }
-        if self.lights.len() > crate::model::MAX_LIGHTS {
+        if self.lights.len() > crate::model::params::MAX_LIGHTS {
             return Err(Error::InvalidParameter(format!(
                 "{} lights; at most {} are supported",
                 self.lights.len(),
-                crate::model::MAX_LIGHTS
+                crate::model::params::MAX_LIGHTS
             )));
         }
         for object in &self.objects {
@@ -323,7 +323,7 @@ impl ModelScene {
 
     /// The uniform blocks alone, per object and for the frame, from the
     /// current camera and lights: what a batch rewrites between frames
-    /// ([`crate::model_render::ModelRenderer::update`]). `closed[mesh]`:
+    /// ([`crate::model::render::ModelRenderer::update`]). `closed[mesh]`:
     /// whether that mesh's back faces may be culled where it is seen from
     /// outside ([`Prepared::closed`]).
     pub fn blocks(&self, cull_lights: bool, closed: &[bool]) -> Result<FrameBlocks> {
@@ -348,17 +348,17 @@ impl ModelScene {
                 let modelview = view * object.transform.matrix();
                 let (centre, radius) = view_bounds(&self.meshes[object.mesh], modelview);
                 let reach = centre.abs().max_element() + radius;
-                if reach.is_nan() || reach > crate::model::VIEW_DISTANCE_MAX {
+                if reach.is_nan() || reach > crate::model::params::VIEW_DISTANCE_MAX {
                     return Err(Error::InvalidParameter(format!(
                         "object {:?} reaches {:e} from the camera in view space, beyond {:e} (f32 lighting needs d² to fit)",
                         object.name,
                         reach,
-                        crate::model::VIEW_DISTANCE_MAX
+                        crate::model::params::VIEW_DISTANCE_MAX
                     )));
                 }
                 visible.push(in_frustum(projection, centre, radius));
                 let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
-                culling.push(crate::model_scene::culling(
+                culling.push(crate::model::scene::culling(
                     object.cull_back_faces,
                     is_closed.then_some((centre, radius)),
                     modelview,
@@ -441,7 +441,7 @@ impl ModelScene {
         );
         let shininess = f64::from(block.spec_color[3]);
         let spec_max = (shininess * 4.0 / 16_777_216.0).exp();
-        let count = (frame.counts[0].max(0) as usize).min(crate::model::MAX_LIGHTS);
+        let count = (frame.counts[0].max(0) as usize).min(crate::model::params::MAX_LIGHTS);
         let mut bounds: Vec<(f64, usize)> = frame.lights[..count]
             .iter()
             .enumerate()

@@ -27,6 +27,8 @@
 //! other configuration there is both faster and at most as wrong (largest
 //! error).
 
+pub mod plot;
+
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
@@ -34,18 +36,18 @@ use std::time::Instant;
 use glam::{DMat4, DVec3, DVec4};
 use serde::Serialize;
 
-use crate::batch::{self, BatchOptions, Pipelining};
-use crate::conformance::color_codes;
+use crate::model::batch::{self, BatchOptions, Pipelining};
+use crate::suite::conformance::color_codes;
 use crate::error::{Error, Result};
-use crate::lighting::{Lighting, Mode};
+use crate::lecture::lighting::{Lighting, Mode};
 use crate::mesh::Mesh;
-use crate::model::{Light, Material, Shading, Transfer};
-use crate::model_render::{ModelRenderer, Target};
-use crate::model_scene::{ModelObject, ModelScene};
+use crate::model::params::{Light, Material, Shading, Transfer};
+use crate::model::render::{ModelRenderer, Target};
+use crate::model::scene::{ModelObject, ModelScene};
 use crate::output::PngCompression;
 use crate::reference::model::{encode, shade, srgb_encode, FrameU, ObjectU};
-use crate::render::Renderer;
-use crate::scene::Scene;
+use crate::lecture::render::Renderer;
+use crate::lecture::scene::Scene;
 use crate::transform::{Camera, ModelTransform};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::Frame;
@@ -485,7 +487,7 @@ pub fn lights(count: u32) -> Vec<Light> {
         let angle = f64::from(i) * 0.7;
         out.push(Light {
             position: DVec4::new(1e5 * angle.cos(), 3e4, 1e5 * angle.sin(), 1.0),
-            space: crate::model::LightSpace::World,
+            space: crate::model::params::LightSpace::World,
             ambient: DVec3::ZERO,
             ..Light::lecture()
         });

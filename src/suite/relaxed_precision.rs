@@ -210,7 +210,7 @@ mod tests {
                 1,
             );
         std::fs::write(dir.join("model.frag"), frag).unwrap();
-        let shaders = crate::user_shaders::UserShaders::compile(&dir).unwrap();
+        let shaders = crate::suite::user_shaders::UserShaders::compile(&dir).unwrap();
         let relaxed = relaxed_kinds(&shaders.fragment, "mediump").unwrap();
         for op in [
             Op::Pow,

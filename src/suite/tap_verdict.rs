@@ -20,7 +20,7 @@
 //! Each pixel is held to two verdicts at once:
 //!
 //! - the **relative bound** of [`linear_tolerance`] (the single-light
-//!   derivation of [`crate::cross_check`], with the exponent term widened by
+//!   derivation of [`crate::lecture::cross_check`], with the exponent term widened by
 //!   the pow and spot sensitivities), and
 //! - the **interval verdict** of [`crate::reference::interval`]: the value every
 //!   conforming fp32 implementation may produce, op by op from the Vulkan
@@ -34,12 +34,12 @@
 
 use glam::{DVec2, DVec3, DVec4};
 
-use crate::cross_check::{
+use crate::lecture::cross_check::{
     expected_code, pixel_codes, rgba, PixelFailure, BRANCH_AMBIGUITY, RELATIVE,
     RELATIVE_PER_EXPONENT,
 };
-use crate::model::{Shading, Transfer};
-use crate::model_scene::{ModelScene, Prepared};
+use crate::model::params::{Shading, Transfer};
+use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, Iv};
 use crate::reference::model::{
     encode, model_vert, safe_normalize, shade, srgb_encode, Flip, FrameU, Lit, ObjectU,
@@ -132,7 +132,7 @@ impl std::fmt::Display for ModelReport {
 /// for Blinn-equivalent exponent `n` (shininess, plus the spot sensitivity).
 ///
 /// Every term of the model is ≥ 0, so the relative bounds of the single-light
-/// derivation (see [`crate::cross_check::RELATIVE`]) hold for the sum:
+/// derivation (see [`crate::lecture::cross_check::RELATIVE`]) hold for the sum:
 /// |Σ tᵢ(1 + εᵢ) − Σ tᵢ| ≤ max|εᵢ|·Σ tᵢ.
 #[must_use]
 pub fn linear_tolerance(reference: f64, n: f64) -> f64 {
@@ -222,9 +222,9 @@ fn combine(lits: &[Lit], kd: DVec3, texel: (DVec3, DVec3), n: f64) -> Expect {
     Expect { lo, hi, slack }
 }
 
-/// Checks a frame rendered with [`crate::model_render::Target::Taps`];
+/// Checks a frame rendered with [`crate::model::render::Target::Taps`];
 /// `textures[i]` is what draw i sampled
-/// ([`crate::model_render::ModelRenderer::draw_textures`]).
+/// ([`crate::model::render::ModelRenderer::draw_textures`]).
 #[must_use]
 pub fn check_model(
     scene: &ModelScene,
@@ -841,7 +841,7 @@ fn gouraud_expect(
 
 /// Names, for each of `pixels`, the first of light 0's intermediates that
 /// left its interval, from a frame rendered with
-/// [`crate::model_render::Target::Diagnostics`] beside the taps frame (same
+/// [`crate::model::render::Target::Diagnostics`] beside the taps frame (same
 /// geometry and vertex shader, so the same fragment inputs). Phong pixels
 /// only: flat and Gouraud evaluate the light in the vertex shader.
 #[must_use]

@@ -12,10 +12,10 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::model::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
-use crate::model_scene::{ModelScene, Prepared};
+use crate::model::params::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
+use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::texture::{Precision, SampledTexture};
-use crate::texture::Texture;
+use crate::model::texture::Texture;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;
@@ -53,7 +53,7 @@ struct Skips {
     /// ([`ModelScene::object_lights`]); the pipelines are specialized on it.
     lights: bool,
     /// Cull the back faces of closed meshes seen from outside
-    /// ([`crate::model_scene::culling`]): dynamic state, decided each frame.
+    /// ([`crate::model::scene::culling`]): dynamic state, decided each frame.
     closed_back_faces: bool,
 }
 
@@ -126,7 +126,7 @@ impl Variant {
     /// generic pipeline of its shading, which reads everything from the blocks.
     #[must_use]
     pub fn of(
-        draw: &crate::model_scene::PreparedDraw,
+        draw: &crate::model::scene::PreparedDraw,
         frame: &FrameBlock,
         specialize: bool,
     ) -> Self {
@@ -142,7 +142,7 @@ impl Variant {
             };
         }
         let o = crate::reference::model::ObjectU::from_block(&draw.block);
-        let count = (frame.counts[0].max(0) as usize).min(crate::model::MAX_LIGHTS);
+        let count = (frame.counts[0].max(0) as usize).min(crate::model::params::MAX_LIGHTS);
         let lit = o.lights(count);
         let mut kinds = [0u32; 3];
         for (n, &j) in lit.iter().enumerate() {
@@ -522,7 +522,7 @@ impl ModelRenderer {
     }
 
     /// The framebuffer and the device's rasterization precision, for the
-    /// raster verdict ([`crate::raster_check`]); `samples` as rendered.
+    /// raster verdict ([`crate::suite::raster_verdict`]); `samples` as rendered.
     #[must_use]
     pub fn raster_setup(&self, samples: u32) -> crate::reference::raster::Setup {
         let extent = self.offscreen.extent();
@@ -576,7 +576,7 @@ impl ModelRenderer {
                 .zip(&blocks.objects)
                 .zip(&self.variants)
                 .all(|((draw, block), variant)| {
-                    let moved = crate::model_scene::PreparedDraw {
+                    let moved = crate::model::scene::PreparedDraw {
                         block: *block,
                         ..draw.clone()
                     };

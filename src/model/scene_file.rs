@@ -71,11 +71,11 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::error::{Error, Result};
-use crate::lighting::Mode;
+use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
-use crate::model::{Light, LightSpace, Material, Shading, Transfer};
-use crate::model_scene::{ModelObject, ModelScene};
-use crate::texture::{Filter, Texture, Wrap};
+use crate::model::params::{Light, LightSpace, Material, Shading, Transfer};
+use crate::model::scene::{ModelObject, ModelScene};
+use crate::model::texture::{Filter, Texture, Wrap};
 use crate::transform::{Camera, ModelTransform};
 
 /// The largest image side a scene may ask for before any device is asked.
@@ -84,7 +84,7 @@ const MAX_SIDE: u32 = 65_536;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SceneDesc {
-    /// Present in conformance cases: what the case is about (see [`crate::conformance`]).
+    /// Present in conformance cases: what the case is about (see [`crate::suite::conformance`]).
     case: Option<CaseDesc>,
     output: Option<Spanned<OutputDesc>>,
     camera: Option<Spanned<CameraDesc>>,
@@ -367,17 +367,17 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
             .map_err(wrap(line))?;
         lights.push(light);
     }
-    if lights.len() > crate::model::MAX_LIGHTS {
+    if lights.len() > crate::model::params::MAX_LIGHTS {
         let line = desc
             .light
-            .get(crate::model::MAX_LIGHTS)
+            .get(crate::model::params::MAX_LIGHTS)
             .map(|l| line_of(text, l.span().start));
         return Err(error(
             line,
             format!(
                 "{} lights; at most {} are supported",
                 lights.len(),
-                crate::model::MAX_LIGHTS
+                crate::model::params::MAX_LIGHTS
             ),
         ));
     }

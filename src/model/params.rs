@@ -30,7 +30,7 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use crate::error::{Error, Result};
-use crate::lighting::Mode;
+use crate::lecture::lighting::Mode;
 
 /// How many lights one scene may have (the `lights` array in `glsl/model_lighting.glsl`).
 pub const MAX_LIGHTS: usize = 32;
@@ -211,7 +211,7 @@ pub struct Material {
     /// The exponent `s` (0..=[`SHININESS_MAX`]; 0 gives the specular colour
     /// wherever the surface is lit, `safePow`'s x⁰ = 1).
     pub shininess: f64,
-    /// Index into [`crate::model_scene::ModelScene::textures`] of a diffuse
+    /// Index into [`crate::model::scene::ModelScene::textures`] of a diffuse
     /// texture that modulates `k_d` (`k_d × texel`), or none.
     pub texture: Option<usize>,
 }
@@ -335,7 +335,7 @@ pub struct ObjectBlock {
     pub flags: [i32; 4],
     /// `lightList`: the indices of the lights that can move one of this
     /// object's codes, ascending, four per ivec4
-    /// ([`crate::model_scene::ModelScene::object_lights`]).
+    /// ([`crate::model::scene::ModelScene::object_lights`]).
     pub light_list: [[i32; 4]; MAX_LIGHTS / 4],
 }
 

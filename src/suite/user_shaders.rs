@@ -9,7 +9,7 @@
 //! and 1 with the `Object` and `Frame` blocks, set 1 binding 0 the texture,
 //! specialization constant 0 = shading); the lighting inside is theirs to
 //! write. Their colour is judged by the raster verdict
-//! ([`crate::raster_check`]), which needs no taps.
+//! ([`crate::suite::raster_verdict`]), which needs no taps.
 
 use std::path::{Path, PathBuf};
 
@@ -25,7 +25,7 @@ pub struct UserShaders {
     /// `model.frag` as SPIR-V.
     pub fragment: Vec<u8>,
     /// The kinds of operation their SPIR-V decorates `RelaxedPrecision`.
-    pub relaxed: crate::relaxed_precision::Stages,
+    pub relaxed: crate::suite::relaxed_precision::Stages,
 }
 
 impl UserShaders {
@@ -50,7 +50,7 @@ impl UserShaders {
         };
         let vertex = stage("model.vert")?;
         let fragment = stage("model.frag")?;
-        let relaxed = crate::relaxed_precision::Stages::of(&vertex, &fragment)?;
+        let relaxed = crate::suite::relaxed_precision::Stages::of(&vertex, &fragment)?;
         Ok(UserShaders {
             dir: dir.to_path_buf(),
             vertex,

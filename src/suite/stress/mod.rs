@@ -6,7 +6,7 @@
 //! - **finite**: no NaN or ∞ in any float output (the TAPS attachments:
 //!   `colorLinear`, `vertPos`, `normalInterp`, `texCoord`, over every pixel);
 //! - **bounded**: every pixel within its derived bound, the raster verdict
-//!   ([`crate::raster_check`]): the set of codes every conforming f32
+//!   ([`crate::suite::raster_verdict`]): the set of codes every conforming f32
 //!   evaluation may give. Where the f64 reference is ill-conditioned — a
 //!   highlight of shininess 10⁵ (the condition number of xⁿ is n), a light
 //!   10⁻⁷ above the surface (of 1/d², 2·|p|/d) — the set widens by that
@@ -31,15 +31,15 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use serde::Serialize;
 
-use crate::conformance::color_codes;
+use crate::suite::conformance::color_codes;
 use crate::error::{Error, Result};
-use crate::lighting::Mode;
+use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
-use crate::model::{Light, LightSpace, Material, Shading, Transfer};
-use crate::model_render::{ModelRenderer, Target};
-use crate::model_scene::{ModelObject, ModelScene};
-use crate::raster_check::{check_raster, RasterReport};
-use crate::relaxed_precision::Stages;
+use crate::model::params::{Light, LightSpace, Material, Shading, Transfer};
+use crate::model::render::{ModelRenderer, Target};
+use crate::model::scene::{ModelObject, ModelScene};
+use crate::suite::raster_verdict::{check_raster, RasterReport};
+use crate::suite::relaxed_precision::Stages;
 use crate::transform::{Camera, ModelTransform};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};

@@ -8,7 +8,7 @@ use ash::vk;
 use glam::DVec3;
 
 use crate::error::{Error, Result};
-use crate::lighting::{LectureBlock, LectureUniforms, Lighting, Mode};
+use crate::lecture::lighting::{LectureBlock, LectureUniforms, Lighting, Mode};
 use crate::mesh::Mesh;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
 use crate::vulkan::offscreen::Rect;
@@ -221,7 +221,7 @@ impl Scene {
 
     /// Each draw's cull mode and front face, in [`Scene::draws`]' order:
     /// the back faces of a closed mesh seen from outside are culled
-    /// ([`crate::model_scene::culling`]). `closed[mesh]`: whether that mesh
+    /// ([`crate::model::scene::culling`]). `closed[mesh]`: whether that mesh
     /// is closed ([`Mesh::is_closed`]).
     #[must_use]
     pub fn culling(&self, closed: &[bool]) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
@@ -233,9 +233,9 @@ impl Scene {
                     // Only a closed mesh's bounds matter (a pass over its vertices).
                     let closed_bounds =
                         closed.get(object.mesh).copied().unwrap_or(false).then(|| {
-                            crate::model_scene::view_bounds(&self.meshes[object.mesh], modelview)
+                            crate::model::scene::view_bounds(&self.meshes[object.mesh], modelview)
                         });
-                    crate::model_scene::culling(false, closed_bounds, modelview, panel.camera.near)
+                    crate::model::scene::culling(false, closed_bounds, modelview, panel.camera.near)
                 })
             })
             .collect()

@@ -32,7 +32,7 @@
 //! An operation the compiled SPIR-V decorates `RelaxedPrecision` (GLSL
 //! `mediump`) gets the table's second column ([`with_relaxed`]; the kinds of
 //! operation relaxed are read from the module by
-//! [`crate::relaxed_precision`]): ULPs of binary16 (2⁻¹⁰ relative),
+//! [`crate::suite::relaxed_precision`]): ULPs of binary16 (2⁻¹⁰ relative),
 //! each operand possibly rounded to binary16 first (one ULP), exp2 within
 //! 1 + 2|x| ULP, log2 within 2⁻⁷ absolute inside [0.5, 2], division only for
 //! |y| ∈ [2⁻¹⁴, 2¹⁴], and no bound at all for a value whose magnitude

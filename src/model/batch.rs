@@ -18,8 +18,8 @@ use std::time::Instant;
 use glam::{DQuat, DVec3};
 
 use crate::error::{Error, Result};
-use crate::model_render::{ModelRenderer, Target};
-use crate::model_scene::ModelScene;
+use crate::model::render::{ModelRenderer, Target};
+use crate::model::scene::ModelScene;
 use crate::output::{write_png_with, PngCompression};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};

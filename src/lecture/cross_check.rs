@@ -12,10 +12,10 @@ use std::fmt;
 
 use glam::{DVec3, DVec4};
 
-use crate::lighting::LectureBlock;
+use crate::lecture::lighting::LectureBlock;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
-use crate::scene::Scene;
+use crate::lecture::scene::Scene;
 use crate::vulkan::offscreen::{Frame, Pixels};
 
 /// Absolute part of the per-channel bound on the float colour.

@@ -11,9 +11,9 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::lighting::LectureBlock;
+use crate::lecture::lighting::LectureBlock;
 use crate::mesh::Mesh;
-use crate::scene::Scene;
+use crate::lecture::scene::Scene;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;

@@ -2,17 +2,17 @@
 //! (`tests/conformance/*.toml`: a scene plus a `[case]` table) is rendered,
 //! each case twice, and every pixel is held to two verdicts:
 //!
-//! - the **tap verdict** of [`crate::model_check`], on the GPU's own fragment
+//! - the **tap verdict** of [`crate::suite::tap_verdict`], on the GPU's own fragment
 //!   inputs (the TAPS variant): the relative bound and the interval verdict,
 //!   the inputs against the interpolated reference, and a diagnosis naming
 //!   the first failing operation (DIAG variant);
-//! - the **raster verdict** of [`crate::raster_check`], on the colour alone:
+//! - the **raster verdict** of [`crate::suite::raster_verdict`], on the colour alone:
 //!   the reference rasterizer's coverage (full, partial, empty) and the
 //!   interval verdict on the reference's own interpolants. It is the only
 //!   verdict for the user's shaders (`--shaders DIR`), which have no taps.
 //!
 //! The interval verdicts take each kind of operation's precision column from
-//! the shaders' SPIR-V decorations ([`crate::relaxed_precision`]). The
+//! the shaders' SPIR-V decorations ([`crate::suite::relaxed_precision`]). The
 //! outcome is a text summary, a JSON report, a JUnit XML file and, for each
 //! failing case, its images (actual, expected, difference, heat map, for
 //! each verdict) and a repro.
@@ -33,14 +33,14 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::model_check::{check_model, ModelReport};
-use crate::model_render::{ModelRenderer, Target};
-use crate::model_scene::ModelScene;
+use crate::suite::tap_verdict::{check_model, ModelReport};
+use crate::model::render::{ModelRenderer, Target};
+use crate::model::scene::ModelScene;
 use crate::output;
-use crate::raster_check::{check_raster, RasterReport};
+use crate::suite::raster_verdict::{check_raster, RasterReport};
 use crate::reference::interval::with_relaxed;
-use crate::relaxed_precision::Stages;
-use crate::scene_file::{self, CaseDesc};
+use crate::suite::relaxed_precision::Stages;
+use crate::model::scene_file::{self, CaseDesc};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 use crate::vulkan::physical_device::DeviceChoice;
@@ -63,7 +63,7 @@ pub struct Options {
     pub validate: bool,
     /// The user's shaders (`--shaders DIR`), judged by the raster verdict
     /// alone; `None` runs phongvk's own, with taps, under both verdicts.
-    pub shaders: Option<crate::user_shaders::UserShaders>,
+    pub shaders: Option<crate::suite::user_shaders::UserShaders>,
 }
 
 /// The outcome of one case.
@@ -438,7 +438,7 @@ fn metamorphic(
     Ok(failures)
 }
 
-/// The counts of one raster verdict ([`crate::raster_check`]).
+/// The counts of one raster verdict ([`crate::suite::raster_verdict`]).
 #[derive(Clone, Debug, Serialize)]
 pub struct RasterSummary {
     /// Samples per pixel of the render judged.
@@ -505,7 +505,7 @@ fn diagnosis(
     let mut renderer = ModelRenderer::with_shaders(
         device,
         scene,
-        crate::model_render::Target::Diagnostics,
+        crate::model::render::Target::Diagnostics,
         shaders,
     )?;
     let diag = renderer.render()?;
@@ -533,7 +533,7 @@ fn diagnosis(
         })
         .map(|f| format!("`vertex shader outputs` at {f}"))
         .collect();
-    named.extend(crate::model_check::diagnose(
+    named.extend(crate::suite::tap_verdict::diagnose(
         taps_renderer.prepared(),
         &taps_renderer.draw_textures(),
         taps_renderer.precision(),

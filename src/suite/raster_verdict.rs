@@ -32,14 +32,14 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::cross_check::{expected_code, pixel_codes, PixelFailure};
-use crate::model::{Shading, Transfer};
-use crate::model_scene::{ModelScene, Prepared};
+use crate::lecture::cross_check::{expected_code, pixel_codes, PixelFailure};
+use crate::model::params::{Shading, Transfer};
+use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, with_relaxed, Iv, Iv3};
 use crate::reference::model::{srgb_encode, FrameU, ObjectU};
 use crate::reference::raster::{clip_position, Cover, ScreenTriangle, Setup};
 use crate::reference::texture::{texture_range, Precision, SampledTexture};
-use crate::relaxed_precision::Stages;
+use crate::suite::relaxed_precision::Stages;
 
 /// The outcome of one raster verdict.
 #[derive(Clone, Debug, Default)]

@@ -1,0 +1,15 @@
+//! The lecture program: the lecture's own shaders (`glsl/lecture.vert`,
+//! `glsl/lecture.frag`), one light and one material, drawn as the lecture's
+//! comparison panels (the default job's `lecture.png`).
+//!
+//! - [`lighting`]: the lecture's constants as parameters and the std140
+//!   `Lecture` block;
+//! - [`scene`]: what to draw, the panels included;
+//! - [`render`]: a scene turned into a frame on the Vulkan flow;
+//! - [`cross_check`]: every pixel of that frame against the Rust twin
+//!   ([`crate::reference::fragment`]).
+
+pub mod cross_check;
+pub mod lighting;
+pub mod render;
+pub mod scene;

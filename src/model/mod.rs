@@ -1,0 +1,17 @@
+//! The full model: the lecture's complete reflection model (many lights,
+//! materials, flat / Gouraud / Phong shading, transfers, textures), with
+//! `glsl/model_lighting.glsl` as its one GLSL implementation.
+//!
+//! - [`params`]: lights, materials, shadings, transfers and their limits, and
+//!   the std140 blocks the shaders read;
+//! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
+//!   [`scene_file`] reads a scene from TOML, [`texture`] its textures;
+//! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
+//! - [`batch`]: `render --frames N`, two frames in flight.
+
+pub mod batch;
+pub mod params;
+pub mod render;
+pub mod scene;
+pub mod scene_file;
+pub mod texture;

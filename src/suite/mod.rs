@@ -1,0 +1,17 @@
+//! The conformance suite: verdicts on a frame, the catalog that runs them,
+//! and the stress suite.
+//!
+//! - [`raster_verdict`]: every pixel against the reference rasterizer's
+//!   coverage and the interval twin on its own interpolants (no taps);
+//! - [`tap_verdict`]: the GPU's own fragment inputs (taps) against the twin;
+//! - [`conformance`]: the catalog of cases under both verdicts, its reports;
+//! - [`relaxed_precision`]: which operations a shader's SPIR-V relaxes;
+//! - [`user_shaders`]: a user's own port, compiled at run time;
+//! - [`stress`]: randomized scenes at the hazards of the formulas.
+
+pub mod conformance;
+pub mod raster_verdict;
+pub mod relaxed_precision;
+pub mod stress;
+pub mod tap_verdict;
+pub mod user_shaders;
