@@ -54,58 +54,68 @@
 //! once at `vkCmdBeginRendering`, and every layout change is an explicit
 //! barrier a student can read, instead of a subpass dependency.
 //!
-//! ## Around the flow
+//! ## The house
 //!
-//! - [`transform`]: the conventions (right-handed, camera looks down −Z,
-//!   Vulkan Y-down clip space, pixel centres at +0.5) and the camera, model and
-//!   normal matrices, all in f64.
-//! - [`lighting`]: the lecture's constants as parameters, and the std140
-//!   `Lecture` block.
-//! - [`mesh`]: the UV sphere, the cube, OBJ files.
-//! - [`scene`]: what to draw, including the lecture's comparison panels;
-//!   [`render`] turns a scene into a frame.
-//! - [`reference`](mod@reference): the shaders' Rust twin; [`cross_check`]: the GPU against it.
+//! phongvk has three uses — the offscreen render binary, the conformance
+//! suite, the teaching reference — over one Vulkan flow and one Rust
+//! reference. Each part is a folder; a module uses only parts listed before
+//! it (`tests/architecture.rs` checks there is no import cycle).
 //!
-//! ## The whole lecture: the full model
+//! **Shared leaves.** [`error`]: one error type that names what failed.
+//! [`trace`]: `--trace`. [`transform`]: the conventions (right-handed, camera
+//! looks down −Z, Vulkan Y-down clip space, pixel centres at +0.5) and the
+//! camera, model and normal matrices, all in f64. [`output`]: PNG and EXR,
+//! written atomically. [`codes`]: Vulkan's UNORM rule and the pixel readers
+//! every check shares. [`visibility`]: the frustum and back-face skips.
+//! [`glsl_compiler`]: shaderc, for `build.rs` and for `--shaders`.
 //!
-//! The same flow runs a second program, the lecture's complete reflection
-//! model (many lights, materials, flat / Gouraud / Phong shading, transfers):
+//! **[`mesh`]**: the UV sphere, the cube and the grid, normals, closedness,
+//! and the OBJ/MTL reader with its error locator.
 //!
-//! - [`model`]: the model written out, its parameters and its std140 blocks;
-//!   `glsl/model_lighting.glsl` is its one GLSL implementation, included by
-//!   `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag` (Phong).
-//! - [`model_scene`]: lights, materials and objects; [`scene_file`] reads
-//!   them from TOML; [`model_render`] builds one pipeline per shading used
-//!   (a specialization constant) and draws with per-draw culling state.
-//! - [`texture`] loads and decodes diffuse textures; [`vulkan::texture_image`]
-//!   uploads them through a staging buffer and builds their mipmaps with
-//!   `vkCmdBlitImage` (every barrier of the upload is in [`vulkan::barriers`]).
-//! - [`reference::model`] and [`reference::texture`] are the twins of the
-//!   shaders and the sampler; [`model_check`] is the cross-check on the GPU's
-//!   own fragment inputs (taps).
-//! - [`reference::raster`] is a reference rasterizer (coverage within the
-//!   rounding of the snapped vertices, the top-left rule, 4× sample
-//!   positions, depth, interpolants with their bounds); [`raster_check`] is
-//!   the verdict that needs no taps: every pixel against the coverage and the
-//!   interval twin on the reference's own interpolants.
-//! - [`conformance`] runs the catalog of cases under both verdicts;
-//!   [`relaxed_precision`] reads which operations a shader's SPIR-V relaxes
-//!   (the interval twin then takes the half-precision column for them);
-//!   [`user_shaders`] compiles a user's own port at run time (`--shaders`).
-//! - [`stress`] draws randomized scenes at the hazards of the formulas (the
-//!   guards of `glsl/model_lighting.glsl`) and judges each finite, within its
-//!   derived bound, and stable under a tiny perturbation.
+//! **[`vulkan`]**: the flow above, one module per step — the teaching
+//! reference's spine, shared by both programs.
 //!
-//! Both programs share [`vulkan::offscreen`] (attachments, barriers, copies,
-//! readback), [`vulkan::pipeline`], [`vulkan::descriptors`] and
-//! [`vulkan::draw`]; [`render`] is the lecture program.
-//! - [`batch`]: `render --frames N`, two frames in flight and PNG encoders
-//!   on worker threads ([`output::PngCompression`]).
-//! - [`bench`](mod@bench): run time against error, with an f64 ray-cast ground truth,
-//!   the constant-colour floor and the Pareto frontier; [`plot`] draws it.
-//! - [`trace`]: `--trace`. [`error`]: one error type that names what failed.
+//! **[`lecture`]: the lecture program.** The lecture's own shaders, one
+//! light: [`lecture::lighting`] its constants and std140 block,
+//! [`lecture::scene`] what to draw (the comparison panels included),
+//! [`lecture::render`] the scene on the flow, [`lecture::cross_check`] every
+//! pixel against the twin, [`lecture::caption`] the panels' captions.
+//!
+//! **[`model`]: the full model.** The lecture's complete reflection model
+//! (many lights, materials, flat / Gouraud / Phong shading, transfers,
+//! textures); `glsl/model_lighting.glsl` is its one GLSL implementation,
+//! included by `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag`
+//! (Phong). [`model::params`] its parameters and blocks, [`model::scene`]
+//! lights, materials and objects, [`model::scene_file`] the TOML reader,
+//! [`model::texture`] diffuse textures (uploaded with mipmaps by
+//! [`vulkan::texture_image`]), [`model::render`] one pipeline per variant the
+//! draws use, [`model::batch`] `render --frames N` with two frames in flight.
+//!
+//! **[`reference`](mod@reference): the Rust twins.** The shaders line by
+//! line in f64 ([`reference::fragment`], [`reference::vertex`],
+//! [`reference::model`]), the sampler ([`reference::texture`]), the interval
+//! twin that bounds what a conformant driver may compute
+//! ([`reference::interval`]), and a reference rasterizer
+//! ([`reference::raster`]: coverage within the rounding of the snapped
+//! vertices, the top-left rule, 4× sample positions, depth, interpolants with
+//! their bounds).
+//!
+//! **[`suite`]: the conformance suite.** Two verdicts on a frame —
+//! [`suite::raster_verdict`] (every pixel against the reference's coverage
+//! and the interval twin, no taps) and [`suite::tap_verdict`] (the GPU's own
+//! fragment inputs) — the catalog that runs them ([`suite::conformance`]),
+//! RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
+//! user's own port ([`suite::user_shaders`]), and randomized scenes at the
+//! hazards of the formulas ([`suite::stress`]).
+//!
+//! **[`bench`](mod@bench)**: run time against error, with an f64 ray-cast
+//! ground truth, the constant-colour floor, the Pareto frontier and its plot.
+//!
+//! The command line (`src/main.rs` and `src/cli/`, one file per subcommand)
+//! is the binary's, not the library's.
 
 pub mod bench;
+pub mod codes;
 pub mod error;
 pub mod glsl_compiler;
 pub mod lecture;
@@ -116,6 +126,7 @@ pub mod reference;
 pub mod suite;
 pub mod trace;
 pub mod transform;
+pub mod visibility;
 pub mod vulkan;
 
 pub use error::{Error, Result};

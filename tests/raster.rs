@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::lecture::cross_check::rgba;
+use phongvk::codes::rgba;
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::suite::raster_verdict::{check_raster, RasterReport};
 use phongvk::model::scene_file::load_case;

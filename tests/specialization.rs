@@ -13,7 +13,7 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::lecture::cross_check::rgba;
+use phongvk::codes::rgba;
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene_file::load_case;
 use phongvk::vulkan::offscreen::Pixels;

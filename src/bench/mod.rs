@@ -37,7 +37,7 @@ use glam::{DMat4, DVec3, DVec4};
 use serde::Serialize;
 
 use crate::model::batch::{self, BatchOptions, Pipelining};
-use crate::suite::conformance::color_codes;
+use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::lecture::lighting::{Lighting, Mode};
 use crate::mesh::Mesh;

@@ -12,6 +12,7 @@ use std::fmt;
 
 use glam::{DVec3, DVec4};
 
+use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::lighting::LectureBlock;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
@@ -53,36 +54,6 @@ pub const BRANCH_AMBIGUITY: f64 = 4e-6;
 #[must_use]
 pub fn tolerance(reference: f64, blinn_exponent: f64) -> f64 {
     ABSOLUTE + (RELATIVE + RELATIVE_PER_EXPONENT * blinn_exponent) * reference.abs()
-}
-
-/// Pixel `i` of an RGBA f32 attachment, widened to f64.
-#[must_use]
-pub fn rgba(v: &[f32], i: usize) -> DVec4 {
-    DVec4::new(
-        v[4 * i].into(),
-        v[4 * i + 1].into(),
-        v[4 * i + 2].into(),
-        v[4 * i + 3].into(),
-    )
-}
-
-/// Pixel `i` of an RGBA8 attachment.
-#[must_use]
-pub fn pixel_codes(codes: &[u8], i: usize) -> [u8; 4] {
-    [
-        codes[4 * i],
-        codes[4 * i + 1],
-        codes[4 * i + 2],
-        codes[4 * i + 3],
-    ]
-}
-
-/// The 8-bit code the reference expects: clamp to [0, 1], scale by 255,
-/// round to nearest (Vulkan's UNORM conversion; it may also return the other
-/// neighbour, so the check allows ±1).
-#[must_use]
-pub fn expected_code(value: f64) -> u8 {
-    (value.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
 /// One pixel that failed, with everything needed to reproduce it.

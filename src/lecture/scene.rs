@@ -221,7 +221,7 @@ impl Scene {
 
     /// Each draw's cull mode and front face, in [`Scene::draws`]' order:
     /// the back faces of a closed mesh seen from outside are culled
-    /// ([`crate::model::scene::culling`]). `closed[mesh]`: whether that mesh
+    /// ([`crate::visibility::culling`]). `closed[mesh]`: whether that mesh
     /// is closed ([`Mesh::is_closed`]).
     #[must_use]
     pub fn culling(&self, closed: &[bool]) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
@@ -233,9 +233,9 @@ impl Scene {
                     // Only a closed mesh's bounds matter (a pass over its vertices).
                     let closed_bounds =
                         closed.get(object.mesh).copied().unwrap_or(false).then(|| {
-                            crate::model::scene::view_bounds(&self.meshes[object.mesh], modelview)
+                            crate::visibility::view_bounds(&self.meshes[object.mesh], modelview)
                         });
-                    crate::model::scene::culling(false, closed_bounds, modelview, panel.camera.near)
+                    crate::visibility::culling(false, closed_bounds, modelview, panel.camera.near)
                 })
             })
             .collect()

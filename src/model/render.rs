@@ -53,7 +53,7 @@ struct Skips {
     /// ([`ModelScene::object_lights`]); the pipelines are specialized on it.
     lights: bool,
     /// Cull the back faces of closed meshes seen from outside
-    /// ([`crate::model::scene::culling`]): dynamic state, decided each frame.
+    /// ([`crate::visibility::culling`]): dynamic state, decided each frame.
     closed_back_faces: bool,
 }
 

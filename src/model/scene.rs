@@ -12,6 +12,7 @@ use crate::model::params::{FrameBlock, Light, Material, ObjectBlock, Shading, Tr
 use crate::reference::model::srgb_decode;
 use crate::model::texture::Texture;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
+use crate::visibility::{culling, in_frustum, view_bounds};
 
 /// One mesh placed in the world, with how it is lit.
 #[derive(Clone, Debug, PartialEq)]
@@ -74,7 +75,7 @@ pub struct PreparedDraw {
     /// `None` for the 1×1 white texture.
     pub texture: Option<usize>,
     /// Whether its bounding sphere reaches into the view frustum; a draw
-    /// that cannot make a fragment is not recorded ([`in_frustum`]).
+    /// that cannot make a fragment is not recorded ([`crate::visibility::in_frustum`]).
     pub visible: bool,
 }
 
@@ -86,79 +87,10 @@ pub struct FrameBlocks {
     /// Whether each object's bounding sphere reaches into the view frustum.
     pub visible: Vec<bool>,
     /// Each object's cull mode and front face in this frame
-    /// ([`culling`]).
+    /// ([`crate::visibility::culling`]).
     pub culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
     /// The `Frame` block.
     pub frame: FrameBlock,
-}
-
-/// Whether a view-space sphere may reach into the view frustum of
-/// `projection` (Vulkan clip volume −w ≤ x, y ≤ w, 0 ≤ z ≤ w). The six planes
-/// are sums of the projection's rows (Gribb and Hartmann); a sphere wholly
-/// outside one of them cannot make a fragment. The margin of 10⁻⁶ relative
-/// covers the f32 vertex arithmetic, so only spheres surely outside go.
-#[must_use]
-pub fn in_frustum(projection: glam::DMat4, centre: DVec3, radius: f64) -> bool {
-    let row = |i: usize| projection.row(i);
-    let planes = [
-        row(3) + row(0),
-        row(3) - row(0),
-        row(3) + row(1),
-        row(3) - row(1),
-        row(2),
-        row(3) - row(2),
-    ];
-    planes.iter().all(|p| {
-        let n = p.truncate();
-        let length = n.length();
-        if length == 0.0 || !length.is_finite() {
-            return true;
-        }
-        let distance = (n.dot(centre) + p.w) / length;
-        distance >= -radius - 1e-6 * (radius + centre.length() + 1.0)
-    })
-}
-
-/// A mesh's bounding sphere carried into view space by `modelview`: the
-/// centre transformed, the radius scaled by the Frobenius norm of the linear
-/// part (at least its largest singular value).
-#[must_use]
-pub fn view_bounds(mesh: &Mesh, modelview: glam::DMat4) -> (DVec3, f64) {
-    let (centre, radius) = mesh.bounding_sphere();
-    let m = DMat3::from_mat4(modelview);
-    let scale =
-        (m.x_axis.length_squared() + m.y_axis.length_squared() + m.z_axis.length_squared()).sqrt();
-    (modelview.transform_point3(centre), radius * scale)
-}
-
-/// The cull mode and front face of an object drawn with `modelview`: its
-/// back faces are culled if it asks for it (`cull_back_faces`), or if its
-/// mesh is closed — `closed_bounds` is then `Some` of its bounding sphere
-/// in view space ([`view_bounds`]) — and seen from outside: that sphere
-/// wholly beyond the near plane `near`. Then every ray into it meets a front
-/// face first, so culling the back faces skips their fragments and changes
-/// no pixel.
-#[must_use]
-pub fn culling(
-    cull_back_faces: bool,
-    closed_bounds: Option<(DVec3, f64)>,
-    modelview: glam::DMat4,
-    near: f64,
-) -> (vk::CullModeFlags, vk::FrontFace) {
-    // A mirroring transform turns counter-clockwise triangles clockwise.
-    let mirrored = DMat3::from_mat4(modelview).determinant() < 0.0;
-    let front_face = if mirrored {
-        vk::FrontFace::CLOCKWISE
-    } else {
-        vk::FrontFace::COUNTER_CLOCKWISE
-    };
-    let seen_from_outside = closed_bounds.is_some_and(|(centre, radius)| centre.z + radius < -near);
-    let cull = if cull_back_faces || seen_from_outside {
-        vk::CullModeFlags::BACK
-    } else {
-        vk::CullModeFlags::NONE
-    };
-    (cull, front_face)
 }
 
 /// Everything the GPU is given for a [`ModelScene`]; the cross-check reads
@@ -260,7 +192,7 @@ impl ModelScene {
     /// both false, the scene exactly as written. With `cull_lights`, objects
     /// are lit only by the lights that can move their codes; with
     /// `cull_closed`, the back faces of closed meshes seen from outside are
-    /// culled ([`culling`]).
+    /// culled ([`crate::visibility::culling`]).
     pub fn prepare_with(&self, cull_lights: bool, cull_closed: bool) -> Result<Prepared> {
         self.validate()?;
         // Closedness is a property of the mesh, found once (it welds the
@@ -358,7 +290,7 @@ impl ModelScene {
                 }
                 visible.push(in_frustum(projection, centre, radius));
                 let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
-                culling.push(crate::model::scene::culling(
+                culling.push(culling(
                     object.cull_back_faces,
                     is_closed.then_some((centre, radius)),
                     modelview,
@@ -417,7 +349,7 @@ impl ModelScene {
     /// The lights that light one object, ascending (its `lightList`): every
     /// light whose contribution, summed with the others dropped, cannot
     /// exceed [`ModelScene::code_slack`] anywhere on the object (its bounding
-    /// sphere `centre`, `radius` in view space, [`view_bounds`]) is dropped,
+    /// sphere `centre`, `radius` in view space, [`crate::visibility::view_bounds`]) is dropped,
     /// the weakest first.
     ///
     /// A light adds `k_a·I_a + att·spot·(k_s·spec·I_s + λ·k_d·texel·I_d)`
@@ -503,47 +435,4 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
         textures: Vec::new(),
         msaa: 1,
     })
-}
-
-#[cfg(test)]
-mod frustum_tests {
-    use super::*;
-
-    #[test]
-    fn only_spheres_surely_outside_the_frustum_are_culled() {
-        let camera = Camera::default();
-        let p = camera.projection(1.0);
-        // The default camera looks down −Z from the view-space origin.
-        assert!(in_frustum(p, DVec3::new(0.0, 0.0, -3.0), 1.0));
-        assert!(
-            !in_frustum(p, DVec3::new(0.0, 0.0, 5.0), 1.0),
-            "behind the eye"
-        );
-        assert!(
-            !in_frustum(p, DVec3::new(0.0, 0.0, -500.0), 1.0),
-            "beyond the far plane"
-        );
-        assert!(
-            !in_frustum(p, DVec3::new(-40.0, 0.0, -3.0), 1.0),
-            "far to the left"
-        );
-        // Straddling the near plane, or a side plane: drawn.
-        assert!(in_frustum(p, DVec3::new(0.0, 0.0, 0.5), 1.0));
-        let edge = (22.5f64).to_radians().tan() * 3.0;
-        assert!(in_frustum(p, DVec3::new(edge + 0.5, 0.0, -3.0), 1.0));
-        assert!(!in_frustum(p, DVec3::new(edge + 1.5, 0.0, -3.0), 1.0));
-    }
-
-    #[test]
-    fn an_object_behind_the_camera_is_marked_invisible() {
-        let mut scene = lecture_sphere(32, 32, Shading::Phong).unwrap();
-        let mut behind = scene.objects[0].clone();
-        behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);
-        scene.objects.push(behind);
-        let prepared = scene.prepare().unwrap();
-        assert_eq!(
-            prepared.draws.iter().map(|d| d.visible).collect::<Vec<_>>(),
-            [true, false]
-        );
-    }
 }

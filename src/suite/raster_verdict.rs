@@ -32,7 +32,8 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::lecture::cross_check::{expected_code, pixel_codes, PixelFailure};
+use crate::codes::{expected_code, pixel_codes};
+use crate::lecture::cross_check::PixelFailure;
 use crate::model::params::{Shading, Transfer};
 use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, with_relaxed, Iv, Iv3};

@@ -32,6 +32,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::suite::tap_verdict::{check_model, ModelReport};
 use crate::model::render::{ModelRenderer, Target};
@@ -344,16 +345,6 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         write_failure_artifacts(&options.out, path, outcome, &report, &rasters)?;
     }
     Ok(())
-}
-
-/// The 8-bit colour attachment of a frame.
-pub fn color_codes(frame: &Frame) -> Result<&[u8]> {
-    match frame.attachments.first() {
-        Some(Pixels::Unorm8(codes)) => Ok(codes),
-        _ => Err(Error::InvalidParameter(
-            "the frame has no 8-bit colour attachment".into(),
-        )),
-    }
 }
 
 /// The metamorphic checks, which hold exactly, on the linear-colour tap:

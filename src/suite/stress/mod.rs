@@ -31,7 +31,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
 use serde::Serialize;
 
-use crate::suite::conformance::color_codes;
+use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;

@@ -1,0 +1,234 @@
+//! `phongvk conformance`: the catalog under both verdicts, the self-test, the
+//! single-thread comparison, a user's own shaders.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use phongvk::error::{Error, Result};
+use phongvk::vulkan::physical_device::DeviceChoice;
+
+use super::progress;
+
+#[derive(Args)]
+pub struct ConformanceArgs {
+    /// The folder of cases.
+    #[arg(long, default_value = "tests/conformance")]
+    pub catalog: PathBuf,
+    /// Only cases whose name contains this.
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// Where the reports (summary.txt, report.json, junit.xml, cases/) go.
+    #[arg(long, default_value = "conformance-report")]
+    pub out: PathBuf,
+    /// Cases run in parallel.
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+    /// Run without the validation layer (by default any validation message fails a case).
+    #[arg(long)]
+    pub no_validation: bool,
+    /// Instead of the real shaders, run the catalog against each deliberately
+    /// wrong shader variant, and fail unless every one is caught by some case.
+    #[arg(long)]
+    pub self_test: bool,
+    /// Also rerun the catalog in a child process with LP_NUM_THREADS=1 and
+    /// require every case to render bit-identically to this run.
+    #[arg(long)]
+    pub compare_threads: bool,
+    /// Judge your own GLSL port instead of phongvk's shaders: DIR/model.vert
+    /// and DIR/model.frag, compiled at run time, keeping the interface of
+    /// glsl/model.{vert,frag}. Only the raster verdict applies (no taps).
+    #[arg(long, value_name = "DIR")]
+    pub shaders: Option<PathBuf>,
+}
+
+pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
+    let started = Instant::now();
+    let options = phongvk::suite::conformance::Options {
+        catalog: args.catalog.clone(),
+        filter: args.filter.clone(),
+        out: args.out.clone(),
+        jobs: args.jobs,
+        device,
+        validate: !args.no_validation,
+        shaders: args
+            .shaders
+            .as_deref()
+            .map(phongvk::suite::user_shaders::UserShaders::compile)
+            .transpose()?,
+    };
+    if options.shaders.is_some() && args.self_test {
+        return Err(Error::InvalidParameter(
+            "--self-test runs phongvk's own mutants; it does not take --shaders".into(),
+        ));
+    }
+    if args.self_test {
+        let mutants = phongvk::suite::conformance::self_test(&options)?;
+        for m in &mutants {
+            println!(
+                "{:<28} {:<62} caught by {:>2} case(s){}",
+                m.name,
+                m.bug,
+                m.caught_by.len(),
+                m.caught_by
+                    .first()
+                    .map(|c| format!(", first {c}"))
+                    .unwrap_or_default()
+            );
+            if !m.first_failure.is_empty() {
+                println!("    {}", m.first_failure);
+            }
+            println!(
+                "    raster verdict alone (no taps): caught by {} case(s)",
+                m.raster_caught_by.len()
+            );
+        }
+        let missed: Vec<&str> = mutants
+            .iter()
+            .filter(|m| m.caught_by.is_empty())
+            .map(|m| m.name.as_str())
+            .collect();
+        println!(
+            "{} of {} mutants caught; {:.1} s",
+            mutants.len() - missed.len(),
+            mutants.len(),
+            started.elapsed().as_secs_f64()
+        );
+        return if missed.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::InvalidParameter(format!(
+                "the suite misses {}",
+                missed.join(", ")
+            )))
+        };
+    }
+    // On a terminal, a progress bar with the failures so far; in a log
+    // (CI), one line per case.
+    let total = phongvk::suite::conformance::catalog(&options)?.len();
+    let bar = progress::bar(total as u64, "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left  {msg}");
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let progress = |done: usize, total: usize, o: &phongvk::suite::conformance::CaseOutcome| {
+        let verdict = if o.passed { "pass" } else { "FAIL" };
+        if !o.passed {
+            failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+        let line = format!(
+            "[{done:>3}/{total}] {verdict} {:<28} {:>7} px  {:.2} s",
+            o.name, o.pixels, o.seconds
+        );
+        match &bar {
+            Some(bar) => {
+                if !o.passed {
+                    bar.println(line);
+                }
+                bar.set_message(format!(
+                    "{} failed; last {}",
+                    failed.load(std::sync::atomic::Ordering::Relaxed),
+                    o.name
+                ));
+                bar.inc(1);
+            }
+            None => eprintln!("{line}"),
+        }
+    };
+    let outcomes = phongvk::suite::conformance::run(&options, &progress)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    print!("{}", phongvk::suite::conformance::summary(&outcomes));
+    if args.compare_threads {
+        compare_single_thread(args, &outcomes)?;
+    }
+    println!(
+        "reports in {} (summary.txt, report.json, junit.xml); {:.1} s",
+        args.out.display(),
+        started.elapsed().as_secs_f64()
+    );
+    if outcomes.iter().all(|o| o.passed) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "{} of {} conformance cases failed",
+            outcomes.iter().filter(|o| !o.passed).count(),
+            outcomes.len()
+        )))
+    }
+}
+
+/// Runs the same catalog in a child process with one llvmpipe thread and
+/// compares every case's frame hash with this run's.
+fn compare_single_thread(
+    args: &ConformanceArgs,
+    outcomes: &[phongvk::suite::conformance::CaseOutcome],
+) -> Result<()> {
+    let out = args.out.join("single-thread");
+    let exe = std::env::current_exe().map_err(|source| Error::Io {
+        path: "phongvk".into(),
+        source,
+    })?;
+    let mut child = std::process::Command::new(&exe);
+    child
+        .args(["conformance", "--jobs", "1", "--catalog"])
+        .arg(&args.catalog)
+        .arg("--out")
+        .arg(&out);
+    if let Some(filter) = &args.filter {
+        child.args(["--filter", filter]);
+    }
+    if args.no_validation {
+        child.arg("--no-validation");
+    }
+    if let Some(dir) = &args.shaders {
+        child.arg("--shaders").arg(dir);
+    }
+    let status = child
+        .env("LP_NUM_THREADS", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .map_err(|source| Error::Io {
+            path: exe.clone(),
+            source,
+        })?;
+    let report = out.join("report.json");
+    let text = std::fs::read_to_string(&report).map_err(|source| Error::Io {
+        path: report.clone(),
+        source,
+    })?;
+    let single: Vec<serde_json::Value> =
+        serde_json::from_str(&text).map_err(|e| Error::Encode {
+            path: report.clone(),
+            reason: e.to_string(),
+        })?;
+    let hash_of = |name: &str| {
+        single
+            .iter()
+            .find(|o| o["name"] == name)
+            .and_then(|o| o["frame_hash"].as_str().map(str::to_string))
+    };
+    let differ: Vec<&str> = outcomes
+        .iter()
+        .filter(|o| hash_of(&o.name).as_deref() != Some(o.frame_hash.as_str()))
+        .map(|o| o.name.as_str())
+        .collect();
+    println!(
+        "LP_NUM_THREADS=1 rerun ({}): {} of {} cases bit-identical",
+        if status.success() {
+            "passed"
+        } else {
+            "had failures"
+        },
+        outcomes.len() - differ.len(),
+        outcomes.len()
+    );
+    if differ.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "cases render differently with LP_NUM_THREADS=1: {}",
+            differ.join(", ")
+        )))
+    }
+}

@@ -1,0 +1,452 @@
+//! `phongvk render` and the default job: a scene file, an OBJ, a sphere or a
+//! cube to a PNG or EXR, one frame or a turntable batch.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+use clap::{Args, ValueEnum};
+use glam::DVec3;
+
+use phongvk::error::{Error, Result};
+use phongvk::lecture::lighting::{Lighting, Mode};
+use phongvk::lecture::render::Renderer;
+use phongvk::lecture::scene::Scene;
+use phongvk::mesh::Mesh;
+use phongvk::model::params::{Light, Material, Shading, Transfer};
+use phongvk::model::render::{ModelRenderer, Target};
+use phongvk::model::scene::{ModelObject, ModelScene};
+use phongvk::model::scene_file;
+use phongvk::output::{self, FileFormat};
+use phongvk::trace;
+use phongvk::transform::{Camera, ModelTransform};
+use phongvk::vulkan::device::Device;
+use phongvk::vulkan::offscreen::{Frame, Pixels};
+use phongvk::vulkan::physical_device::DeviceChoice;
+use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, FLOAT_FORMAT};
+
+use super::progress;
+use super::values::{parse_finite, parse_pair, parse_vec3};
+use super::Messages;
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ShadingArg {
+    Flat,
+    Gouraud,
+    Phong,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum ModeArg {
+    BlinnPhong,
+    Phong,
+}
+
+#[derive(Args)]
+pub struct RenderArgs {
+    /// A scene file (TOML, see the README): lights, materials, objects, camera.
+    /// The mesh, camera, model and lighting flags below are for rendering
+    /// without one.
+    #[arg(value_name = "SCENE", conflicts_with_all = ["obj", "sphere", "cube"])]
+    pub scene: Option<PathBuf>,
+    /// Shading for every object: flat, gouraud or phong. Without a scene file
+    /// it renders with the full model (the lecture's light and material).
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+    /// An OBJ file (triangulated; normals computed when absent).
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["sphere", "cube"])]
+    pub obj: Option<PathBuf>,
+    /// Keep the OBJ's own coordinates. By default an OBJ is centred and scaled
+    /// into the unit sphere, so any model, in any units, fills the default view.
+    #[arg(long, requires = "obj")]
+    pub no_fit: bool,
+    /// A UV sphere of radius 1 (the default, 64,128).
+    #[arg(long, value_name = "STACKS,SLICES", value_parser = parse_pair)]
+    pub sphere: Option<(u32, u32)>,
+    /// The cube [-1, 1]^3 with flat face normals.
+    #[arg(long)]
+    pub cube: bool,
+    /// Camera position.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,3", value_parser = parse_vec3)]
+    pub eye: DVec3,
+    /// Point the camera looks at.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    pub target: DVec3,
+    /// Up direction.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,1,0", value_parser = parse_vec3)]
+    pub up: DVec3,
+    /// Vertical field of view in degrees.
+    #[arg(long, value_name = "DEGREES", default_value_t = 45.0, value_parser = parse_finite)]
+    pub fov_y: f64,
+    /// Near clip distance.
+    #[arg(long, default_value_t = 0.1, value_parser = parse_finite)]
+    pub near: f64,
+    /// Far clip distance.
+    #[arg(long, default_value_t = 100.0, value_parser = parse_finite)]
+    pub far: f64,
+    /// Model scale per axis (non-uniform and negative allowed).
+    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    pub scale: DVec3,
+    /// Model rotation about Y, in degrees.
+    #[arg(long, value_name = "DEGREES", default_value_t = 0.0, value_parser = parse_finite)]
+    pub rotate_y: f64,
+    /// Model translation.
+    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    pub translate: DVec3,
+    /// Image width.
+    #[arg(long, default_value_t = 1024)]
+    pub width: u32,
+    /// Image height.
+    #[arg(long, default_value_t = 1024)]
+    pub height: u32,
+    /// Specular model (the lecture's `mode`).
+    #[arg(long, value_enum, default_value = "blinn-phong")]
+    pub mode: ModeArg,
+    /// The lecture's `shininess`.
+    #[arg(long, default_value_t = 16.0, value_parser = parse_finite)]
+    pub shininess: f64,
+    /// Light position in view space.
+    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    pub light_pos: DVec3,
+    /// The lecture's `lightPower`.
+    #[arg(long, default_value_t = 40.0, value_parser = parse_finite)]
+    pub light_power: f64,
+    /// The lecture's `screenGamma`.
+    #[arg(long, default_value_t = 2.2, value_parser = parse_finite)]
+    pub gamma: f64,
+    /// Clear colour, as stored (0..1 per channel).
+    #[arg(long, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
+    pub background: DVec3,
+    /// Output file: .png (8-bit) or .exr (32-bit float of the shader's output).
+    /// Default: render.png, or the scene file's name with .png.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// Render a turntable of N frames (one full turn of the camera about its
+    /// target), written as NAME-0000.png, NAME-0001.png, ...
+    #[arg(long, value_name = "N")]
+    pub frames: Option<u32>,
+    /// Only frames START..END of the turntable (END excluded), named as in the
+    /// whole batch: processes rendering slices write the same files.
+    #[arg(long, value_name = "START..END", requires = "frames", value_parser = phongvk::model::batch::parse_range)]
+    pub frame_range: Option<std::ops::Range<u32>>,
+    /// PNG compression: fast (the default), default (zlib's) or best.
+    #[arg(long, value_enum, default_value = "fast")]
+    pub png_compression: CompressionArg,
+    /// Batch: render, wait, encode, one frame at a time (no overlap), for comparison.
+    #[arg(long, requires = "frames")]
+    pub sequential: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CompressionArg {
+    Fast,
+    Default,
+    Best,
+}
+
+impl CompressionArg {
+    fn level(self) -> output::PngCompression {
+        match self {
+            CompressionArg::Fast => output::PngCompression::Fast,
+            CompressionArg::Default => output::PngCompression::Default,
+            CompressionArg::Best => output::PngCompression::Best,
+        }
+    }
+}
+
+pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    let started = Instant::now();
+    let path = PathBuf::from("lecture.png");
+    let built = Instant::now();
+    let scene = Scene::lecture(1024, 1024)?;
+    trace::step(
+        built,
+        "build the lecture scene",
+        "3 meshes generated on the CPU",
+    );
+    let messages = render_scene(&scene, &path, choice, validate)?;
+    let shown = std::env::current_dir()
+        .map(|d| d.join(&path))
+        .unwrap_or(path);
+    println!(
+        "wrote {} in {:.0} ms",
+        shown.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
+    let started = Instant::now();
+    let output = match (&args.output, &args.scene) {
+        (Some(output), _) => output.clone(),
+        (None, Some(scene)) => {
+            PathBuf::from(scene.file_stem().unwrap_or_default()).with_extension("png")
+        }
+        (None, None) => PathBuf::from("render.png"),
+    };
+    // Refuse a bad output name before any work is done.
+    FileFormat::from_path(&output)?;
+    let shading = args.shading.map(|s| match s {
+        ShadingArg::Flat => Shading::Flat,
+        ShadingArg::Gouraud => Shading::Gouraud,
+        ShadingArg::Phong => Shading::Phong,
+    });
+    if let Some(path) = &args.scene {
+        let mut scene = scene_file::load(path)?;
+        if let Some(shading) = shading {
+            scene.objects.iter_mut().for_each(|o| o.shading = shading);
+        }
+        trace::step(started, "read the scene file", path.display());
+        if let Some(frames) = args.frames {
+            return render_frames(&scene, args, frames, &output, choice, validate);
+        }
+        let messages = render_model(&scene, &output, choice, validate)?;
+        println!(
+            "wrote {} in {:.0} ms",
+            output.display(),
+            started.elapsed().as_secs_f64() * 1e3
+        );
+        return Ok(messages);
+    }
+    let mesh = if let Some(path) = &args.obj {
+        let mesh = Mesh::load_obj(path)?;
+        if args.no_fit {
+            mesh
+        } else {
+            mesh.fitted_to_unit_sphere()
+        }
+    } else if args.cube {
+        Mesh::cube()
+    } else {
+        let (stacks, slices) = args.sphere.unwrap_or((64, 128));
+        Mesh::uv_sphere(stacks, slices)?
+    };
+    let camera = Camera {
+        eye: args.eye,
+        target: args.target,
+        up: args.up,
+        fov_y_degrees: args.fov_y,
+        ortho_height: None,
+        near: args.near,
+        far: args.far,
+        infinite_viewer: false,
+    };
+    let transform = ModelTransform {
+        scale: args.scale,
+        rotate_degrees: DVec3::new(0.0, args.rotate_y, 0.0),
+        translate: args.translate,
+    };
+    let lighting = Lighting {
+        light_pos: args.light_pos,
+        light_power: args.light_power,
+        shininess: args.shininess,
+        screen_gamma: args.gamma,
+        mode: match args.mode {
+            ModeArg::BlinnPhong => Mode::BlinnPhong,
+            ModeArg::Phong => Mode::Phong,
+        },
+        ..Lighting::default()
+    };
+    let scene = Scene::single(
+        args.width,
+        args.height,
+        mesh,
+        transform,
+        camera,
+        lighting,
+        args.background,
+    );
+    trace::step(
+        started,
+        "build the scene",
+        format_args!("{} triangles", scene.meshes[0].triangle_count()),
+    );
+    if let Some(frames) = args.frames {
+        // A batch renders with the full model (Phong shading unless asked).
+        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
+        return render_frames(&model, args, frames, &output, choice, validate);
+    }
+    let messages = match shading {
+        None => render_scene(&scene, &output, choice, validate)?,
+        Some(shading) => render_model(
+            &lecture_as_model(&scene, shading),
+            &output,
+            choice,
+            validate,
+        )?,
+    };
+    println!(
+        "wrote {} in {:.0} ms",
+        output.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+/// `render --frames N`: the turntable, with a progress bar on a terminal.
+fn render_frames(
+    scene: &ModelScene,
+    args: &RenderArgs,
+    frames: u32,
+    output: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let started = Instant::now();
+    let options = phongvk::model::batch::BatchOptions {
+        frames,
+        range: args.frame_range.clone().unwrap_or(0..frames),
+        output: output.to_path_buf(),
+        compression: args.png_compression.level(),
+        encoders: phongvk::model::batch::default_encoders(),
+        pipelining: if args.sequential {
+            phongvk::model::batch::Pipelining::Plain
+        } else {
+            phongvk::model::batch::Pipelining::Overlapped
+        },
+    };
+    phongvk::model::batch::validate(&options)?;
+    scene.validate()?;
+    let count = options.range.len() as u64;
+    let bar = progress::bar(count, "{bar:40} {pos}/{len} frames, {per_sec}, ~{eta} left");
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let report = phongvk::model::batch::render_batch(&device, scene, &options, &|done| {
+        if let Some(bar) = &bar {
+            bar.set_position(u64::from(done));
+        }
+    })?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    drop(device);
+    println!(
+        "wrote {} frames ({} .. {}) in {:.2} s ({:.1} frames/s); {:.0} ms in all",
+        report.frames,
+        report
+            .files
+            .first()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        report
+            .files
+            .last()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
+        report.seconds,
+        f64::from(report.frames) / report.seconds.max(1e-9),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+fn render_scene(
+    scene: &Scene,
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let outputs = match FileFormat::from_path(path)? {
+        FileFormat::Png => Outputs::Color(COLOR_FORMAT),
+        FileFormat::Exr => Outputs::Color(FLOAT_FORMAT),
+    };
+    scene.validate()?;
+    render_to_file(path, choice, validate, |device| {
+        let mut renderer = Renderer::new(device, scene, outputs)?;
+        let frame = renderer.render(scene)?;
+        Ok((frame, Box::new(renderer)))
+    })
+}
+
+/// Creates the device, lets `render` make a frame (and the objects it used),
+/// tears everything down (traced), then writes the file: the one path every
+/// render takes from device to disk.
+fn render_to_file(
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+    render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any>)>,
+) -> Result<Messages> {
+    let device = Device::new(choice, validate)?;
+    let messages = device.instance.messages();
+    let (frame, renderer) = render(&device)?;
+    let started = Instant::now();
+    drop(renderer);
+    drop(device);
+    trace::step(
+        started,
+        "teardown",
+        "every object destroyed in reverse creation order",
+    );
+    write(&frame, path)?;
+    Ok(messages)
+}
+
+/// A one-object lecture scene as a full-model scene: the lecture's light
+/// (at `light_pos`, `light_power / d²`) and red material with its shininess.
+fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
+    let panel = &scene.panels[0];
+    let l = panel.lighting;
+    ModelScene {
+        width: scene.width,
+        height: scene.height,
+        background: scene.background,
+        camera: panel.camera,
+        lights: vec![Light {
+            position: l.light_pos.extend(1.0),
+            power: l.light_power,
+            ..Light::lecture()
+        }],
+        meshes: scene.meshes.clone(),
+        objects: vec![ModelObject {
+            name: "mesh".into(),
+            mesh: 0,
+            transform: panel.objects[0].transform,
+            material: Material {
+                shininess: l.shininess,
+                ..Material::lecture()
+            },
+            shading,
+            mode: l.mode,
+            two_sided: false,
+            cull_back_faces: false,
+        }],
+        transfer: Transfer::Gamma(l.screen_gamma),
+        textures: Vec::new(),
+        msaa: 1,
+    }
+}
+
+fn render_model(
+    scene: &ModelScene,
+    path: &Path,
+    choice: &DeviceChoice,
+    validate: bool,
+) -> Result<Messages> {
+    let target = match FileFormat::from_path(path)? {
+        FileFormat::Png => Target::Codes,
+        FileFormat::Exr => Target::Float,
+    };
+    scene.validate()?;
+    render_to_file(path, choice, validate, |device| {
+        let mut renderer = ModelRenderer::new(device, scene, target)?;
+        let frame = renderer.render()?;
+        Ok((frame, Box::new(renderer)))
+    })
+}
+
+fn write(frame: &Frame, path: &Path) -> Result<()> {
+    let started = Instant::now();
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(codes)) => output::write_png(path, frame.width, frame.height, codes)?,
+        Some(Pixels::Float(values)) => output::write_exr(path, frame.width, frame.height, values)?,
+        None => {
+            return Err(Error::InvalidParameter(
+                "the frame has no colour attachment".into(),
+            ))
+        }
+    }
+    trace::step(started, "encode + write", path.display());
+    Ok(())
+}

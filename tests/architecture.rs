@@ -1,0 +1,162 @@
+//! The layout's one rule a compiler does not check: no import cycle between
+//! the library's modules. Each file under `src/` is a module; a file that
+//! names `crate::a::b::…` (or `super::…`) outside a comment depends on the
+//! deepest module that path reaches. The dependencies must form a DAG, so a
+//! reader can take the modules in an order where each one uses only those
+//! before it.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// `src/a/b.rs` → `a::b`, `src/a/mod.rs` → `a`, `src/lib.rs` → `` (the crate).
+fn module_of(src: &Path, file: &Path) -> String {
+    let relative = file.strip_prefix(src).unwrap().with_extension("");
+    let mut parts: Vec<String> = relative
+        .components()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    if matches!(parts.last().map(String::as_str), Some("mod" | "lib")) {
+        parts.pop();
+    }
+    parts.join("::")
+}
+
+fn library_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            // The binary's own modules (`src/cli/`) are not the library's.
+            if path.file_name().is_some_and(|n| n != "cli") {
+                library_files(&path, out);
+            }
+        } else if path.extension().is_some_and(|e| e == "rs")
+            && path.file_name().is_some_and(|n| n != "main.rs")
+        {
+            out.push(path);
+        }
+    }
+}
+
+/// The paths named in `text` outside comments, as `crate`-rooted segments.
+fn named_paths(module: &str, text: &str) -> Vec<Vec<String>> {
+    let mut paths = Vec::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        for (start, root) in [("crate::", None), ("super::", Some(()))] {
+            let mut rest = code;
+            while let Some(at) = rest.find(start) {
+                let preceded = rest[..at]
+                    .chars()
+                    .last()
+                    .is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':');
+                rest = &rest[at + start.len()..];
+                if preceded {
+                    continue;
+                }
+                let segments: Vec<String> = rest
+                    .split("::")
+                    .map(|s| {
+                        s.chars()
+                            .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
+                            .collect::<String>()
+                    })
+                    .take_while(|s| !s.is_empty())
+                    .collect();
+                let mut path: Vec<String> = match root {
+                    None => Vec::new(),
+                    Some(()) => {
+                        let mut parent: Vec<String> =
+                            module.split("::").map(str::to_string).collect();
+                        parent.pop();
+                        parent
+                    }
+                };
+                path.extend(segments);
+                paths.push(path);
+            }
+        }
+    }
+    paths
+}
+
+#[test]
+fn the_library_modules_import_each_other_without_a_cycle() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    library_files(&src, &mut files);
+    let modules: BTreeMap<String, PathBuf> =
+        files.iter().map(|f| (module_of(&src, f), f.clone())).collect();
+    assert!(modules.len() > 40, "found only {} modules", modules.len());
+
+    let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
+    for (module, file) in &modules {
+        let text = std::fs::read_to_string(file).unwrap();
+        let deps = edges.entry(module).or_default();
+        for path in named_paths(module, &text) {
+            // The deepest module the path reaches; a parent is no import
+            // (a `mod.rs` only declares its children).
+            let target = (1..=path.len())
+                .rev()
+                .map(|n| path[..n].join("::"))
+                .find(|m| modules.contains_key(m));
+            if let Some((target, _)) = target.and_then(|t| modules.get_key_value(&t)) {
+                let is_ancestor = module.starts_with(&format!("{target}::"));
+                if target != module && !is_ancestor {
+                    deps.insert(target.as_str());
+                }
+            }
+        }
+    }
+
+    if let Some(cycle) = find_cycle(&edges) {
+        panic!("import cycle between modules: {}", cycle.join(" -> "));
+    }
+}
+
+/// Depth-first search; a module met again while still on the stack closes a
+/// cycle, returned in order.
+fn find_cycle<'a>(edges: &BTreeMap<&'a str, BTreeSet<&'a str>>) -> Option<Vec<&'a str>> {
+    fn visit<'a>(
+        m: &'a str,
+        edges: &BTreeMap<&'a str, BTreeSet<&'a str>>,
+        stack: &mut Vec<&'a str>,
+        done: &mut BTreeSet<&'a str>,
+    ) -> Option<Vec<&'a str>> {
+        if let Some(at) = stack.iter().position(|s| *s == m) {
+            let mut cycle = stack[at..].to_vec();
+            cycle.push(m);
+            return Some(cycle);
+        }
+        if !done.insert(m) {
+            return None;
+        }
+        stack.push(m);
+        for dep in edges.get(m).into_iter().flatten() {
+            if let Some(cycle) = visit(dep, edges, stack, done) {
+                return Some(cycle);
+            }
+        }
+        stack.pop();
+        None
+    }
+    let mut done = BTreeSet::new();
+    edges
+        .keys()
+        .find_map(|m| visit(m, edges, &mut Vec::new(), &mut done))
+}
+
+/// The checker has teeth: paths are read from code, not comments, `super::`
+/// is resolved, and a cycle through three modules is found.
+#[test]
+fn the_checker_reads_paths_and_finds_a_cycle() {
+    let a = named_paths("lecture::scene", "use crate::visibility::culling; // crate::x");
+    assert_eq!(a, vec![vec!["visibility".to_string(), "culling".into()]]);
+    let b = named_paths("suite::stress::report", "use super::Hazard;");
+    assert_eq!(b, vec![vec!["suite".to_string(), "stress".into()]]);
+    let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
+    edges.entry("a").or_default().insert("b");
+    edges.entry("b").or_default().insert("c");
+    assert_eq!(find_cycle(&edges), None);
+    edges.entry("c").or_default().insert("a");
+    assert_eq!(find_cycle(&edges), Some(vec!["a", "b", "c", "a"]));
+}
