@@ -2,14 +2,15 @@
 //! materials, flat / Gouraud / Phong shading, transfers, textures), with
 //! `glsl/model_lighting.glsl` as its one GLSL implementation.
 //!
-//! - [`params`]: lights, materials, shadings, transfers and their limits, and
-//!   the std140 blocks the shaders read;
+//! - [`params`]: lights, materials, shadings, transfers and their limits;
+//!   [`blocks`]: the std140 blocks the shaders read, made from them;
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
 //!   [`scene_file`] reads a scene from TOML, [`texture`] its textures;
 //! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
 //! - [`batch`]: `render --frames N`, two frames in flight.
 
 pub mod batch;
+pub mod blocks;
 pub mod params;
 pub mod render;
 pub mod scene;

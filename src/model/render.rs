@@ -12,7 +12,8 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::model::params::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
+use crate::model::blocks::{FrameBlock, ObjectBlock, UniformBlock};
+use crate::model::params::{Shading, Transfer};
 use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::model::texture::Texture;

@@ -1,11 +1,12 @@
 //! Twin of `glsl/model_lighting.glsl`, `glsl/model.vert` and `glsl/model.frag`:
 //! the full reflection model of [`crate::model::params`], in f64, on the f32 values
-//! the GPU reads (the uploaded blocks, widened without change).
+//! the GPU reads (the uploaded [`crate::model::blocks`], widened without change).
 
 use glam::{DMat4, DVec3, DVec4};
 
 use super::fragment::reflect;
-use crate::model::params::{FrameBlock, ObjectBlock, Shading};
+use crate::model::blocks::{FrameBlock, ObjectBlock};
+use crate::model::params::Shading;
 
 /// One light of the `Frame` block, widened.
 #[derive(Clone, Copy, Debug, PartialEq)]
