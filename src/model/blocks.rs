@@ -11,7 +11,7 @@ use glam::{DMat4, DVec3, DVec4};
 use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::model::params::{
-    Light, LightSpace, Material, Transfer, MAX_LIGHTS, VIEW_DISTANCE_MAX,
+    Light, LightKind, LightSpace, Material, Transfer, MAX_LIGHTS, VIEW_DISTANCE_MAX,
 };
 
 /// One light as the shader reads it (std140, 8 × vec4 = 128 bytes), in view space.
@@ -98,6 +98,10 @@ impl LightBlock {
             ),
         };
         let direction = direction.normalize_or_zero();
+        let spot_flag = match light.kind() {
+            LightKind::Spot { .. } | LightKind::DirectionalSpot => 1.0,
+            LightKind::Directional | LightKind::Point { .. } => 0.0,
+        };
         LightBlock {
             position: position.as_vec4().to_array(),
             ambient: v4(light.ambient, 0.0),
@@ -105,14 +109,24 @@ impl LightBlock {
             specular: v4(light.specular, 0.0),
             attenuation: light.attenuation.extend(light.power).as_vec4().to_array(),
             spot_direction: v4(direction, light.spot_cutoff_degrees.to_radians().cos()),
-            spot_params: [
-                light.spot_exponent as f32,
-                if light.is_spot() { 1.0 } else { 0.0 },
-                0.0,
-                0.0,
-            ],
+            spot_params: [light.spot_exponent as f32, spot_flag, 0.0, 0.0],
             half_dir: [0.0; 4],
         }
+    }
+
+    /// The light's kind as the generic `shade()` reads it from this block:
+    /// `position.w` 0 is directional, a non-zero `spotParams.y` a cone, a
+    /// non-zero linear or quadratic `attenuation` factor attenuated. On the
+    /// f32 values: what the specialized pipelines' masks must agree with
+    /// (the reference reads its widened twin so,
+    /// [`crate::reference::model::LightU::kind`]).
+    #[must_use]
+    pub fn kind(&self) -> LightKind {
+        LightKind::new(
+            self.position[3] == 0.0,
+            self.spot_params[1] != 0.0,
+            self.attenuation[1] != 0.0 || self.attenuation[2] != 0.0,
+        )
     }
 }
 
@@ -143,7 +157,11 @@ impl FrameBlock {
                     position.to_array()
                 )));
             }
-            if infinite_viewer && block.position[3] == 0.0 {
+            let directional = match block.kind() {
+                LightKind::Directional | LightKind::DirectionalSpot => true,
+                LightKind::Point { .. } | LightKind::Spot { .. } => false,
+            };
+            if infinite_viewer && directional {
                 // Once per light, in f64: the lecture's "H computed once".
                 let l = DVec3::new(
                     block.position[0].into(),
@@ -229,3 +247,56 @@ pub unsafe trait UniformBlock: Copy {
 unsafe impl UniformBlock for FrameBlock {}
 // SAFETY: repr(C), 4-byte fields only, sizes asserted.
 unsafe impl UniformBlock for ObjectBlock {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The kind is derived, not stored: packing keeps it, in either space.
+    #[test]
+    fn a_light_block_has_its_lights_kind() {
+        let point = Light::lecture();
+        let unattenuated = Light {
+            attenuation: DVec3::X,
+            ..point
+        };
+        let spot = Light {
+            spot_cutoff_degrees: 30.0,
+            ..point
+        };
+        let directional = Light {
+            position: DVec4::new(0.0, 0.0, 1.0, 0.0),
+            ..point
+        };
+        let view = DMat4::look_at_rh(DVec3::new(1.0, 2.0, 3.0), DVec3::ZERO, DVec3::Y);
+        for (light, kind, spot_flag) in [
+            (point, LightKind::Point { attenuated: true }, 0.0),
+            (unattenuated, LightKind::Point { attenuated: false }, 0.0),
+            (spot, LightKind::Spot { attenuated: true }, 1.0),
+            (
+                Light {
+                    attenuation: DVec3::X,
+                    ..spot
+                },
+                LightKind::Spot { attenuated: false },
+                1.0,
+            ),
+            (directional, LightKind::Directional, 0.0),
+            (
+                Light {
+                    spot_cutoff_degrees: 30.0,
+                    ..directional
+                },
+                LightKind::DirectionalSpot,
+                1.0,
+            ),
+        ] {
+            assert_eq!(light.kind(), kind);
+            for space in [LightSpace::View, LightSpace::World] {
+                let block = LightBlock::new(&Light { space, ..light }, view);
+                assert_eq!(block.kind(), kind, "{space:?}");
+                assert_eq!(block.spot_params[1], spot_flag);
+            }
+        }
+    }
+}

@@ -96,6 +96,55 @@ pub enum LightSpace {
     World,
 }
 
+/// What kind of light a [`Light`] is: which terms of the model it has.
+///
+/// The kind is derived from the light's values ([`Light::kind`]) and read
+/// back from its block the same way ([`crate::model::blocks::LightBlock::kind`]),
+/// never stored beside them, so it cannot disagree with what the shader
+/// reads. Each place that treats the kinds differently matches on it, so a
+/// new kind is a compile error there.
+///
+/// Attenuation with distance is a property of the positional kinds, not a
+/// kind of its own: only a light at a position has a distance, whether the
+/// divisor `c + l·d + q·d²` depends on it is the same question for a point
+/// and a spot light (the `ATTENUATED` mask: the shader skips `length()`
+/// where it does not), and as a kind it would double the positional kinds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightKind {
+    /// w = 0: parallel rays shining from direction xyz; no distance, so
+    /// `att = power`.
+    Directional,
+    /// w = 0 with a cone, as OpenGL allows: the cone is tested against the
+    /// one direction the light shines from, so its spot factor is one
+    /// constant over the whole scene (0 outside the cone).
+    DirectionalSpot,
+    /// w = 1 with no cone (cutoff 180°).
+    Point {
+        /// The linear or quadratic factor is non-zero: `att` varies with distance.
+        attenuated: bool,
+    },
+    /// w = 1 with a cone of half-angle `spot_cutoff_degrees` about `spot_direction`.
+    Spot {
+        /// The linear or quadratic factor is non-zero: `att` varies with distance.
+        attenuated: bool,
+    },
+}
+
+impl LightKind {
+    /// The kind of a light that is `directional` (or positional), has a
+    /// `cone` or not, and is `attenuated` by distance or not (which a
+    /// directional light, without a distance, never is).
+    #[must_use]
+    pub fn new(directional: bool, cone: bool, attenuated: bool) -> Self {
+        match (directional, cone) {
+            (true, false) => LightKind::Directional,
+            (true, true) => LightKind::DirectionalSpot,
+            (false, false) => LightKind::Point { attenuated },
+            (false, true) => LightKind::Spot { attenuated },
+        }
+    }
+}
+
 /// One light, as OpenGL's `GL_LIGHTi`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
@@ -140,10 +189,17 @@ impl Light {
         }
     }
 
-    /// Whether this light has a cone.
+    /// Its kind: `position.w` 0 is directional (any other w positional,
+    /// which [`Light::validate`] allows only as 1), a `spot_cutoff_degrees`
+    /// other than 180 a cone, a non-zero linear or quadratic attenuation
+    /// factor attenuated.
     #[must_use]
-    pub fn is_spot(&self) -> bool {
-        self.spot_cutoff_degrees != 180.0
+    pub fn kind(&self) -> LightKind {
+        LightKind::new(
+            self.position.w == 0.0,
+            self.spot_cutoff_degrees != 180.0,
+            self.attenuation.y != 0.0 || self.attenuation.z != 0.0,
+        )
     }
 
     /// Rejects values for which the model is undefined; `what` names the light.
@@ -158,8 +214,14 @@ impl Light {
                 self.position.w
             ));
         }
-        if self.position.w == 0.0 && self.position.truncate().length_squared() == 0.0 {
-            return bad("a directional light needs a non-zero direction".into());
+        let kind = self.kind();
+        match kind {
+            LightKind::Directional | LightKind::DirectionalSpot => {
+                if self.position.truncate().length_squared() == 0.0 {
+                    return bad("a directional light needs a non-zero direction".into());
+                }
+            }
+            LightKind::Point { .. } | LightKind::Spot { .. } => {}
         }
         for (name, c) in [
             ("ambient", self.ambient),
@@ -191,8 +253,13 @@ impl Light {
                 "spot cutoff {cutoff} must be within 0..=90 degrees, or 180 for no spot"
             ));
         }
-        if self.is_spot() && self.spot_direction.length_squared() == 0.0 {
-            return bad("a spot light needs a non-zero spot direction".into());
+        match kind {
+            LightKind::Spot { .. } | LightKind::DirectionalSpot => {
+                if self.spot_direction.length_squared() == 0.0 {
+                    return bad("a spot light needs a non-zero spot direction".into());
+                }
+            }
+            LightKind::Directional | LightKind::Point { .. } => {}
         }
         bounded(what, "spot exponent", self.spot_exponent, SHININESS_MAX)?;
         Ok(())

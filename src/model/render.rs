@@ -13,7 +13,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::model::blocks::{FrameBlock, ObjectBlock, UniformBlock};
-use crate::model::params::{Shading, Transfer};
+use crate::model::params::{LightKind, Shading, Transfer};
 use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::model::texture::Texture;
@@ -147,17 +147,16 @@ impl Variant {
         let lit = o.lights(count);
         let mut kinds = [0u32; 3];
         for (n, &j) in lit.iter().enumerate() {
-            let light = &frame.lights[j];
-            let bit = 1u32 << n;
-            if light.position[3] != 0.0 {
-                kinds[0] |= bit;
-                let k = light.attenuation;
-                if k[1] != 0.0 || k[2] != 0.0 {
-                    kinds[2] |= bit;
+            let (positional, spot, attenuated) = match frame.lights[j].kind() {
+                LightKind::Directional => (false, false, false),
+                LightKind::DirectionalSpot => (false, true, false),
+                LightKind::Point { attenuated } => (true, false, attenuated),
+                LightKind::Spot { attenuated } => (true, true, attenuated),
+            };
+            for (mask, set) in kinds.iter_mut().zip([positional, spot, attenuated]) {
+                if set {
+                    *mask |= 1u32 << n;
                 }
-            }
-            if light.spot_params[1] != 0.0 {
-                kinds[1] |= bit;
             }
         }
         Variant {

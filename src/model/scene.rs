@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::blocks::{FrameBlock, ObjectBlock};
-use crate::model::params::{Light, Material, Shading, Transfer};
+use crate::model::params::{Light, LightKind, Material, Shading, Transfer};
 use crate::reference::model::srgb_decode;
 use crate::model::texture::Texture;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
@@ -380,15 +380,16 @@ impl ModelScene {
             .enumerate()
             .map(|(j, light)| {
                 let k = light.attenuation.map(f64::from);
-                let att = if light.position[3] == 0.0 {
-                    k[3]
-                } else {
-                    let d = ((d3(light.position) - centre).length() - radius).max(0.0);
-                    let denominator = k[0] + k[1] * d + k[2] * d * d;
-                    if denominator > 0.0 {
-                        k[3] / denominator
-                    } else {
-                        f64::INFINITY
+                let att = match light.kind() {
+                    LightKind::Directional | LightKind::DirectionalSpot => k[3],
+                    LightKind::Point { .. } | LightKind::Spot { .. } => {
+                        let d = ((d3(light.position) - centre).length() - radius).max(0.0);
+                        let denominator = k[0] + k[1] * d + k[2] * d * d;
+                        if denominator > 0.0 {
+                            k[3] / denominator
+                        } else {
+                            f64::INFINITY
+                        }
                     }
                 };
                 let bound = ka * d3(light.ambient)

@@ -6,7 +6,7 @@ use glam::{DMat4, DVec3, DVec4};
 
 use super::fragment::reflect;
 use crate::model::blocks::{FrameBlock, ObjectBlock};
-use crate::model::params::Shading;
+use crate::model::params::{LightKind, Shading};
 
 /// One light of the `Frame` block, widened.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,6 +27,19 @@ pub struct LightU {
     pub spot_params: DVec4,
     /// `halfDir` (an infinite viewer's constant H of a directional light).
     pub half_dir: DVec3,
+}
+
+impl LightU {
+    /// The light's kind, read as the generic `shade()` reads it: the twin
+    /// of [`crate::model::blocks::LightBlock::kind`] on the widened values.
+    #[must_use]
+    pub fn kind(&self) -> LightKind {
+        LightKind::new(
+            self.position.w == 0.0,
+            self.spot_params.y != 0.0,
+            self.attenuation.y != 0.0 || self.attenuation.z != 0.0,
+        )
+    }
 }
 
 /// The `Frame` block, widened.
@@ -244,9 +257,17 @@ pub fn shade(
     };
     for j in o.lights(f.lights.len()) {
         let light = &f.lights[j];
+        // The generic pipeline's tests; `attenuated` only lets the shader
+        // skip `length()` where the divisor is k.x exactly.
+        let (positional, spot) = match light.kind() {
+            LightKind::Directional => (false, false),
+            LightKind::DirectionalSpot => (false, true),
+            LightKind::Point { .. } => (true, false),
+            LightKind::Spot { .. } => (true, true),
+        };
         let mut light_dir;
         let mut attenuation;
-        if light.position.w == 0.0 {
+        if !positional {
             light_dir = safe_normalize(light.position.truncate());
             attenuation = light.attenuation.w;
         } else {
@@ -258,7 +279,7 @@ pub fn shade(
                 / (k.x + k.y * distance + k.z * distance * distance)
                     .max(ATTENUATION_DIVISOR_MIN.into());
         }
-        if light.spot_params.y != 0.0 {
+        if spot {
             let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
             let exponent = light.spot_params.x;
             // exponent 0 is a flat cone (safe_pow: x⁰ = 1).
@@ -278,7 +299,7 @@ pub fn shade(
 
         if (lambertian > 0.0) != (flip == Some(Flip::Specular(j))) {
             // this is blinn phong
-            let half_dir = if infinite_viewer && light.position.w == 0.0 {
+            let half_dir = if infinite_viewer && !positional {
                 light.half_dir
             } else {
                 safe_normalize(light_dir + view_dir)
