@@ -67,7 +67,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use glam::{DVec3, DVec4};
-use serde::Deserialize;
 use toml::Spanned;
 
 use crate::error::{Error, Result};
@@ -78,171 +77,16 @@ use crate::model::scene::{ModelObject, ModelScene};
 use crate::model::texture::{Filter, Texture, Wrap};
 use crate::transform::{Camera, ModelTransform};
 
+mod desc;
+
+pub use desc::CaseDesc;
+use desc::{
+    CullDesc, FilterDesc, LightDesc, ModeDesc, NormalsDesc, SceneDesc, ShadingDesc, SpaceDesc,
+    TransferDesc, WrapDesc,
+};
+
 /// The largest image side a scene may ask for before any device is asked.
 const MAX_SIDE: u32 = 65_536;
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SceneDesc {
-    /// Present in conformance cases: what the case is about (see [`crate::suite::conformance`]).
-    case: Option<CaseDesc>,
-    output: Option<Spanned<OutputDesc>>,
-    camera: Option<Spanned<CameraDesc>>,
-    #[serde(default)]
-    light: Vec<Spanned<LightDesc>>,
-    #[serde(default)]
-    material: BTreeMap<String, Spanned<MaterialDesc>>,
-    #[serde(default)]
-    object: Vec<Spanned<ObjectDesc>>,
-}
-
-/// The `[case]` table of a conformance case file.
-#[derive(Deserialize, Clone, Debug, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct CaseDesc {
-    /// The lecture topic it covers, e.g. "exponent".
-    pub topic: String,
-    /// One line saying what it renders.
-    pub description: String,
-    /// "shading" (the default: every pixel against the reference) or "msaa"
-    /// (interior pixels of the 4× resolve equal the 1× render).
-    pub expect: Option<String>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct OutputDesc {
-    width: Option<u32>,
-    height: Option<u32>,
-    background: Option<[f64; 3]>,
-    transfer: Option<TransferDesc>,
-    gamma: Option<f64>,
-    msaa: Option<u32>,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq)]
-#[serde(rename_all = "kebab-case")]
-enum TransferDesc {
-    Gamma,
-    Srgb,
-    SrgbTarget,
-    Linear,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct CameraDesc {
-    eye: Option<[f64; 3]>,
-    target: Option<[f64; 3]>,
-    up: Option<[f64; 3]>,
-    fov_y: Option<f64>,
-    ortho_height: Option<f64>,
-    near: Option<f64>,
-    far: Option<f64>,
-    infinite_viewer: Option<bool>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LightDesc {
-    position: Option<Vec<f64>>,
-    space: Option<SpaceDesc>,
-    color: Option<[f64; 3]>,
-    ambient: Option<[f64; 3]>,
-    diffuse: Option<[f64; 3]>,
-    specular: Option<[f64; 3]>,
-    power: Option<f64>,
-    attenuation: Option<[f64; 3]>,
-    spot_direction: Option<[f64; 3]>,
-    spot_cutoff: Option<f64>,
-    spot_exponent: Option<f64>,
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-enum SpaceDesc {
-    View,
-    World,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct MaterialDesc {
-    ambient: Option<[f64; 3]>,
-    diffuse: Option<[f64; 3]>,
-    specular: Option<[f64; 3]>,
-    emission: Option<[f64; 3]>,
-    shininess: Option<f64>,
-    texture: Option<String>,
-    filter: Option<FilterDesc>,
-    wrap: Option<WrapDesc>,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq, Debug)]
-#[serde(rename_all = "kebab-case")]
-enum FilterDesc {
-    Nearest,
-    Linear,
-    Trilinear,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq, Debug)]
-#[serde(rename_all = "kebab-case")]
-enum WrapDesc {
-    Repeat,
-    Clamp,
-    Mirror,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ObjectDesc {
-    name: Option<String>,
-    mesh: String,
-    stacks: Option<u32>,
-    slices: Option<u32>,
-    translate: Option<[f64; 3]>,
-    rotate: Option<[f64; 3]>,
-    scale: Option<[f64; 3]>,
-    material: Option<String>,
-    shading: Option<ShadingDesc>,
-    mode: Option<ModeDesc>,
-    normals: Option<NormalsDesc>,
-    crease_angle: Option<f64>,
-    two_sided: Option<bool>,
-    cull: Option<CullDesc>,
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-enum ShadingDesc {
-    Flat,
-    Gouraud,
-    Phong,
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "kebab-case")]
-enum ModeDesc {
-    BlinnPhong,
-    Phong,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq)]
-#[serde(rename_all = "kebab-case")]
-enum NormalsDesc {
-    Mesh,
-    Flat,
-    Smooth,
-    Crease,
-}
-
-#[derive(Deserialize, Clone, Copy, PartialEq)]
-#[serde(rename_all = "kebab-case")]
-enum CullDesc {
-    None,
-    Back,
-}
 
 /// Reads a conformance case: its `[case]` table and its scene.
 pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
