@@ -70,9 +70,8 @@ use glam::{DVec3, DVec4};
 use toml::Spanned;
 
 use crate::error::{Error, Result};
-use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
-use crate::model::params::{Light, LightSpace, Material, Shading, Transfer};
+use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
 use crate::model::scene::{ModelObject, ModelScene};
 use crate::model::texture::{Filter, Texture, Wrap};
 use crate::transform::{Camera, ModelTransform};
@@ -81,8 +80,8 @@ mod desc;
 
 pub use desc::CaseDesc;
 use desc::{
-    CullDesc, FilterDesc, LightDesc, ModeDesc, NormalsDesc, SceneDesc, ShadingDesc, SpaceDesc,
-    TransferDesc, WrapDesc,
+    CameraDesc, CullDesc, FilterDesc, LightDesc, MaterialDesc, ModeDesc, NormalsDesc, ObjectDesc,
+    OutputDesc, SceneDesc, ShadingDesc, SpaceDesc, TransferDesc, WrapDesc,
 };
 
 /// The largest image side a scene may ask for before any device is asked.
@@ -90,16 +89,9 @@ const MAX_SIDE: u32 = 65_536;
 
 /// Reads a conformance case: its `[case]` table and its scene.
 pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = read(path)?;
     let scene = parse(&text, path)?;
-    let desc: SceneDesc = toml::from_str(&text).map_err(|e| Error::SceneFile {
-        path: path.to_path_buf(),
-        line: e.span().map(|s| line_of(&text, s.start)),
-        reason: e.message().to_string(),
-    })?;
+    let desc = Source { text: &text, path }.desc()?;
     let case = desc.case.ok_or_else(|| Error::SceneFile {
         path: path.to_path_buf(),
         line: None,
@@ -110,77 +102,189 @@ pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
 
 /// Reads and checks a scene file; OBJ paths are relative to its folder.
 pub fn load(path: &Path) -> Result<ModelScene> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+    parse(&read(path)?, path)
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
-    })?;
-    parse(&text, path)
+    })
 }
 
 /// Parses scene text; `path` names the file in errors and anchors OBJ paths.
+///
+/// The tables are read in order — output, camera, lights, materials,
+/// objects — each checked as it is read, so the first error is reported
+/// with its table's line; the whole scene is checked last.
 pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
-    let error = |line: Option<usize>, reason: String| Error::SceneFile {
-        path: path.to_path_buf(),
-        line,
-        reason,
+    let source = Source { text, path };
+    let desc = source.desc()?;
+    let output = output(&source, desc.output.as_ref())?;
+    let camera = camera(&source, desc.camera.as_ref())?;
+    let lights = lights(&source, &desc.light)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut textures = Library::new();
+    let materials = materials(&source, &desc.material, folder, &mut textures)?;
+    let (meshes, objects) = objects(&source, &desc.object, &materials, folder, &mut textures)?;
+    if objects.is_empty() {
+        return Err(source.error(None, "the scene has no [[object]]".into()));
+    }
+    let scene = ModelScene {
+        width: output.width,
+        height: output.height,
+        background: output.background,
+        camera,
+        lights,
+        meshes: meshes.items,
+        objects,
+        transfer: output.transfer,
+        textures: textures.items,
+        msaa: output.msaa,
     };
-    let desc: SceneDesc = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| line_of(text, s.start));
-        error(line, e.message().to_string())
-    })?;
-    let at = |span: std::ops::Range<usize>| Some(line_of(text, span.start));
-    let wrap = |line: Option<usize>| move |e: Error| error(line, e.to_string());
+    let output_line = desc.output.as_ref().and_then(|o| source.line(o));
+    scene.validate().map_err(source.at_line(output_line))?;
+    Ok(scene)
+}
 
-    let msaa = desc
-        .output
-        .as_ref()
-        .and_then(|o| o.get_ref().msaa)
-        .unwrap_or(1);
+/// The scene text and the file it came from, which every error names.
+struct Source<'a> {
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Source<'_> {
+    /// The text as its tables; a TOML or serde error names its line.
+    fn desc(&self) -> Result<SceneDesc> {
+        toml::from_str(self.text).map_err(|e| {
+            let line = e.span().map(|s| line_of(self.text, s.start));
+            self.error(line, e.message().to_string())
+        })
+    }
+
+    fn error(&self, line: Option<usize>, reason: String) -> Error {
+        Error::SceneFile {
+            path: self.path.to_path_buf(),
+            line,
+            reason,
+        }
+    }
+
+    /// The line `table` starts on.
+    fn line<T>(&self, table: &Spanned<T>) -> Option<usize> {
+        Some(line_of(self.text, table.span().start))
+    }
+
+    /// A parameter's error, as one of this file at `line`.
+    fn at_line(&self, line: Option<usize>) -> impl Fn(Error) -> Error + '_ {
+        move |e: Error| self.error(line, e.to_string())
+    }
+}
+
+/// Meshes or textures, each made once per key and shared by every object
+/// or material that asks for the same; an item made without a key is its
+/// asker's own.
+struct Library<T> {
+    items: Vec<T>,
+    keys: Vec<Option<String>>,
+}
+
+impl<T> Library<T> {
+    fn new() -> Self {
+        Library {
+            items: Vec::new(),
+            keys: Vec::new(),
+        }
+    }
+
+    /// The index of the item made for `key`, made by `make` the first time.
+    fn shared<E>(
+        &mut self,
+        key: String,
+        make: impl FnOnce() -> std::result::Result<T, E>,
+    ) -> std::result::Result<usize, E> {
+        if let Some(index) = self.keys.iter().position(|k| k.as_ref() == Some(&key)) {
+            return Ok(index);
+        }
+        let item = make()?;
+        self.keys.push(Some(key));
+        self.items.push(item);
+        Ok(self.items.len() - 1)
+    }
+
+    /// Adds an item no other asker shares; its index.
+    fn own(&mut self, item: T) -> usize {
+        self.keys.push(None);
+        self.items.push(item);
+        self.items.len() - 1
+    }
+}
+
+/// `[output]`, read.
+struct Output {
+    width: u32,
+    height: u32,
+    background: DVec3,
+    transfer: Transfer,
+    msaa: u32,
+}
+
+/// `[output]`: the samples first, then the size and the transfer.
+fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output> {
+    let msaa = desc.and_then(|o| o.get_ref().msaa).unwrap_or(1);
     if msaa != 1 && msaa != 4 {
-        let line = desc.output.as_ref().map(|o| line_of(text, o.span().start));
-        return Err(error(
+        let line = desc.and_then(|o| source.line(o));
+        return Err(source.error(
             line,
             format!("msaa = {msaa}: only 1 and 4 are supported (lavapipe offers those)"),
         ));
     }
-    let (width, height, background, transfer) = match &desc.output {
-        None => (1024, 1024, DVec3::ZERO, Transfer::Gamma(2.2)),
-        Some(o) => {
-            let line = at(o.span());
-            let o = o.get_ref();
-            let (width, height) = (o.width.unwrap_or(1024), o.height.unwrap_or(1024));
-            if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
-                return Err(error(
-                    line,
-                    format!("output size {width}x{height}: each side must be 1..={MAX_SIDE}"),
-                ));
-            }
-            let gamma = o.gamma.unwrap_or(2.2);
-            if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
-                return Err(error(
-                    line,
-                    "gamma is given but transfer is not \"gamma\"".into(),
-                ));
-            }
-            let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
-                TransferDesc::Gamma => Transfer::Gamma(gamma),
-                TransferDesc::Srgb => Transfer::Srgb,
-                TransferDesc::SrgbTarget => Transfer::SrgbTarget,
-                TransferDesc::Linear => Transfer::Linear,
-            };
-            (
-                width,
-                height,
-                DVec3::from(o.background.unwrap_or([0.0; 3])),
-                transfer,
-            )
-        }
+    let Some(o) = desc else {
+        return Ok(Output {
+            width: 1024,
+            height: 1024,
+            background: DVec3::ZERO,
+            transfer: Transfer::Gamma(2.2),
+            msaa,
+        });
     };
+    let line = source.line(o);
+    let o = o.get_ref();
+    let (width, height) = (o.width.unwrap_or(1024), o.height.unwrap_or(1024));
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        return Err(source.error(
+            line,
+            format!("output size {width}x{height}: each side must be 1..={MAX_SIDE}"),
+        ));
+    }
+    let gamma = o.gamma.unwrap_or(2.2);
+    if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
+        return Err(source.error(
+            line,
+            "gamma is given but transfer is not \"gamma\"".into(),
+        ));
+    }
+    let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
+        TransferDesc::Gamma => Transfer::Gamma(gamma),
+        TransferDesc::Srgb => Transfer::Srgb,
+        TransferDesc::SrgbTarget => Transfer::SrgbTarget,
+        TransferDesc::Linear => Transfer::Linear,
+    };
+    Ok(Output {
+        width,
+        height,
+        background: DVec3::from(o.background.unwrap_or([0.0; 3])),
+        transfer,
+        msaa,
+    })
+}
 
+/// `[camera]`: what it leaves out is [`Camera::default`]'s.
+fn camera(source: &Source, desc: Option<&Spanned<CameraDesc>>) -> Result<Camera> {
     let mut camera = Camera::default();
-    let mut camera_line = None;
-    if let Some(c) = &desc.camera {
-        camera_line = at(c.span());
+    let mut line = None;
+    if let Some(c) = desc {
+        line = source.line(c);
         let c = c.get_ref();
         camera = Camera {
             eye: c.eye.map_or(camera.eye, DVec3::from),
@@ -193,276 +297,44 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
             infinite_viewer: c.infinite_viewer.unwrap_or(false),
         };
         if c.fov_y.is_some() && c.ortho_height.is_some() {
-            return Err(error(
-                camera_line,
+            return Err(source.error(
+                line,
                 "fov_y and ortho_height are both given; choose one".into(),
             ));
         }
     }
-    camera.validate().map_err(wrap(camera_line))?;
+    camera.validate().map_err(source.at_line(line))?;
+    Ok(camera)
+}
 
-    let mut lights = Vec::with_capacity(desc.light.len());
-    for (i, l) in desc.light.iter().enumerate() {
-        let line = at(l.span());
+/// The `[[light]]`s, each checked, then their number.
+fn lights(source: &Source, descs: &[Spanned<LightDesc>]) -> Result<Vec<Light>> {
+    let mut lights = Vec::with_capacity(descs.len());
+    for (i, l) in descs.iter().enumerate() {
+        let line = source.line(l);
         let light = light(l.get_ref())
-            .map_err(|reason| error(line, format!("light {}: {reason}", i + 1)))?;
+            .map_err(|reason| source.error(line, format!("light {}: {reason}", i + 1)))?;
         light
             .validate(&format!("light {}", i + 1))
-            .map_err(wrap(line))?;
+            .map_err(source.at_line(line))?;
         lights.push(light);
     }
-    if lights.len() > crate::model::params::MAX_LIGHTS {
-        let line = desc
-            .light
-            .get(crate::model::params::MAX_LIGHTS)
-            .map(|l| line_of(text, l.span().start));
-        return Err(error(
+    if lights.len() > MAX_LIGHTS {
+        let line = descs.get(MAX_LIGHTS).and_then(|l| source.line(l));
+        return Err(source.error(
             line,
             format!(
                 "{} lights; at most {} are supported",
                 lights.len(),
-                crate::model::params::MAX_LIGHTS
+                MAX_LIGHTS
             ),
         ));
     }
-
-    let folder = path.parent().unwrap_or(Path::new("."));
-    let mut textures: Vec<Texture> = Vec::new();
-    let mut texture_keys: Vec<String> = Vec::new();
-    let mut materials = BTreeMap::new();
-    for (name, m) in &desc.material {
-        let line = at(m.span());
-        let d = m.get_ref();
-        let lecture = Material::lecture();
-        let material = Material {
-            ambient: d.ambient.map_or(lecture.ambient, DVec3::from),
-            diffuse: d.diffuse.map_or(lecture.diffuse, DVec3::from),
-            specular: d.specular.map_or(lecture.specular, DVec3::from),
-            emission: d.emission.map_or(lecture.emission, DVec3::from),
-            shininess: d.shininess.unwrap_or(lecture.shininess),
-            texture: None,
-        };
-        let mut material = material;
-        if (d.filter.is_some() || d.wrap.is_some()) && d.texture.is_none() {
-            return Err(error(
-                line,
-                format!("material {name:?}: filter and wrap need a texture"),
-            ));
-        }
-        if let Some(file) = &d.texture {
-            let filter = match d.filter.unwrap_or(FilterDesc::Linear) {
-                FilterDesc::Nearest => Filter::Nearest,
-                FilterDesc::Linear => Filter::Linear,
-                FilterDesc::Trilinear => Filter::Trilinear,
-            };
-            let wrap = match d.wrap.unwrap_or(WrapDesc::Repeat) {
-                WrapDesc::Repeat => Wrap::Repeat,
-                WrapDesc::Clamp => Wrap::Clamp,
-                WrapDesc::Mirror => Wrap::Mirror,
-            };
-            let key = format!("{file}|{filter:?}|{wrap:?}");
-            let index = match texture_keys.iter().position(|k| *k == key) {
-                Some(i) => i,
-                None => {
-                    let texture = if file == "checker" {
-                        Texture::checker(8, 8, [0.9, 0.9, 0.9], [0.05, 0.05, 0.05], filter, wrap)
-                    } else {
-                        Texture::load(&folder.join(file), filter, wrap)
-                            .map_err(|e| error(line, format!("material {name:?}: {e}")))?
-                    };
-                    textures.push(texture);
-                    texture_keys.push(key);
-                    textures.len() - 1
-                }
-            };
-            material.texture = Some(index);
-        }
-        material
-            .validate(&format!("material {name:?}"))
-            .map_err(wrap(line))?;
-        materials.insert(name.clone(), material);
-    }
-
-    let mut meshes: Vec<Mesh> = Vec::new();
-    let mut mesh_keys: Vec<String> = Vec::new();
-    let mut objects = Vec::with_capacity(desc.object.len());
-    for (i, o) in desc.object.iter().enumerate() {
-        let line = at(o.span());
-        let d = o.get_ref();
-        let name = d
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("object {}", i + 1));
-        let fail = |reason: String| error(line, format!("object {name:?}: {reason}"));
-        let normals = d.normals.unwrap_or(NormalsDesc::Mesh);
-        if d.crease_angle.is_some() && normals != NormalsDesc::Crease {
-            return Err(fail(
-                "crease_angle is given but normals is not \"crease\"".into(),
-            ));
-        }
-        let crease = d.crease_angle.unwrap_or(30.0);
-        if !(crease.is_finite() && (0.0..=180.0).contains(&crease)) {
-            return Err(fail(format!(
-                "crease_angle {crease} must be within 0..=180 degrees"
-            )));
-        }
-        if (d.stacks.is_some() || d.slices.is_some()) && d.mesh != "sphere" {
-            return Err(fail(
-                "stacks and slices apply only to mesh = \"sphere\"".into(),
-            ));
-        }
-        let normals_of = |base: Mesh| match normals {
-            NormalsDesc::Mesh => base,
-            NormalsDesc::Flat => base.with_flat_normals(),
-            NormalsDesc::Smooth => base.with_crease_normals(180.0),
-            NormalsDesc::Crease => base.with_crease_normals(crease),
-        };
-        let named = match &d.material {
-            None => None,
-            Some(m) => Some(*materials.get(m).ok_or_else(|| {
-                let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                fail(format!(
-                    "material {m:?} is not defined (defined: {known:?})"
-                ))
-            })?),
-        };
-        // (mesh index, material, name) of each part the object is drawn as.
-        let mut parts: Vec<(usize, Material, String)> = Vec::new();
-        let is_obj = d.mesh != "sphere" && d.mesh != "cube";
-        if is_obj && named.is_none() {
-            // An OBJ without a named material is drawn with its MTL
-            // materials, one part per material.
-            let obj: PathBuf = folder.join(&d.mesh);
-            let obj_parts = crate::mesh::load_obj_parts(&obj).map_err(|e| fail(e.to_string()))?;
-            for (k, part) in obj_parts.into_iter().enumerate() {
-                let material = match &part.material {
-                    None => Material::lecture(),
-                    Some(mtl) => mtl_material(mtl, &mut textures).map_err(&fail)?,
-                };
-                let label = part
-                    .material
-                    .as_ref()
-                    .map_or(format!("{name} part {k}"), |m| format!("{name}/{}", m.name));
-                meshes.push(normals_of(part.mesh));
-                mesh_keys.push(format!(
-                    "{}|part {k}|{:?}|{crease}|{}",
-                    d.mesh,
-                    normals as u8,
-                    meshes.len()
-                ));
-                parts.push((meshes.len() - 1, material, label));
-            }
-        } else {
-            let key = format!(
-                "{}|{:?}|{:?}|{:?}|{crease}",
-                d.mesh, d.stacks, d.slices, normals as u8
-            );
-            let mesh = match mesh_keys.iter().position(|k| *k == key) {
-                Some(index) => index,
-                None => {
-                    let base = match d.mesh.as_str() {
-                        "sphere" => {
-                            Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
-                                .map_err(|e| fail(e.to_string()))?
-                        }
-                        "cube" => Mesh::cube(),
-                        file => {
-                            Mesh::load_obj(&folder.join(file)).map_err(|e| fail(e.to_string()))?
-                        }
-                    };
-                    meshes.push(normals_of(base));
-                    mesh_keys.push(key);
-                    meshes.len() - 1
-                }
-            };
-            parts.push((mesh, named.unwrap_or_else(Material::lecture), name.clone()));
-        }
-        let transform = ModelTransform {
-            scale: d.scale.map_or(DVec3::ONE, DVec3::from),
-            rotate_degrees: d.rotate.map_or(DVec3::ZERO, DVec3::from),
-            translate: d.translate.map_or(DVec3::ZERO, DVec3::from),
-        };
-        transform.validate().map_err(wrap(line))?;
-        let shading = match d.shading.unwrap_or(ShadingDesc::Phong) {
-            ShadingDesc::Flat => Shading::Flat,
-            ShadingDesc::Gouraud => Shading::Gouraud,
-            ShadingDesc::Phong => Shading::Phong,
-        };
-        let mode = match d.mode.unwrap_or(ModeDesc::BlinnPhong) {
-            ModeDesc::BlinnPhong => Mode::BlinnPhong,
-            ModeDesc::Phong => Mode::Phong,
-        };
-        for (mesh, material, name) in parts {
-            objects.push(ModelObject {
-                name,
-                mesh,
-                transform,
-                material,
-                shading,
-                mode,
-                two_sided: d.two_sided.unwrap_or(false),
-                cull_back_faces: d.cull == Some(CullDesc::Back),
-            });
-        }
-    }
-    if objects.is_empty() {
-        return Err(error(None, "the scene has no [[object]]".into()));
-    }
-    let scene = ModelScene {
-        width,
-        height,
-        background,
-        camera,
-        lights,
-        meshes,
-        objects,
-        transfer,
-        textures,
-        msaa,
-    };
-    scene
-        .validate()
-        .map_err(wrap(desc.output.as_ref().and_then(|o| at(o.span()))))?;
-    Ok(scene)
+    Ok(lights)
 }
 
-/// A material from an MTL file; what the file leaves out is the lecture's.
-/// `map_Kd` is loaded as a linear-filtered, repeating texture.
-fn mtl_material(
-    mtl: &crate::mesh::MtlMaterial,
-    textures: &mut Vec<Texture>,
-) -> std::result::Result<Material, String> {
-    let lecture = Material::lecture();
-    let color =
-        |c: Option<[f32; 3]>, default: DVec3| c.map_or(default, |c| DVec3::from(c.map(f64::from)));
-    let shininess = mtl.shininess.map_or(lecture.shininess, f64::from);
-    let where_ = format!("{} (material {:?})", mtl.file.display(), mtl.name);
-    if !(shininess.is_finite() && shininess > 0.0) {
-        return Err(format!(
-            "{where_}: Ns {shininess} must be > 0 (pow(0, 0) is undefined)"
-        ));
-    }
-    let texture = match &mtl.diffuse_texture {
-        None => None,
-        Some(file) => {
-            let texture = Texture::load(file, Filter::Linear, Wrap::Repeat)
-                .map_err(|e| format!("{where_}: map_Kd: {e}"))?;
-            textures.push(texture);
-            Some(textures.len() - 1)
-        }
-    };
-    let material = Material {
-        ambient: color(mtl.ambient, lecture.ambient),
-        diffuse: color(mtl.diffuse, lecture.diffuse),
-        specular: color(mtl.specular, lecture.specular),
-        emission: color(mtl.emission, lecture.emission),
-        shininess,
-        texture,
-    };
-    material.validate(&where_).map_err(|e| e.to_string())?;
-    Ok(material)
-}
-
+/// One `[[light]]`; what it leaves out is [`Light::lecture`]'s. Its kind
+/// ([`Light::kind`]) follows from the values, checked by [`Light::validate`].
 fn light(d: &LightDesc) -> std::result::Result<Light, String> {
     let lecture = Light::lecture();
     let position = match d.position.as_deref() {
@@ -481,10 +353,7 @@ fn light(d: &LightDesc) -> std::result::Result<Light, String> {
         |own: Option<[f64; 3]>, default: DVec3| own.map(DVec3::from).or(color).unwrap_or(default);
     Ok(Light {
         position,
-        space: match d.space.unwrap_or(SpaceDesc::View) {
-            SpaceDesc::View => LightSpace::View,
-            SpaceDesc::World => LightSpace::World,
-        },
+        space: d.space.unwrap_or(SpaceDesc::View).into(),
         ambient: pick(d.ambient, lecture.ambient),
         diffuse: pick(d.diffuse, lecture.diffuse),
         specular: pick(d.specular, lecture.specular),
@@ -494,6 +363,261 @@ fn light(d: &LightDesc) -> std::result::Result<Light, String> {
         spot_cutoff_degrees: d.spot_cutoff.unwrap_or(lecture.spot_cutoff_degrees),
         spot_exponent: d.spot_exponent.unwrap_or(lecture.spot_exponent),
     })
+}
+
+/// The `[material.NAME]`s, in name order, each checked; their textures
+/// go into `textures`, one per file, filter and wrap.
+fn materials(
+    source: &Source,
+    descs: &BTreeMap<String, Spanned<MaterialDesc>>,
+    folder: &Path,
+    textures: &mut Library<Texture>,
+) -> Result<BTreeMap<String, Material>> {
+    let mut materials = BTreeMap::new();
+    for (name, m) in descs {
+        let line = source.line(m);
+        let d = m.get_ref();
+        let lecture = Material::lecture();
+        let mut material = Material {
+            ambient: d.ambient.map_or(lecture.ambient, DVec3::from),
+            diffuse: d.diffuse.map_or(lecture.diffuse, DVec3::from),
+            specular: d.specular.map_or(lecture.specular, DVec3::from),
+            emission: d.emission.map_or(lecture.emission, DVec3::from),
+            shininess: d.shininess.unwrap_or(lecture.shininess),
+            texture: None,
+        };
+        if (d.filter.is_some() || d.wrap.is_some()) && d.texture.is_none() {
+            return Err(source.error(
+                line,
+                format!("material {name:?}: filter and wrap need a texture"),
+            ));
+        }
+        if let Some(file) = &d.texture {
+            let texture = material_texture(file, d, folder, textures)
+                .map_err(|e| source.error(line, format!("material {name:?}: {e}")))?;
+            material.texture = Some(texture);
+        }
+        material
+            .validate(&format!("material {name:?}"))
+            .map_err(source.at_line(line))?;
+        materials.insert(name.clone(), material);
+    }
+    Ok(materials)
+}
+
+/// A material's texture `file` (or the built-in "checker") with its filter
+/// and wrap (linear, repeat unless given), loaded the first time.
+fn material_texture(
+    file: &str,
+    d: &MaterialDesc,
+    folder: &Path,
+    textures: &mut Library<Texture>,
+) -> Result<usize> {
+    let filter: Filter = d.filter.unwrap_or(FilterDesc::Linear).into();
+    let wrap: Wrap = d.wrap.unwrap_or(WrapDesc::Repeat).into();
+    textures.shared(format!("{file}|{filter:?}|{wrap:?}"), || {
+        if file == "checker" {
+            Ok(Texture::checker(
+                8,
+                8,
+                [0.9, 0.9, 0.9],
+                [0.05, 0.05, 0.05],
+                filter,
+                wrap,
+            ))
+        } else {
+            Texture::load(&folder.join(file), filter, wrap)
+        }
+    })
+}
+
+/// The `[[object]]`s, in order; an OBJ drawn with its MTL materials becomes
+/// one object per material. Returns the meshes they share and the objects.
+fn objects(
+    source: &Source,
+    descs: &[Spanned<ObjectDesc>],
+    materials: &BTreeMap<String, Material>,
+    folder: &Path,
+    textures: &mut Library<Texture>,
+) -> Result<(Library<Mesh>, Vec<ModelObject>)> {
+    let mut meshes = Library::new();
+    let mut objects = Vec::with_capacity(descs.len());
+    for (i, o) in descs.iter().enumerate() {
+        let line = source.line(o);
+        let d = o.get_ref();
+        let name = d
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("object {}", i + 1));
+        let fail = |reason: String| source.error(line, format!("object {name:?}: {reason}"));
+        let normals = Normals::of(d).map_err(fail)?;
+        let named = match &d.material {
+            None => None,
+            Some(m) => Some(*materials.get(m).ok_or_else(|| {
+                let known: Vec<&str> = materials.keys().map(String::as_str).collect();
+                fail(format!(
+                    "material {m:?} is not defined (defined: {known:?})"
+                ))
+            })?),
+        };
+        let is_obj = d.mesh != "sphere" && d.mesh != "cube";
+        let parts = match named {
+            // An OBJ without a named material is drawn with its MTL
+            // materials, one part per material.
+            None if is_obj => {
+                obj_parts(d, &name, normals, folder, &mut meshes, textures).map_err(fail)?
+            }
+            named => {
+                let mesh = object_mesh(d, normals, folder, &mut meshes).map_err(fail)?;
+                vec![(mesh, named.unwrap_or_else(Material::lecture), name.clone())]
+            }
+        };
+        let transform = ModelTransform {
+            scale: d.scale.map_or(DVec3::ONE, DVec3::from),
+            rotate_degrees: d.rotate.map_or(DVec3::ZERO, DVec3::from),
+            translate: d.translate.map_or(DVec3::ZERO, DVec3::from),
+        };
+        transform.validate().map_err(source.at_line(line))?;
+        for (mesh, material, name) in parts {
+            objects.push(ModelObject {
+                name,
+                mesh,
+                transform,
+                material,
+                shading: d.shading.unwrap_or(ShadingDesc::Phong).into(),
+                mode: d.mode.unwrap_or(ModeDesc::BlinnPhong).into(),
+                two_sided: d.two_sided.unwrap_or(false),
+                cull_back_faces: d.cull == Some(CullDesc::Back),
+            });
+        }
+    }
+    Ok((meshes, objects))
+}
+
+/// How an object's normals are made (`normals`, `crease_angle`).
+#[derive(Clone, Copy)]
+struct Normals {
+    kind: NormalsDesc,
+    crease_degrees: f64,
+}
+
+impl Normals {
+    /// The object's normals; also refuses the keys that do not fit its mesh
+    /// or normals.
+    fn of(d: &ObjectDesc) -> std::result::Result<Self, String> {
+        let kind = d.normals.unwrap_or(NormalsDesc::Mesh);
+        if d.crease_angle.is_some() && kind != NormalsDesc::Crease {
+            return Err("crease_angle is given but normals is not \"crease\"".into());
+        }
+        let crease_degrees = d.crease_angle.unwrap_or(30.0);
+        if !(crease_degrees.is_finite() && (0.0..=180.0).contains(&crease_degrees)) {
+            return Err(format!(
+                "crease_angle {crease_degrees} must be within 0..=180 degrees"
+            ));
+        }
+        if (d.stacks.is_some() || d.slices.is_some()) && d.mesh != "sphere" {
+            return Err("stacks and slices apply only to mesh = \"sphere\"".into());
+        }
+        Ok(Normals {
+            kind,
+            crease_degrees,
+        })
+    }
+
+    fn apply(self, base: Mesh) -> Mesh {
+        match self.kind {
+            NormalsDesc::Mesh => base,
+            NormalsDesc::Flat => base.with_flat_normals(),
+            NormalsDesc::Smooth => base.with_crease_normals(180.0),
+            NormalsDesc::Crease => base.with_crease_normals(self.crease_degrees),
+        }
+    }
+}
+
+/// The one mesh of an object ("sphere", "cube" or an OBJ file), made once
+/// per source, tessellation and normals.
+fn object_mesh(
+    d: &ObjectDesc,
+    normals: Normals,
+    folder: &Path,
+    meshes: &mut Library<Mesh>,
+) -> std::result::Result<usize, String> {
+    let key = format!(
+        "{}|{:?}|{:?}|{:?}|{}",
+        d.mesh, d.stacks, d.slices, normals.kind as u8, normals.crease_degrees
+    );
+    meshes.shared(key, || {
+        let base = match d.mesh.as_str() {
+            "sphere" => Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
+                .map_err(|e| e.to_string())?,
+            "cube" => Mesh::cube(),
+            file => Mesh::load_obj(&folder.join(file)).map_err(|e| e.to_string())?,
+        };
+        Ok(normals.apply(base))
+    })
+}
+
+/// The parts of an OBJ drawn with its MTL materials: (mesh index, material,
+/// name) for each, every part a mesh of its own.
+fn obj_parts(
+    d: &ObjectDesc,
+    name: &str,
+    normals: Normals,
+    folder: &Path,
+    meshes: &mut Library<Mesh>,
+    textures: &mut Library<Texture>,
+) -> std::result::Result<Vec<(usize, Material, String)>, String> {
+    let obj: PathBuf = folder.join(&d.mesh);
+    let obj_parts = crate::mesh::load_obj_parts(&obj).map_err(|e| e.to_string())?;
+    let mut parts = Vec::with_capacity(obj_parts.len());
+    for (k, part) in obj_parts.into_iter().enumerate() {
+        let material = match &part.material {
+            None => Material::lecture(),
+            Some(mtl) => mtl_material(mtl, textures)?,
+        };
+        let label = part
+            .material
+            .as_ref()
+            .map_or(format!("{name} part {k}"), |m| format!("{name}/{}", m.name));
+        parts.push((meshes.own(normals.apply(part.mesh)), material, label));
+    }
+    Ok(parts)
+}
+
+/// A material from an MTL file; what the file leaves out is the lecture's.
+/// `map_Kd` is loaded as a linear-filtered, repeating texture of its own.
+fn mtl_material(
+    mtl: &crate::mesh::MtlMaterial,
+    textures: &mut Library<Texture>,
+) -> std::result::Result<Material, String> {
+    let lecture = Material::lecture();
+    let color =
+        |c: Option<[f32; 3]>, default: DVec3| c.map_or(default, |c| DVec3::from(c.map(f64::from)));
+    let shininess = mtl.shininess.map_or(lecture.shininess, f64::from);
+    let where_ = format!("{} (material {:?})", mtl.file.display(), mtl.name);
+    if !(shininess.is_finite() && shininess > 0.0) {
+        return Err(format!(
+            "{where_}: Ns {shininess} must be > 0 (pow(0, 0) is undefined)"
+        ));
+    }
+    let texture = match &mtl.diffuse_texture {
+        None => None,
+        Some(file) => {
+            let texture = Texture::load(file, Filter::Linear, Wrap::Repeat)
+                .map_err(|e| format!("{where_}: map_Kd: {e}"))?;
+            Some(textures.own(texture))
+        }
+    };
+    let material = Material {
+        ambient: color(mtl.ambient, lecture.ambient),
+        diffuse: color(mtl.diffuse, lecture.diffuse),
+        specular: color(mtl.specular, lecture.specular),
+        emission: color(mtl.emission, lecture.emission),
+        shininess,
+        texture,
+    };
+    material.validate(&where_).map_err(|e| e.to_string())?;
+    Ok(material)
 }
 
 /// The 1-based line of byte `offset` in `text`.
