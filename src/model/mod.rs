@@ -7,6 +7,7 @@
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
 //!   [`scene_file`] reads a scene from TOML, [`texture`] its textures;
 //! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
+//!   [`variant`]: what each pipeline is specialized on;
 //! - [`batch`]: `render --frames N`, two frames in flight.
 
 pub mod batch;
@@ -16,3 +17,4 @@ pub mod render;
 pub mod scene;
 pub mod scene_file;
 pub mod texture;
+pub mod variant;
