@@ -2,9 +2,9 @@
 //!
 //! [`ModelRenderer`] is the model *program*: a pipeline layout with the
 //! per-draw `Object` block (dynamic uniform buffer, binding 0) and the
-//! per-frame `Frame` block of lights (binding 1), one pipeline per shading
-//! the scene uses (the `SHADING` specialization constant: only those are
-//! built), and the scene's meshes, recorded into an [`Offscreen`] frame.
+//! per-frame `Frame` block of lights (binding 1), one pipeline per variant
+//! the scene's draws use ([`crate::model::variant`]: only those are built),
+//! and the scene's meshes, recorded into an [`Offscreen`] frame.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -157,6 +157,20 @@ impl Uniforms {
         Ok(this)
     }
 
+    /// The blocks of `prepared`, and which of its draws are recorded, how
+    /// culled.
+    fn for_prepared(
+        device: &Arc<Device>,
+        layout: vk::DescriptorSetLayout,
+        prepared: &Prepared,
+    ) -> Result<Self> {
+        let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
+        let mut this = Uniforms::new(device, layout, &blocks, &prepared.frame)?;
+        this.visible = prepared.draws.iter().map(|d| d.visible).collect();
+        this.culling = prepared.draws.iter().map(|d| d.culling).collect();
+        Ok(this)
+    }
+
     /// Host writes to coherent memory; the next submit makes them visible
     /// to the device (`vkQueueSubmit`'s implicit host-write ordering).
     fn write(&mut self, objects: &[ObjectBlock], frame: &FrameBlock) -> Result<()> {
@@ -229,38 +243,7 @@ impl ModelRenderer {
         skips: Skips,
     ) -> Result<Self> {
         let prepared = scene.prepare_with(skips.lights, skips.closed_back_faces)?;
-        let color = match (target, scene.transfer) {
-            (Target::Float, _) => FLOAT_FORMAT,
-            (_, Transfer::SrgbTarget) => SRGB_FORMAT,
-            _ => COLOR_FORMAT,
-        };
-        let outputs = match target {
-            Target::Taps => Outputs::Taps(color, MODEL_TAPS),
-            Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
-            Target::Codes | Target::Float => Outputs::Color(color),
-        };
-        if matches!(target, Target::Taps | Target::Diagnostics)
-            && !device.physical.has_geometry_shader
-        {
-            return Err(Error::Unsupported(format!(
-                "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
-                device.physical.name
-            )));
-        }
-        let samples = match scene.msaa {
-            1 => vk::SampleCountFlags::TYPE_1,
-            4 => vk::SampleCountFlags::TYPE_4,
-            n => {
-                return Err(Error::InvalidParameter(format!(
-                    "msaa = {n}: only 1 and 4 are supported"
-                )))
-            }
-        };
-        if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
-            return Err(Error::InvalidParameter(
-                "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
-            ));
-        }
+        let (outputs, samples) = attachments(device, scene, target)?;
         let offscreen = Offscreen::with_frames_in_flight(
             device,
             scene.width,
@@ -269,103 +252,33 @@ impl ModelRenderer {
             samples,
             frames,
         )?;
-        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let bindings = [
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
-                .descriptor_count(1)
-                .stage_flags(stages),
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(1)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .descriptor_count(1)
-                .stage_flags(stages),
-        ];
-        // Set 1: the material's texture.
-        let texture_binding = vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT);
-        let layout = PipelineLayout::with_sets(
-            device,
-            &[&bindings, std::slice::from_ref(&texture_binding)],
-        )?;
+        let layout = model_layout(device)?;
         let default_fragment = match target {
             Target::Taps => shaders::MODEL_TAPS_FRAG,
             Target::Diagnostics => shaders::MODEL_DIAG_FRAG,
             Target::Codes | Target::Float => shaders::MODEL_FRAG,
         };
-        let (vertex, fragment) = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
-        let formats = outputs.formats();
-        // One pipeline per variant the draws use, and no other.
+        let shaders = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
         let frame_constants = FrameConstants::of(&prepared.frame, specialize);
         let variants: Vec<Variant> = prepared
             .draws
             .iter()
             .map(|draw| Variant::of(draw, &prepared.frame, specialize))
             .collect();
-        let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
-        for &variant in &variants {
-            if pipelines.iter().any(|(v, _)| *v == variant) {
-                continue;
-            }
-            let constants = frame_constants.constants(&variant);
-            let desc = PipelineDesc {
-                name: &format!("model {variant:?}"),
-                vertex,
-                fragment,
-                color_formats: &formats,
-                specialization: &constants,
-                dynamic_culling: true,
-                samples,
-            };
-            pipelines.push((variant, Pipeline::new(device, &layout, &desc)?));
-        }
-        let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
-        let mut uniforms = (0..offscreen.frames_in_flight())
-            .map(|_| Uniforms::new(device, layout.set_layout, &blocks, &prepared.frame))
+        let pipelines = variant_pipelines(
+            device,
+            &layout,
+            shaders,
+            &outputs.formats(),
+            samples,
+            frame_constants,
+            &variants,
+        )?;
+        let uniforms = (0..offscreen.frames_in_flight())
+            .map(|_| Uniforms::for_prepared(device, layout.set_layout, &prepared))
             .collect::<Result<Vec<_>>>()?;
-        for u in &mut uniforms {
-            u.visible = prepared.draws.iter().map(|d| d.visible).collect();
-            u.culling = prepared.draws.iter().map(|d| d.culling).collect();
-        }
-        // Slot 0 is the white texture of untextured materials; slot i + 1 is
-        // the scene's texture i.
-        let mut textures = Vec::with_capacity(scene.textures.len() + 1);
-        for texture in std::iter::once(&Texture::white()).chain(&scene.textures) {
-            let image = TextureImage::new(device, texture)?;
-            let sampled = SampledTexture {
-                levels: image.levels.clone(),
-                filter: texture.filter,
-                wrap: texture.wrap,
-            };
-            textures.push((image, sampled));
-        }
-        let texture_sets = textures
-            .iter()
-            .map(|(image, _)| {
-                DescriptorSet::with_texture(
-                    device,
-                    layout.set_layouts[1],
-                    image.image.view,
-                    image.sampler,
-                )
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let started = Instant::now();
-        let meshes = prepared
-            .meshes
-            .iter()
-            .map(|m| MeshBuffers::new(device, m))
-            .collect::<Result<Vec<_>>>()?;
-        let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
-        trace::step(
-            started,
-            "upload meshes",
-            format_args!("{} meshes, {triangles} triangles", meshes.len()),
-        );
+        let (textures, texture_sets) = upload_textures(device, &layout, &scene.textures)?;
+        let meshes = upload_meshes(device, &prepared)?;
         Ok(ModelRenderer {
             meshes,
             texture_sets,
@@ -535,4 +448,155 @@ impl ModelRenderer {
             Ok(())
         })
     }
+}
+
+/// The colour attachments `target` writes and the samples per pixel;
+/// refused where the device or the scene cannot give them.
+fn attachments(
+    device: &Device,
+    scene: &ModelScene,
+    target: Target,
+) -> Result<(Outputs, vk::SampleCountFlags)> {
+    let color = match (target, scene.transfer) {
+        (Target::Float, _) => FLOAT_FORMAT,
+        (_, Transfer::SrgbTarget) => SRGB_FORMAT,
+        _ => COLOR_FORMAT,
+    };
+    let outputs = match target {
+        Target::Taps => Outputs::Taps(color, MODEL_TAPS),
+        Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
+        Target::Codes | Target::Float => Outputs::Color(color),
+    };
+    if matches!(target, Target::Taps | Target::Diagnostics) && !device.physical.has_geometry_shader
+    {
+        return Err(Error::Unsupported(format!(
+            "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
+            device.physical.name
+        )));
+    }
+    let samples = match scene.msaa {
+        1 => vk::SampleCountFlags::TYPE_1,
+        4 => vk::SampleCountFlags::TYPE_4,
+        n => {
+            return Err(Error::InvalidParameter(format!(
+                "msaa = {n}: only 1 and 4 are supported"
+            )))
+        }
+    };
+    if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
+        return Err(Error::InvalidParameter(
+            "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
+        ));
+    }
+    Ok((outputs, samples))
+}
+
+/// The model program's pipeline layout: set 0 the `Object` block (dynamic:
+/// one slot per draw, binding 0) and the `Frame` block (binding 1), set 1
+/// the material's texture.
+fn model_layout(device: &Arc<Device>) -> Result<PipelineLayout> {
+    let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+    let bindings = [
+        vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+            .descriptor_count(1)
+            .stage_flags(stages),
+        vk::DescriptorSetLayoutBinding::default()
+            .binding(1)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .descriptor_count(1)
+            .stage_flags(stages),
+    ];
+    // Set 1: the material's texture.
+    let texture_binding = vk::DescriptorSetLayoutBinding::default()
+        .binding(0)
+        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+        .descriptor_count(1)
+        .stage_flags(vk::ShaderStageFlags::FRAGMENT);
+    PipelineLayout::with_sets(
+        device,
+        &[&bindings, std::slice::from_ref(&texture_binding)],
+    )
+}
+
+/// One pipeline per variant the draws use, and no other, with the
+/// `(vertex, fragment)` shaders.
+fn variant_pipelines(
+    device: &Arc<Device>,
+    layout: &PipelineLayout,
+    (vertex, fragment): (&[u8], &[u8]),
+    formats: &[vk::Format],
+    samples: vk::SampleCountFlags,
+    frame_constants: FrameConstants,
+    variants: &[Variant],
+) -> Result<Vec<(Variant, Pipeline)>> {
+    let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
+    for &variant in variants {
+        if pipelines.iter().any(|(v, _)| *v == variant) {
+            continue;
+        }
+        let constants = frame_constants.constants(&variant);
+        let desc = PipelineDesc {
+            name: &format!("model {variant:?}"),
+            vertex,
+            fragment,
+            color_formats: formats,
+            specialization: &constants,
+            dynamic_culling: true,
+            samples,
+        };
+        pipelines.push((variant, Pipeline::new(device, layout, &desc)?));
+    }
+    Ok(pipelines)
+}
+
+/// The scene's textures on the device, each with the descriptor set that
+/// binds it: slot 0 is the white texture of untextured materials, slot
+/// i + 1 the scene's texture i. Each is kept with its levels as the GPU
+/// holds them, for the cross-check.
+fn upload_textures(
+    device: &Arc<Device>,
+    layout: &PipelineLayout,
+    scene_textures: &[Texture],
+) -> Result<(Vec<(TextureImage, SampledTexture)>, Vec<DescriptorSet>)> {
+    let mut textures = Vec::with_capacity(scene_textures.len() + 1);
+    for texture in std::iter::once(&Texture::white()).chain(scene_textures) {
+        let image = TextureImage::new(device, texture)?;
+        let sampled = SampledTexture {
+            levels: image.levels.clone(),
+            filter: texture.filter,
+            wrap: texture.wrap,
+        };
+        textures.push((image, sampled));
+    }
+    let texture_sets = textures
+        .iter()
+        .map(|(image, _)| {
+            DescriptorSet::with_texture(
+                device,
+                layout.set_layouts[1],
+                image.image.view,
+                image.sampler,
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((textures, texture_sets))
+}
+
+/// The prepared meshes in vertex and index buffers.
+fn upload_meshes(device: &Arc<Device>, prepared: &Prepared) -> Result<Vec<MeshBuffers>> {
+    let started = Instant::now();
+    let meshes = prepared
+        .meshes
+        .iter()
+        .map(|m| MeshBuffers::new(device, m))
+        .collect::<Result<Vec<_>>>()?;
+    let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
+    trace::step(
+        started,
+        "upload meshes",
+        format_args!("{} meshes, {triangles} triangles", meshes.len()),
+    );
+    Ok(meshes)
 }
