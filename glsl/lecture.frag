@@ -13,7 +13,7 @@
 // here.
 //
 // The lecture's `const` values are parameters in the `Lecture` block; their
-// defaults (src/lighting.rs) are the lecture's constants.
+// defaults (src/lecture/lighting.rs) are the lecture's constants.
 //
 // The TAPS variant (compiled by build.rs with -DTAPS) also writes the exact
 // fragment inputs and the unquantised colour to float attachments, so the

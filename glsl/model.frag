@@ -21,7 +21,8 @@
 // phongvk-variant: TAPS UNGUARDED_NEGATIVE
 // The full model's fragment shader: Phong shading evaluates the model here;
 // flat and Gouraud only encode the colour the vertex shader computed.
-// Twin: src/reference/model.rs (`model_frag`).
+// Twin: src/reference/model.rs (`shade` for Phong shading, `Lit::color_linear`,
+// `encode`), applied per pixel by src/suite/tap_verdict.rs (`check_model`).
 // All floats are highp, for the reason given at the top of lecture.frag.
 
 layout(constant_id = 0) const int SHADING = 2;  // 0 flat, 1 Gouraud, 2 Phong

@@ -2,20 +2,23 @@
 // (flat and Gouraud shading) and model.frag (Phong shading), so the three
 // interpolations evaluate the very same function.
 // Twin: src/reference/model.rs (`shade`, `encode`), same names, same clamps,
-// same order. The model is written out in src/model.rs.
+// same order. The model is written out in src/model/params.rs; the blocks
+// below are src/model/blocks.rs (`ObjectBlock`, `FrameBlock`, `LightBlock`).
 //
 // MUTANT_* macros are the conformance self-test's deliberately wrong
-// variants (src/conformance.rs): each breaks one line the way a port could.
+// variants (src/suite/conformance/mod.rs): each breaks one line the way a
+// port could.
 // UNGUARDED_* macros take one guard out again, for the stress suite's
 // self-test (tests/stress.rs): it must fail on that guard's hazard.
 
 const int MAX_LIGHTS = 32;
 
 // What the scene analysis knows when it builds a pipeline
-// (src/model_render.rs, `Specialization`), so the JIT never sees a branch
-// the scene cannot take. Each default reads the uniform blocks instead: the
-// generic pipeline, which every specialized one must match bit for bit
-// (tests/specialization.rs). SHADING is constant_id 0, in model.vert/.frag.
+// (src/model/variant.rs, `Variant` and `FrameConstants`), so the JIT never
+// sees a branch the scene cannot take. Each default reads the uniform blocks
+// instead: the generic pipeline, which every specialized one must match bit
+// for bit (tests/specialization.rs). SHADING is constant_id 0, in
+// model.vert/.frag.
 layout(constant_id = 1) const int LIGHT_COUNT = -1;   // -1: flags.w, or counts.x
 layout(constant_id = 2) const int TRANSFER = -1;      // -1: counts.y
 layout(constant_id = 3) const int ORTHOGRAPHIC = -1;  // -1: counts.z
@@ -23,9 +26,10 @@ layout(constant_id = 4) const int MODE = -1;          // -1: flags.x
 layout(constant_id = 5) const int SPECULAR = 1;       // 0: k_s = 0 for every object drawn
 layout(constant_id = 6) const int TEXTURED = 1;       // 0: untextured, texel = 1 exactly
 layout(constant_id = 7) const int KINDS_KNOWN = 0;    // 1: the three masks hold
-// Bit n describes the n-th light the object is lit by (its lightList entry).
+// Bit n describes the n-th light the object is lit by (its lightList entry),
+// from its kind (src/model/params.rs, `LightKind`; `Variant::of`).
 layout(constant_id = 8) const int POSITIONAL = 0;     // a point or spot light
-layout(constant_id = 9) const int SPOT = 0;           // a spot light
+layout(constant_id = 9) const int SPOT = 0;           // a light with a cone (spot or directional spot)
 layout(constant_id = 10) const int ATTENUATED = 0;    // its attenuation varies with distance
 layout(constant_id = 11) const int LIST_IS_PREFIX = 0; // 1: lightList[n] = n, so no lookup is needed
 layout(constant_id = 12) const int INFINITE_VIEWER = -1; // -1: counts.w
@@ -37,7 +41,7 @@ struct Light {
     vec4 specular;       // I_s
     vec4 attenuation;    // constant, linear, quadratic, power
     vec4 spotDirection;  // unit view-space direction; w = cos(cutoff)
-    vec4 spotParams;     // x = exponent, y = 1 for a spot light
+    vec4 spotParams;     // x = exponent, y = 1 for a light with a cone (`LightKind`)
     vec4 halfDir;        // infinite viewer, directional light: normalize(L + (0,0,1)), from the CPU
 };
 
@@ -66,9 +70,9 @@ layout(std140, set = 0, binding = 1) uniform Frame {
 
 // Guards against the hazards of the textbook formulas
 // (../shared/notes/precision.md §2), twinned in src/reference/model.rs and
-// src/reference/interval.rs. Each is written so that an ordinary input takes
-// the textbook operation unchanged, bit for bit (tests/guards.rs shows each
-// unguarded formula failing on its hazard).
+// src/reference/interval/mod.rs. Each is written so that an ordinary input
+// takes the textbook operation unchanged, bit for bit (tests/guards.rs shows
+// each unguarded formula failing on its hazard).
 
 // normalize(v) is v·inversesqrt(dot(v, v)) (the spec's inherited formula):
 // a zero vector gives 0·∞ = NaN — interpolated normals that cancel, the light
@@ -125,7 +129,8 @@ const float TERMINATOR_RAMP = 65536.0;
 #ifdef DIAG
 // Light 0's intermediates, written to float targets by the DIAG variant of
 // model.frag so a failing pixel can be traced to the first operation that
-// left its interval (src/conformance.rs).
+// left its interval (src/suite/conformance/mod.rs, `diagnosis`; read by
+// src/suite/tap_verdict.rs, `diagnose`).
 vec3 diagViewDir, diagLightDir, diagHalfDir;
 float diagLambertian, diagSpecAngle, diagSpecular, diagAttenuation;
 #define DIAG_RECORD(name, value) if (j == 0) { name = value; }
