@@ -6,6 +6,10 @@
 //! file, the line of the table it is in, and the value. The README shows a
 //! complete example; `tests/scenes/` holds more.
 //!
+//! [`parse`] reads the tables in order, one step each; the serde
+//! description of the format is in `desc.rs`, the objects and their meshes
+//! in `objects.rs`.
+//!
 //! ```toml
 //! [output]
 //! width = 512                  # pixels (default 1024)
@@ -64,7 +68,7 @@
 //! ```
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::{DVec3, DVec4};
 use toml::Spanned;
@@ -72,17 +76,19 @@ use toml::Spanned;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
-use crate::model::scene::{ModelObject, ModelScene};
+use crate::model::scene::ModelScene;
 use crate::model::texture::{Filter, Texture, Wrap};
-use crate::transform::{Camera, ModelTransform};
+use crate::transform::Camera;
 
 mod desc;
+mod objects;
 
 pub use desc::CaseDesc;
 use desc::{
-    CameraDesc, CullDesc, FilterDesc, LightDesc, MaterialDesc, ModeDesc, NormalsDesc, ObjectDesc,
-    OutputDesc, SceneDesc, ShadingDesc, SpaceDesc, TransferDesc, WrapDesc,
+    CameraDesc, FilterDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc, SpaceDesc,
+    TransferDesc, WrapDesc,
 };
+use objects::objects;
 
 /// The largest image side a scene may ask for before any device is asked.
 const MAX_SIDE: u32 = 65_536;
@@ -259,10 +265,7 @@ fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output>
     }
     let gamma = o.gamma.unwrap_or(2.2);
     if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
-        return Err(source.error(
-            line,
-            "gamma is given but transfer is not \"gamma\"".into(),
-        ));
+        return Err(source.error(line, "gamma is given but transfer is not \"gamma\"".into()));
     }
     let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
         TransferDesc::Gamma => Transfer::Gamma(gamma),
@@ -429,195 +432,6 @@ fn material_texture(
             Texture::load(&folder.join(file), filter, wrap)
         }
     })
-}
-
-/// The `[[object]]`s, in order; an OBJ drawn with its MTL materials becomes
-/// one object per material. Returns the meshes they share and the objects.
-fn objects(
-    source: &Source,
-    descs: &[Spanned<ObjectDesc>],
-    materials: &BTreeMap<String, Material>,
-    folder: &Path,
-    textures: &mut Library<Texture>,
-) -> Result<(Library<Mesh>, Vec<ModelObject>)> {
-    let mut meshes = Library::new();
-    let mut objects = Vec::with_capacity(descs.len());
-    for (i, o) in descs.iter().enumerate() {
-        let line = source.line(o);
-        let d = o.get_ref();
-        let name = d
-            .name
-            .clone()
-            .unwrap_or_else(|| format!("object {}", i + 1));
-        let fail = |reason: String| source.error(line, format!("object {name:?}: {reason}"));
-        let normals = Normals::of(d).map_err(fail)?;
-        let named = match &d.material {
-            None => None,
-            Some(m) => Some(*materials.get(m).ok_or_else(|| {
-                let known: Vec<&str> = materials.keys().map(String::as_str).collect();
-                fail(format!(
-                    "material {m:?} is not defined (defined: {known:?})"
-                ))
-            })?),
-        };
-        let is_obj = d.mesh != "sphere" && d.mesh != "cube";
-        let parts = match named {
-            // An OBJ without a named material is drawn with its MTL
-            // materials, one part per material.
-            None if is_obj => {
-                obj_parts(d, &name, normals, folder, &mut meshes, textures).map_err(fail)?
-            }
-            named => {
-                let mesh = object_mesh(d, normals, folder, &mut meshes).map_err(fail)?;
-                vec![(mesh, named.unwrap_or_else(Material::lecture), name.clone())]
-            }
-        };
-        let transform = ModelTransform {
-            scale: d.scale.map_or(DVec3::ONE, DVec3::from),
-            rotate_degrees: d.rotate.map_or(DVec3::ZERO, DVec3::from),
-            translate: d.translate.map_or(DVec3::ZERO, DVec3::from),
-        };
-        transform.validate().map_err(source.at_line(line))?;
-        for (mesh, material, name) in parts {
-            objects.push(ModelObject {
-                name,
-                mesh,
-                transform,
-                material,
-                shading: d.shading.unwrap_or(ShadingDesc::Phong).into(),
-                mode: d.mode.unwrap_or(ModeDesc::BlinnPhong).into(),
-                two_sided: d.two_sided.unwrap_or(false),
-                cull_back_faces: d.cull == Some(CullDesc::Back),
-            });
-        }
-    }
-    Ok((meshes, objects))
-}
-
-/// How an object's normals are made (`normals`, `crease_angle`).
-#[derive(Clone, Copy)]
-struct Normals {
-    kind: NormalsDesc,
-    crease_degrees: f64,
-}
-
-impl Normals {
-    /// The object's normals; also refuses the keys that do not fit its mesh
-    /// or normals.
-    fn of(d: &ObjectDesc) -> std::result::Result<Self, String> {
-        let kind = d.normals.unwrap_or(NormalsDesc::Mesh);
-        if d.crease_angle.is_some() && kind != NormalsDesc::Crease {
-            return Err("crease_angle is given but normals is not \"crease\"".into());
-        }
-        let crease_degrees = d.crease_angle.unwrap_or(30.0);
-        if !(crease_degrees.is_finite() && (0.0..=180.0).contains(&crease_degrees)) {
-            return Err(format!(
-                "crease_angle {crease_degrees} must be within 0..=180 degrees"
-            ));
-        }
-        if (d.stacks.is_some() || d.slices.is_some()) && d.mesh != "sphere" {
-            return Err("stacks and slices apply only to mesh = \"sphere\"".into());
-        }
-        Ok(Normals {
-            kind,
-            crease_degrees,
-        })
-    }
-
-    fn apply(self, base: Mesh) -> Mesh {
-        match self.kind {
-            NormalsDesc::Mesh => base,
-            NormalsDesc::Flat => base.with_flat_normals(),
-            NormalsDesc::Smooth => base.with_crease_normals(180.0),
-            NormalsDesc::Crease => base.with_crease_normals(self.crease_degrees),
-        }
-    }
-}
-
-/// The one mesh of an object ("sphere", "cube" or an OBJ file), made once
-/// per source, tessellation and normals.
-fn object_mesh(
-    d: &ObjectDesc,
-    normals: Normals,
-    folder: &Path,
-    meshes: &mut Library<Mesh>,
-) -> std::result::Result<usize, String> {
-    let key = format!(
-        "{}|{:?}|{:?}|{:?}|{}",
-        d.mesh, d.stacks, d.slices, normals.kind as u8, normals.crease_degrees
-    );
-    meshes.shared(key, || {
-        let base = match d.mesh.as_str() {
-            "sphere" => Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
-                .map_err(|e| e.to_string())?,
-            "cube" => Mesh::cube(),
-            file => Mesh::load_obj(&folder.join(file)).map_err(|e| e.to_string())?,
-        };
-        Ok(normals.apply(base))
-    })
-}
-
-/// The parts of an OBJ drawn with its MTL materials: (mesh index, material,
-/// name) for each, every part a mesh of its own.
-fn obj_parts(
-    d: &ObjectDesc,
-    name: &str,
-    normals: Normals,
-    folder: &Path,
-    meshes: &mut Library<Mesh>,
-    textures: &mut Library<Texture>,
-) -> std::result::Result<Vec<(usize, Material, String)>, String> {
-    let obj: PathBuf = folder.join(&d.mesh);
-    let obj_parts = crate::mesh::load_obj_parts(&obj).map_err(|e| e.to_string())?;
-    let mut parts = Vec::with_capacity(obj_parts.len());
-    for (k, part) in obj_parts.into_iter().enumerate() {
-        let material = match &part.material {
-            None => Material::lecture(),
-            Some(mtl) => mtl_material(mtl, textures)?,
-        };
-        let label = part
-            .material
-            .as_ref()
-            .map_or(format!("{name} part {k}"), |m| format!("{name}/{}", m.name));
-        parts.push((meshes.own(normals.apply(part.mesh)), material, label));
-    }
-    Ok(parts)
-}
-
-/// A material from an MTL file; what the file leaves out is the lecture's.
-/// `map_Kd` is loaded as a linear-filtered, repeating texture of its own.
-fn mtl_material(
-    mtl: &crate::mesh::MtlMaterial,
-    textures: &mut Library<Texture>,
-) -> std::result::Result<Material, String> {
-    let lecture = Material::lecture();
-    let color =
-        |c: Option<[f32; 3]>, default: DVec3| c.map_or(default, |c| DVec3::from(c.map(f64::from)));
-    let shininess = mtl.shininess.map_or(lecture.shininess, f64::from);
-    let where_ = format!("{} (material {:?})", mtl.file.display(), mtl.name);
-    if !(shininess.is_finite() && shininess > 0.0) {
-        return Err(format!(
-            "{where_}: Ns {shininess} must be > 0 (pow(0, 0) is undefined)"
-        ));
-    }
-    let texture = match &mtl.diffuse_texture {
-        None => None,
-        Some(file) => {
-            let texture = Texture::load(file, Filter::Linear, Wrap::Repeat)
-                .map_err(|e| format!("{where_}: map_Kd: {e}"))?;
-            Some(textures.own(texture))
-        }
-    };
-    let material = Material {
-        ambient: color(mtl.ambient, lecture.ambient),
-        diffuse: color(mtl.diffuse, lecture.diffuse),
-        specular: color(mtl.specular, lecture.specular),
-        emission: color(mtl.emission, lecture.emission),
-        shininess,
-        texture,
-    };
-    material.validate(&where_).map_err(|e| e.to_string())?;
-    Ok(material)
 }
 
 /// The 1-based line of byte `offset` in `text`.
