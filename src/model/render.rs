@@ -15,9 +15,9 @@ use crate::error::{Error, Result};
 use crate::model::blocks::{FrameBlock, ObjectBlock, UniformBlock};
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
+use crate::model::texture::Texture;
 use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
-use crate::model::texture::Texture;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;
@@ -514,10 +514,7 @@ fn model_layout(device: &Arc<Device>) -> Result<PipelineLayout> {
         .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
         .descriptor_count(1)
         .stage_flags(vk::ShaderStageFlags::FRAGMENT);
-    PipelineLayout::with_sets(
-        device,
-        &[&bindings, std::slice::from_ref(&texture_binding)],
-    )
+    PipelineLayout::with_sets(device, &[&bindings, std::slice::from_ref(&texture_binding)])
 }
 
 /// One pipeline per variant the draws use, and no other, with the

@@ -10,8 +10,8 @@ use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::blocks::{FrameBlock, ObjectBlock};
 use crate::model::params::{Light, LightKind, Material, Shading, Transfer};
-use crate::reference::model::srgb_decode;
 use crate::model::texture::Texture;
+use crate::reference::model::srgb_decode;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
 use crate::visibility::{culling, in_frustum, view_bounds};
 

@@ -41,11 +41,7 @@ impl Variant {
     /// The variant `draw` needs in `frame`; `specialize = false` gives the
     /// generic pipeline of its shading, which reads everything from the blocks.
     #[must_use]
-    pub fn of(
-        draw: &PreparedDraw,
-        frame: &FrameBlock,
-        specialize: bool,
-    ) -> Self {
+    pub fn of(draw: &PreparedDraw, frame: &FrameBlock, specialize: bool) -> Self {
         if !specialize {
             return Variant {
                 shading: draw.shading,
