@@ -78,8 +78,9 @@ pub fn culling(
 }
 
 #[cfg(test)]
-mod frustum_tests {
+mod tests {
     use super::*;
+    use crate::transform::Camera;
 
     #[test]
     fn only_spheres_surely_outside_the_frustum_are_culled() {
@@ -104,18 +105,5 @@ mod frustum_tests {
         let edge = (22.5f64).to_radians().tan() * 3.0;
         assert!(in_frustum(p, DVec3::new(edge + 0.5, 0.0, -3.0), 1.0));
         assert!(!in_frustum(p, DVec3::new(edge + 1.5, 0.0, -3.0), 1.0));
-    }
-
-    #[test]
-    fn an_object_behind_the_camera_is_marked_invisible() {
-        let mut scene = lecture_sphere(32, 32, Shading::Phong).unwrap();
-        let mut behind = scene.objects[0].clone();
-        behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);
-        scene.objects.push(behind);
-        let prepared = scene.prepare().unwrap();
-        assert_eq!(
-            prepared.draws.iter().map(|d| d.visible).collect::<Vec<_>>(),
-            [true, false]
-        );
     }
 }

@@ -57,7 +57,9 @@ fn named_paths(module: &str, text: &str) -> Vec<Vec<String>> {
                     .split("::")
                     .map(|s| {
                         s.chars()
-                            .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
+                            .take_while(|c| {
+                                c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_'
+                            })
                             .collect::<String>()
                     })
                     .take_while(|s| !s.is_empty())
@@ -84,8 +86,10 @@ fn the_library_modules_import_each_other_without_a_cycle() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     library_files(&src, &mut files);
-    let modules: BTreeMap<String, PathBuf> =
-        files.iter().map(|f| (module_of(&src, f), f.clone())).collect();
+    let modules: BTreeMap<String, PathBuf> = files
+        .iter()
+        .map(|f| (module_of(&src, f), f.clone()))
+        .collect();
     assert!(modules.len() > 40, "found only {} modules", modules.len());
 
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
@@ -149,7 +153,10 @@ fn find_cycle<'a>(edges: &BTreeMap<&'a str, BTreeSet<&'a str>>) -> Option<Vec<&'
 /// is resolved, and a cycle through three modules is found.
 #[test]
 fn the_checker_reads_paths_and_finds_a_cycle() {
-    let a = named_paths("lecture::scene", "use crate::visibility::culling; // crate::x");
+    let a = named_paths(
+        "lecture::scene",
+        "use crate::visibility::culling; // crate::x",
+    );
     assert_eq!(a, vec![vec!["visibility".to_string(), "culling".into()]]);
     let b = named_paths("suite::stress::report", "use super::Hazard;");
     assert_eq!(b, vec![vec!["suite".to_string(), "stress".into()]]);

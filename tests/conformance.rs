@@ -131,7 +131,8 @@ fn every_mutant_shader_is_caught_by_some_case() {
         validate: true,
         shaders: None,
     };
-    let mutants = phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
+    let mutants =
+        phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(mutants.len(), 7);
     for m in &mutants {
         println!(

@@ -10,9 +10,9 @@ use glam::DVec3;
 
 use phongvk::lecture::cross_check;
 use phongvk::lecture::lighting::{Lighting, Mode};
-use phongvk::mesh::Mesh;
 use phongvk::lecture::render::Renderer;
 use phongvk::lecture::scene::Scene;
+use phongvk::mesh::Mesh;
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, LECTURE_TAPS};

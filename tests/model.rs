@@ -9,9 +9,9 @@ use glam::{DVec3, DVec4};
 use phongvk::lecture::lighting::Mode;
 use phongvk::mesh::Mesh;
 use phongvk::model::params::{Light, LightSpace, Material, Shading, Transfer};
-use phongvk::suite::tap_verdict::{check_model, ModelReport};
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene::{lecture_sphere, ModelObject, ModelScene};
+use phongvk::suite::tap_verdict::{check_model, ModelReport};
 use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::offscreen::Frame;
 

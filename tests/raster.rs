@@ -8,8 +8,8 @@ use std::path::Path;
 
 use phongvk::codes::rgba;
 use phongvk::model::render::{ModelRenderer, Target};
-use phongvk::suite::raster_verdict::{check_raster, RasterReport};
 use phongvk::model::scene_file::load_case;
+use phongvk::suite::raster_verdict::{check_raster, RasterReport};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 
 fn case(name: &str) -> phongvk::model::scene::ModelScene {

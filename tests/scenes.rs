@@ -5,9 +5,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use phongvk::suite::tap_verdict::check_model;
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene_file;
+use phongvk::suite::tap_verdict::check_model;
 
 fn scenes() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes");
@@ -248,8 +248,8 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
 
 #[test]
 fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
-    use phongvk::reference::texture::{box_downsample, Level};
     use phongvk::model::texture::{Filter, Texture, Wrap};
+    use phongvk::reference::texture::{box_downsample, Level};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textures/test-card.png");
     let texture = Texture::load(&path, Filter::Trilinear, Wrap::Repeat).expect("texture");
     let (device, messages) = common::validated_device();

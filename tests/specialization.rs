@@ -150,8 +150,9 @@ fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
 fn an_object_outside_the_frustum_is_skipped_and_changes_no_bit() {
     use glam::DVec3;
     let (device, messages) = common::validated_device();
-    let scene = phongvk::model::scene::lecture_sphere(64, 64, phongvk::model::params::Shading::Phong)
-        .expect("scene");
+    let scene =
+        phongvk::model::scene::lecture_sphere(64, 64, phongvk::model::params::Shading::Phong)
+            .expect("scene");
     let mut with_hidden = scene.clone();
     let mut behind = with_hidden.objects[0].clone();
     behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);

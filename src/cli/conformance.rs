@@ -107,7 +107,10 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     // On a terminal, a progress bar with the failures so far; in a log
     // (CI), one line per case.
     let total = phongvk::suite::conformance::catalog(&options)?.len();
-    let bar = progress::bar(total as u64, "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left  {msg}");
+    let bar = progress::bar(
+        total as u64,
+        "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left  {msg}",
+    );
     let failed = std::sync::atomic::AtomicUsize::new(0);
     let progress = |done: usize, total: usize, o: &phongvk::suite::conformance::CaseOutcome| {
         let verdict = if o.passed { "pass" } else { "FAIL" };

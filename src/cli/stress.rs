@@ -60,7 +60,10 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         hazards,
         unguarded: args.unguarded.clone(),
     };
-    let bar = progress::bar(u64::from(args.scenes), "{bar:40} {pos}/{len} scenes, {elapsed} elapsed, ~{eta} left");
+    let bar = progress::bar(
+        u64::from(args.scenes),
+        "{bar:40} {pos}/{len} scenes, {elapsed} elapsed, ~{eta} left",
+    );
     let step = (args.scenes / 20).max(1) as usize;
     let progress = |done: usize| match &bar {
         Some(bar) => bar.set_position(done as u64),
@@ -94,4 +97,3 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         )))
     }
 }
-

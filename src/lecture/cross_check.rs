@@ -14,9 +14,9 @@ use glam::{DVec3, DVec4};
 
 use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::lighting::LectureBlock;
+use crate::lecture::scene::Scene;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
-use crate::lecture::scene::Scene;
 use crate::vulkan::offscreen::{Frame, Pixels};
 
 /// Absolute part of the per-channel bound on the float colour.

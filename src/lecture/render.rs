@@ -12,8 +12,8 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::lecture::lighting::LectureBlock;
-use crate::mesh::Mesh;
 use crate::lecture::scene::Scene;
+use crate::mesh::Mesh;
 use crate::trace;
 use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;

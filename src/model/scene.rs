@@ -1,7 +1,7 @@
 //! A scene for the full model: lights, materials, objects with their own
 //! shading, one camera, one output transfer, and what the GPU draws of it.
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 
 use ash::vk;
 
@@ -9,10 +9,10 @@ use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::params::{FrameBlock, Light, Material, ObjectBlock, Shading, Transfer};
-use crate::reference::model::srgb_decode;
 use crate::model::texture::Texture;
+use crate::reference::model::srgb_decode;
 use crate::transform::{normal_matrix, Camera, ModelTransform};
-use crate::visibility::{culling, in_frustum, view_bounds};
+use crate::visibility::{in_frustum, view_bounds};
 
 /// One mesh placed in the world, with how it is lit.
 #[derive(Clone, Debug, PartialEq)]
@@ -290,7 +290,7 @@ impl ModelScene {
                 }
                 visible.push(in_frustum(projection, centre, radius));
                 let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
-                culling.push(culling(
+                culling.push(crate::visibility::culling(
                     object.cull_back_faces,
                     is_closed.then_some((centre, radius)),
                     modelview,
@@ -435,4 +435,22 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
         textures: Vec::new(),
         msaa: 1,
     })
+}
+
+#[cfg(test)]
+mod frustum_tests {
+    use super::*;
+
+    #[test]
+    fn an_object_behind_the_camera_is_marked_invisible() {
+        let mut scene = lecture_sphere(32, 32, Shading::Phong).unwrap();
+        let mut behind = scene.objects[0].clone();
+        behind.transform.translate = DVec3::new(0.0, 0.0, 10.0);
+        scene.objects.push(behind);
+        let prepared = scene.prepare().unwrap();
+        assert_eq!(
+            prepared.draws.iter().map(|d| d.visible).collect::<Vec<_>>(),
+            [true, false]
+        );
+    }
 }

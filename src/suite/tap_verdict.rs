@@ -35,7 +35,9 @@
 use glam::{DVec2, DVec3, DVec4};
 
 use crate::codes::{expected_code, pixel_codes, rgba};
-use crate::lecture::cross_check::{PixelFailure, BRANCH_AMBIGUITY, RELATIVE, RELATIVE_PER_EXPONENT};
+use crate::lecture::cross_check::{
+    PixelFailure, BRANCH_AMBIGUITY, RELATIVE, RELATIVE_PER_EXPONENT,
+};
 use crate::model::params::{Shading, Transfer};
 use crate::model::scene::{ModelScene, Prepared};
 use crate::reference::interval::{self, Iv};

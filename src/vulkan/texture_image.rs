@@ -14,8 +14,8 @@ use super::device::Device;
 use super::image::Image;
 use super::pipeline::FLOAT_FORMAT;
 use crate::error::{Error, Result, VkResultExt};
-use crate::reference::texture::Level;
 use crate::model::texture::{Filter, Texture, Wrap};
+use crate::reference::texture::Level;
 use crate::trace;
 
 /// A texture image, its sampler, and its levels as the GPU holds them.
