@@ -3,7 +3,8 @@
 //! names `crate::a::b::…` (or `super::…`) outside a comment depends on the
 //! deepest module that path reaches. The dependencies must form a DAG, so a
 //! reader can take the modules in an order where each one uses only those
-//! before it.
+//! before it. Unit-test modules are left out: a test may use what it tests
+//! with.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -95,8 +96,12 @@ fn the_library_modules_import_each_other_without_a_cycle() {
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     for (module, file) in &modules {
         let text = std::fs::read_to_string(file).unwrap();
+        // A file's unit tests (its `#[cfg(test)]` module, last by
+        // convention) may use whatever they test with; the layout is about
+        // what the code itself imports.
+        let text = text.split("#[cfg(test)]").next().unwrap_or_default();
         let deps = edges.entry(module).or_default();
-        for path in named_paths(module, &text) {
+        for path in named_paths(module, text) {
             // The deepest module the path reaches; a parent is no import
             // (a `mod.rs` only declares its children).
             let target = (1..=path.len())
