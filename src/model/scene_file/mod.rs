@@ -74,7 +74,6 @@ use glam::{DVec3, DVec4};
 use toml::Spanned;
 
 use crate::error::{Error, Result};
-use crate::mesh::Mesh;
 use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
 use crate::model::scene::ModelScene;
 use crate::model::texture::{Filter, Texture, Wrap};
