@@ -82,7 +82,7 @@ impl Skips {
 pub struct ModelRenderer {
     meshes: Vec<MeshBuffers>,
     texture_sets: Vec<DescriptorSet>,
-    textures: Vec<(TextureImage, SampledTexture)>,
+    textures: Vec<DeviceTexture>,
     /// One set of uniform blocks per frame in flight: the host rewrites a
     /// slot's blocks only after that slot's frame was collected.
     uniforms: Vec<Uniforms>,
@@ -335,7 +335,11 @@ impl ModelRenderer {
         self.prepared
             .draws
             .iter()
-            .map(|d| self.textures[d.texture.map_or(0, |t| t + 1)].1.clone())
+            .map(|d| {
+                self.textures[d.texture.map_or(0, |t| t + 1)]
+                    .sampled
+                    .clone()
+            })
             .collect()
     }
 
@@ -548,15 +552,21 @@ fn variant_pipelines(
     Ok(pipelines)
 }
 
+/// A texture on the device, with its levels as the GPU holds them (read
+/// back), which the cross-check samples.
+struct DeviceTexture {
+    image: TextureImage,
+    sampled: SampledTexture,
+}
+
 /// The scene's textures on the device, each with the descriptor set that
 /// binds it: slot 0 is the white texture of untextured materials, slot
-/// i + 1 the scene's texture i. Each is kept with its levels as the GPU
-/// holds them, for the cross-check.
+/// i + 1 the scene's texture i.
 fn upload_textures(
     device: &Arc<Device>,
     layout: &PipelineLayout,
     scene_textures: &[Texture],
-) -> Result<(Vec<(TextureImage, SampledTexture)>, Vec<DescriptorSet>)> {
+) -> Result<(Vec<DeviceTexture>, Vec<DescriptorSet>)> {
     let mut textures = Vec::with_capacity(scene_textures.len() + 1);
     for texture in std::iter::once(&Texture::white()).chain(scene_textures) {
         let image = TextureImage::new(device, texture)?;
@@ -565,11 +575,11 @@ fn upload_textures(
             filter: texture.filter,
             wrap: texture.wrap,
         };
-        textures.push((image, sampled));
+        textures.push(DeviceTexture { image, sampled });
     }
     let texture_sets = textures
         .iter()
-        .map(|(image, _)| {
+        .map(|DeviceTexture { image, .. }| {
             DescriptorSet::with_texture(
                 device,
                 layout.set_layouts[1],
