@@ -7,7 +7,8 @@
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
 //!   [`scene_file`] reads a scene from TOML, [`texture`] its textures;
 //! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
-//!   [`variant`]: what each pipeline is specialized on;
+//!   [`variant`]: what each pipeline is specialized on; `uniforms.rs`: the
+//!   blocks of each frame in flight;
 //! - [`batch`]: `render --frames N`, two frames in flight.
 
 pub mod batch;
@@ -17,4 +18,5 @@ pub mod render;
 pub mod scene;
 pub mod scene_file;
 pub mod texture;
+mod uniforms;
 pub mod variant;

@@ -12,14 +12,14 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::model::blocks::{FrameBlock, ObjectBlock, UniformBlock};
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
 use crate::model::texture::Texture;
+use crate::model::uniforms::Uniforms;
 use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::trace;
-use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
+use crate::vulkan::descriptors::DescriptorSet;
 use crate::vulkan::device::Device;
 use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
@@ -99,87 +99,6 @@ pub struct ModelRenderer {
     layout: PipelineLayout,
     offscreen: Offscreen,
     prepared: Prepared,
-}
-
-/// The `Object` and `Frame` blocks of one frame slot and the descriptor set
-/// that points at them. Fields drop in reverse creation order.
-struct Uniforms {
-    set: DescriptorSet,
-    objects: UniformSlots,
-    frame: UniformSlots,
-    /// Which draws may make a fragment with these blocks (frustum culling).
-    visible: Vec<bool>,
-    /// Each draw's cull mode and front face with these blocks' camera.
-    culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
-}
-
-impl Uniforms {
-    fn new(
-        device: &Arc<Device>,
-        layout: vk::DescriptorSetLayout,
-        objects: &[ObjectBlock],
-        frame: &FrameBlock,
-    ) -> Result<Self> {
-        let object_size = std::mem::size_of::<ObjectBlock>() as u64;
-        let frame_size = std::mem::size_of::<FrameBlock>() as u64;
-        let object_slots =
-            UniformSlots::new(device, object_size, objects.len() as u32, "Object block")?;
-        let frame_slot = UniformSlots::new(device, frame_size, 1, "Frame block")?;
-        let set = DescriptorSet::new(
-            device,
-            layout,
-            &[
-                UniformBinding {
-                    binding: 0,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                    buffer: &object_slots.buffer,
-                    range: object_size,
-                },
-                UniformBinding {
-                    binding: 1,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER,
-                    buffer: &frame_slot.buffer,
-                    range: frame_size,
-                },
-            ],
-        )?;
-        let mut this = Uniforms {
-            set,
-            objects: object_slots,
-            frame: frame_slot,
-            visible: vec![true; objects.len()],
-            culling: vec![
-                (vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
-                objects.len()
-            ],
-        };
-        this.write(objects, frame)?;
-        Ok(this)
-    }
-
-    /// The blocks of `prepared`, and which of its draws are recorded, how
-    /// culled.
-    fn for_prepared(
-        device: &Arc<Device>,
-        layout: vk::DescriptorSetLayout,
-        prepared: &Prepared,
-    ) -> Result<Self> {
-        let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
-        let mut this = Uniforms::new(device, layout, &blocks, &prepared.frame)?;
-        this.visible = prepared.draws.iter().map(|d| d.visible).collect();
-        this.culling = prepared.draws.iter().map(|d| d.culling).collect();
-        Ok(this)
-    }
-
-    /// Host writes to coherent memory; the next submit makes them visible
-    /// to the device (`vkQueueSubmit`'s implicit host-write ordering).
-    fn write(&mut self, objects: &[ObjectBlock], frame: &FrameBlock) -> Result<()> {
-        self.frame.write(0, frame.as_bytes())?;
-        for (i, block) in objects.iter().enumerate() {
-            self.objects.write(i as u32, block.as_bytes())?;
-        }
-        Ok(())
-    }
 }
 
 impl ModelRenderer {
