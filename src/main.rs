@@ -45,9 +45,11 @@ enum Command {
     Render(Box<cli::render::RenderArgs>),
     /// List the Vulkan devices, with the index `--device` takes.
     Devices,
-    /// Run time against error: the sweep of shadings, tessellations and
-    /// sizes against an f64 ground truth, its frontier, table, CSV, JSON and
-    /// plot (--steady: one scene's steady frame time instead).
+    /// Run time against error: the sweep, its Pareto frontier, table and plot.
+    ///
+    /// Shadings, tessellations and sizes, each timed beside its floor and
+    /// measured against an f64 ray-cast ground truth; `--steady` times one
+    /// scene's frames instead.
     Bench(cli::bench::BenchArgs),
     /// Run the conformance suite: every case of the catalog against the Rust reference.
     Conformance(cli::conformance::ConformanceArgs),

@@ -154,6 +154,7 @@ impl CompressionArg {
     }
 }
 
+/// The default job: the lecture's comparison panels to `./lecture.png`.
 pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let path = PathBuf::from("lecture.png");
@@ -176,6 +177,8 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     Ok(messages)
 }
 
+/// `phongvk render`: a scene file with the full model, or the flags' one
+/// object with the lecture program (`--shading` switches to the full model).
 pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let output = match (&args.output, &args.scene) {
@@ -209,6 +212,38 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         );
         return Ok(messages);
     }
+    let scene = flag_scene(args)?;
+    trace::step(
+        started,
+        "build the scene",
+        format_args!("{} triangles", scene.meshes[0].triangle_count()),
+    );
+    if let Some(frames) = args.frames {
+        // A batch renders with the full model (Phong shading unless asked).
+        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
+        return render_frames(&model, args, frames, &output, choice, validate);
+    }
+    let messages = match shading {
+        None => render_scene(&scene, &output, choice, validate)?,
+        Some(shading) => render_model(
+            &lecture_as_model(&scene, shading),
+            &output,
+            choice,
+            validate,
+        )?,
+    };
+    println!(
+        "wrote {} in {:.0} ms",
+        output.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+/// The one-object lecture scene the flags describe: the mesh (`--obj`,
+/// `--cube` or `--sphere`), the camera, the model transform and the
+/// lecture's light and material.
+fn flag_scene(args: &RenderArgs) -> Result<Scene> {
     let mesh = if let Some(path) = &args.obj {
         let mesh = Mesh::load_obj(path)?;
         if args.no_fit {
@@ -248,7 +283,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         },
         ..Lighting::default()
     };
-    let scene = Scene::single(
+    Ok(Scene::single(
         args.width,
         args.height,
         mesh,
@@ -256,32 +291,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         camera,
         lighting,
         args.background,
-    );
-    trace::step(
-        started,
-        "build the scene",
-        format_args!("{} triangles", scene.meshes[0].triangle_count()),
-    );
-    if let Some(frames) = args.frames {
-        // A batch renders with the full model (Phong shading unless asked).
-        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
-        return render_frames(&model, args, frames, &output, choice, validate);
-    }
-    let messages = match shading {
-        None => render_scene(&scene, &output, choice, validate)?,
-        Some(shading) => render_model(
-            &lecture_as_model(&scene, shading),
-            &output,
-            choice,
-            validate,
-        )?,
-    };
-    println!(
-        "wrote {} in {:.0} ms",
-        output.display(),
-        started.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(messages)
+    ))
 }
 
 /// `render --frames N`: the turntable, with a progress bar on a terminal.
