@@ -1,0 +1,71 @@
+//! Where a mesh is and how big: its bounding sphere, and the mesh fitted into
+//! the unit sphere.
+
+use glam::DVec3;
+
+use super::{Mesh, Vertex};
+
+impl Mesh {
+    /// A sphere holding every vertex: the centre of the bounding box and the
+    /// largest distance from it, in object space. An empty mesh gives radius 0.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (glam::DVec3, f64) {
+        let point = |v: &Vertex| glam::DVec3::from(v.position.map(f64::from));
+        let (lo, hi) = self.vertices.iter().fold(
+            (
+                glam::DVec3::splat(f64::INFINITY),
+                glam::DVec3::splat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), v| (lo.min(point(v)), hi.max(point(v))),
+        );
+        if self.vertices.is_empty() {
+            return (glam::DVec3::ZERO, 0.0);
+        }
+        let centre = (lo + hi) * 0.5;
+        let radius = self
+            .vertices
+            .iter()
+            .map(|v| (point(v) - centre).length())
+            .fold(0.0, f64::max);
+        (centre, radius)
+    }
+
+    /// The same mesh moved and uniformly scaled so that its bounding box is
+    /// centred on the origin and every vertex lies within radius 1: the frame
+    /// the default camera at (0, 0, 3) shows whole, whatever units the file
+    /// was written in. A uniform positive scale and a translation leave
+    /// normals unchanged. A mesh whose vertices all coincide is returned as is.
+    #[must_use]
+    pub fn fitted_to_unit_sphere(&self) -> Mesh {
+        let position = |v: &Vertex| DVec3::from(v.position.map(f64::from));
+        let Some(first) = self.vertices.first().map(position) else {
+            return self.clone();
+        };
+        let (min, max) = self
+            .vertices
+            .iter()
+            .map(position)
+            .fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let centre = (min + max) * 0.5;
+        let radius = self
+            .vertices
+            .iter()
+            .map(|v| position(v).distance(centre))
+            .fold(0.0, f64::max);
+        if !(radius > 0.0 && radius.is_finite()) {
+            return self.clone();
+        }
+        let vertices = self
+            .vertices
+            .iter()
+            .map(|v| Vertex {
+                position: ((position(v) - centre) / radius).as_vec3().to_array(),
+                ..*v
+            })
+            .collect();
+        Mesh {
+            vertices,
+            indices: self.indices.clone(),
+        }
+    }
+}

@@ -1,0 +1,88 @@
+//! Whether a mesh is closed: welded by position, every edge shared by two
+//! triangles, once each way. `crate::visibility::culling` culls the back faces
+//! of a closed mesh seen from outside.
+
+use super::Mesh;
+
+impl Mesh {
+    /// Whether the mesh is closed: with vertices welded by position, every
+    /// edge of a triangle of non-zero area is shared by exactly two such
+    /// triangles, once in each direction (consistently wound, no boundary).
+    /// UV spheres duplicate their seam and pole vertices and have zero-area
+    /// pole triangles, hence the welding and the skipping.
+    #[must_use]
+    pub fn is_closed(&self) -> bool {
+        // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
+        // from angle 2π is a rounding away from the one from angle 0, and a
+        // pole may be at −0 or +0.
+        let (_, radius) = self.bounding_sphere();
+        let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
+        // Sorting and counting, not hashing: this runs at the start of every
+        // render of a closed mesh.
+        let n = self.vertices.len();
+        let mut keyed: Vec<([i64; 3], u32)> = self
+            .vertices
+            .iter()
+            .zip(0u32..)
+            .map(|(v, i)| (v.position.map(|c| (f64::from(c) / step).round() as i64), i))
+            .collect();
+        keyed.sort_unstable();
+        let mut welded = vec![0u32; n];
+        let mut id = 0u32;
+        for (k, &(key, i)) in keyed.iter().enumerate() {
+            if k > 0 && keyed[k - 1].0 != key {
+                id += 1;
+            }
+            welded[i as usize] = id;
+        }
+        // Each directed edge as (min, max, whether it runs min → max), bucketed
+        // by min (a counting sort): then each bucket is a vertex's few edges.
+        let mut edges: Vec<(u32, u32, bool)> = Vec::with_capacity(self.indices.len());
+        for t in self.indices.chunks_exact(3) {
+            if t.iter().any(|&i| i as usize >= n) {
+                return false;
+            }
+            let w = [t[0], t[1], t[2]].map(|i| welded[i as usize]);
+            let p = [t[0], t[1], t[2]]
+                .map(|i| glam::DVec3::from(self.vertices[i as usize].position.map(f64::from)));
+            if (p[1] - p[0]).cross(p[2] - p[0]).length_squared() == 0.0 {
+                continue;
+            }
+            for k in 0..3 {
+                let (a, b) = (w[k], w[(k + 1) % 3]);
+                if a == b {
+                    return false;
+                }
+                edges.push((a.min(b), a.max(b), a < b));
+            }
+        }
+        let mut start = vec![0usize; id as usize + 2];
+        for &(lo, _, _) in &edges {
+            start[lo as usize + 1] += 1;
+        }
+        for v in 1..start.len() {
+            start[v] += start[v - 1];
+        }
+        let mut fill = start.clone();
+        let mut bucketed = vec![(0u32, false); edges.len()];
+        for &(lo, hi, forward) in &edges {
+            bucketed[fill[lo as usize]] = (hi, forward);
+            fill[lo as usize] += 1;
+        }
+        // Within each bucket, sorted, every edge must be exactly the pair
+        // (hi, backward), (hi, forward).
+        !edges.is_empty()
+            && start.windows(2).all(|range| {
+                let bucket = &mut bucketed[range[0]..range[1]];
+                bucket.sort_unstable();
+                bucket.len() % 2 == 0
+                    && bucket
+                        .chunks_exact(2)
+                        .all(|p| p[0].0 == p[1].0 && !p[0].1 && p[1].1)
+                    && bucket
+                        .chunks_exact(2)
+                        .zip(bucket.chunks_exact(2).skip(1))
+                        .all(|(p, q)| p[0].0 != q[0].0)
+            })
+    }
+}
