@@ -69,3 +69,42 @@ impl Mesh {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use crate::mesh::Mesh;
+
+    #[test]
+    fn fitting_centres_and_scales_into_the_unit_sphere() {
+        let mut mesh = Mesh::cube();
+        for v in &mut mesh.vertices {
+            v.position = [
+                v.position[0] * 500.0 + 1000.0,
+                v.position[1] * 100.0,
+                v.position[2] - 7.0,
+            ];
+        }
+        let fitted = mesh.fitted_to_unit_sphere();
+        let radius = fitted
+            .vertices
+            .iter()
+            .map(|v| DVec3::from(v.position.map(f64::from)).length())
+            .fold(0.0, f64::max);
+        assert!((radius - 1.0).abs() < 1e-6, "farthest vertex at {radius}");
+        let centre = fitted
+            .vertices
+            .iter()
+            .map(|v| DVec3::from(v.position.map(f64::from)))
+            .sum::<DVec3>()
+            / fitted.vertices.len() as f64;
+        assert!(centre.length() < 1e-6, "centre {centre}");
+        assert_eq!(fitted.indices, mesh.indices);
+        assert!(fitted
+            .vertices
+            .iter()
+            .zip(&mesh.vertices)
+            .all(|(a, b)| a.normal == b.normal));
+    }
+}

@@ -86,3 +86,33 @@ impl Mesh {
             })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::mesh::Mesh;
+
+    #[test]
+    fn spheres_and_cubes_are_closed_grids_are_not() {
+        assert!(Mesh::uv_sphere(8, 16).unwrap().is_closed());
+        assert!(Mesh::uv_sphere(2, 3).unwrap().is_closed());
+        assert!(Mesh::cube().is_closed());
+        assert!(!Mesh::grid(4).unwrap().is_closed());
+        // A sphere with one triangle removed has a hole.
+        let mut open = Mesh::uv_sphere(8, 16).unwrap();
+        open.indices.truncate(open.indices.len() - 3);
+        assert!(!open.is_closed());
+        // One triangle turned over: its edges now run the same way as their
+        // neighbours' (each edge still used twice, but not once each way).
+        let mut flipped = Mesh::cube();
+        flipped.indices.swap(0, 1);
+        assert!(!flipped.is_closed());
+        // A triangle drawn twice: three edges used three times.
+        let mut doubled = Mesh::cube();
+        doubled.indices.extend_from_within(0..3);
+        assert!(!doubled.is_closed());
+        // An index past the vertices: not a mesh that can be closed.
+        let mut broken = Mesh::cube();
+        broken.indices[0] = broken.vertices.len() as u32;
+        assert!(!broken.is_closed());
+    }
+}
