@@ -46,15 +46,19 @@ impl Mesh {
     /// the merged mesh's vertices, not the file's `v` lines, because tobj
     /// renumbers them.
     pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
-        // Reading the bytes ourselves keeps the io error's text (tobj's own
-        // `load_obj` only says "open file failed") and gives the line finder
-        // the same text the parser saw.
-        let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let bytes = read_obj(path)?;
         parse_obj(path, &bytes)
     }
+}
+
+/// The OBJ file's bytes. Reading them ourselves keeps the io error's text
+/// (tobj's own `load_obj` only says "open file failed") and gives the line
+/// finder the same text the parser saw.
+fn read_obj(path: &Path) -> Result<Vec<u8>, MeshError> {
+    std::fs::read(path).map_err(|source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// A material from an OBJ's MTL file (`Ka`, `Kd`, `Ks`, `Ke`, `Ns`, `map_Kd`);
@@ -92,10 +96,7 @@ pub struct ObjPart {
 /// split into one [`ObjPart`] per material. A `mtllib` that cannot be read
 /// or parsed is an error naming that file.
 pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = read_obj(path)?;
     let folder = path.parent().unwrap_or(Path::new("")).to_path_buf();
     let failure: std::cell::RefCell<Option<MeshError>> = std::cell::RefCell::new(None);
     let loaded_from: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
@@ -153,7 +154,18 @@ pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
     if let Some(error) = failure.into_inner() {
         return Err(error);
     }
-    let sources = loaded_from.into_inner();
+    split_by_material(path, &bytes, &models, &materials, &loaded_from.into_inner())
+}
+
+/// One [`ObjPart`] per material id the models use (`None` first), each with
+/// its models merged; `sources[i]` is the MTL file that defined `materials[i]`.
+fn split_by_material(
+    path: &Path,
+    bytes: &[u8],
+    models: &[tobj::Model],
+    materials: &[tobj::Material],
+    sources: &[PathBuf],
+) -> Result<Vec<ObjPart>, MeshError> {
     let mut ids: Vec<Option<usize>> = models.iter().map(|m| m.mesh.material_id).collect();
     ids.sort();
     ids.dedup();
@@ -164,29 +176,31 @@ pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
             .filter(|m| m.mesh.material_id == id)
             .cloned()
             .collect();
-        let mesh = merge_models(path, &bytes, &group)?;
+        let mesh = merge_models(path, bytes, &group)?;
         let material = id
             .and_then(|i| materials.get(i).map(|m| (i, m)))
-            .map(|(i, m)| {
-                let file = sources.get(i).cloned().unwrap_or_default();
-                let three = |v: Option<[f32; 3]>| v.map(|c| c.map(to_f32));
-                MtlMaterial {
-                    name: m.name.clone(),
-                    diffuse_texture: m
-                        .diffuse_texture
-                        .as_ref()
-                        .map(|t| file.parent().unwrap_or(Path::new("")).join(t)),
-                    file,
-                    ambient: three(m.ambient),
-                    diffuse: three(m.diffuse),
-                    specular: three(m.specular),
-                    emission: three(m.emissive),
-                    shininess: m.shininess.map(to_f32),
-                }
-            });
+            .map(|(i, m)| mtl_material(m, sources.get(i).cloned().unwrap_or_default()));
         parts.push(ObjPart { mesh, material });
     }
     Ok(parts)
+}
+
+/// tobj's material as the renderer takes it, read from MTL file `file`.
+fn mtl_material(m: &tobj::Material, file: PathBuf) -> MtlMaterial {
+    let three = |v: Option<[f32; 3]>| v.map(|c| c.map(to_f32));
+    MtlMaterial {
+        name: m.name.clone(),
+        diffuse_texture: m
+            .diffuse_texture
+            .as_ref()
+            .map(|t| file.parent().unwrap_or(Path::new("")).join(t)),
+        file,
+        ambient: three(m.ambient),
+        diffuse: three(m.diffuse),
+        specular: three(m.specular),
+        emission: three(m.emissive),
+        shininess: m.shininess.map(to_f32),
+    }
 }
 
 /// What tobj made of a file: its models, its error, or its panic's message.
@@ -297,88 +311,10 @@ fn merge_models(path: &Path, bytes: &[u8], models: &[tobj::Model]) -> Result<Mes
     let mut vertices = Vec::with_capacity(total);
     let mut indices = Vec::new();
     let mut needs_normal = Vec::with_capacity(total);
-    let non_finite = |what: &str, keyword: &str, vertex: usize| {
-        let hint = match non_finite_line(bytes, keyword) {
-            Some(line) => format!(" (the first `{keyword}` line with one is line {line})"),
-            None => String::new(),
-        };
-        obj_error(
-            path,
-            None,
-            format!("vertex {vertex} has a non-finite {what} (NaN or infinite){hint}"),
-        )
-    };
-
     for model in models {
-        let mesh = &model.mesh;
         let base = vertices.len();
-        let count = mesh.positions.len() / 3;
-        // In single-index mode tobj appends a normal or texture coordinate only
-        // for corners that name one, so a partial list cannot be matched to
-        // vertices and is treated as absent.
-        let has_normals = mesh.normals.len() == 3 * count;
-        let has_tex_coords = mesh.texcoords.len() == 2 * count;
-        for (i, position) in mesh.positions.chunks_exact(3).enumerate() {
-            let vertex = base + i;
-            let position = finite_array::<_, 3>(position)
-                .ok_or_else(|| non_finite("position", "v", vertex))?;
-            let tex_coord = if has_tex_coords {
-                let [u, v] = mesh
-                    .texcoords
-                    .get(2 * i..2 * i + 2)
-                    .and_then(finite_array::<_, 2>)
-                    .ok_or_else(|| non_finite("texture coordinate", "vt", vertex))?;
-                [u, 1.0 - v]
-            } else {
-                [0.0, 0.0]
-            };
-            let file_normal = if has_normals {
-                let normal = mesh
-                    .normals
-                    .get(3 * i..3 * i + 3)
-                    .and_then(finite_array::<_, 3>)
-                    .ok_or_else(|| non_finite("normal", "vn", vertex))?;
-                let normal = DVec3::from(glam::Vec3::from(normal));
-                let length = normal.length();
-                (length > TINY_LENGTH).then(|| (normal / length).as_vec3().to_array())
-            } else {
-                None
-            };
-            needs_normal.push(file_normal.is_none());
-            vertices.push(Vertex {
-                position,
-                tex_coord,
-                normal: file_normal.unwrap_or(FALLBACK_NORMAL),
-            });
-        }
-
-        // tobj builds these indices itself, so a failure here is a tobj bug;
-        // checked anyway because an index past the buffer is a GPU fault.
-        if mesh.indices.len() % 3 != 0 {
-            return Err(obj_error(
-                path,
-                None,
-                format!(
-                    "model \"{}\" has {} indices, not a whole number of triangles",
-                    model.name,
-                    mesh.indices.len()
-                ),
-            ));
-        }
-        for &index in &mesh.indices {
-            if index as usize >= count {
-                return Err(obj_error(
-                    path,
-                    None,
-                    format!(
-                        "model \"{}\" has index {index} but only {count} vertices",
-                        model.name
-                    ),
-                ));
-            }
-            // base + index < total <= MAX_VERTICES, so this fits.
-            indices.push((base + index as usize) as u32);
-        }
+        append_vertices(path, bytes, &model.mesh, &mut vertices, &mut needs_normal)?;
+        append_indices(path, model, base, &mut indices)?;
     }
 
     if indices.is_empty() {
@@ -393,4 +329,120 @@ fn merge_models(path: &Path, bytes: &[u8], models: &[tobj::Model]) -> Result<Mes
         mesh.fill_smooth_normals(&needs_normal);
     }
     Ok(mesh)
+}
+
+/// Appends one model's vertices, each with its texture coordinate flipped to
+/// `v = 0` at the top and its file normal normalised, and says for each
+/// whether it still needs a normal from the faces (none usable in the file).
+fn append_vertices(
+    path: &Path,
+    bytes: &[u8],
+    mesh: &tobj::Mesh,
+    vertices: &mut Vec<Vertex>,
+    needs_normal: &mut Vec<bool>,
+) -> Result<(), MeshError> {
+    let base = vertices.len();
+    let count = mesh.positions.len() / 3;
+    // In single-index mode tobj appends a normal or texture coordinate only
+    // for corners that name one, so a partial list cannot be matched to
+    // vertices and is treated as absent.
+    let has_normals = mesh.normals.len() == 3 * count;
+    let has_tex_coords = mesh.texcoords.len() == 2 * count;
+    let non_finite = |what: &str, keyword: &str, vertex: usize| {
+        non_finite_error(path, bytes, what, keyword, vertex)
+    };
+    for (i, position) in mesh.positions.chunks_exact(3).enumerate() {
+        let vertex = base + i;
+        let position =
+            finite_array::<_, 3>(position).ok_or_else(|| non_finite("position", "v", vertex))?;
+        let tex_coord = if has_tex_coords {
+            let [u, v] = mesh
+                .texcoords
+                .get(2 * i..2 * i + 2)
+                .and_then(finite_array::<_, 2>)
+                .ok_or_else(|| non_finite("texture coordinate", "vt", vertex))?;
+            [u, 1.0 - v]
+        } else {
+            [0.0, 0.0]
+        };
+        let file_normal = if has_normals {
+            let normal = mesh
+                .normals
+                .get(3 * i..3 * i + 3)
+                .and_then(finite_array::<_, 3>)
+                .ok_or_else(|| non_finite("normal", "vn", vertex))?;
+            let normal = DVec3::from(glam::Vec3::from(normal));
+            let length = normal.length();
+            (length > TINY_LENGTH).then(|| (normal / length).as_vec3().to_array())
+        } else {
+            None
+        };
+        needs_normal.push(file_normal.is_none());
+        vertices.push(Vertex {
+            position,
+            tex_coord,
+            normal: file_normal.unwrap_or(FALLBACK_NORMAL),
+        });
+    }
+    Ok(())
+}
+
+/// Vertex `vertex` (of the merged mesh) has a non-finite `what`; the message
+/// names the first `keyword` line with one, since tobj renumbers vertices.
+fn non_finite_error(
+    path: &Path,
+    bytes: &[u8],
+    what: &str,
+    keyword: &str,
+    vertex: usize,
+) -> MeshError {
+    let hint = match non_finite_line(bytes, keyword) {
+        Some(line) => format!(" (the first `{keyword}` line with one is line {line})"),
+        None => String::new(),
+    };
+    obj_error(
+        path,
+        None,
+        format!("vertex {vertex} has a non-finite {what} (NaN or infinite){hint}"),
+    )
+}
+
+/// Appends one model's triangles, its indices moved past the `base` vertices
+/// of the models before it.
+fn append_indices(
+    path: &Path,
+    model: &tobj::Model,
+    base: usize,
+    indices: &mut Vec<u32>,
+) -> Result<(), MeshError> {
+    let mesh = &model.mesh;
+    let count = mesh.positions.len() / 3;
+    // tobj builds these indices itself, so a failure here is a tobj bug;
+    // checked anyway because an index past the buffer is a GPU fault.
+    if mesh.indices.len() % 3 != 0 {
+        return Err(obj_error(
+            path,
+            None,
+            format!(
+                "model \"{}\" has {} indices, not a whole number of triangles",
+                model.name,
+                mesh.indices.len()
+            ),
+        ));
+    }
+    for &index in &mesh.indices {
+        if index as usize >= count {
+            return Err(obj_error(
+                path,
+                None,
+                format!(
+                    "model \"{}\" has index {index} but only {count} vertices",
+                    model.name
+                ),
+            ));
+        }
+        // base + index < total <= MAX_VERTICES, so this fits.
+        indices.push((base + index as usize) as u32);
+    }
+    Ok(())
 }
