@@ -4,6 +4,10 @@
 
 use super::Mesh;
 
+/// An edge of a triangle between welded vertices: `(lo, hi, forward)`, the
+/// lower and the higher id, and whether the triangle runs it `lo → hi`.
+type Edge = (u32, u32, bool);
+
 impl Mesh {
     /// Whether the mesh is closed: with vertices welded by position, every
     /// edge of a triangle of non-zero area is shared by exactly two such
@@ -12,14 +16,23 @@ impl Mesh {
     /// pole triangles, hence the welding and the skipping.
     #[must_use]
     pub fn is_closed(&self) -> bool {
+        // Sorting and counting, not hashing: this runs at the start of every
+        // render of a closed mesh.
+        let (welded, ids) = self.welded_by_position();
+        let Some(edges) = self.directed_edges(&welded) else {
+            return false;
+        };
+        !edges.is_empty() && every_edge_once_each_way(&edges, ids)
+    }
+
+    /// Each vertex's id after welding, in `0..ids`, and `ids`: vertices whose
+    /// positions round to one point share an id, found by sorting.
+    fn welded_by_position(&self) -> (Vec<u32>, usize) {
         // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
         // from angle 2π is a rounding away from the one from angle 0, and a
         // pole may be at −0 or +0.
         let (_, radius) = self.bounding_sphere();
         let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
-        // Sorting and counting, not hashing: this runs at the start of every
-        // render of a closed mesh.
-        let n = self.vertices.len();
         let mut keyed: Vec<([i64; 3], u32)> = self
             .vertices
             .iter()
@@ -27,7 +40,7 @@ impl Mesh {
             .map(|(v, i)| (v.position.map(|c| (f64::from(c) / step).round() as i64), i))
             .collect();
         keyed.sort_unstable();
-        let mut welded = vec![0u32; n];
+        let mut welded = vec![0u32; self.vertices.len()];
         let mut id = 0u32;
         for (k, &(key, i)) in keyed.iter().enumerate() {
             if k > 0 && keyed[k - 1].0 != key {
@@ -35,12 +48,18 @@ impl Mesh {
             }
             welded[i as usize] = id;
         }
-        // Each directed edge as (min, max, whether it runs min → max), bucketed
-        // by min (a counting sort): then each bucket is a vertex's few edges.
-        let mut edges: Vec<(u32, u32, bool)> = Vec::with_capacity(self.indices.len());
+        (welded, id as usize + 1)
+    }
+
+    /// The edges of the triangles of non-zero area, between welded vertices;
+    /// `None` if an index is out of range or such a triangle has an edge
+    /// welded shut, either of which leaves the mesh not closed.
+    fn directed_edges(&self, welded: &[u32]) -> Option<Vec<Edge>> {
+        let n = self.vertices.len();
+        let mut edges: Vec<Edge> = Vec::with_capacity(self.indices.len());
         for t in self.indices.chunks_exact(3) {
             if t.iter().any(|&i| i as usize >= n) {
-                return false;
+                return None;
             }
             let w = [t[0], t[1], t[2]].map(|i| welded[i as usize]);
             let p = [t[0], t[1], t[2]]
@@ -51,40 +70,47 @@ impl Mesh {
             for k in 0..3 {
                 let (a, b) = (w[k], w[(k + 1) % 3]);
                 if a == b {
-                    return false;
+                    return None;
                 }
                 edges.push((a.min(b), a.max(b), a < b));
             }
         }
-        let mut start = vec![0usize; id as usize + 2];
-        for &(lo, _, _) in &edges {
-            start[lo as usize + 1] += 1;
-        }
-        for v in 1..start.len() {
-            start[v] += start[v - 1];
-        }
-        let mut fill = start.clone();
-        let mut bucketed = vec![(0u32, false); edges.len()];
-        for &(lo, hi, forward) in &edges {
-            bucketed[fill[lo as usize]] = (hi, forward);
-            fill[lo as usize] += 1;
-        }
-        // Within each bucket, sorted, every edge must be exactly the pair
-        // (hi, backward), (hi, forward).
-        !edges.is_empty()
-            && start.windows(2).all(|range| {
-                let bucket = &mut bucketed[range[0]..range[1]];
-                bucket.sort_unstable();
-                bucket.len() % 2 == 0
-                    && bucket
-                        .chunks_exact(2)
-                        .all(|p| p[0].0 == p[1].0 && !p[0].1 && p[1].1)
-                    && bucket
-                        .chunks_exact(2)
-                        .zip(bucket.chunks_exact(2).skip(1))
-                        .all(|(p, q)| p[0].0 != q[0].0)
-            })
+        Some(edges)
     }
+}
+
+/// Whether every edge, between welded ids `0..ids`, is there exactly twice:
+/// once each way.
+fn every_edge_once_each_way(edges: &[Edge], ids: usize) -> bool {
+    // Bucketed by lo (a counting sort): then each bucket is a vertex's few
+    // edges.
+    let mut start = vec![0usize; ids + 1];
+    for &(lo, _, _) in edges {
+        start[lo as usize + 1] += 1;
+    }
+    for v in 1..start.len() {
+        start[v] += start[v - 1];
+    }
+    let mut fill = start.clone();
+    let mut bucketed = vec![(0u32, false); edges.len()];
+    for &(lo, hi, forward) in edges {
+        bucketed[fill[lo as usize]] = (hi, forward);
+        fill[lo as usize] += 1;
+    }
+    // Within each bucket, sorted, every edge must be exactly the pair
+    // (hi, backward), (hi, forward).
+    start.windows(2).all(|range| {
+        let bucket = &mut bucketed[range[0]..range[1]];
+        bucket.sort_unstable();
+        bucket.len() % 2 == 0
+            && bucket
+                .chunks_exact(2)
+                .all(|p| p[0].0 == p[1].0 && !p[0].1 && p[1].1)
+            && bucket
+                .chunks_exact(2)
+                .zip(bucket.chunks_exact(2).skip(1))
+                .all(|(p, q)| p[0].0 != q[0].0)
+    })
 }
 
 #[cfg(test)]
