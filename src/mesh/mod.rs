@@ -1,4 +1,4 @@
-//! Triangle meshes for the renderer: a UV sphere, a cube, and Wavefront OBJ files.
+//! Triangle meshes for the renderer: a UV sphere, a grid, a cube, and Wavefront OBJ files.
 //!
 //! Conventions, written down once:
 //!
@@ -16,6 +16,23 @@
 //!
 //! Geometry is computed in f64 and rounded to f32 once, when a [`Vertex`] is
 //! written, so that cross products of nearly parallel edges keep their digits.
+//!
+//! The files, one concept each (the `impl Mesh` blocks are spread over them):
+//!
+//! - `mod.rs`: [`Vertex`], [`Mesh`], [`MeshError`] and the constants;
+//! - `shapes.rs`: [`Mesh::uv_sphere`], [`Mesh::grid`], [`Mesh::cube`];
+//! - `normals.rs`: [`Mesh::with_flat_normals`], [`Mesh::with_crease_normals`],
+//!   and the smooth normals an OBJ gets where its file has none;
+//! - `topology.rs`: [`Mesh::is_closed`] (welding by position, then counting
+//!   each edge's two directions);
+//! - `bounds.rs`: [`Mesh::bounding_sphere`], [`Mesh::fitted_to_unit_sphere`];
+//! - `obj.rs`: the OBJ/MTL reader on top of tobj, [`Mesh::load_obj`] and
+//!   [`load_obj_parts`];
+//! - `obj_fault.rs`: the line of an OBJ error. tobj reports a fault without
+//!   its line, so the reader re-runs tobj's rules line by line to find the
+//!   first line tobj would refuse (its module doc says how, and why that
+//!   agrees with tobj);
+//! - `tests/`: the unit tests, one file per concept.
 
 mod bounds;
 mod normals;
