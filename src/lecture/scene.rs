@@ -33,7 +33,9 @@ pub struct Panel {
     pub lighting: Lighting,
     /// What it shows.
     pub objects: Vec<Object>,
-    /// A caption, for the README and `--trace`.
+    /// Its caption, which the default job draws in the panel's top-left
+    /// corner ([`crate::lecture::caption`]); ASCII, as the bitmap font has
+    /// no other characters.
     pub label: String,
 }
 
@@ -84,12 +86,13 @@ impl Scene {
         }
     }
 
-    /// The lecture's comparison panels in a 2×2 grid:
+    /// The lecture's comparison panels in a 2×2 grid, each labelled with its
+    /// caption (in quotes):
     ///
     /// | | left | right |
     /// |---|---|---|
-    /// | top | Blinn–Phong, shininess 16 | Phong, shininess 16 (exponent 4) |
-    /// | bottom | Blinn–Phong, shininess 64 | flat (left sphere) vs smooth (right sphere), 8×16 |
+    /// | top | Blinn–Phong, shininess 16: "Blinn-Phong, s = 16" | Phong, shininess 16, so the exponent is s/4 = 4: "Phong, s/4" |
+    /// | bottom | Blinn–Phong, shininess 64: "Blinn-Phong, s = 64" | flat (left sphere) vs smooth (right sphere), 8×16: "flat \| smooth normals" |
     ///
     /// Every panel uses the lecture's defaults otherwise: camera at (0, 0, 3),
     /// light at view-space (1, 1, 1), red material, gamma 2.2.
@@ -145,25 +148,20 @@ impl Scene {
                     rect(0, 0),
                     lit(Mode::BlinnPhong, 16.0),
                     sphere(0),
-                    "Blinn-Phong, shininess 16",
+                    "Blinn-Phong, s = 16",
                 ),
-                panel(
-                    rect(1, 0),
-                    lit(Mode::Phong, 16.0),
-                    sphere(0),
-                    "Phong, shininess 16 (exponent 4)",
-                ),
+                panel(rect(1, 0), lit(Mode::Phong, 16.0), sphere(0), "Phong, s/4"),
                 panel(
                     rect(0, 1),
                     lit(Mode::BlinnPhong, 64.0),
                     sphere(0),
-                    "Blinn-Phong, shininess 64",
+                    "Blinn-Phong, s = 64",
                 ),
                 panel(
                     rect(1, 1),
                     lit(Mode::BlinnPhong, 16.0),
                     vec![half(1, -0.55), half(2, 0.55)],
-                    "flat (left) vs smooth (right) normals, 8x16 sphere",
+                    "flat | smooth normals",
                 ),
             ],
         })
