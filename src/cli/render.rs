@@ -164,7 +164,23 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
         "build the lecture scene",
         "3 meshes generated on the CPU",
     );
-    let messages = render_scene(&scene, &path, choice, validate)?;
+    scene.validate()?;
+    // `render_scene`'s path to disk, with one step more: once the frame is
+    // read back, each panel's caption is drawn into its codes, so the GPU
+    // and the cross-check never see the captions, and only this picture has
+    // them.
+    let messages = render_to_file(&path, choice, validate, |device| {
+        let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
+        let mut frame = renderer.render(&scene)?;
+        let captioned = Instant::now();
+        phongvk::lecture::caption::draw_labels(&scene, &mut frame)?;
+        trace::step(
+            captioned,
+            "draw the captions",
+            "each panel's label, on the CPU into the read-back codes",
+        );
+        Ok((frame, Box::new(renderer)))
+    })?;
     let shown = std::env::current_dir()
         .map(|d| d.join(&path))
         .unwrap_or(path);
