@@ -79,7 +79,7 @@
 //! light: [`lecture::lighting`] its constants and std140 block,
 //! [`lecture::scene`] what to draw (the comparison panels included),
 //! [`lecture::render`] the scene on the flow, [`lecture::cross_check`] every
-//! pixel against the twin.
+//! pixel against the twin, [`lecture::caption`] the panels' captions.
 //!
 //! **[`model`]: the full model.** The lecture's complete reflection model
 //! (many lights, materials, flat / Gouraud / Phong shading, transfers,
