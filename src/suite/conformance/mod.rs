@@ -25,6 +25,10 @@
 //!   pixel of it (its 3×3 neighbourhood one triangle in the 1× taps, so its
 //!   four samples lie inside that triangle) equals the 1× pixel bit for bit.
 
+pub mod junit;
+pub mod reports;
+pub mod summary;
+
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -46,6 +50,9 @@ use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 use crate::vulkan::physical_device::DeviceChoice;
 use crate::vulkan::shaders;
+
+// The module's main API, under the path the CLI and the tests name.
+pub use summary::summary;
 
 /// How to run the suite.
 #[derive(Clone, Debug)]
@@ -174,7 +181,7 @@ pub fn run(
     let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|(i, _)| *i);
     let outcomes: Vec<CaseOutcome> = results.into_iter().map(|(_, o)| o).collect();
-    write_reports(&options.out, &outcomes)?;
+    reports::write(&options.out, &outcomes)?;
     Ok(outcomes)
 }
 
@@ -598,6 +605,7 @@ pub fn msaa_interior(taps: &Frame, resolved: &Frame) -> (usize, Vec<(u32, u32)>)
     (interior, mismatches)
 }
 
+/// The error of a failed read or write of `path`.
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Io {
         path: path.to_path_buf(),
@@ -702,158 +710,6 @@ fn write_failure_artifacts(
     std::fs::write(dir.join("repro.txt"), repro).map_err(io(&dir))?;
     std::fs::copy(case, dir.join("case.toml")).map_err(io(case))?;
     Ok(())
-}
-
-/// The one-paragraph summary printed at the end and written to `summary.txt`.
-#[must_use]
-pub fn summary(outcomes: &[CaseOutcome]) -> String {
-    let passed = outcomes.iter().filter(|o| o.passed).count();
-    let pixels: usize = outcomes.iter().map(|o| o.pixels).sum();
-    let worst = outcomes
-        .iter()
-        .max_by(|a, b| a.worst_margin.total_cmp(&b.worst_margin));
-    let inputs = outcomes
-        .iter()
-        .max_by(|a, b| a.worst_input_margin.total_cmp(&b.worst_input_margin));
-    let mut text = format!(
-        "{passed} passed, {} failed\n{} cases, {pixels} pixels checked\n",
-        outcomes.len() - passed,
-        outcomes.len(),
-    );
-    if outcomes.iter().any(|o| o.tap_verdict) {
-        text.push_str(&format!(
-            "tap verdict (the GPU's own inputs): worst shading margin {:.3} of its allowance{}; \
-             worst input interpolation margin {:.3}{}\n",
-            worst.map_or(0.0, |w| w.worst_margin),
-            worst
-                .map(|w| format!(" in {}: {}", w.name, w.worst))
-                .unwrap_or_default(),
-            inputs.map_or(0.0, |w| w.worst_input_margin),
-            inputs
-                .map(|w| format!(" in {}", w.name))
-                .unwrap_or_default()
-        ));
-    } else {
-        text.push_str("tap verdict: not run (the user's shaders write no taps)\n");
-    }
-    if let Some(w) = outcomes
-        .iter()
-        .filter(|o| o.tap_verdict)
-        .max_by_key(|o| o.widest_codes.0)
-    {
-        text.push_str(&format!(
-            "widest allowed set of 8-bit codes (interval verdict): {} codes, in {} at {}\n",
-            w.widest_codes.0, w.name, w.widest_codes.1
-        ));
-    }
-    let rasters: Vec<(&CaseOutcome, &RasterSummary)> = outcomes
-        .iter()
-        .flat_map(|o| o.raster.iter().map(move |r| (o, r)))
-        .collect();
-    let total =
-        |pick: fn(&RasterSummary) -> usize| rasters.iter().map(|(_, r)| pick(r)).sum::<usize>();
-    text.push_str(&format!(
-        "raster verdict (reference rasterizer, no taps): {} full, {} partial, {} empty, {} unconstrained pixels; {} failure(s)\n",
-        total(|r| r.full),
-        total(|r| r.partial),
-        total(|r| r.empty),
-        total(|r| r.unconstrained),
-        total(|r| r.failures)
-    ));
-    let histogram = rasters.iter().fold([0usize; 5], |mut h, (_, r)| {
-        for (a, b) in h.iter_mut().zip(r.width_histogram) {
-            *a += b;
-        }
-        h
-    });
-    text.push_str(&format!(
-        "allowed set per channel of the full pixels (raster verdict): 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}\n",
-        histogram[0], histogram[1], histogram[2], histogram[3], histogram[4]
-    ));
-    if let Some((o, r)) = rasters.iter().max_by_key(|(_, r)| r.widest_codes.0) {
-        text.push_str(&format!(
-            "widest allowed set of a fully covered pixel (raster verdict): {} codes, in {} ({}x) at {}\n",
-            r.widest_codes.0, o.name, r.samples, r.widest_codes.1
-        ));
-    }
-    let mut relaxed: Vec<&str> = outcomes
-        .iter()
-        .flat_map(|o| o.relaxed.iter().map(String::as_str))
-        .collect();
-    relaxed.sort_unstable();
-    relaxed.dedup();
-    text.push_str(&if relaxed.is_empty() {
-        "precision: no RelaxedPrecision in the shaders' SPIR-V; every operation bounded by the single-precision column\n".to_string()
-    } else {
-        format!(
-            "precision: RelaxedPrecision in the shaders' SPIR-V; the half-precision column bounds {}\n",
-            relaxed.join(", ")
-        )
-    });
-    for o in outcomes.iter().filter(|o| !o.passed) {
-        text.push_str(&format!(
-            "FAILED {} ({}): {} failing pixel(s)\n",
-            o.name, o.topic, o.failures
-        ));
-        for d in o.details.iter().take(5) {
-            text.push_str(&format!("  {d}\n"));
-        }
-        for v in o.validation.iter().take(5) {
-            text.push_str(&format!("  validation: {v}\n"));
-        }
-    }
-    text
-}
-
-fn write_reports(out: &Path, outcomes: &[CaseOutcome]) -> Result<()> {
-    let text = summary(outcomes);
-    std::fs::write(out.join("summary.txt"), &text).map_err(io(out))?;
-    let json = serde_json::to_string_pretty(outcomes).map_err(|e| Error::Encode {
-        path: out.join("report.json"),
-        reason: e.to_string(),
-    })?;
-    std::fs::write(out.join("report.json"), json).map_err(io(out))?;
-    std::fs::write(out.join("junit.xml"), junit(outcomes)).map_err(io(out))?;
-    Ok(())
-}
-
-/// JUnit XML, as CI systems read it: one testcase per case, classname = topic.
-#[must_use]
-pub fn junit(outcomes: &[CaseOutcome]) -> String {
-    let escape = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-            .replace('"', "&quot;")
-    };
-    let failures = outcomes.iter().filter(|o| !o.passed).count();
-    let time: f64 = outcomes.iter().map(|o| o.seconds).sum();
-    let mut xml = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\" time=\"{time:.3}\">\n",
-        outcomes.len()
-    );
-    for o in outcomes {
-        xml.push_str(&format!(
-            "  <testcase classname=\"{}\" name=\"{}\" time=\"{:.3}\">",
-            escape(&o.topic),
-            escape(&o.name),
-            o.seconds
-        ));
-        if !o.passed {
-            let mut body = o.details.join("\n");
-            for v in &o.validation {
-                body.push_str(&format!("\nvalidation: {v}"));
-            }
-            xml.push_str(&format!(
-                "\n    <failure message=\"{} failing pixel(s)\">{}</failure>\n  ",
-                o.failures,
-                escape(&body)
-            ));
-        }
-        xml.push_str("</testcase>\n");
-    }
-    xml.push_str("</testsuite>\n");
-    xml
 }
 
 /// What the self-test found for one deliberately wrong shader variant.
