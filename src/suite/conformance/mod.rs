@@ -26,12 +26,12 @@
 //!   four samples lie inside that triangle) equals the 1× pixel bit for bit.
 
 pub mod junit;
+pub mod pool;
 pub mod reports;
+pub mod self_test;
 pub mod summary;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
 use serde::Serialize;
@@ -51,7 +51,8 @@ use crate::vulkan::offscreen::{Frame, Pixels};
 use crate::vulkan::physical_device::DeviceChoice;
 use crate::vulkan::shaders;
 
-// The module's main API, under the path the CLI and the tests name.
+// The module's main API, under the paths the CLI and the tests name.
+pub use self_test::{self_test, MutantOutcome};
 pub use summary::summary;
 
 /// How to run the suite.
@@ -161,26 +162,12 @@ pub fn run(
         path: options.out.clone(),
         source,
     })?;
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<(usize, CaseOutcome)>> = Mutex::new(Vec::with_capacity(files.len()));
-    std::thread::scope(|scope| {
-        for _ in 0..options.jobs.clamp(1, files.len()) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(path) = files.get(i) else { break };
-                let outcome = run_case(path, options);
-                let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
-                progress(finished, files.len(), &outcome);
-                if let Ok(mut r) = results.lock() {
-                    r.push((i, outcome));
-                }
-            });
-        }
-    });
-    let mut results = results.into_inner().unwrap_or_default();
-    results.sort_by_key(|(i, _)| *i);
-    let outcomes: Vec<CaseOutcome> = results.into_iter().map(|(_, o)| o).collect();
+    let outcomes = pool::in_parallel(
+        &files,
+        options.jobs,
+        |path| run_case(path, options),
+        |finished, outcome| progress(finished, files.len(), outcome),
+    );
     reports::write(&options.out, &outcomes)?;
     Ok(outcomes)
 }
@@ -710,165 +697,4 @@ fn write_failure_artifacts(
     std::fs::write(dir.join("repro.txt"), repro).map_err(io(&dir))?;
     std::fs::copy(case, dir.join("case.toml")).map_err(io(case))?;
     Ok(())
-}
-
-/// What the self-test found for one deliberately wrong shader variant.
-#[derive(Clone, Debug, Serialize)]
-pub struct MutantOutcome {
-    /// The macro, e.g. `MUTANT_EXPONENT`.
-    pub name: String,
-    /// The bug it plants.
-    pub bug: String,
-    /// Whether the first diagnosis names the operation the mutant breaks.
-    pub named_right: bool,
-    /// The cases that failed on it.
-    pub caught_by: Vec<String>,
-    /// The cases whose raster verdict alone (no taps, as `--shaders` runs)
-    /// failed on it.
-    pub raster_caught_by: Vec<String>,
-    /// The first failing pixel's reason, from the first case that caught it.
-    pub first_failure: String,
-}
-
-/// The suite's self-test: runs the catalog (shading cases) against every
-/// mutant of [`crate::vulkan::shaders::MUTANTS`] and reports which cases
-/// catch each. A suite that lets one through has no teeth for that bug.
-pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
-    use crate::vulkan::shaders::MUTANTS;
-    let files = catalog(options)?;
-    let next = AtomicUsize::new(0);
-    // Per case: for each mutant, the first failure if the case caught it.
-    let found: Mutex<Vec<(usize, Catches)>> = Mutex::new(Vec::new());
-    let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
-    std::thread::scope(|scope| {
-        for _ in 0..options.jobs.clamp(1, files.len()) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(path) = files.get(i) else { break };
-                match catches(path, options) {
-                    Ok(per_mutant) => {
-                        if let Ok(mut f) = found.lock() {
-                            f.push((i, per_mutant));
-                        }
-                    }
-                    Err(e) => {
-                        if let Ok(mut errs) = errors.lock() {
-                            errs.push(format!("{}: {e}", path.display()));
-                        }
-                    }
-                }
-            });
-        }
-    });
-    let errors = errors.into_inner().unwrap_or_default();
-    if !errors.is_empty() {
-        return Err(Error::InvalidParameter(format!(
-            "the self-test could not run: {}",
-            errors.join("; ")
-        )));
-    }
-    let mut found = found.into_inner().unwrap_or_default();
-    found.sort_by_key(|(i, _)| *i);
-    let name_of = |i: usize| {
-        files[i]
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default()
-    };
-    Ok(MUTANTS
-        .iter()
-        .enumerate()
-        .map(|(m, mutant)| {
-            let caught: Vec<(String, String)> = found
-                .iter()
-                .filter_map(|(i, per)| per[m].0.as_ref().map(|why| (name_of(*i), why.clone())))
-                .collect();
-            let raster_caught_by: Vec<String> = found
-                .iter()
-                .filter(|(_, per)| per[m].1)
-                .map(|(i, _)| name_of(*i))
-                .collect();
-            MutantOutcome {
-                name: mutant.name.into(),
-                bug: mutant.bug.into(),
-                named_right: caught
-                    .first()
-                    .is_some_and(|(_, why)| why.contains(mutant.operation)),
-                first_failure: caught
-                    .first()
-                    .map(|(case, why)| format!("{case}: {why}"))
-                    .unwrap_or_default(),
-                caught_by: caught.into_iter().map(|(case, _)| case).collect(),
-                raster_caught_by,
-            }
-        })
-        .collect())
-}
-
-/// Per mutant: the full suite's first failure, and whether the raster verdict alone failed.
-type Catches = Vec<(Option<String>, bool)>;
-
-/// Renders one case with every mutant: per mutant, Some(first failure)
-/// where the full suite caught it, and whether the raster verdict alone did.
-fn catches(path: &Path, options: &Options) -> Result<Catches> {
-    use crate::vulkan::shaders::MUTANTS;
-    let (_, mut scene) = scene_file::load_case(path)?;
-    scene.msaa = 1;
-    let device = Device::new(&options.device, options.validate)?;
-    let messages = device.instance.messages();
-    let mut out = Vec::with_capacity(MUTANTS.len());
-    for mutant in MUTANTS {
-        let mut renderer = ModelRenderer::with_shaders(
-            &device,
-            &scene,
-            Target::Taps,
-            Some((mutant.vertex, mutant.fragment_taps)),
-        )?;
-        let frame = renderer.render()?;
-        let report = check_model(
-            &scene,
-            renderer.prepared(),
-            &renderer.draw_textures(),
-            renderer.precision(),
-            &frame,
-        );
-        let named = if report.failures.is_empty() {
-            Vec::new()
-        } else {
-            diagnosis(
-                &device,
-                &scene,
-                Some((mutant.vertex, mutant.fragment_diag)),
-                &renderer,
-                &frame,
-                &report,
-            )?
-        };
-        // The raster verdict alone, as `--shaders` runs it: no taps.
-        let raster = check_raster(
-            &scene,
-            renderer.prepared(),
-            &renderer.draw_textures(),
-            renderer.raster_setup(1),
-            color_codes(&frame)?,
-            Stages::default(),
-            renderer.precision(),
-        );
-        out.push((
-            report.failures.first().map(|f| match named.first() {
-                Some(op) => op.clone(),
-                None => f.to_string(),
-            }),
-            !raster.passed(),
-        ));
-    }
-    drop(device);
-    let validation = messages.all();
-    if !validation.is_empty() {
-        return Err(Error::Unsupported(format!(
-            "validation: {}",
-            validation.join(" | ")
-        )));
-    }
-    Ok(out)
 }
