@@ -358,7 +358,7 @@ fn msaa_4_changes_only_the_edges() {
     // pixel whose 3×3 neighbourhood is one triangle in the 1× taps (its four
     // samples then lie inside that triangle: the triangle is convex) must come
     // out of the 4× resolve bit for bit as in the 1× image
-    // (`phongvk::suite::conformance::msaa_interior`); anti-aliasing must change some
+    // (`phongvk::suite::conformance::msaa::interior`); anti-aliasing must change some
     // of the others.
     let mut scene = many_lights_scene();
     let taps = render(&scene);
@@ -369,7 +369,8 @@ fn msaa_4_changes_only_the_edges() {
     let resolved = renderer.render().expect("render 4x");
     drop(renderer);
     drop(device);
-    let (interior, mismatches) = phongvk::suite::conformance::msaa_interior(&taps.frame, &resolved);
+    let (interior, mismatches) =
+        phongvk::suite::conformance::msaa::interior(&taps.frame, &resolved);
     let phongvk::vulkan::offscreen::Pixels::Unorm8(one) = &taps.frame.attachments[0] else {
         panic!("codes")
     };

@@ -17,6 +17,7 @@ use crate::suite::tap_verdict::check_model;
 use crate::vulkan::device::Device;
 use crate::vulkan::shaders::{Mutant, MUTANTS};
 
+use super::diagnosis;
 use super::pool;
 use super::{catalog, Options};
 
@@ -132,7 +133,7 @@ fn catches(path: &Path, options: &Options) -> Result<Catches> {
         let named = if report.failures.is_empty() {
             Vec::new()
         } else {
-            super::diagnosis(
+            diagnosis::name_failing_operations(
                 &device,
                 &scene,
                 Some((mutant.vertex, mutant.fragment_diag)),

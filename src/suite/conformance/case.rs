@@ -1,0 +1,250 @@
+//! One conformance case, from its file to its [`CaseOutcome`]: the scene
+//! rendered twice at 1× (bit-identical), the raster verdict on its colour,
+//! for phongvk's own shaders the tap verdict, the diagnosis and the
+//! metamorphic relations, for an `msaa` case its resolve, and for a failing
+//! case its artifacts.
+
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+use crate::codes::color_codes;
+use crate::error::Result;
+use crate::model::render::{ModelRenderer, Target};
+use crate::model::scene::ModelScene;
+use crate::model::scene_file::{self, CaseDesc};
+use crate::reference::interval::with_relaxed;
+use crate::reference::texture::SampledTexture;
+use crate::suite::raster_verdict::check_raster;
+use crate::suite::relaxed_precision::Stages;
+use crate::suite::tap_verdict::{check_model, ModelReport};
+use crate::vulkan::device::Device;
+use crate::vulkan::offscreen::Frame;
+use crate::vulkan::shaders;
+
+use super::artifacts::{self, Judged};
+use super::diagnosis;
+use super::hash;
+use super::metamorphic;
+use super::msaa;
+use super::{CaseOutcome, Options};
+
+/// What a case expects of its renders (`[case] expect`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Expectation {
+    /// `"shading"` (the default): every pixel against the reference, under
+    /// validation, and the two renders bit-identical.
+    Shading,
+    /// `"msaa"`: the 1× render as for `Shading`, and the case's multisampled
+    /// resolve as [`msaa`] checks it.
+    Msaa,
+}
+
+impl Expectation {
+    /// The expectation `expect` names (absent: `Shading`), or the message
+    /// that says it names none.
+    pub fn from_name(expect: Option<&str>) -> std::result::Result<Self, String> {
+        match expect.unwrap_or("shading") {
+            "shading" => Ok(Expectation::Shading),
+            "msaa" => Ok(Expectation::Msaa),
+            unknown => Err(format!(
+                "unknown expect = {unknown:?} (\"shading\" or \"msaa\")"
+            )),
+        }
+    }
+}
+
+/// Runs the case in `path`: its outcome, with the error that stopped it, if
+/// any, as its last detail.
+pub fn run(path: &Path, options: &Options) -> CaseOutcome {
+    let started = Instant::now();
+    let mut outcome = CaseOutcome {
+        name: path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        ..CaseOutcome::default()
+    };
+    if let Err(e) = render_and_check(path, options, &mut outcome) {
+        outcome.details.push(e.to_string());
+    }
+    outcome.passed = outcome.details.is_empty()
+        && outcome.failures == 0
+        && outcome.deterministic
+        && outcome.validation.is_empty()
+        && outcome.pixels > 0;
+    outcome.seconds = started.elapsed().as_secs_f64();
+    outcome
+}
+
+/// The shaders a case is judged on.
+struct UnderTest<'a> {
+    /// What the render writes: the taps, or the colour alone.
+    target: Target,
+    /// The user's vertex and fragment SPIR-V; `None` for phongvk's own.
+    replacement: Option<(&'a [u8], &'a [u8])>,
+    /// The precision column each kind of operation gets, from the SPIR-V's
+    /// RelaxedPrecision decorations.
+    relaxed: Stages,
+}
+
+impl<'a> UnderTest<'a> {
+    /// The user's shaders write only the colour: the raster verdict alone
+    /// judges them. phongvk's own run with taps, for both verdicts.
+    fn of(options: &'a Options) -> Result<Self> {
+        Ok(match &options.shaders {
+            Some(user) => UnderTest {
+                target: Target::Codes,
+                replacement: Some((user.vertex.as_slice(), user.fragment.as_slice())),
+                relaxed: user.relaxed,
+            },
+            None => UnderTest {
+                target: Target::Taps,
+                replacement: None,
+                relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
+            },
+        })
+    }
+}
+
+/// The case's steps, each adding its findings to `outcome`; `Err` is what
+/// stopped it.
+fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -> Result<()> {
+    let (case, mut scene): (CaseDesc, ModelScene) = scene_file::load_case(path)?;
+    outcome.topic = case.topic.clone();
+    outcome.description = case.description.clone();
+    let expectation = Expectation::from_name(case.expect.as_deref()).unwrap_or_else(|unknown| {
+        // Still rendered and judged as "shading", so the report has images.
+        outcome.details.push(unknown);
+        Expectation::Shading
+    });
+    // The case's own sample count is the resolve's; the verdicts judge 1× first.
+    let samples = scene.msaa;
+    scene.msaa = 1;
+    let device = Device::new(&options.device, options.validate)?;
+    let messages = device.instance.messages();
+    let under_test = UnderTest::of(options)?;
+    outcome.relaxed = under_test.relaxed.names();
+    let mut renderer =
+        ModelRenderer::with_shaders(&device, &scene, under_test.target, under_test.replacement)?;
+    let first = render_twice(&mut renderer, outcome)?;
+    let textures = renderer.draw_textures();
+    let raster = check_raster(
+        &scene,
+        renderer.prepared(),
+        &textures,
+        renderer.raster_setup(1),
+        color_codes(&first)?,
+        under_test.relaxed,
+        renderer.precision(),
+    );
+    outcome.add_raster(&raster, 1);
+    let own_shaders = options.shaders.is_none();
+    let report = if own_shaders {
+        tap_verdict(
+            &device,
+            &scene,
+            &renderer,
+            &textures,
+            &first,
+            under_test.relaxed,
+            outcome,
+        )?
+    } else {
+        ModelReport::default()
+    };
+    let resolved = match expectation {
+        Expectation::Shading => None,
+        Expectation::Msaa => {
+            scene.msaa = samples;
+            let taps = own_shaders.then_some(&first);
+            let (frame, raster) = msaa::check(
+                &device,
+                &scene,
+                under_test.replacement,
+                under_test.relaxed,
+                taps,
+                outcome,
+            )?;
+            Some(Judged {
+                frame,
+                raster,
+                samples,
+            })
+        }
+    };
+    drop(renderer);
+    drop(device);
+    outcome.validation = messages.all();
+    if !outcome.passed_so_far() {
+        let renders: Vec<Judged> = std::iter::once(Judged {
+            frame: first,
+            raster,
+            samples: 1,
+        })
+        .chain(resolved)
+        .collect();
+        artifacts::write(&options.out, path, outcome, &report, &renders)?;
+    }
+    Ok(())
+}
+
+/// Renders the case twice: the first frame, its hash, and whether the
+/// second is bit-identical to it.
+fn render_twice(renderer: &mut ModelRenderer, outcome: &mut CaseOutcome) -> Result<Frame> {
+    let first = renderer.render()?;
+    let second = renderer.render()?;
+    outcome.deterministic = first == second;
+    outcome.frame_hash = hash::frame_hash(&first);
+    if !outcome.deterministic {
+        outcome
+            .details
+            .push("the two renders of the case differ".into());
+    }
+    Ok(first)
+}
+
+/// The tap verdict on phongvk's own shaders (the only ones with taps): every
+/// pixel of `taps` against the interval twin on the GPU's own inputs, the
+/// failing operation named, and the metamorphic relations.
+fn tap_verdict(
+    device: &Arc<Device>,
+    scene: &ModelScene,
+    renderer: &ModelRenderer,
+    textures: &[SampledTexture],
+    taps: &Frame,
+    relaxed: Stages,
+    outcome: &mut CaseOutcome,
+) -> Result<ModelReport> {
+    outcome.tap_verdict = true;
+    let report = with_relaxed(relaxed.fragment, || {
+        check_model(
+            scene,
+            renderer.prepared(),
+            textures,
+            renderer.precision(),
+            taps,
+        )
+    });
+    if !report.failures.is_empty() {
+        let named =
+            diagnosis::name_failing_operations(device, scene, None, renderer, taps, &report)?;
+        outcome
+            .details
+            .extend(named.into_iter().map(|d| format!("diagnosis: {d}")));
+    }
+    outcome.pixels += report.covered.iter().sum::<usize>() + report.background;
+    outcome.failures += report.failures.len();
+    outcome.worst_margin = report.worst_margin;
+    outcome.worst = report.worst.clone();
+    outcome.worst_input_margin = report.worst_normal_margin;
+    outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
+    outcome
+        .details
+        .extend(report.failures.iter().take(20).map(ToString::to_string));
+    for failure in metamorphic::check(device, scene, taps)? {
+        outcome.details.push(failure);
+        outcome.failures += 1;
+    }
+    Ok(report)
+}
