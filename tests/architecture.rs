@@ -40,46 +40,93 @@ fn library_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// The paths named in `text` outside comments, as `crate`-rooted segments.
 fn named_paths(module: &str, text: &str) -> Vec<Vec<String>> {
+    // Comments out, lines kept: a `use` group may span lines.
+    let code: String = text
+        .lines()
+        .map(|line| line.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
     let mut paths = Vec::new();
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        for (start, root) in [("crate::", None), ("super::", Some(()))] {
-            let mut rest = code;
-            while let Some(at) = rest.find(start) {
-                let preceded = rest[..at]
-                    .chars()
-                    .last()
-                    .is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':');
-                rest = &rest[at + start.len()..];
-                if preceded {
-                    continue;
+    for (start, root) in [("crate::", None), ("super::", Some(()))] {
+        let mut rest = code.as_str();
+        while let Some(at) = rest.find(start) {
+            let preceded = rest[..at]
+                .chars()
+                .last()
+                .is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':');
+            rest = &rest[at + start.len()..];
+            if preceded {
+                continue;
+            }
+            let prefix = match root {
+                None => Vec::new(),
+                Some(()) => {
+                    let mut parent: Vec<String> = module.split("::").map(str::to_string).collect();
+                    parent.pop();
+                    parent
                 }
-                let segments: Vec<String> = rest
-                    .split("::")
-                    .map(|s| {
-                        s.chars()
-                            .take_while(|c| {
-                                c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_'
-                            })
-                            .collect::<String>()
-                    })
-                    .take_while(|s| !s.is_empty())
-                    .collect();
-                let mut path: Vec<String> = match root {
-                    None => Vec::new(),
-                    Some(()) => {
-                        let mut parent: Vec<String> =
-                            module.split("::").map(str::to_string).collect();
-                        parent.pop();
-                        parent
-                    }
-                };
-                path.extend(segments);
+            };
+            for tail in expand(rest) {
+                let mut path = prefix.clone();
+                path.extend(tail);
                 paths.push(path);
             }
         }
     }
     paths
+}
+
+/// The paths a `use` tail names: `a::b::c` is one, `a::{b, c::{d, e}}` is
+/// three (`a::b`, `a::c::d`, `a::c::e`). Segments are lower-case names; a
+/// type or `self` ends the path.
+fn expand(text: &str) -> Vec<Vec<String>> {
+    let name: String = text
+        .chars()
+        .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
+        .collect();
+    if name.is_empty() || name == "self" {
+        return vec![Vec::new()];
+    }
+    let after = &text[name.len()..];
+    let tails = match after.strip_prefix("::") {
+        Some(group) if group.starts_with('{') => group_items(&group[1..])
+            .iter()
+            .map(|item| item.trim())
+            .filter(|item| !item.is_empty())
+            .flat_map(expand)
+            .collect::<BTreeSet<_>>()
+            .into_iter()
+            .collect(),
+        Some(rest) => expand(rest),
+        None => vec![Vec::new()],
+    };
+    tails
+        .into_iter()
+        .map(|tail| std::iter::once(name.clone()).chain(tail).collect())
+        .collect()
+}
+
+/// The comma-separated items of a `{…}` group whose `{` is already read,
+/// up to its matching `}` (nested groups kept whole).
+fn group_items(text: &str) -> Vec<&str> {
+    let (mut depth, mut start, mut items) = (0usize, 0usize, Vec::new());
+    for (i, c) in text.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => {
+                items.push(&text[start..i]);
+                return items;
+            }
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&text[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.push(&text[start..]);
+    items
 }
 
 #[test]
@@ -163,6 +210,17 @@ fn the_checker_reads_paths_and_finds_a_cycle() {
         "use crate::visibility::culling; // crate::x",
     );
     assert_eq!(a, vec![vec!["visibility".to_string(), "culling".into()]]);
+    let groups = named_paths(
+        "suite::stress",
+        "use crate::model::{\n    params::Light,\n    scene::{ModelScene, Prepared},\n};",
+    );
+    assert_eq!(
+        groups,
+        vec![
+            vec!["model".to_string(), "params".into()],
+            vec!["model".to_string(), "scene".into()],
+        ]
+    );
     let b = named_paths("suite::stress::report", "use super::Hazard;");
     assert_eq!(b, vec![vec!["suite".to_string(), "stress".into()]]);
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
