@@ -3,7 +3,8 @@
 //! names `crate::a::b::…` (or `super::…`) outside a comment depends on the
 //! deepest module that path reaches. The dependencies must form a DAG, so a
 //! reader can take the modules in an order where each one uses only those
-//! before it.
+//! before it. Unit-test modules are left out: a test may use what it tests
+//! with.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -57,7 +58,9 @@ fn named_paths(module: &str, text: &str) -> Vec<Vec<String>> {
                     .split("::")
                     .map(|s| {
                         s.chars()
-                            .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
+                            .take_while(|c| {
+                                c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_'
+                            })
                             .collect::<String>()
                     })
                     .take_while(|s| !s.is_empty())
@@ -84,15 +87,21 @@ fn the_library_modules_import_each_other_without_a_cycle() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     library_files(&src, &mut files);
-    let modules: BTreeMap<String, PathBuf> =
-        files.iter().map(|f| (module_of(&src, f), f.clone())).collect();
+    let modules: BTreeMap<String, PathBuf> = files
+        .iter()
+        .map(|f| (module_of(&src, f), f.clone()))
+        .collect();
     assert!(modules.len() > 40, "found only {} modules", modules.len());
 
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     for (module, file) in &modules {
         let text = std::fs::read_to_string(file).unwrap();
+        // A file's unit tests (its `#[cfg(test)]` module, last by
+        // convention) may use whatever they test with; the layout is about
+        // what the code itself imports.
+        let text = text.split("#[cfg(test)]").next().unwrap_or_default();
         let deps = edges.entry(module).or_default();
-        for path in named_paths(module, &text) {
+        for path in named_paths(module, text) {
             // The deepest module the path reaches; a parent is no import
             // (a `mod.rs` only declares its children).
             let target = (1..=path.len())
@@ -149,7 +158,10 @@ fn find_cycle<'a>(edges: &BTreeMap<&'a str, BTreeSet<&'a str>>) -> Option<Vec<&'
 /// is resolved, and a cycle through three modules is found.
 #[test]
 fn the_checker_reads_paths_and_finds_a_cycle() {
-    let a = named_paths("lecture::scene", "use crate::visibility::culling; // crate::x");
+    let a = named_paths(
+        "lecture::scene",
+        "use crate::visibility::culling; // crate::x",
+    );
     assert_eq!(a, vec![vec!["visibility".to_string(), "culling".into()]]);
     let b = named_paths("suite::stress::report", "use super::Hazard;");
     assert_eq!(b, vec![vec!["suite".to_string(), "stress".into()]]);
