@@ -98,6 +98,26 @@ pub enum Cover {
     Outside,
 }
 
+impl Cover {
+    /// Whether the GPU's triangle covers the sample whatever the rounding.
+    #[must_use]
+    pub fn surely(self) -> bool {
+        match self {
+            Cover::Inside => true,
+            Cover::Maybe | Cover::Outside => false,
+        }
+    }
+
+    /// Whether the GPU's triangle may cover the sample.
+    #[must_use]
+    pub fn possibly(self) -> bool {
+        match self {
+            Cover::Inside | Cover::Maybe => true,
+            Cover::Outside => false,
+        }
+    }
+}
+
 /// `projection · modelview · p` as the vertex shader's `projection *
 /// modelview * vec4(p, 1)` computes it in f32: GLSL's `*` is
 /// left-associative, so the matrix product is formed first (each entry a
