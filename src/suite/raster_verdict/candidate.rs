@@ -1,0 +1,342 @@
+//! The candidate codes: what one triangle's fragment may write at a point,
+//! from the interval twin of the fragment stage on the reference's
+//! interpolants widened by their bounds ([`ScreenTriangle::interpolate`]),
+//! the texture over its coordinate and level-of-detail intervals, and the
+//! output's encoding ([`Shader::codes_at`]); and, per pixel, each candidate
+//! shaded once ([`PixelCandidates`]).
+
+use glam::DVec2;
+
+use super::pass_rule::Codes;
+use super::triangles::Corners;
+use crate::model::params::Shading;
+use crate::model::scene::Prepared;
+use crate::reference::interval::{self, with_relaxed, Iv, Iv3, Relaxed};
+use crate::reference::model::{srgb_encode, FrameU, ObjectU};
+use crate::reference::raster::{ScreenTriangle, Setup};
+use crate::reference::texture::{texture_range, Precision, SampledTexture};
+
+/// The fragment stage of every set-up triangle, as intervals.
+pub(super) struct Shader<'a> {
+    /// The set-up triangles and their corners.
+    pub(super) triangles: &'a [(ScreenTriangle, Corners)],
+    /// Each draw's object block.
+    pub(super) objects: &'a [ObjectU],
+    /// The scene as drawn.
+    pub(super) prepared: &'a Prepared,
+    /// What each draw sampled.
+    pub(super) textures: &'a [SampledTexture],
+    /// The frame block.
+    pub(super) f: &'a FrameU,
+    /// Whether the target is `_SRGB` (the hardware encodes on store).
+    pub(super) srgb_target: bool,
+    /// The framebuffer.
+    pub(super) setup: &'a Setup,
+    /// The sampler's arithmetic.
+    pub(super) precision: Precision,
+    /// The operations of the fragment stage that take the half-precision
+    /// column.
+    pub(super) relaxed: Relaxed,
+}
+
+impl Shader<'_> {
+    /// Triangle `t`'s allowed codes at point `p`, in the fragment stage's
+    /// precision, or `None` where no bound follows (anything passes);
+    /// `exact_inputs` takes the interpolated inputs as exact (to say why a
+    /// set is wide).
+    pub(super) fn codes_at(&self, t: usize, p: DVec2, exact_inputs: bool) -> Option<Codes> {
+        let (tri, corners) = &self.triangles[t];
+        with_relaxed(self.relaxed, || {
+            self.candidate_codes(tri, corners, p, exact_inputs)
+        })
+    }
+
+    /// The allowed codes of triangle `t`'s fragment at `p`: the texel, the
+    /// light of each side that may face the camera, their colours' hull,
+    /// encoded.
+    fn candidate_codes(
+        &self,
+        t: &ScreenTriangle,
+        corners: &Corners,
+        p: DVec2,
+        exact_inputs: bool,
+    ) -> Option<Codes> {
+        let o = &self.objects[t.draw];
+        let inputs = Interpolants {
+            t,
+            p,
+            setup: self.setup,
+            exact: exact_inputs,
+        };
+        let texel = self.texel(t, corners, &inputs);
+        let mut color: Option<Iv3> = None;
+        for back in sides(o.flags[1] != 0, t.front_facing) {
+            let (other, diffuse) = self.light(t, corners, &inputs, back)?;
+            let c = interval::model_color(&other, &diffuse, o.diffuse_color, &texel);
+            color = Some(match color {
+                None => c,
+                Some(prev) => std::array::from_fn(|k| prev[k].hull(c[k])),
+            });
+        }
+        Some(self.encoded_codes(&color?))
+    }
+
+    /// Every texel the sampler may return for `t`'s fragment.
+    fn texel(&self, t: &ScreenTriangle, corners: &Corners, inputs: &Interpolants) -> Iv3 {
+        let texture = &self.textures[t.draw];
+        let u = inputs.scalar(corners.tex.map(|c| c.x));
+        let v = inputs.scalar(corners.tex.map(|c| c.y));
+        let lod = if texture.levels.len() > 1 {
+            level_of_detail(t, corners, texture, inputs.p, self.setup)
+        } else {
+            (0.0, 0.0)
+        };
+        let (t_lo, t_hi) = texture_range(texture, (u.lo, u.hi), (v.lo, v.hi), lod, self.precision);
+        std::array::from_fn(|k| Iv {
+            lo: t_lo[k],
+            hi: t_hi[k],
+        })
+    }
+
+    /// The light (`other`, `diffuse`) of `t`'s fragment for one side, as its
+    /// shading computes it; `None` where an interpolated input is unbounded
+    /// (a triangle too thin for its rounding), or the vertex lights are
+    /// missing.
+    fn light(
+        &self,
+        t: &ScreenTriangle,
+        corners: &Corners,
+        inputs: &Interpolants,
+        back: bool,
+    ) -> Option<(Iv3, Iv3)> {
+        let o = &self.objects[t.draw];
+        match self.prepared.draws[t.draw].shading {
+            Shading::Phong => {
+                let pos = inputs.vector(&corners.vert_pos);
+                let normal = inputs.vector(&corners.normal);
+                // An unbounded input bounds nothing; the arithmetic on
+                // infinities would make up a narrow interval out of NaNs.
+                if !bounded(&pos) || !bounded(&normal) {
+                    return None;
+                }
+                let n = interval::safe_normalize(&normal);
+                let n = if back { interval::neg3(&n) } else { n };
+                Some(interval::model_shade(&pos, &n, o, self.f))
+            }
+            // The provoking vertex is the first.
+            Shading::Flat => {
+                let lights = corners.lights.as_ref()?;
+                Some(if back { lights[0].1 } else { lights[0].0 })
+            }
+            Shading::Gouraud => {
+                let lights = corners.lights.as_ref()?;
+                let parts = [0, 1, 2].map(|k| if back { lights[k].1 } else { lights[k].0 });
+                let lit = (
+                    inputs.vector(&parts.map(|l| l.0)),
+                    inputs.vector(&parts.map(|l| l.1)),
+                );
+                if !bounded(&lit.0) || !bounded(&lit.1) {
+                    return None;
+                }
+                Some(lit)
+            }
+        }
+    }
+
+    /// The codes a linear colour in `color` may become: for an `_SRGB`
+    /// target, the exact sRGB curve widened by one code for the hardware's
+    /// encoder; otherwise the shader's own `encode()`.
+    fn encoded_codes(&self, color: &Iv3) -> Codes {
+        if self.srgb_target {
+            std::array::from_fn(|k| {
+                let (lo, hi) = (color[k].lo.max(0.0), color[k].hi.max(0.0));
+                if !(lo.is_finite() && hi.is_finite()) {
+                    return (0, 255);
+                }
+                let (a, b) = interval::allowed_codes(Iv {
+                    lo: srgb_encode(lo.min(1.0)),
+                    hi: srgb_encode(hi.min(1.0)),
+                });
+                (a.saturating_sub(1), b.saturating_add(1))
+            })
+        } else {
+            let encoded = interval::model_encode(color, self.f);
+            std::array::from_fn(|k| {
+                if encoded[k].lo.is_nan() || encoded[k].hi.is_nan() {
+                    (0, 255)
+                } else {
+                    interval::allowed_codes(encoded[k])
+                }
+            })
+        }
+    }
+}
+
+/// The sides the fragment may be lit from (`true`: the back, with the
+/// normal flipped): two-sided lighting lights the back; where the GPU's
+/// winding is uncertain, either side.
+fn sides(two_sided: bool, front_facing: Option<bool>) -> Vec<bool> {
+    match (two_sided, front_facing) {
+        (false, _) => vec![false],
+        (true, Some(front)) => vec![!front],
+        (true, None) => vec![false, true],
+    }
+}
+
+/// One triangle's interpolated inputs at one point.
+struct Interpolants<'a> {
+    t: &'a ScreenTriangle,
+    p: DVec2,
+    setup: &'a Setup,
+    /// Whether to take each interpolated value as exact (its interval's
+    /// middle).
+    exact: bool,
+}
+
+impl Interpolants<'_> {
+    /// An interpolated vector input from corner intervals.
+    fn vector(&self, values: &[Iv3; 3]) -> Iv3 {
+        std::array::from_fn(|k| {
+            let mid = values.map(|v| 0.5 * (v[k].lo + v[k].hi));
+            let half = values
+                .iter()
+                .map(|v| 0.5 * (v[k].hi - v[k].lo))
+                .fold(0.0, f64::max);
+            let v = self.t.interpolate(self.p, mid, half, self.setup);
+            if self.exact {
+                return Iv::point(0.5 * (v.lo + v.hi));
+            }
+            // A relaxed input is kept to binary16 after interpolation.
+            interval::input(v)
+        })
+    }
+
+    /// An interpolated scalar input from exact corner values (`texCoord`).
+    fn scalar(&self, values: [f64; 3]) -> Iv {
+        let v = self.t.interpolate(self.p, values, 0.0, self.setup);
+        if self.exact {
+            Iv::point(0.5 * (v.lo + v.hi))
+        } else {
+            v
+        }
+    }
+}
+
+/// The interval of the level of detail the GPU may compute for triangle
+/// `t`'s fragment at `p` (`chapters/textures.adoc`, "Scale Factor and Level
+/// of Detail"), before clamping to the levels:
+///
+/// - the derivatives are differences across the fragment's 2×2 quad, along
+///   either of its rows (`dFdx`) or columns (`dFdy`) — fine or coarse — of
+///   the interpolated coordinate at each quad pixel's centre (inside the
+///   triangle or not: helper invocations interpolate there too), each within
+///   its interpolation bound;
+/// - in texels: `m_ux = width · ∂u/∂x` and so on;
+/// - the spec lets `ρ_x = √(m_ux² + m_vx²)` be approximated by any `f_x`
+///   with `max(|m_ux|, |m_vx|) ≤ f_x ≤ √2·(|m_ux| + |m_vx|)`, likewise `ρ_y`;
+///   `λ = log2(max(ρ_x, ρ_y))`, plus 2⁻²⁰ for the f32 log2.
+fn level_of_detail(
+    t: &ScreenTriangle,
+    corners: &Corners,
+    texture: &SampledTexture,
+    p: DVec2,
+    setup: &Setup,
+) -> (f64, f64) {
+    let base = &texture.levels[0];
+    let (w, h) = (f64::from(base.width), f64::from(base.height));
+    let quad = DVec2::new((p.x / 2.0).floor() * 2.0, (p.y / 2.0).floor() * 2.0);
+    let at = |dx: f64, dy: f64| {
+        let q = quad + DVec2::new(dx + 0.5, dy + 0.5);
+        (
+            t.interpolate(q, corners.tex.map(|c| c.x), 0.0, setup),
+            t.interpolate(q, corners.tex.map(|c| c.y), 0.0, setup),
+        )
+    };
+    let (c00, c10, c01, c11) = (at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0));
+    let diff = |a: Iv, b: Iv, scale: f64| Iv {
+        lo: (a.lo - b.hi) * scale,
+        hi: (a.hi - b.lo) * scale,
+    };
+    // Along x: either row; along y: either column.
+    let m_ux = diff(c10.0, c00.0, w).hull(diff(c11.0, c01.0, w));
+    let m_vx = diff(c10.1, c00.1, h).hull(diff(c11.1, c01.1, h));
+    let m_uy = diff(c01.0, c00.0, w).hull(diff(c11.0, c10.0, w));
+    let m_vy = diff(c01.1, c00.1, h).hull(diff(c11.1, c10.1, h));
+    let least = |m: Iv| {
+        if m.lo <= 0.0 && m.hi >= 0.0 {
+            0.0
+        } else {
+            m.lo.abs().min(m.hi.abs())
+        }
+    };
+    let f_lo = |a: Iv, b: Iv| least(a).max(least(b));
+    let f_hi = |a: Iv, b: Iv| std::f64::consts::SQRT_2 * (a.magnitude() + b.magnitude());
+    let rho_lo = f_lo(m_ux, m_vx).max(f_lo(m_uy, m_vy));
+    let rho_hi = f_hi(m_ux, m_vx).max(f_hi(m_uy, m_vy));
+    let slack = 2f64.powi(-20);
+    (rho_lo.log2() - slack, rho_hi.log2() + slack)
+}
+
+/// Whether every component is a finite interval.
+fn bounded(v: &Iv3) -> bool {
+    v.iter().all(|c| c.lo.is_finite() && c.hi.is_finite())
+}
+
+/// The candidates shaded at one pixel centre, each once, in the order first
+/// asked for (the failure message lists them in that order).
+pub(super) struct PixelCandidates<'s, 'a> {
+    shader: &'s Shader<'a>,
+    centre: DVec2,
+    shaded: Vec<(usize, Option<Codes>)>,
+}
+
+impl<'s, 'a> PixelCandidates<'s, 'a> {
+    /// None shaded yet at `centre`.
+    pub(super) fn new(shader: &'s Shader<'a>, centre: DVec2) -> Self {
+        PixelCandidates {
+            shader,
+            centre,
+            shaded: Vec::new(),
+        }
+    }
+
+    /// Triangle `t`'s allowed codes at the centre.
+    pub(super) fn allowed(&mut self, t: usize) -> Option<Codes> {
+        if let Some((_, c)) = self.shaded.iter().find(|(u, _)| *u == t) {
+            return *c;
+        }
+        let c = self.shader.codes_at(t, self.centre, false);
+        self.shaded.push((t, c));
+        c
+    }
+
+    /// The nearest of `owners` the top-left rule gives the centre to, on the
+    /// snapped f64 corners (what an exact rasterizer would draw).
+    pub(super) fn nominal_owner(&self, owners: &[usize]) -> Option<usize> {
+        let triangles = self.shader.triangles;
+        let centre = self.centre;
+        owners
+            .iter()
+            .filter(|t| triangles[**t].0.nominal(centre, self.shader.setup))
+            .min_by(|a, b| {
+                let depth = |t: usize| triangles[t].0.depth_at(centre).lo;
+                depth(**a).total_cmp(&depth(**b))
+            })
+            .copied()
+    }
+
+    /// The allowed codes of triangle `t`, if it was shaded here and bounded.
+    pub(super) fn shaded_codes(&self, t: usize) -> Option<Codes> {
+        self.shaded
+            .iter()
+            .find(|(u, _)| *u == t)
+            .and_then(|(_, c)| *c)
+    }
+
+    /// Every triangle shaded here, in order, with its allowed codes.
+    pub(super) fn shaded(&self) -> impl Iterator<Item = (&ScreenTriangle, Option<Codes>)> {
+        self.shaded
+            .iter()
+            .map(|(t, c)| (&self.shader.triangles[*t].0, *c))
+    }
+}

@@ -1,0 +1,207 @@
+//! The outcome of a raster verdict ([`RasterReport`]) and what it keeps of
+//! each pixel: its class counted, a full pixel's code set (the width
+//! histogram, the widest set and why), the expected image, the margin, the
+//! failure.
+
+use super::candidate::PixelCandidates;
+use super::class::PixelClass;
+use super::pass_rule::Codes;
+use super::triangles::Corners;
+use crate::lecture::cross_check::PixelFailure;
+use crate::reference::raster::ScreenTriangle;
+
+/// The outcome of one raster verdict.
+#[derive(Clone, Debug, Default)]
+pub struct RasterReport {
+    /// Pixels whose every sample is fully covered by one triangle.
+    pub full: usize,
+    /// Pixels with some sample on an edge or a depth tie.
+    pub partial: usize,
+    /// Pixels no triangle may touch.
+    pub empty: usize,
+    /// Pixels no bound could be derived for (a triangle needing clipping,
+    /// or one too thin for the rounding of its corners): anything passes.
+    pub unconstrained: usize,
+    /// Every failing pixel.
+    pub failures: Vec<PixelFailure>,
+    /// The widest allowed code set of a fully covered pixel's channel (width − 1), and where.
+    pub widest_codes: (u8, String),
+    /// The middle of each pixel's allowed codes.
+    pub expected: Vec<u8>,
+    /// Per pixel, codes outside the allowed set (0 passes), for heat maps.
+    pub margins: Vec<f32>,
+    /// Per pixel: the (draw, primitive) that surely owns it (full pixels),
+    /// or `None`.
+    pub owners: Vec<Option<(usize, usize)>>,
+    /// Per pixel: whether no triangle may touch it.
+    pub empty_pixels: Vec<bool>,
+    /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
+    pub width_histogram: [usize; 5],
+    /// Per pixel: a full pixel's allowed codes per channel (the set nearest
+    /// the GPU's), or `None` (the stress suite's stability check).
+    pub full_sets: Vec<Option<Codes>>,
+}
+
+impl RasterReport {
+    /// Whether every pixel passed.
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.failures.is_empty()
+    }
+}
+
+impl std::fmt::Display for RasterReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "raster verdict: {} full, {} partial, {} empty, {} unconstrained pixels; widest full-pixel code set {} ({}); {} failure(s)",
+            self.full,
+            self.partial,
+            self.empty,
+            self.unconstrained,
+            u32::from(self.widest_codes.0) + 1,
+            self.widest_codes.1,
+            self.failures.len()
+        )?;
+        for failure in self.failures.iter().take(20) {
+            writeln!(f, "  FAIL {failure}")?;
+        }
+        Ok(())
+    }
+}
+
+impl RasterReport {
+    /// A report on `pixels` pixels (`bytes` RGBA8 bytes) with nothing
+    /// recorded yet.
+    pub(super) fn new(pixels: usize, bytes: usize) -> Self {
+        RasterReport {
+            expected: vec![0; bytes],
+            margins: vec![0.0; pixels],
+            owners: vec![None; pixels],
+            empty_pixels: vec![false; pixels],
+            full_sets: vec![None; pixels],
+            ..RasterReport::default()
+        }
+    }
+
+    /// A pixel no bound could be derived for: it passes, and the expected
+    /// image shows its own codes.
+    pub(super) fn record_unconstrained(&mut self, pixel: usize, code: [u8; 4]) {
+        self.unconstrained += 1;
+        self.expected[4 * pixel..4 * pixel + 4].copy_from_slice(&code);
+    }
+
+    /// Counts `pixel` in its class (a full pixel with its owner's draw and
+    /// primitive).
+    pub(super) fn record_class(
+        &mut self,
+        pixel: usize,
+        class: PixelClass,
+        triangles: &[(ScreenTriangle, Corners)],
+    ) {
+        match class {
+            PixelClass::Empty => {
+                self.empty += 1;
+                self.empty_pixels[pixel] = true;
+            }
+            PixelClass::Partial => self.partial += 1,
+            PixelClass::Full { owner } => {
+                self.full += 1;
+                let t = &triangles[owner].0;
+                self.owners[pixel] = Some((t.draw, t.primitive));
+            }
+        }
+    }
+
+    /// A full pixel's allowed set `nearest`, at `(x, y)`: its channels in the
+    /// width histogram, and the widest so far, with why it is so wide
+    /// (`exact`: the owner's set with the reference's interpolants taken as
+    /// exact).
+    pub(super) fn record_full_set(
+        &mut self,
+        pixel: usize,
+        (x, y): (u32, u32),
+        nearest: Codes,
+        exact: impl Fn() -> Option<Codes>,
+    ) {
+        self.full_sets[pixel] = Some(nearest);
+        for (k, (lo, hi)) in nearest.iter().enumerate() {
+            let bin = match hi - lo {
+                0 => 0,
+                1 => 1,
+                2 | 3 => 2,
+                4..=15 => 3,
+                _ => 4,
+            };
+            self.width_histogram[bin] += 1;
+            if hi - lo > self.widest_codes.0 {
+                // Why so wide: the same set with the reference's
+                // interpolants taken as exact.
+                let why = exact()
+                    .map(|c| {
+                        let (a, b) = c[k];
+                        if b - a < hi - lo {
+                            format!(
+                                "{a}..={b} with the interpolated inputs taken as exact: the rest is the interpolation bound"
+                            )
+                        } else {
+                            "as wide with the inputs exact: the shader's own arithmetic, a branch it may take either way, or the texture's level-of-detail range".into()
+                        }
+                    })
+                    .unwrap_or_default();
+                self.widest_codes = (
+                    hi - lo,
+                    format!("({x}, {y}) channel {k}: codes {lo}..={hi}; {why}"),
+                );
+            }
+        }
+    }
+
+    /// The expected image at `pixel` (the middle of `shown`, opaque) and
+    /// its margin, `miss` codes.
+    pub(super) fn record_expected(&mut self, pixel: usize, shown: Codes, miss: u32) {
+        for (k, (lo, hi)) in shown.iter().enumerate() {
+            self.expected[4 * pixel + k] = ((u16::from(*lo) + u16::from(*hi)) / 2) as u8;
+        }
+        self.expected[4 * pixel + 3] = 255;
+        self.margins[pixel] = miss as f32;
+    }
+
+    /// A failing pixel at `(x, y)` of class `class`, `miss` codes outside,
+    /// with every candidate shaded there and the background's codes where
+    /// it may show.
+    pub(super) fn record_failure(
+        &mut self,
+        (x, y): (u32, u32),
+        class: PixelClass,
+        code: [u8; 4],
+        miss: u32,
+        shaded: &PixelCandidates,
+        background: Option<Codes>,
+    ) {
+        let owners: Vec<String> = shaded
+            .shaded()
+            .map(|(tri, c)| {
+                format!(
+                    "draw {} triangle {}: {}",
+                    tri.draw,
+                    tri.primitive,
+                    c.map_or("any".into(), |c| format!("{c:?}"))
+                )
+            })
+            .collect();
+        self.failures.push(PixelFailure {
+            x,
+            y,
+            reason: format!(
+                "raster verdict ({} pixel): codes {code:?} outside the allowed set by {miss} code(s); candidates: {}{}",
+                class.name(),
+                if owners.is_empty() { "none".into() } else { owners.join("; ") },
+                match background {
+                    Some(background) => format!("; background {background:?}"),
+                    None => String::new(),
+                }
+            ),
+        });
+    }
+}
