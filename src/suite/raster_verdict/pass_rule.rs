@@ -101,3 +101,42 @@ fn codes_outside(allowed: &Codes, code: [u8; 4]) -> u32 {
         .max()
         .unwrap_or(0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GREY: Codes = [(100, 102); 3];
+    const RED: Codes = [(200, 201), (10, 10), (10, 10)];
+
+    #[test]
+    fn one_sample_takes_all_three_channels_from_one_option() {
+        let options = [GREY, RED];
+        assert!(judge_one_sample(&options, [101, 100, 102, 255]).passed);
+        assert!(judge_one_sample(&options, [200, 10, 10, 255]).passed);
+        // Red's first channel with grey's others is neither option.
+        let mixed = judge_one_sample(&options, [200, 101, 101, 255]);
+        assert!(!mixed.passed);
+        assert_eq!((mixed.miss, mixed.nearest), (91, RED));
+        // No option at all passes nothing.
+        assert!(!judge_one_sample(&[], [0, 0, 0, 255]).passed);
+    }
+
+    #[test]
+    fn four_samples_lie_between_the_rounded_out_means() {
+        // Two samples grey, two red: channel 0 between (100 + 100 + 200 +
+        // 200) / 4 = 150 and (102 + 102 + 201 + 201) / 4 = 151.5 → 152.
+        let sets = vec![vec![GREY], vec![GREY], vec![RED], vec![RED]];
+        let j = judge_resolved(&sets, [152, 55, 56, 255]);
+        assert_eq!(j.nearest[0], (149, 152));
+        assert!(j.passed, "{j:?}");
+        assert_eq!(judge_resolved(&sets, [154, 55, 56, 255]).miss, 2);
+    }
+
+    #[test]
+    fn a_pixel_must_be_opaque() {
+        let j = judge_pixel(&[vec![GREY]], [101, 101, 101, 254]);
+        assert!(!j.passed);
+        assert_eq!(j.miss, 0);
+    }
+}
