@@ -2,7 +2,7 @@
 //! from the interval twin of the fragment stage on the reference's
 //! interpolants widened by their bounds ([`ScreenTriangle::interpolate`]),
 //! the texture over its coordinate and level-of-detail intervals, and the
-//! output's encoding ([`Shader::codes_at`]); and, per pixel, each candidate
+//! output's encoding ([`FragmentStage::codes_at`]); and, per pixel, each candidate
 //! shaded once ([`PixelCandidates`]).
 
 use glam::DVec2;
@@ -17,7 +17,7 @@ use crate::reference::raster::{ScreenTriangle, Setup};
 use crate::reference::texture::{texture_range, Precision, SampledTexture};
 
 /// The fragment stage of every set-up triangle, as intervals.
-pub(super) struct Shader<'a> {
+pub(super) struct FragmentStage<'a> {
     /// The set-up triangles and their corners.
     pub(super) triangles: &'a [(ScreenTriangle, Corners)],
     /// Each draw's object block.
@@ -39,7 +39,7 @@ pub(super) struct Shader<'a> {
     pub(super) relaxed: Relaxed,
 }
 
-impl Shader<'_> {
+impl FragmentStage<'_> {
     /// Triangle `t`'s allowed codes at point `p`, in the fragment stage's
     /// precision, or `None` where no bound follows (anything passes);
     /// `exact_inputs` takes the interpolated inputs as exact (to say why a
@@ -285,16 +285,16 @@ fn bounded(v: &Iv3) -> bool {
 /// The candidates shaded at one pixel centre, each once, in the order first
 /// asked for (the failure message lists them in that order).
 pub(super) struct PixelCandidates<'s, 'a> {
-    shader: &'s Shader<'a>,
+    stage: &'s FragmentStage<'a>,
     centre: DVec2,
     shaded: Vec<(usize, Option<Codes>)>,
 }
 
 impl<'s, 'a> PixelCandidates<'s, 'a> {
     /// None shaded yet at `centre`.
-    pub(super) fn new(shader: &'s Shader<'a>, centre: DVec2) -> Self {
+    pub(super) fn new(stage: &'s FragmentStage<'a>, centre: DVec2) -> Self {
         PixelCandidates {
-            shader,
+            stage,
             centre,
             shaded: Vec::new(),
         }
@@ -305,7 +305,7 @@ impl<'s, 'a> PixelCandidates<'s, 'a> {
         if let Some((_, c)) = self.shaded.iter().find(|(u, _)| *u == t) {
             return *c;
         }
-        let c = self.shader.codes_at(t, self.centre, false);
+        let c = self.stage.codes_at(t, self.centre, false);
         self.shaded.push((t, c));
         c
     }
@@ -313,11 +313,11 @@ impl<'s, 'a> PixelCandidates<'s, 'a> {
     /// The nearest of `owners` the top-left rule gives the centre to, on the
     /// snapped f64 corners (what an exact rasterizer would draw).
     pub(super) fn nominal_owner(&self, owners: &[usize]) -> Option<usize> {
-        let triangles = self.shader.triangles;
+        let triangles = self.stage.triangles;
         let centre = self.centre;
         owners
             .iter()
-            .filter(|t| triangles[**t].0.nominal(centre, self.shader.setup))
+            .filter(|t| triangles[**t].0.nominal(centre, self.stage.setup))
             .min_by(|a, b| {
                 let depth = |t: usize| triangles[t].0.depth_at(centre).lo;
                 depth(**a).total_cmp(&depth(**b))
@@ -337,6 +337,6 @@ impl<'s, 'a> PixelCandidates<'s, 'a> {
     pub(super) fn shaded(&self) -> impl Iterator<Item = (&ScreenTriangle, Option<Codes>)> {
         self.shaded
             .iter()
-            .map(|(t, c)| (&self.shader.triangles[*t].0, *c))
+            .map(|(t, c)| (&self.stage.triangles[*t].0, *c))
     }
 }

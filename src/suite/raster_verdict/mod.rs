@@ -57,7 +57,7 @@ use crate::reference::model::{srgb_encode, FrameU};
 use crate::reference::raster::Setup;
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::suite::relaxed_precision::Stages;
-use candidate::{PixelCandidates, Shader};
+use candidate::{FragmentStage, PixelCandidates};
 use class::{Coverage, PixelClass, SampleClass};
 use pass_rule::Codes;
 // The verdict's result: part of this module's API beside `check_raster`.
@@ -90,7 +90,7 @@ pub fn check_raster(
     // Which triangles may own each sample, with their depth intervals.
     let coverage = Coverage::of(triangles.iter().map(|(t, _)| t), &setup);
 
-    let shader = Shader {
+    let stage = FragmentStage {
         triangles: &triangles,
         objects: &objects,
         prepared,
@@ -105,7 +105,7 @@ pub fn check_raster(
     let mut report = RasterReport::new(pixels, codes.len());
     for y in 0..setup.height {
         for x in 0..setup.width {
-            judge_pixel(&mut report, &shader, &coverage, background, codes, (x, y));
+            judge_pixel(&mut report, &stage, &coverage, background, codes, (x, y));
         }
     }
     report
@@ -131,13 +131,13 @@ fn background_codes(prepared: &Prepared, srgb_target: bool) -> Codes {
 /// report keeps of it.
 fn judge_pixel(
     report: &mut RasterReport,
-    shader: &Shader,
+    stage: &FragmentStage,
     coverage: &Coverage,
     background: Codes,
     codes: &[u8],
     (x, y): (u32, u32),
 ) {
-    let setup = shader.setup;
+    let setup = stage.setup;
     let i = (y * setup.width + x) as usize;
     let code = pixel_codes(codes, i);
     if coverage.unknown[i] {
@@ -146,14 +146,14 @@ fn judge_pixel(
     }
     let states = coverage.sample_classes(i);
     let centre = DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
-    let mut candidates = PixelCandidates::new(shader, centre);
+    let mut candidates = PixelCandidates::new(stage, centre);
     // Each sample's options: lists of allowed code sets (None = anything).
     let options: Vec<Vec<Option<Codes>>> = states
         .iter()
         .map(|state| sample_options(state, background, &mut candidates))
         .collect();
     let class = PixelClass::of(&states);
-    report.record_class(i, class, shader.triangles);
+    report.record_class(i, class, stage.triangles);
     if options.iter().any(|o| o.iter().any(Option::is_none)) {
         report.record_unconstrained(i, code);
         return;
@@ -166,7 +166,7 @@ fn judge_pixel(
     match class {
         PixelClass::Full { owner } => {
             report.record_full_set(i, (x, y), judgement.nearest, || {
-                shader.codes_at(owner, centre, true)
+                stage.codes_at(owner, centre, true)
             });
         }
         PixelClass::Empty | PixelClass::Partial => {}

@@ -145,7 +145,7 @@ fn triangle(mesh: &Mesh, primitive: usize) -> Option<[(DVec3, DVec3, DVec2); 3]>
 }
 
 /// What one shading expects of a pixel's linear colour.
-struct Expected {
+struct ShadingExpectation {
     /// The relative bound's interval.
     expect: Expect,
     /// The interval verdict's.
@@ -282,7 +282,7 @@ fn phong_expected(
     o: &ObjectU,
     f: &FrameU,
     texel: (DVec3, DVec3),
-) -> Expected {
+) -> ShadingExpectation {
     let n = safe_normalize(tap_normal);
     let (lits, exponent, ambiguous) = candidates(vert_pos, if back { -n } else { n }, o, f);
     // The interval verdict on the same exact inputs.
@@ -292,7 +292,7 @@ fn phong_expected(
     }
     let pos_iv = interval::point3(vert_pos);
     let (other, diffuse) = interval::model_shade(&pos_iv, &n_iv, o, f);
-    Expected {
+    ShadingExpectation {
         expect: combine(&lits, o.diffuse_color, texel, exponent),
         interval_color: interval::model_color(
             &other,
@@ -310,11 +310,11 @@ fn flat_expected(
     work: &TriangleWork,
     o: &ObjectU,
     texel: (DVec3, DVec3),
-) -> Result<Expected, String> {
+) -> Result<ShadingExpectation, String> {
     let lights = vertex_lights(work)?;
     let (other, diffuse) = &lights[0];
     let (lits, e) = &work.per_vertex[0];
-    Ok(Expected {
+    Ok(ShadingExpectation {
         expect: combine(lits, o.diffuse_color, texel, *e),
         interval_color: interval::model_color(
             other,
@@ -334,14 +334,14 @@ fn gouraud_expected(
     o: &ObjectU,
     texel: (DVec3, DVec3),
     raster: &PlaneRounding,
-) -> Result<Expected, String> {
+) -> Result<ShadingExpectation, String> {
     let lights = vertex_lights(work)?;
     let positions = work.outs.map(|v| v.vert_pos);
     let (lambda, dlambda) = barycentrics(vert_pos, &positions, raster)?;
     let (other, diffuse) = gouraud_lights(lambda, dlambda, &lights, raster);
     let interval_color =
         interval::model_color(&other, &diffuse, o.diffuse_color, &texel_interval(texel));
-    Ok(Expected {
+    Ok(ShadingExpectation {
         expect: gouraud_expect(
             vert_pos,
             &positions,
