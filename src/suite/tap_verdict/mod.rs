@@ -144,10 +144,13 @@ pub fn check_model(
 struct Taps<'a> {
     /// The 8-bit colour.
     codes: &'a [u8],
-    /// `tapColorLinear`, `vertPos`, `normalInterp`, `texCoord`.
+    /// `tapColorLinear`.
     color: &'a [f32],
+    /// `vertPos`.
     pos: &'a [f32],
+    /// `normalInterp`.
     normal: &'a [f32],
+    /// `texCoord`.
     tex: &'a [f32],
 }
 
