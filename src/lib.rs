@@ -66,7 +66,8 @@
 //! looks down −Z, Vulkan Y-down clip space, pixel centres at +0.5) and the
 //! camera, model and normal matrices, all in f64. [`output`]: PNG and EXR,
 //! written atomically. [`codes`]: Vulkan's UNORM rule and the pixel readers
-//! every check shares. [`visibility`]: the frustum and back-face skips.
+//! every check shares; [`pixel_failure`] what a check reports of a pixel.
+//! [`visibility`]: the frustum and back-face skips.
 //! [`glsl_compiler`]: shaderc, for `build.rs` and for `--shaders`.
 //!
 //! **[`mesh`]**: the UV sphere, the cube and the grid, normals, closedness,
@@ -106,7 +107,8 @@
 //! fragment inputs) — the catalog that runs them ([`suite::conformance`]),
 //! RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
 //! user's own port ([`suite::user_shaders`]), and randomized scenes at the
-//! hazards of the formulas ([`suite::stress`]).
+//! hazards of the formulas ([`suite::stress`]). Where a pixel passes the raster
+//! verdict is one named rule: [`suite::raster_verdict::pass_rule`].
 //!
 //! **[`bench`](mod@bench)**: run time against error, with an f64 ray-cast
 //! ground truth, the constant-colour floor, the Pareto frontier and its plot.
@@ -122,6 +124,7 @@ pub mod lecture;
 pub mod mesh;
 pub mod model;
 pub mod output;
+pub mod pixel_failure;
 pub mod reference;
 pub mod suite;
 pub mod trace;

@@ -15,6 +15,7 @@ use glam::{DVec3, DVec4};
 use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::lighting::LectureBlock;
 use crate::lecture::scene::Scene;
+use crate::pixel_failure::PixelFailure;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
 use crate::vulkan::offscreen::{Frame, Pixels};
@@ -54,23 +55,6 @@ pub const BRANCH_AMBIGUITY: f64 = 4e-6;
 #[must_use]
 pub fn tolerance(reference: f64, blinn_exponent: f64) -> f64 {
     ABSOLUTE + (RELATIVE + RELATIVE_PER_EXPONENT * blinn_exponent) * reference.abs()
-}
-
-/// One pixel that failed, with everything needed to reproduce it.
-#[derive(Clone, Debug)]
-pub struct PixelFailure {
-    /// Column.
-    pub x: u32,
-    /// Row (0 at the top).
-    pub y: u32,
-    /// What failed.
-    pub reason: String,
-}
-
-impl fmt::Display for PixelFailure {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "({}, {}): {}", self.x, self.y, self.reason)
-    }
 }
 
 /// The pixel closest to its bound (or furthest past it).

@@ -7,7 +7,7 @@ use super::candidate::PixelCandidates;
 use super::class::PixelClass;
 use super::pass_rule::Codes;
 use super::triangles::Corners;
-use crate::lecture::cross_check::PixelFailure;
+use crate::pixel_failure::PixelFailure;
 use crate::reference::raster::ScreenTriangle;
 
 /// The outcome of one raster verdict.
