@@ -86,11 +86,12 @@
 //! (many lights, materials, flat / Gouraud / Phong shading, transfers,
 //! textures); `glsl/model_lighting.glsl` is its one GLSL implementation,
 //! included by `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag`
-//! (Phong). [`model::params`] its parameters and blocks, [`model::scene`]
+//! (Phong). [`model::params`] its parameters and [`model::params::LightKind`],
+//! [`model::blocks`] the std140 blocks, [`model::scene`]
 //! lights, materials and objects, [`model::scene_file`] the TOML reader,
 //! [`model::texture`] diffuse textures (uploaded with mipmaps by
 //! [`vulkan::texture_image`]), [`model::render`] one pipeline per variant the
-//! draws use, [`model::batch`] `render --frames N` with two frames in flight.
+//! draws use ([`model::variant`]), [`model::batch`] `render --frames N` with two frames in flight.
 //!
 //! **[`reference`](mod@reference): the Rust twins.** The shaders line by
 //! line in f64 ([`reference::fragment`], [`reference::vertex`],

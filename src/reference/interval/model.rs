@@ -8,6 +8,7 @@ use glam::DVec3;
 
 use super::iv::Iv;
 use super::vector::{add3, dot, length, mat_vec, neg3, point3, reflect, safe_normalize, sub3, Iv3};
+use crate::model::params::LightKind;
 use crate::reference::model::{FrameU, ObjectU, ATTENUATION_DIVISOR_MIN, TERMINATOR_RAMP};
 
 /// The interval twin of `shade()` in `glsl/model_lighting.glsl`
@@ -85,8 +86,15 @@ fn shade_recording(
     }
     for j in o.lights(f.lights.len()) {
         let light = &f.lights[j];
+        // The twin of `shade()`'s kind tests, as the f64 twin matches them.
+        let (positional, spot) = match light.kind() {
+            LightKind::Directional => (false, false),
+            LightKind::DirectionalSpot => (false, true),
+            LightKind::Point { .. } => (true, false),
+            LightKind::Spot { .. } => (true, true),
+        };
         let (mut light_dir, mut attenuation);
-        if light.position.w == 0.0 {
+        if !positional {
             light_dir = safe_normalize(&p(light.position.truncate()));
             attenuation = s(light.attenuation.w);
         } else {
@@ -100,7 +108,7 @@ fn shade_recording(
                 .max_c(ATTENUATION_DIVISOR_MIN.into());
             attenuation = s(k.w).over(denominator);
         }
-        if light.spot_params.y != 0.0 {
+        if spot {
             let spot_cos = dot(&neg3(&light_dir), &p(light.spot_direction.truncate()));
             let exponent = light.spot_params.x;
             let spot = spot_cos.max_c(0.0).safe_pow(s(exponent));
@@ -118,7 +126,7 @@ fn shade_recording(
         let mut specular = s(0.0);
         let (mut half_seen, mut angle_seen) = ([s(0.0); 3], s(0.0));
         if lambertian.hi > 0.0 {
-            let half_dir = if infinite_viewer && light.position.w == 0.0 {
+            let half_dir = if infinite_viewer && !positional {
                 p(light.half_dir)
             } else {
                 safe_normalize(&add3(&light_dir, &view_dir))
