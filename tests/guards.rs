@@ -334,7 +334,7 @@ fn a_degenerate_triangle_has_no_unguarded_normal() {
     let (a, b) = (DVec3::new(1.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0));
     assert!(a.cross(b).normalize().is_nan());
     // Guarded: the OBJ loader drops such faces from the normal sums and
-    // gives a vertex that touches only them a fallback (src/mesh.rs,
+    // gives a vertex that touches only them a fallback (src/mesh/normals.rs,
     // `obj_degenerate_face_gives_no_nan`); the shader's safeNormalize turns
     // a zero normal that still arrives into an unlit, finite pixel.
     assert_eq!(safe_normalize(a.cross(b)), DVec3::ZERO);
