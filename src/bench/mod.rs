@@ -27,7 +27,13 @@
 //! other configuration there is both faster and at most as wrong (largest
 //! error).
 
+pub mod config;
+pub mod plan;
 pub mod plot;
+
+// For the callers while the rest of this file moves out.
+pub use self::config::{lights, scene, Config, Program, Shape};
+pub use self::plan::{configurations, Plan, LECTURE_SIZE, LECTURE_TESSELLATION};
 
 use std::path::Path;
 use std::sync::Arc;
@@ -43,9 +49,9 @@ use crate::lecture::render::Renderer;
 use crate::lecture::scene::Scene;
 use crate::mesh::Mesh;
 use crate::model::batch::{self, BatchOptions, Pipelining};
-use crate::model::params::{Light, Material, Shading, Transfer};
+use crate::model::params::{Shading, Transfer};
 use crate::model::render::{ModelRenderer, Target};
-use crate::model::scene::{ModelObject, ModelScene};
+use crate::model::scene::ModelScene;
 use crate::output::PngCompression;
 use crate::reference::model::{encode, shade, srgb_encode, FrameU, ObjectU};
 use crate::transform::{Camera, ModelTransform};
@@ -53,133 +59,6 @@ use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::Frame;
 use crate::vulkan::pipeline::{Outputs, COLOR_FORMAT};
 use crate::vulkan::shaders;
-
-/// The surface with a known exact answer.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Shape {
-    /// The unit sphere, a UV sphere of `stacks × slices`.
-    Sphere,
-    /// The square [−1, 1]², tilted 60° back about X, a grid of `stacks × stacks` cells.
-    Plane,
-}
-
-/// Which program draws it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Program {
-    /// The full model (`glsl/model.*`).
-    Model,
-    /// The lecture's own shaders (`glsl/lecture.*`), Blinn–Phong.
-    Lecture,
-    /// The floor: `model.vert` + `constant.frag`.
-    Floor,
-}
-
-/// One point of the sweep.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Config {
-    /// The surface.
-    pub shape: Shape,
-    /// The program.
-    pub program: Program,
-    /// Shading (the model only).
-    pub shading: Shading,
-    /// Tessellation: sphere stacks × slices, or grid cells per side (twice).
-    pub tessellation: (u32, u32),
-    /// Samples per pixel.
-    pub msaa: u32,
-    /// Blinn–Phong or Phong.
-    pub mode: Mode,
-    /// The transfer function.
-    pub transfer: Transfer,
-    /// Back-face culling on.
-    pub cull: bool,
-    /// Width = height.
-    pub size: u32,
-    /// The generic pipeline (light count, kinds, transfer, mode read from
-    /// the uniform blocks, every light kept) instead of the specialized one.
-    pub generic: bool,
-    /// 1: the lecture's light; 2: [`lights`]' two that matter; 16: those
-    /// and the fourteen that cannot move an output code; 0: one directional
-    /// light.
-    pub lights: u32,
-    /// The opt-in infinite viewer (the ground truth keeps the local one).
-    pub infinite_viewer: bool,
-}
-
-impl Config {
-    /// The sweep's base point: the unit sphere, 64×128, the model with the
-    /// lecture's light, Phong shading, Blinn–Phong, gamma 2.2, 1×, 512².
-    pub const BASE: Config = Config {
-        shape: Shape::Sphere,
-        program: Program::Model,
-        shading: Shading::Phong,
-        tessellation: (64, 128),
-        msaa: 1,
-        mode: Mode::BlinnPhong,
-        transfer: Transfer::Gamma(2.2),
-        cull: false,
-        size: 512,
-        generic: false,
-        lights: 1,
-        infinite_viewer: false,
-    };
-
-    /// A short label for tables.
-    #[must_use]
-    pub fn label(&self) -> String {
-        let program = match self.program {
-            Program::Model => format!("{:?}", self.shading).to_lowercase(),
-            Program::Lecture => "lecture".into(),
-            Program::Floor => "floor".into(),
-        };
-        let transfer = match self.transfer {
-            Transfer::Gamma(g) => format!("gamma{g}"),
-            Transfer::Srgb => "srgb".into(),
-            Transfer::SrgbTarget => "srgb-target".into(),
-            Transfer::Linear => "linear".into(),
-        };
-        format!(
-            "{:?} {program} {}x{} msaa{} {} {transfer}{} {}px",
-            self.shape,
-            self.tessellation.0,
-            self.tessellation.1,
-            self.msaa,
-            match self.mode {
-                Mode::BlinnPhong => "blinn",
-                Mode::Phong => "phong",
-            },
-            if self.cull { " cull" } else { "" },
-            self.size
-        )
-        .to_lowercase()
-            + match self.lights {
-                1 => String::new(),
-                0 => " directional".into(),
-                n => format!(" {n}lights"),
-            }
-            .as_str()
-            + if self.generic { " generic" } else { "" }
-            + if self.infinite_viewer {
-                " infinite-viewer"
-            } else {
-                ""
-            }
-    }
-
-    /// The same geometry drawn by the floor program.
-    #[must_use]
-    pub fn floor(&self) -> Config {
-        Config {
-            program: Program::Floor,
-            shading: Shading::Phong,
-            // Both programs cull the back faces of a closed mesh seen from
-            // outside, the generic build keeps them: the floor draws what
-            // the program draws.
-            generic: self.generic,
-            ..*self
-        }
-    }
-}
 
 /// Error against the ground truth, in 8-bit codes, over interior pixels.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -297,202 +176,6 @@ pub struct BenchReport {
     pub targets: Vec<TargetCheck>,
     /// Wall time of the whole run, s.
     pub seconds: f64,
-}
-
-/// How much to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Plan {
-    /// Under a minute on 2 cores: a few tessellations, fewer frames.
-    Quick,
-    /// The whole sweep (under 10 minutes on 2 cores).
-    Full,
-}
-
-/// The configurations of `plan`: the main grid (shading × tessellation ×
-/// MSAA on the sphere at 512²), then one knob at a time around a base
-/// configuration (mode, transfer, culling, resolution, the plane), and the
-/// lecture program at 1024² on a 256×128 sphere.
-#[must_use]
-pub fn configurations(plan: Plan) -> Vec<Config> {
-    let tessellations: &[(u32, u32)] = match plan {
-        Plan::Quick => &[(8, 16), (32, 64), (128, 256)],
-        Plan::Full => &[
-            (4, 8),
-            (8, 16),
-            (16, 32),
-            (32, 64),
-            (64, 128),
-            (128, 256),
-            (256, 512),
-        ],
-    };
-    let base = Config::BASE;
-    let mut out = Vec::new();
-    for &shading in &[Shading::Flat, Shading::Gouraud, Shading::Phong] {
-        for &tessellation in tessellations {
-            for msaa in [1, 4] {
-                out.push(Config {
-                    shading,
-                    tessellation,
-                    msaa,
-                    ..base
-                });
-            }
-        }
-    }
-    out.push(Config {
-        mode: Mode::Phong,
-        ..base
-    });
-    out.push(Config {
-        transfer: Transfer::Srgb,
-        ..base
-    });
-    out.push(Config {
-        transfer: Transfer::SrgbTarget,
-        ..base
-    });
-    out.push(Config { cull: true, ..base });
-    out.push(Config {
-        generic: true,
-        ..base
-    });
-    // Light culling: sixteen lights of which fourteen cannot move a code,
-    // against the two that matter, and against all sixteen evaluated.
-    for (lights, generic) in [(2, false), (16, false), (16, true)] {
-        out.push(Config {
-            lights,
-            generic,
-            ..base
-        });
-    }
-    // The infinite viewer against the local one, a directional light.
-    for infinite_viewer in [false, true] {
-        out.push(Config {
-            lights: 0,
-            infinite_viewer,
-            ..base
-        });
-    }
-    out.push(Config { size: 256, ..base });
-    if plan == Plan::Full {
-        out.push(Config { size: 1024, ..base });
-    }
-    for &shading in &[Shading::Gouraud, Shading::Phong] {
-        for cells in [2, 16] {
-            out.push(Config {
-                shape: Shape::Plane,
-                shading,
-                tessellation: (cells, cells),
-                ..base
-            });
-        }
-    }
-    let lecture = Config {
-        program: Program::Lecture,
-        tessellation: LECTURE_TESSELLATION,
-        size: LECTURE_SIZE,
-        ..base
-    };
-    out.push(lecture);
-    // The same pixels from 224 large triangles: the lecture shader's own
-    // cost, with hardly any rasterizer work beside it.
-    out.push(Config {
-        tessellation: (8, 16),
-        ..lecture
-    });
-    out.push(Config {
-        program: Program::Model,
-        ..lecture
-    });
-    out.push(Config {
-        program: Program::Model,
-        generic: true,
-        ..lecture
-    });
-    out
-}
-
-/// The lecture target's sphere: 128 stacks × 256 slices (65 280 triangles).
-pub const LECTURE_TESSELLATION: (u32, u32) = (128, 256);
-/// The lecture target's image side.
-pub const LECTURE_SIZE: u32 = 1024;
-
-/// The model scene of a configuration.
-pub fn scene(config: &Config) -> Result<ModelScene> {
-    let (mesh, transform) = match config.shape {
-        Shape::Sphere => (
-            Mesh::uv_sphere(config.tessellation.0, config.tessellation.1)?,
-            ModelTransform::default(),
-        ),
-        Shape::Plane => (
-            Mesh::grid(config.tessellation.0)?,
-            ModelTransform {
-                rotate_degrees: DVec3::new(-60.0, 0.0, 0.0),
-                ..ModelTransform::default()
-            },
-        ),
-    };
-    Ok(ModelScene {
-        width: config.size,
-        height: config.size,
-        background: DVec3::ZERO,
-        camera: Camera {
-            infinite_viewer: config.infinite_viewer,
-            ..Camera::default()
-        },
-        lights: lights(config.lights),
-        meshes: vec![mesh],
-        objects: vec![ModelObject {
-            name: format!("{:?}", config.shape).to_lowercase(),
-            mesh: 0,
-            transform,
-            material: Material::lecture(),
-            shading: config.shading,
-            mode: config.mode,
-            two_sided: false,
-            cull_back_faces: config.cull,
-        }],
-        transfer: config.transfer,
-        textures: Vec::new(),
-        msaa: config.msaa,
-    })
-}
-
-/// The bench's light sets: `1` the lecture's light; `2` that and a dim blue
-/// directional one; `16` those two and fourteen white point lights 10⁵
-/// units away (no ambient), whose `40/d²` = 4·10⁻⁹ each cannot move a code
-/// through gamma 2.2 even all together ([`ModelScene::object_lights`] drops them).
-#[must_use]
-pub fn lights(count: u32) -> Vec<Light> {
-    if count == 0 {
-        return vec![Light {
-            position: DVec4::new(1.0, 1.0, 1.0, 0.0),
-            power: 1.0,
-            ..Light::lecture()
-        }];
-    }
-    let mut out = vec![Light::lecture()];
-    if count >= 2 {
-        out.push(Light {
-            position: DVec4::new(-1.0, 0.5, 1.0, 0.0),
-            ambient: DVec3::ZERO,
-            diffuse: DVec3::new(0.1, 0.2, 0.6),
-            specular: DVec3::new(0.1, 0.2, 0.6),
-            power: 1.0,
-            ..Light::lecture()
-        });
-    }
-    for i in 2..count.min(32) {
-        let angle = f64::from(i) * 0.7;
-        out.push(Light {
-            position: DVec4::new(1e5 * angle.cos(), 3e4, 1e5 * angle.sin(), 1.0),
-            space: crate::model::params::LightSpace::World,
-            ambient: DVec3::ZERO,
-            ..Light::lecture()
-        });
-    }
-    out
 }
 
 /// The exact encoded colour (0..1 per channel) at every pixel centre whose
