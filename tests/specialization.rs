@@ -87,7 +87,7 @@ fn optimized_pipelines_render_the_generic_bits_except_culled_back_faces() {
 
 #[test]
 fn lights_that_cannot_move_a_code_are_dropped_and_move_none_by_more_than_one() {
-    use phongvk::bench::{lights, scene, Config};
+    use phongvk::bench::config::{lights, scene, Config};
     let (device, messages) = common::validated_device();
     let config = Config {
         tessellation: (32, 64),

@@ -5,7 +5,9 @@
 
 use std::path::Path;
 
-use crate::bench::{BenchReport, Program};
+use crate::bench::config::Program;
+use crate::bench::measurement::Measurement;
+use crate::bench::BenchReport;
 use crate::error::Result;
 use crate::model::params::Shading;
 
@@ -89,7 +91,7 @@ fn color_of(program: Program, shading: Shading) -> Rgb {
 /// flat, green Gouraud, red Phong; discs 1×, squares 4×), the other
 /// configurations in grey, the frontier as a black line.
 pub fn write(report: &BenchReport, path: &Path) -> Result<()> {
-    let points: Vec<(f64, f64, &crate::bench::Measurement)> = report
+    let points: Vec<(f64, f64, &Measurement)> = report
         .measurements
         .iter()
         .filter(|m| m.error.pixels > 0)
@@ -133,7 +135,7 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<()> {
     );
     c.text((8, TOP - 16), "median frame (ms)", BLACK);
     // The frontier, in time order.
-    let mut frontier: Vec<&(f64, f64, &crate::bench::Measurement)> =
+    let mut frontier: Vec<&(f64, f64, &Measurement)> =
         points.iter().filter(|p| p.2.frontier).collect();
     frontier.sort_by(|a, b| a.1.total_cmp(&b.1));
     for pair in frontier.windows(2) {
@@ -144,7 +146,8 @@ pub fn write(report: &BenchReport, path: &Path) -> Result<()> {
         );
     }
     for (x, y, m) in &points {
-        let color = if crate::bench::in_main_grid(&m.config) || m.config.program == Program::Lecture
+        let color = if crate::bench::frontier::in_main_grid(&m.config)
+            || m.config.program == Program::Lecture
         {
             color_of(m.config.program, m.config.shading)
         } else {

@@ -72,7 +72,7 @@ pub fn run(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
     let report = phongvk::bench::run(&device, plan, &scratch, &progress)?;
     // The batch frames were only timed.
     let _ = std::fs::remove_dir_all(&scratch);
-    let table = phongvk::bench::table(&report);
+    let table = phongvk::bench::report::table(&report);
     print!("{table}");
     let frontier: Vec<&str> = report
         .measurements
@@ -87,7 +87,7 @@ pub fn run(args: &BenchArgs, choice: &DeviceChoice, validate: bool) -> Result<Me
         std::fs::write(&path, text).map_err(io(path.clone()))
     };
     write("table.txt", &table)?;
-    write("bench.csv", &phongvk::bench::csv(&report))?;
+    write("bench.csv", &phongvk::bench::report::csv(&report))?;
     let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Encode {
         path: args.out.join("bench.json"),
         reason: e.to_string(),
