@@ -154,6 +154,7 @@ impl CompressionArg {
     }
 }
 
+/// The default job: the lecture's comparison panels to `./lecture.png`.
 pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let path = PathBuf::from("lecture.png");
@@ -164,7 +165,23 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
         "build the lecture scene",
         "3 meshes generated on the CPU",
     );
-    let messages = render_scene(&scene, &path, choice, validate)?;
+    scene.validate()?;
+    // `render_scene`'s path to disk, with one step more: once the frame is
+    // read back, each panel's caption is drawn into its codes, so the GPU
+    // and the cross-check never see the captions, and only this picture has
+    // them.
+    let messages = render_to_file(&path, choice, validate, |device| {
+        let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
+        let mut frame = renderer.render(&scene)?;
+        let captioned = Instant::now();
+        phongvk::lecture::caption::draw_labels(&scene, &mut frame)?;
+        trace::step(
+            captioned,
+            "draw the captions",
+            "each panel's label, on the CPU into the read-back codes",
+        );
+        Ok((frame, Box::new(renderer)))
+    })?;
     let shown = std::env::current_dir()
         .map(|d| d.join(&path))
         .unwrap_or(path);
@@ -176,6 +193,8 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     Ok(messages)
 }
 
+/// `phongvk render`: a scene file with the full model, or the flags' one
+/// object with the lecture program (`--shading` switches to the full model).
 pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let output = match (&args.output, &args.scene) {
@@ -209,6 +228,38 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         );
         return Ok(messages);
     }
+    let scene = flag_scene(args)?;
+    trace::step(
+        started,
+        "build the scene",
+        format_args!("{} triangles", scene.meshes[0].triangle_count()),
+    );
+    if let Some(frames) = args.frames {
+        // A batch renders with the full model (Phong shading unless asked).
+        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
+        return render_frames(&model, args, frames, &output, choice, validate);
+    }
+    let messages = match shading {
+        None => render_scene(&scene, &output, choice, validate)?,
+        Some(shading) => render_model(
+            &lecture_as_model(&scene, shading),
+            &output,
+            choice,
+            validate,
+        )?,
+    };
+    println!(
+        "wrote {} in {:.0} ms",
+        output.display(),
+        started.elapsed().as_secs_f64() * 1e3
+    );
+    Ok(messages)
+}
+
+/// The one-object lecture scene the flags describe: the mesh (`--obj`,
+/// `--cube` or `--sphere`), the camera, the model transform and the
+/// lecture's light and material.
+fn flag_scene(args: &RenderArgs) -> Result<Scene> {
     let mesh = if let Some(path) = &args.obj {
         let mesh = Mesh::load_obj(path)?;
         if args.no_fit {
@@ -248,7 +299,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         },
         ..Lighting::default()
     };
-    let scene = Scene::single(
+    Ok(Scene::single(
         args.width,
         args.height,
         mesh,
@@ -256,32 +307,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         camera,
         lighting,
         args.background,
-    );
-    trace::step(
-        started,
-        "build the scene",
-        format_args!("{} triangles", scene.meshes[0].triangle_count()),
-    );
-    if let Some(frames) = args.frames {
-        // A batch renders with the full model (Phong shading unless asked).
-        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
-        return render_frames(&model, args, frames, &output, choice, validate);
-    }
-    let messages = match shading {
-        None => render_scene(&scene, &output, choice, validate)?,
-        Some(shading) => render_model(
-            &lecture_as_model(&scene, shading),
-            &output,
-            choice,
-            validate,
-        )?,
-    };
-    println!(
-        "wrote {} in {:.0} ms",
-        output.display(),
-        started.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(messages)
+    ))
 }
 
 /// `render --frames N`: the turntable, with a progress bar on a terminal.

@@ -2,9 +2,9 @@
 //!
 //! [`ModelRenderer`] is the model *program*: a pipeline layout with the
 //! per-draw `Object` block (dynamic uniform buffer, binding 0) and the
-//! per-frame `Frame` block of lights (binding 1), one pipeline per shading
-//! the scene uses (the `SHADING` specialization constant: only those are
-//! built), and the scene's meshes, recorded into an [`Offscreen`] frame.
+//! per-frame `Frame` block of lights (binding 1), one pipeline per variant
+//! the scene's draws use ([`crate::model::variant`]: only those are built),
+//! and the scene's meshes, recorded into an [`Offscreen`] frame.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -12,12 +12,14 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
-use crate::model::params::{FrameBlock, ObjectBlock, Shading, Transfer, UniformBlock};
-use crate::model::scene::{ModelScene, Prepared};
+use crate::model::params::Transfer;
+use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
 use crate::model::texture::Texture;
+use crate::model::uniforms::Uniforms;
+use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::trace;
-use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
+use crate::vulkan::descriptors::DescriptorSet;
 use crate::vulkan::device::Device;
 use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
@@ -80,7 +82,7 @@ impl Skips {
 pub struct ModelRenderer {
     meshes: Vec<MeshBuffers>,
     texture_sets: Vec<DescriptorSet>,
-    textures: Vec<(TextureImage, SampledTexture)>,
+    textures: Vec<DeviceTexture>,
     /// One set of uniform blocks per frame in flight: the host rewrites a
     /// slot's blocks only after that slot's frame was collected.
     uniforms: Vec<Uniforms>,
@@ -97,198 +99,6 @@ pub struct ModelRenderer {
     layout: PipelineLayout,
     offscreen: Offscreen,
     prepared: Prepared,
-}
-
-/// What one draw's pipeline is specialized on, beside the frame's
-/// [`FrameConstants`]: only the variants the scene's objects use are built.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Variant {
-    /// `SHADING` (constant 0).
-    pub shading: Shading,
-    /// `LIGHT_COUNT` (constant 1): the lights the object is lit by; −1 generic.
-    pub lights: i32,
-    /// `MODE` (constant 4): 1 Blinn–Phong, 2 Phong; −1 generic.
-    pub mode: i32,
-    /// `SPECULAR` (constant 5): whether any k_s channel is non-zero.
-    pub specular: bool,
-    /// `TEXTURED` (constant 6): whether the material has a texture.
-    pub textured: bool,
-    /// `POSITIONAL`, `SPOT`, `ATTENUATED` (constants 8–10): bit n describes
-    /// the n-th light the object is lit by.
-    pub kinds: [u32; 3],
-    /// `LIST_IS_PREFIX` (constant 11): the object's lights are 0, 1, …, so
-    /// the shader need not look them up in `lightList`.
-    pub prefix: bool,
-}
-
-impl Variant {
-    /// The variant `draw` needs in `frame`; `specialize = false` gives the
-    /// generic pipeline of its shading, which reads everything from the blocks.
-    #[must_use]
-    pub fn of(
-        draw: &crate::model::scene::PreparedDraw,
-        frame: &FrameBlock,
-        specialize: bool,
-    ) -> Self {
-        if !specialize {
-            return Variant {
-                shading: draw.shading,
-                lights: -1,
-                mode: -1,
-                specular: true,
-                textured: true,
-                kinds: [0; 3],
-                prefix: false,
-            };
-        }
-        let o = crate::reference::model::ObjectU::from_block(&draw.block);
-        let count = (frame.counts[0].max(0) as usize).min(crate::model::params::MAX_LIGHTS);
-        let lit = o.lights(count);
-        let mut kinds = [0u32; 3];
-        for (n, &j) in lit.iter().enumerate() {
-            let light = &frame.lights[j];
-            let bit = 1u32 << n;
-            if light.position[3] != 0.0 {
-                kinds[0] |= bit;
-                let k = light.attenuation;
-                if k[1] != 0.0 || k[2] != 0.0 {
-                    kinds[2] |= bit;
-                }
-            }
-            if light.spot_params[1] != 0.0 {
-                kinds[1] |= bit;
-            }
-        }
-        Variant {
-            shading: draw.shading,
-            lights: lit.len() as i32,
-            mode: draw.block.flags[0],
-            specular: draw.block.spec_color[..3].iter().any(|&k| k != 0.0),
-            textured: draw.texture.is_some(),
-            kinds,
-            prefix: lit.iter().enumerate().all(|(n, &j)| n == j),
-        }
-    }
-}
-
-/// The frame's specialization constants 2, 3 and 7 (transfer, orthographic
-/// camera, whether the light kinds are fixed), from the `Frame` block; −1
-/// and unknown for the generic pipeline.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct FrameConstants {
-    transfer: i32,
-    orthographic: i32,
-    kinds_known: i32,
-    infinite_viewer: i32,
-}
-
-impl FrameConstants {
-    /// What `frame` lets the pipeline fix.
-    #[must_use]
-    pub fn of(frame: &FrameBlock, specialize: bool) -> Self {
-        if specialize {
-            FrameConstants {
-                transfer: frame.counts[1],
-                orthographic: frame.counts[2],
-                kinds_known: 1,
-                infinite_viewer: frame.counts[3],
-            }
-        } else {
-            FrameConstants {
-                transfer: -1,
-                orthographic: -1,
-                kinds_known: 0,
-                infinite_viewer: -1,
-            }
-        }
-    }
-
-    /// Constants 0–11 for `variant`, in `constant_id` order (the masks are
-    /// GLSL ints: the bit patterns travel unchanged).
-    fn constants(&self, variant: &Variant) -> [i32; 13] {
-        [
-            variant.shading.constant(),
-            variant.lights,
-            self.transfer,
-            self.orthographic,
-            variant.mode,
-            i32::from(variant.specular),
-            i32::from(variant.textured),
-            self.kinds_known,
-            variant.kinds[0] as i32,
-            variant.kinds[1] as i32,
-            variant.kinds[2] as i32,
-            i32::from(variant.prefix),
-            self.infinite_viewer,
-        ]
-    }
-}
-
-/// The `Object` and `Frame` blocks of one frame slot and the descriptor set
-/// that points at them. Fields drop in reverse creation order.
-struct Uniforms {
-    set: DescriptorSet,
-    objects: UniformSlots,
-    frame: UniformSlots,
-    /// Which draws may make a fragment with these blocks (frustum culling).
-    visible: Vec<bool>,
-    /// Each draw's cull mode and front face with these blocks' camera.
-    culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
-}
-
-impl Uniforms {
-    fn new(
-        device: &Arc<Device>,
-        layout: vk::DescriptorSetLayout,
-        objects: &[ObjectBlock],
-        frame: &FrameBlock,
-    ) -> Result<Self> {
-        let object_size = std::mem::size_of::<ObjectBlock>() as u64;
-        let frame_size = std::mem::size_of::<FrameBlock>() as u64;
-        let object_slots =
-            UniformSlots::new(device, object_size, objects.len() as u32, "Object block")?;
-        let frame_slot = UniformSlots::new(device, frame_size, 1, "Frame block")?;
-        let set = DescriptorSet::new(
-            device,
-            layout,
-            &[
-                UniformBinding {
-                    binding: 0,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
-                    buffer: &object_slots.buffer,
-                    range: object_size,
-                },
-                UniformBinding {
-                    binding: 1,
-                    descriptor_type: vk::DescriptorType::UNIFORM_BUFFER,
-                    buffer: &frame_slot.buffer,
-                    range: frame_size,
-                },
-            ],
-        )?;
-        let mut this = Uniforms {
-            set,
-            objects: object_slots,
-            frame: frame_slot,
-            visible: vec![true; objects.len()],
-            culling: vec![
-                (vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE);
-                objects.len()
-            ],
-        };
-        this.write(objects, frame)?;
-        Ok(this)
-    }
-
-    /// Host writes to coherent memory; the next submit makes them visible
-    /// to the device (`vkQueueSubmit`'s implicit host-write ordering).
-    fn write(&mut self, objects: &[ObjectBlock], frame: &FrameBlock) -> Result<()> {
-        self.frame.write(0, frame.as_bytes())?;
-        for (i, block) in objects.iter().enumerate() {
-            self.objects.write(i as u32, block.as_bytes())?;
-        }
-        Ok(())
-    }
 }
 
 impl ModelRenderer {
@@ -352,38 +162,7 @@ impl ModelRenderer {
         skips: Skips,
     ) -> Result<Self> {
         let prepared = scene.prepare_with(skips.lights, skips.closed_back_faces)?;
-        let color = match (target, scene.transfer) {
-            (Target::Float, _) => FLOAT_FORMAT,
-            (_, Transfer::SrgbTarget) => SRGB_FORMAT,
-            _ => COLOR_FORMAT,
-        };
-        let outputs = match target {
-            Target::Taps => Outputs::Taps(color, MODEL_TAPS),
-            Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
-            Target::Codes | Target::Float => Outputs::Color(color),
-        };
-        if matches!(target, Target::Taps | Target::Diagnostics)
-            && !device.physical.has_geometry_shader
-        {
-            return Err(Error::Unsupported(format!(
-                "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
-                device.physical.name
-            )));
-        }
-        let samples = match scene.msaa {
-            1 => vk::SampleCountFlags::TYPE_1,
-            4 => vk::SampleCountFlags::TYPE_4,
-            n => {
-                return Err(Error::InvalidParameter(format!(
-                    "msaa = {n}: only 1 and 4 are supported"
-                )))
-            }
-        };
-        if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
-            return Err(Error::InvalidParameter(
-                "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
-            ));
-        }
+        let (outputs, samples) = attachments(device, scene, target)?;
         let offscreen = Offscreen::with_frames_in_flight(
             device,
             scene.width,
@@ -392,103 +171,33 @@ impl ModelRenderer {
             samples,
             frames,
         )?;
-        let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
-        let bindings = [
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(0)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
-                .descriptor_count(1)
-                .stage_flags(stages),
-            vk::DescriptorSetLayoutBinding::default()
-                .binding(1)
-                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
-                .descriptor_count(1)
-                .stage_flags(stages),
-        ];
-        // Set 1: the material's texture.
-        let texture_binding = vk::DescriptorSetLayoutBinding::default()
-            .binding(0)
-            .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
-            .descriptor_count(1)
-            .stage_flags(vk::ShaderStageFlags::FRAGMENT);
-        let layout = PipelineLayout::with_sets(
-            device,
-            &[&bindings, std::slice::from_ref(&texture_binding)],
-        )?;
+        let layout = model_layout(device)?;
         let default_fragment = match target {
             Target::Taps => shaders::MODEL_TAPS_FRAG,
             Target::Diagnostics => shaders::MODEL_DIAG_FRAG,
             Target::Codes | Target::Float => shaders::MODEL_FRAG,
         };
-        let (vertex, fragment) = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
-        let formats = outputs.formats();
-        // One pipeline per variant the draws use, and no other.
+        let shaders = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
         let frame_constants = FrameConstants::of(&prepared.frame, specialize);
         let variants: Vec<Variant> = prepared
             .draws
             .iter()
             .map(|draw| Variant::of(draw, &prepared.frame, specialize))
             .collect();
-        let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
-        for &variant in &variants {
-            if pipelines.iter().any(|(v, _)| *v == variant) {
-                continue;
-            }
-            let constants = frame_constants.constants(&variant);
-            let desc = PipelineDesc {
-                name: &format!("model {variant:?}"),
-                vertex,
-                fragment,
-                color_formats: &formats,
-                specialization: &constants,
-                dynamic_culling: true,
-                samples,
-            };
-            pipelines.push((variant, Pipeline::new(device, &layout, &desc)?));
-        }
-        let blocks: Vec<ObjectBlock> = prepared.draws.iter().map(|d| d.block).collect();
-        let mut uniforms = (0..offscreen.frames_in_flight())
-            .map(|_| Uniforms::new(device, layout.set_layout, &blocks, &prepared.frame))
+        let pipelines = variant_pipelines(
+            device,
+            &layout,
+            shaders,
+            &outputs.formats(),
+            samples,
+            frame_constants,
+            &variants,
+        )?;
+        let uniforms = (0..offscreen.frames_in_flight())
+            .map(|_| Uniforms::for_prepared(device, layout.set_layout, &prepared))
             .collect::<Result<Vec<_>>>()?;
-        for u in &mut uniforms {
-            u.visible = prepared.draws.iter().map(|d| d.visible).collect();
-            u.culling = prepared.draws.iter().map(|d| d.culling).collect();
-        }
-        // Slot 0 is the white texture of untextured materials; slot i + 1 is
-        // the scene's texture i.
-        let mut textures = Vec::with_capacity(scene.textures.len() + 1);
-        for texture in std::iter::once(&Texture::white()).chain(&scene.textures) {
-            let image = TextureImage::new(device, texture)?;
-            let sampled = SampledTexture {
-                levels: image.levels.clone(),
-                filter: texture.filter,
-                wrap: texture.wrap,
-            };
-            textures.push((image, sampled));
-        }
-        let texture_sets = textures
-            .iter()
-            .map(|(image, _)| {
-                DescriptorSet::with_texture(
-                    device,
-                    layout.set_layouts[1],
-                    image.image.view,
-                    image.sampler,
-                )
-            })
-            .collect::<Result<Vec<_>>>()?;
-        let started = Instant::now();
-        let meshes = prepared
-            .meshes
-            .iter()
-            .map(|m| MeshBuffers::new(device, m))
-            .collect::<Result<Vec<_>>>()?;
-        let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
-        trace::step(
-            started,
-            "upload meshes",
-            format_args!("{} meshes, {triangles} triangles", meshes.len()),
-        );
+        let (textures, texture_sets) = upload_textures(device, &layout, &scene.textures)?;
+        let meshes = upload_meshes(device, &prepared)?;
         Ok(ModelRenderer {
             meshes,
             texture_sets,
@@ -545,7 +254,11 @@ impl ModelRenderer {
         self.prepared
             .draws
             .iter()
-            .map(|d| self.textures[d.texture.map_or(0, |t| t + 1)].1.clone())
+            .map(|d| {
+                self.textures[d.texture.map_or(0, |t| t + 1)]
+                    .sampled
+                    .clone()
+            })
             .collect()
     }
 
@@ -576,7 +289,7 @@ impl ModelRenderer {
                 .zip(&blocks.objects)
                 .zip(&self.variants)
                 .all(|((draw, block), variant)| {
-                    let moved = crate::model::scene::PreparedDraw {
+                    let moved = PreparedDraw {
                         block: *block,
                         ..draw.clone()
                     };
@@ -658,4 +371,158 @@ impl ModelRenderer {
             Ok(())
         })
     }
+}
+
+/// The colour attachments `target` writes and the samples per pixel;
+/// refused where the device or the scene cannot give them.
+fn attachments(
+    device: &Device,
+    scene: &ModelScene,
+    target: Target,
+) -> Result<(Outputs, vk::SampleCountFlags)> {
+    let color = match (target, scene.transfer) {
+        (Target::Float, _) => FLOAT_FORMAT,
+        (_, Transfer::SrgbTarget) => SRGB_FORMAT,
+        _ => COLOR_FORMAT,
+    };
+    let outputs = match target {
+        Target::Taps => Outputs::Taps(color, MODEL_TAPS),
+        Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
+        Target::Codes | Target::Float => Outputs::Color(color),
+    };
+    if matches!(target, Target::Taps | Target::Diagnostics) && !device.physical.has_geometry_shader
+    {
+        return Err(Error::Unsupported(format!(
+            "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
+            device.physical.name
+        )));
+    }
+    let samples = match scene.msaa {
+        1 => vk::SampleCountFlags::TYPE_1,
+        4 => vk::SampleCountFlags::TYPE_4,
+        n => {
+            return Err(Error::InvalidParameter(format!(
+                "msaa = {n}: only 1 and 4 are supported"
+            )))
+        }
+    };
+    if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
+        return Err(Error::InvalidParameter(
+            "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
+        ));
+    }
+    Ok((outputs, samples))
+}
+
+/// The model program's pipeline layout: set 0 the `Object` block (dynamic:
+/// one slot per draw, binding 0) and the `Frame` block (binding 1), set 1
+/// the material's texture.
+fn model_layout(device: &Arc<Device>) -> Result<PipelineLayout> {
+    let stages = vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT;
+    let bindings = [
+        vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+            .descriptor_count(1)
+            .stage_flags(stages),
+        vk::DescriptorSetLayoutBinding::default()
+            .binding(1)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER)
+            .descriptor_count(1)
+            .stage_flags(stages),
+    ];
+    // Set 1: the material's texture.
+    let texture_binding = vk::DescriptorSetLayoutBinding::default()
+        .binding(0)
+        .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
+        .descriptor_count(1)
+        .stage_flags(vk::ShaderStageFlags::FRAGMENT);
+    PipelineLayout::with_sets(device, &[&bindings, std::slice::from_ref(&texture_binding)])
+}
+
+/// One pipeline per variant the draws use, and no other, with the
+/// `(vertex, fragment)` shaders.
+fn variant_pipelines(
+    device: &Arc<Device>,
+    layout: &PipelineLayout,
+    (vertex, fragment): (&[u8], &[u8]),
+    formats: &[vk::Format],
+    samples: vk::SampleCountFlags,
+    frame_constants: FrameConstants,
+    variants: &[Variant],
+) -> Result<Vec<(Variant, Pipeline)>> {
+    let mut pipelines: Vec<(Variant, Pipeline)> = Vec::new();
+    for &variant in variants {
+        if pipelines.iter().any(|(v, _)| *v == variant) {
+            continue;
+        }
+        let constants = frame_constants.constants(&variant);
+        let desc = PipelineDesc {
+            name: &format!("model {variant:?}"),
+            vertex,
+            fragment,
+            color_formats: formats,
+            specialization: &constants,
+            dynamic_culling: true,
+            samples,
+        };
+        pipelines.push((variant, Pipeline::new(device, layout, &desc)?));
+    }
+    Ok(pipelines)
+}
+
+/// A texture on the device, with its levels as the GPU holds them (read
+/// back), which the cross-check samples.
+struct DeviceTexture {
+    image: TextureImage,
+    sampled: SampledTexture,
+}
+
+/// The scene's textures on the device, each with the descriptor set that
+/// binds it: slot 0 is the white texture of untextured materials, slot
+/// i + 1 the scene's texture i.
+fn upload_textures(
+    device: &Arc<Device>,
+    layout: &PipelineLayout,
+    scene_textures: &[Texture],
+) -> Result<(Vec<DeviceTexture>, Vec<DescriptorSet>)> {
+    let mut textures = Vec::with_capacity(scene_textures.len() + 1);
+    for texture in std::iter::once(&Texture::white()).chain(scene_textures) {
+        let image = TextureImage::new(device, texture)?;
+        let sampled = SampledTexture {
+            levels: image.levels.clone(),
+            filter: texture.filter,
+            wrap: texture.wrap,
+        };
+        textures.push(DeviceTexture { image, sampled });
+    }
+    let texture_sets = textures
+        .iter()
+        .map(|DeviceTexture { image, .. }| {
+            DescriptorSet::with_texture(
+                device,
+                layout.set_layouts[1],
+                image.image.view,
+                image.sampler,
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok((textures, texture_sets))
+}
+
+/// The prepared meshes in vertex and index buffers.
+fn upload_meshes(device: &Arc<Device>, prepared: &Prepared) -> Result<Vec<MeshBuffers>> {
+    let started = Instant::now();
+    let meshes = prepared
+        .meshes
+        .iter()
+        .map(|m| MeshBuffers::new(device, m))
+        .collect::<Result<Vec<_>>>()?;
+    let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
+    trace::step(
+        started,
+        "upload meshes",
+        format_args!("{} meshes, {triangles} triangles", meshes.len()),
+    );
+    Ok(meshes)
 }

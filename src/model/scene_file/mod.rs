@@ -1,0 +1,443 @@
+//! Scene files: a documented TOML format for [`ModelScene`], read with serde.
+//!
+//! Every table and key is optional except `object.mesh`; unknown keys are
+//! rejected with the key and its line, and every semantic error (a missing
+//! mesh or material, a negative shininess, NaN, too many lights) names the
+//! file, the line of the table it is in, and the value. The README shows a
+//! complete example; `tests/scenes/` holds more.
+//!
+//! [`parse`] reads the tables in order, one step each; the serde
+//! description of the format is in `desc.rs`, the objects and their meshes
+//! in `objects.rs`.
+//!
+//! ```toml
+//! [output]
+//! width = 512                  # pixels (default 1024)
+//! height = 512
+//! background = [0, 0, 0]       # as stored in the image, 0..1
+//! transfer = "gamma"           # "gamma" (the lecture's pow(c, 1/gamma)), "srgb" (exact curve),
+//!                              # "srgb-target" (an _SRGB image encodes), "linear"
+//! gamma = 2.2
+//! msaa = 1                     # 1, or 4: multisampled, resolved (averaged) on the GPU
+//!
+//! [camera]
+//! eye = [0, 0, 3]              # right-handed; looks from eye to target
+//! target = [0, 0, 0]
+//! up = [0, 1, 0]
+//! fov_y = 45                   # degrees; or ortho_height = 2.5 for an orthographic camera
+//! near = 0.1
+//! far = 100
+//! infinite_viewer = false       # true: the view direction is +Z everywhere (OpenGL's
+//!                               # LOCAL_VIEWER = false), H once per directional light
+//!
+//! [[light]]                    # up to 32; the defaults are the lecture's light
+//! position = [1, 1, 1, 1]      # homogeneous: w = 1 point, w = 0 directional ([x, y, z] means w = 1)
+//! space = "view"               # "view" (fixed to the camera) or "world"
+//! color = [1, 1, 1]            # sets ambient, diffuse and specular; each may be given apart
+//! power = 40                   # attenuation = power / (c + l·d + q·d²)
+//! attenuation = [0, 0, 1]      # c, l, q: the lecture's 40 / d²
+//! spot_direction = [0, 0, -1]  # with spot_cutoff < 180: a spot light
+//! spot_cutoff = 180            # degrees, 0..=90, or 180 for none
+//! spot_exponent = 0
+//!
+//! [material.red]               # defaults: the lecture's red
+//! ambient = [0.1, 0, 0]
+//! diffuse = [0.5, 0, 0]
+//! specular = [1, 1, 1]
+//! emission = [0, 0, 0]
+//! shininess = 16
+//! texture = "wood.png"         # PNG or JPEG (sRGB), or "checker"; modulates diffuse
+//! filter = "linear"            # "nearest", "linear", "trilinear" (mipmaps built on the GPU)
+//! wrap = "repeat"              # "repeat", "clamp", "mirror"
+//!
+//! [[object]]
+//! name = "ball"
+//! mesh = "sphere"              # "sphere", "cube", or an OBJ path relative to this file
+//! stacks = 64                  # sphere only
+//! slices = 128
+//! translate = [0, 0, 0]
+//! rotate = [0, 30, 0]          # degrees about X, then Y, then Z
+//! scale = [1, 1, 1]            # non-uniform and negative (mirroring) allowed
+//! material = "red"
+//! shading = "phong"            # "flat", "gouraud" or "phong"
+//! mode = "blinn-phong"         # or "phong": the lecture's specular models
+//! normals = "mesh"             # "mesh" (as given), "flat", "smooth", or "crease"
+//! crease_angle = 30            # degrees, for normals = "crease"
+//! two_sided = false            # light the back of each triangle too
+//! cull = "none"                # or "back"
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use glam::{DVec3, DVec4};
+use toml::Spanned;
+
+use crate::error::{Error, Result};
+use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
+use crate::model::scene::ModelScene;
+use crate::model::texture::{Filter, Texture, Wrap};
+use crate::transform::Camera;
+
+mod desc;
+mod objects;
+
+pub use desc::CaseDesc;
+use desc::{
+    CameraDesc, FilterDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc, SpaceDesc,
+    TransferDesc, WrapDesc,
+};
+use objects::objects;
+
+/// The largest image side a scene may ask for before any device is asked.
+const MAX_SIDE: u32 = 65_536;
+
+/// Reads a conformance case: its `[case]` table and its scene.
+pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
+    let text = read(path)?;
+    let scene = parse(&text, path)?;
+    let desc = Source { text: &text, path }.desc()?;
+    let case = desc.case.ok_or_else(|| Error::SceneFile {
+        path: path.to_path_buf(),
+        line: None,
+        reason: "a conformance case needs a [case] table (topic, description)".into(),
+    })?;
+    Ok((case, scene))
+}
+
+/// Reads and checks a scene file; OBJ paths are relative to its folder.
+pub fn load(path: &Path) -> Result<ModelScene> {
+    parse(&read(path)?, path)
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Parses scene text; `path` names the file in errors and anchors OBJ paths.
+///
+/// The tables are read in order — output, camera, lights, materials,
+/// objects — each checked as it is read, so the first error is reported
+/// with its table's line; the whole scene is checked last.
+pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
+    let source = Source { text, path };
+    let desc = source.desc()?;
+    let output = output(&source, desc.output.as_ref())?;
+    let camera = camera(&source, desc.camera.as_ref())?;
+    let lights = lights(&source, &desc.light)?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    let mut textures = Library::new();
+    let materials = materials(&source, &desc.material, folder, &mut textures)?;
+    let (meshes, objects) = objects(&source, &desc.object, &materials, folder, &mut textures)?;
+    if objects.is_empty() {
+        return Err(source.error(None, "the scene has no [[object]]".into()));
+    }
+    let scene = ModelScene {
+        width: output.width,
+        height: output.height,
+        background: output.background,
+        camera,
+        lights,
+        meshes: meshes.items,
+        objects,
+        transfer: output.transfer,
+        textures: textures.items,
+        msaa: output.msaa,
+    };
+    let output_line = desc.output.as_ref().and_then(|o| source.line(o));
+    scene.validate().map_err(source.at_line(output_line))?;
+    Ok(scene)
+}
+
+/// The scene text and the file it came from, which every error names.
+struct Source<'a> {
+    text: &'a str,
+    path: &'a Path,
+}
+
+impl Source<'_> {
+    /// The text as its tables; a TOML or serde error names its line.
+    fn desc(&self) -> Result<SceneDesc> {
+        toml::from_str(self.text).map_err(|e| {
+            let line = e.span().map(|s| line_of(self.text, s.start));
+            self.error(line, e.message().to_string())
+        })
+    }
+
+    fn error(&self, line: Option<usize>, reason: String) -> Error {
+        Error::SceneFile {
+            path: self.path.to_path_buf(),
+            line,
+            reason,
+        }
+    }
+
+    /// The line `table` starts on.
+    fn line<T>(&self, table: &Spanned<T>) -> Option<usize> {
+        Some(line_of(self.text, table.span().start))
+    }
+
+    /// A parameter's error, as one of this file at `line`.
+    fn at_line(&self, line: Option<usize>) -> impl Fn(Error) -> Error + '_ {
+        move |e: Error| self.error(line, e.to_string())
+    }
+}
+
+/// Meshes or textures, each made once per key and shared by every object
+/// or material that asks for the same; an item made without a key is its
+/// asker's own.
+struct Library<T> {
+    items: Vec<T>,
+    keys: Vec<Option<String>>,
+}
+
+impl<T> Library<T> {
+    fn new() -> Self {
+        Library {
+            items: Vec::new(),
+            keys: Vec::new(),
+        }
+    }
+
+    /// The index of the item made for `key`, made by `make` the first time.
+    fn shared<E>(
+        &mut self,
+        key: String,
+        make: impl FnOnce() -> std::result::Result<T, E>,
+    ) -> std::result::Result<usize, E> {
+        if let Some(index) = self.keys.iter().position(|k| k.as_ref() == Some(&key)) {
+            return Ok(index);
+        }
+        let item = make()?;
+        self.keys.push(Some(key));
+        self.items.push(item);
+        Ok(self.items.len() - 1)
+    }
+
+    /// Adds an item no other asker shares; its index.
+    fn own(&mut self, item: T) -> usize {
+        self.keys.push(None);
+        self.items.push(item);
+        self.items.len() - 1
+    }
+}
+
+/// `[output]`, read.
+struct Output {
+    width: u32,
+    height: u32,
+    background: DVec3,
+    transfer: Transfer,
+    msaa: u32,
+}
+
+/// `[output]`: the samples first, then the size and the transfer.
+fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output> {
+    let msaa = desc.and_then(|o| o.get_ref().msaa).unwrap_or(1);
+    if msaa != 1 && msaa != 4 {
+        let line = desc.and_then(|o| source.line(o));
+        return Err(source.error(
+            line,
+            format!("msaa = {msaa}: only 1 and 4 are supported (lavapipe offers those)"),
+        ));
+    }
+    let Some(o) = desc else {
+        return Ok(Output {
+            width: 1024,
+            height: 1024,
+            background: DVec3::ZERO,
+            transfer: Transfer::Gamma(2.2),
+            msaa,
+        });
+    };
+    let line = source.line(o);
+    let o = o.get_ref();
+    let (width, height) = (o.width.unwrap_or(1024), o.height.unwrap_or(1024));
+    if width == 0 || height == 0 || width > MAX_SIDE || height > MAX_SIDE {
+        return Err(source.error(
+            line,
+            format!("output size {width}x{height}: each side must be 1..={MAX_SIDE}"),
+        ));
+    }
+    let gamma = o.gamma.unwrap_or(2.2);
+    if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
+        return Err(source.error(line, "gamma is given but transfer is not \"gamma\"".into()));
+    }
+    let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
+        TransferDesc::Gamma => Transfer::Gamma(gamma),
+        TransferDesc::Srgb => Transfer::Srgb,
+        TransferDesc::SrgbTarget => Transfer::SrgbTarget,
+        TransferDesc::Linear => Transfer::Linear,
+    };
+    Ok(Output {
+        width,
+        height,
+        background: DVec3::from(o.background.unwrap_or([0.0; 3])),
+        transfer,
+        msaa,
+    })
+}
+
+/// `[camera]`: what it leaves out is [`Camera::default`]'s.
+fn camera(source: &Source, desc: Option<&Spanned<CameraDesc>>) -> Result<Camera> {
+    let mut camera = Camera::default();
+    let mut line = None;
+    if let Some(c) = desc {
+        line = source.line(c);
+        let c = c.get_ref();
+        camera = Camera {
+            eye: c.eye.map_or(camera.eye, DVec3::from),
+            target: c.target.map_or(camera.target, DVec3::from),
+            up: c.up.map_or(camera.up, DVec3::from),
+            fov_y_degrees: c.fov_y.unwrap_or(camera.fov_y_degrees),
+            ortho_height: c.ortho_height,
+            near: c.near.unwrap_or(camera.near),
+            far: c.far.unwrap_or(camera.far),
+            infinite_viewer: c.infinite_viewer.unwrap_or(false),
+        };
+        if c.fov_y.is_some() && c.ortho_height.is_some() {
+            return Err(source.error(
+                line,
+                "fov_y and ortho_height are both given; choose one".into(),
+            ));
+        }
+    }
+    camera.validate().map_err(source.at_line(line))?;
+    Ok(camera)
+}
+
+/// The `[[light]]`s, each checked, then their number.
+fn lights(source: &Source, descs: &[Spanned<LightDesc>]) -> Result<Vec<Light>> {
+    let mut lights = Vec::with_capacity(descs.len());
+    for (i, l) in descs.iter().enumerate() {
+        let line = source.line(l);
+        let light = light(l.get_ref())
+            .map_err(|reason| source.error(line, format!("light {}: {reason}", i + 1)))?;
+        light
+            .validate(&format!("light {}", i + 1))
+            .map_err(source.at_line(line))?;
+        lights.push(light);
+    }
+    if lights.len() > MAX_LIGHTS {
+        let line = descs.get(MAX_LIGHTS).and_then(|l| source.line(l));
+        return Err(source.error(
+            line,
+            format!(
+                "{} lights; at most {} are supported",
+                lights.len(),
+                MAX_LIGHTS
+            ),
+        ));
+    }
+    Ok(lights)
+}
+
+/// One `[[light]]`; what it leaves out is [`Light::lecture`]'s. Its kind
+/// ([`Light::kind`]) follows from the values, checked by [`Light::validate`].
+fn light(d: &LightDesc) -> std::result::Result<Light, String> {
+    let lecture = Light::lecture();
+    let position = match d.position.as_deref() {
+        None => lecture.position,
+        Some(&[x, y, z]) => DVec4::new(x, y, z, 1.0),
+        Some(&[x, y, z, w]) => DVec4::new(x, y, z, w),
+        Some(other) => {
+            return Err(format!(
+                "position needs 3 or 4 numbers, got {}",
+                other.len()
+            ))
+        }
+    };
+    let color = d.color.map(DVec3::from);
+    let pick =
+        |own: Option<[f64; 3]>, default: DVec3| own.map(DVec3::from).or(color).unwrap_or(default);
+    Ok(Light {
+        position,
+        space: d.space.unwrap_or(SpaceDesc::View).into(),
+        ambient: pick(d.ambient, lecture.ambient),
+        diffuse: pick(d.diffuse, lecture.diffuse),
+        specular: pick(d.specular, lecture.specular),
+        power: d.power.unwrap_or(lecture.power),
+        attenuation: d.attenuation.map_or(lecture.attenuation, DVec3::from),
+        spot_direction: d.spot_direction.map_or(lecture.spot_direction, DVec3::from),
+        spot_cutoff_degrees: d.spot_cutoff.unwrap_or(lecture.spot_cutoff_degrees),
+        spot_exponent: d.spot_exponent.unwrap_or(lecture.spot_exponent),
+    })
+}
+
+/// The `[material.NAME]`s, in name order, each checked; their textures
+/// go into `textures`, one per file, filter and wrap.
+fn materials(
+    source: &Source,
+    descs: &BTreeMap<String, Spanned<MaterialDesc>>,
+    folder: &Path,
+    textures: &mut Library<Texture>,
+) -> Result<BTreeMap<String, Material>> {
+    let mut materials = BTreeMap::new();
+    for (name, m) in descs {
+        let line = source.line(m);
+        let d = m.get_ref();
+        let lecture = Material::lecture();
+        let mut material = Material {
+            ambient: d.ambient.map_or(lecture.ambient, DVec3::from),
+            diffuse: d.diffuse.map_or(lecture.diffuse, DVec3::from),
+            specular: d.specular.map_or(lecture.specular, DVec3::from),
+            emission: d.emission.map_or(lecture.emission, DVec3::from),
+            shininess: d.shininess.unwrap_or(lecture.shininess),
+            texture: None,
+        };
+        if (d.filter.is_some() || d.wrap.is_some()) && d.texture.is_none() {
+            return Err(source.error(
+                line,
+                format!("material {name:?}: filter and wrap need a texture"),
+            ));
+        }
+        if let Some(file) = &d.texture {
+            let texture = material_texture(file, d, folder, textures)
+                .map_err(|e| source.error(line, format!("material {name:?}: {e}")))?;
+            material.texture = Some(texture);
+        }
+        material
+            .validate(&format!("material {name:?}"))
+            .map_err(source.at_line(line))?;
+        materials.insert(name.clone(), material);
+    }
+    Ok(materials)
+}
+
+/// A material's texture `file` (or the built-in "checker") with its filter
+/// and wrap (linear, repeat unless given), loaded the first time.
+fn material_texture(
+    file: &str,
+    d: &MaterialDesc,
+    folder: &Path,
+    textures: &mut Library<Texture>,
+) -> Result<usize> {
+    let filter: Filter = d.filter.unwrap_or(FilterDesc::Linear).into();
+    let wrap: Wrap = d.wrap.unwrap_or(WrapDesc::Repeat).into();
+    textures.shared(format!("{file}|{filter:?}|{wrap:?}"), || {
+        if file == "checker" {
+            Ok(Texture::checker(
+                8,
+                8,
+                [0.9, 0.9, 0.9],
+                [0.05, 0.05, 0.05],
+                filter,
+                wrap,
+            ))
+        } else {
+            Texture::load(&folder.join(file), filter, wrap)
+        }
+    })
+}
+
+/// The 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count()
+        + 1
+}
