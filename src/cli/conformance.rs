@@ -64,45 +64,7 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         ));
     }
     if args.self_test {
-        let mutants = phongvk::suite::conformance::self_test(&options)?;
-        for m in &mutants {
-            println!(
-                "{:<28} {:<62} caught by {:>2} case(s){}",
-                m.name,
-                m.bug,
-                m.caught_by.len(),
-                m.caught_by
-                    .first()
-                    .map(|c| format!(", first {c}"))
-                    .unwrap_or_default()
-            );
-            if !m.first_failure.is_empty() {
-                println!("    {}", m.first_failure);
-            }
-            println!(
-                "    raster verdict alone (no taps): caught by {} case(s)",
-                m.raster_caught_by.len()
-            );
-        }
-        let missed: Vec<&str> = mutants
-            .iter()
-            .filter(|m| m.caught_by.is_empty())
-            .map(|m| m.name.as_str())
-            .collect();
-        println!(
-            "{} of {} mutants caught; {:.1} s",
-            mutants.len() - missed.len(),
-            mutants.len(),
-            started.elapsed().as_secs_f64()
-        );
-        return if missed.is_empty() {
-            Ok(())
-        } else {
-            Err(Error::InvalidParameter(format!(
-                "the suite misses {}",
-                missed.join(", ")
-            )))
-        };
+        return self_test(&options, started);
     }
     // On a terminal, a progress bar with the failures so far; in a log
     // (CI), one line per case.
@@ -156,6 +118,50 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             "{} of {} conformance cases failed",
             outcomes.iter().filter(|o| !o.passed).count(),
             outcomes.len()
+        )))
+    }
+}
+
+/// `--self-test`: the catalog against each deliberately wrong shader, one
+/// line per mutant with the cases that caught it; fails unless each is caught.
+fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -> Result<()> {
+    let mutants = phongvk::suite::conformance::self_test(options)?;
+    for m in &mutants {
+        println!(
+            "{:<28} {:<62} caught by {:>2} case(s){}",
+            m.name,
+            m.bug,
+            m.caught_by.len(),
+            m.caught_by
+                .first()
+                .map(|c| format!(", first {c}"))
+                .unwrap_or_default()
+        );
+        if !m.first_failure.is_empty() {
+            println!("    {}", m.first_failure);
+        }
+        println!(
+            "    raster verdict alone (no taps): caught by {} case(s)",
+            m.raster_caught_by.len()
+        );
+    }
+    let missed: Vec<&str> = mutants
+        .iter()
+        .filter(|m| m.caught_by.is_empty())
+        .map(|m| m.name.as_str())
+        .collect();
+    println!(
+        "{} of {} mutants caught; {:.1} s",
+        mutants.len() - missed.len(),
+        mutants.len(),
+        started.elapsed().as_secs_f64()
+    );
+    if missed.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter(format!(
+            "the suite misses {}",
+            missed.join(", ")
         )))
     }
 }
