@@ -58,8 +58,10 @@
 //!
 //! phongvk has three uses — the offscreen render binary, the conformance
 //! suite, the teaching reference — over one Vulkan flow and one Rust
-//! reference. Each part is a folder; a module uses only parts listed before
-//! it (`tests/architecture.rs` checks there is no import cycle).
+//! reference. Each part is a folder. The parts lean on each other (the twins
+//! read the programs' blocks, the programs borrow the twins' sRGB curves and
+//! sampler levels), but no module imports another in a cycle:
+//! `tests/architecture.rs` checks the graph of the files.
 //!
 //! **Shared leaves.** [`error`]: one error type that names what failed.
 //! [`trace`]: `--trace`. [`transform`]: the conventions (right-handed, camera
