@@ -143,12 +143,11 @@ fn the_library_modules_import_each_other_without_a_cycle() {
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     for (module, file) in &modules {
         let text = std::fs::read_to_string(file).unwrap();
-        // A file's unit tests (its `#[cfg(test)]` module, last by
-        // convention) may use whatever they test with; the layout is about
-        // what the code itself imports.
-        let text = text.split("#[cfg(test)]").next().unwrap_or_default();
+        // A file's unit tests may use whatever they test with; the layout
+        // is about what the code itself imports.
+        let text = without_test_modules(&text);
         let deps = edges.entry(module).or_default();
-        for path in named_paths(module, text) {
+        for path in named_paths(module, &text) {
             // The deepest module the path reaches; a parent is no import
             // (a `mod.rs` only declares its children).
             let target = (1..=path.len())
@@ -167,6 +166,40 @@ fn the_library_modules_import_each_other_without_a_cycle() {
     if let Some(cycle) = find_cycle(&edges) {
         panic!("import cycle between modules: {}", cycle.join(" -> "));
     }
+}
+
+/// `text` without its `#[cfg(test)]` modules: an out-of-line `mod tests;`
+/// is one line, an inline `mod tests { … }` ends at its matching brace, and
+/// whatever follows either is code again.
+fn without_test_modules(text: &str) -> String {
+    let mut kept = String::new();
+    let mut rest = text;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        kept.push_str(&rest[..at]);
+        rest = &rest[at..];
+        let end = match (rest.find(';'), rest.find('{')) {
+            (Some(semicolon), Some(brace)) if semicolon < brace => semicolon + 1,
+            (_, Some(brace)) => {
+                let mut depth = 0usize;
+                rest[brace..]
+                    .char_indices()
+                    .find_map(|(i, c)| {
+                        match c {
+                            '{' => depth += 1,
+                            '}' => depth -= 1,
+                            _ => {}
+                        }
+                        (depth == 0).then_some(brace + i + 1)
+                    })
+                    .unwrap_or(rest.len())
+            }
+            (Some(semicolon), None) => semicolon + 1,
+            (None, None) => rest.len(),
+        };
+        rest = &rest[end..];
+    }
+    kept.push_str(rest);
+    kept
 }
 
 /// Depth-first search; a module met again while still on the stack closes a
@@ -222,6 +255,12 @@ fn the_checker_reads_paths_and_finds_a_cycle() {
         ]
     );
     let b = named_paths("suite::stress::report", "use super::Hazard;");
+    let code = "use crate::a;\n#[cfg(test)]\nmod tests;\nuse crate::b;\n#[cfg(test)]\nmod t {\n    fn f() { use crate::c; }\n}\nuse crate::d;";
+    let kept = named_paths("x", &without_test_modules(code));
+    assert_eq!(
+        kept,
+        [["a"], ["b"], ["d"]].map(|p| p.map(String::from).to_vec())
+    );
     assert_eq!(b, vec![vec!["suite".to_string(), "stress".into()]]);
     let mut edges: BTreeMap<&str, BTreeSet<&str>> = BTreeMap::new();
     edges.entry("a").or_default().insert("b");
