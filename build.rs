@@ -10,6 +10,11 @@
 //! not compiled on their own, and a change to one rebuilds every shader.
 //!
 //! A GLSL error stops the build with the compiler's `file:line: message`.
+//!
+//! It also lists the conformance catalog for the binary to embed
+//! (`OUT_DIR/catalog.rs`, read by `src/suite/conformance/embedded.rs`):
+//! every file under `tests/conformance/` and the models and textures of
+//! `tests/scenes/` the cases name, so `phongvk conformance` runs anywhere.
 
 use std::path::{Path, PathBuf};
 
@@ -31,6 +36,8 @@ fn main() {
     if shaders.is_empty() {
         fail("glsl/: no .vert or .frag shader found");
     }
+
+    embed_catalog(&out_dir);
 
     let compiler = shaderc::Compiler::new()
         .unwrap_or_else(|e| fail(&format!("shaderc: cannot create a compiler: {e}")));
@@ -58,6 +65,51 @@ fn main() {
                 .join("-");
             let out = out_dir.join(format!("{stem}.{name}.{ext}.spv"));
             compile(&compiler, path, &source, &variant, &out);
+        }
+    }
+}
+
+/// Writes `OUT_DIR/catalog.rs`: `CATALOG`, each embedded file as its path
+/// under `tests/` and its bytes (`include_bytes!` of the absolute path).
+fn embed_catalog(out_dir: &Path) {
+    let root = std::env::current_dir()
+        .unwrap_or_else(|e| fail(&format!("cannot read the current directory: {e}")));
+    let mut files = Vec::new();
+    for dir in ["conformance", "scenes/models", "scenes/textures"] {
+        let dir = Path::new("tests").join(dir);
+        println!("cargo:rerun-if-changed={}", dir.display());
+        walk(&dir, &mut files);
+    }
+    files.sort();
+    let mut rust = String::from(
+        "/// The embedded catalog: (path under `tests/`, bytes), sorted.\n\
+         pub const CATALOG: &[(&str, &[u8])] = &[\n",
+    );
+    for file in &files {
+        let under_tests = file.strip_prefix("tests").unwrap_or(file);
+        rust.push_str(&format!(
+            "    ({:?}, include_bytes!({:?})),\n",
+            under_tests.to_string_lossy(),
+            root.join(file).to_string_lossy()
+        ));
+    }
+    rust.push_str("];\n");
+    let out = out_dir.join("catalog.rs");
+    std::fs::write(&out, rust)
+        .unwrap_or_else(|e| fail(&format!("{}: cannot write: {e}", out.display())));
+}
+
+/// Every file under `dir`, recursively.
+fn walk(dir: &Path, files: &mut Vec<PathBuf>) {
+    let entries = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| fail(&format!("{}: cannot list: {e}", dir.display())));
+    for entry in entries.filter_map(|e| e.ok()) {
+        let path = entry.path();
+        if path.is_dir() {
+            println!("cargo:rerun-if-changed={}", path.display());
+            walk(&path, files);
+        } else {
+            files.push(path);
         }
     }
 }

@@ -97,7 +97,8 @@
 //!
 //! **[`reference`](mod@reference): the Rust twins.** The shaders line by
 //! line in f64 ([`reference::fragment`], [`reference::vertex`],
-//! [`reference::model`]), the sampler ([`reference::texture`]), the interval
+//! [`reference::model`]), the sampler ([`reference::texture`]) and the
+//! level of detail the spec lets it use ([`reference::lod`]), the interval
 //! twin that bounds what a conformant driver may compute
 //! ([`reference::interval`]), and a reference rasterizer
 //! ([`reference::raster`]: coverage within the rounding of the snapped
@@ -107,7 +108,9 @@
 //! **[`suite`]: the conformance suite.** Two verdicts on a frame —
 //! [`suite::raster_verdict`] (every pixel against the reference's coverage
 //! and the interval twin, no taps) and [`suite::tap_verdict`] (the GPU's own
-//! fragment inputs) — the catalog that runs them ([`suite::conformance`]),
+//! fragment inputs) — the catalog that runs them ([`suite::conformance`],
+//! built into the binary, held to a driver's baseline of expected failures:
+//! [`suite::conformance::baseline`]),
 //! RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
 //! user's own port ([`suite::user_shaders`]), and randomized scenes at the
 //! hazards of the formulas ([`suite::stress`]). Where a pixel passes the raster

@@ -18,13 +18,15 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        baseline: None,
     };
-    let outcomes = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
+    let run = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
         panic!(
             "{e}\ninstall: apt-get install libvulkan1 mesa-vulkan-drivers vulkan-validationlayers"
         )
     });
-    let summary = phongvk::suite::conformance::summary(&outcomes);
+    let summary = phongvk::suite::conformance::summary(&run);
+    let outcomes = &run.cases;
     println!("{summary}");
     assert!(
         outcomes.len() >= 60,
@@ -56,10 +58,27 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         &std::fs::read_to_string(out.join("report.json")).expect("report.json"),
     )
     .expect("valid JSON");
-    assert_eq!(json.as_array().map(Vec::len), Some(outcomes.len()));
+    assert_eq!(json["cases"].as_array().map(Vec::len), Some(outcomes.len()));
+    // Which device ran, and the limits the verdicts used.
+    for key in [
+        "device",
+        "driver_name",
+        "driver_info",
+        "vulkan",
+        "sub_pixel_precision_bits",
+        "sub_texel_precision_bits",
+        "mipmap_precision_bits",
+        "sample_positions_4x",
+    ] {
+        assert!(
+            !json["device"][key].is_null(),
+            "report.json lacks device.{key}"
+        );
+    }
     let junit = std::fs::read_to_string(out.join("junit.xml")).expect("junit.xml");
     assert!(
-        junit.contains(&format!("tests=\"{}\" failures=\"0\"", outcomes.len())),
+        junit.contains(&format!("tests=\"{}\" failures=\"0\"", outcomes.len()))
+            && junit.contains("<property name=\"mipmapPrecisionBits\""),
         "{junit}"
     );
 }
@@ -86,8 +105,9 @@ fn a_failing_case_writes_its_images_and_repro() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        baseline: None,
     };
-    let outcomes = run(&options, &|_, _, _| {}).expect("run");
+    let outcomes = run(&options, &|_, _, _| {}).expect("run").cases;
     assert_eq!(outcomes.len(), 1);
     assert!(!outcomes[0].passed);
     assert!(
@@ -130,6 +150,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        baseline: None,
     };
     let mutants =
         phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
@@ -183,4 +204,196 @@ fn single_threaded_lavapipe_renders_the_same_bits() {
         String::from_utf8_lossy(&run.stderr)
     );
     assert!(stdout.contains("8 of 8 cases bit-identical"), "{stdout}");
+}
+
+/// `phongvk conformance` with `args`, from `dir`: (success, stdout + stderr).
+fn conformance_in(dir: &Path, args: &[&str]) -> (bool, String) {
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .arg("conformance")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run phongvk conformance");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&run.stdout),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    (run.status.success(), text)
+}
+
+/// A fresh folder under the test's temporary directory.
+fn fresh(name: &str) -> std::path::PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    dir
+}
+
+#[test]
+fn the_built_in_catalog_runs_from_any_directory() {
+    // No tests/ here: the cases, textures and models come from the binary.
+    let dir = fresh("anywhere");
+    let (ok, text) = conformance_in(&dir, &["--filter", "texture-odd", "--out", "report"]);
+    assert!(ok, "{text}");
+    assert!(text.contains("1 passed, 0 failed"), "{text}");
+    assert!(dir
+        .join("report/catalog/conformance/texture-odd-trilinear.toml")
+        .exists());
+    assert!(dir.join("report/catalog/scenes/textures/odd.png").exists());
+    // A second run replaces the catalog it wrote; a folder it did not write
+    // is left alone.
+    let (ok, text) = conformance_in(&dir, &["--filter", "texture-odd", "--out", "report"]);
+    assert!(ok, "{text}");
+    std::fs::create_dir_all(dir.join("mine/catalog")).expect("dir");
+    let (ok, text) = conformance_in(&dir, &["--filter", "texture-odd", "--out", "mine"]);
+    assert!(
+        !ok && text.contains("is not a catalog phongvk wrote"),
+        "{text}"
+    );
+}
+
+#[test]
+fn an_unexpected_pass_fails_the_run_and_names_the_case() {
+    let dir = fresh("baseline-stale");
+    std::fs::write(
+        dir.join("base.txt"),
+        "# reason: a bug that was fixed since\nterms-ambient-phong,Fail\n",
+    )
+    .expect("write");
+    let (ok, text) = conformance_in(
+        &dir,
+        &[
+            "--filter",
+            "terms-ambient-phong",
+            "--baseline",
+            "base.txt",
+            "--out",
+            "r",
+        ],
+    );
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains(
+            "UNEXPECTED terms-ambient-phong: passed, but the baseline expects Fail \
+             (reason: a bug that was fixed since): the baseline is stale"
+        ),
+        "{text}"
+    );
+    assert!(
+        text.contains("did not do what base.txt expects: terms-ambient-phong"),
+        "{text}"
+    );
+    let junit = std::fs::read_to_string(dir.join("r/junit.xml")).expect("junit");
+    assert!(
+        junit.contains("failures=\"1\"") && junit.contains("UnexpectedPass"),
+        "{junit}"
+    );
+}
+
+#[test]
+fn an_unexpected_failure_fails_the_run_and_an_expected_one_does_not() {
+    let dir = fresh("baseline-fail");
+    std::fs::create_dir_all(dir.join("catalog")).expect("dir");
+    // Checked, and failed: its [case] names no expectation kind.
+    std::fs::write(
+        dir.join("catalog/bad-expect.toml"),
+        "[case]\ntopic = \"x\"\ndescription = \"unknown expectation\"\nexpect = \"nothing\"\n\
+         [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n",
+    )
+    .expect("write");
+    // Stopped before its verdict (its mesh does not exist): a Crash.
+    std::fs::write(
+        dir.join("catalog/no-mesh.toml"),
+        "[case]\ntopic = \"x\"\ndescription = \"missing mesh\"\n\
+         [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"nowhere.obj\"\n",
+    )
+    .expect("write");
+    let catalog = ["--catalog", "catalog", "--out", "r"];
+    let with = |baseline: &str, text: &str| {
+        std::fs::write(dir.join(baseline), text).expect("write");
+        conformance_in(&dir, &[&catalog[..], &["--baseline", baseline]].concat())
+    };
+    // Unexpected: the empty baseline expects both to pass.
+    let (ok, text) = with("empty.txt", "# nothing expected to fail\n");
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains("UNEXPECTED bad-expect: Fail, where the baseline expects a pass")
+            && text.contains("UNEXPECTED no-mesh: Crash, where the baseline expects a pass")
+            && text.contains("did not do what empty.txt expects: bad-expect, no-mesh"),
+        "{text}"
+    );
+    // The wrong kind expected is still unexpected.
+    let (ok, text) = with(
+        "swapped.txt",
+        "# wrong kind\nbad-expect,Crash\n# wrong kind\nno-mesh,Fail\n",
+    );
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains("UNEXPECTED bad-expect: Fail, where the baseline expects Crash (wrong kind)")
+            && text.contains(
+                "UNEXPECTED no-mesh: Crash, where the baseline expects Fail (wrong kind)"
+            ),
+        "{text}"
+    );
+    // Both expected: the run passes, and says so.
+    let (ok, text) = with(
+        "known.txt",
+        "# the case names no expectation kind\nbad-expect,Fail\n# its mesh is missing\nno-mesh,Crash\n",
+    );
+    assert!(ok, "{text}");
+    assert!(
+        text.contains("0 Pass, 2 ExpectedFail, 0 Fail, 0 Crash, 0 UnexpectedPass"),
+        "{text}"
+    );
+    assert!(text.contains("(expected by the baseline)"), "{text}");
+    let junit = std::fs::read_to_string(dir.join("r/junit.xml")).expect("junit");
+    assert!(
+        junit.contains("failures=\"0\"") && junit.contains("<system-out>"),
+        "{junit}"
+    );
+}
+
+#[test]
+fn a_malformed_baseline_names_its_file_and_line() {
+    let dir = fresh("baseline-bad");
+    std::fs::write(
+        dir.join("base.txt"),
+        "# fine\nterms-ambient-phong,Fail\n\n# typo\nno-such-case,Fail\n",
+    )
+    .expect("write");
+    let (ok, text) = conformance_in(
+        &dir,
+        &["--filter", "terms-ambient-phong", "--baseline", "base.txt"],
+    );
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains("base.txt:5: no case `no-such-case` in the catalog"),
+        "{text}"
+    );
+    let (ok, text) = conformance_in(&dir, &["--baseline", "missing.txt"]);
+    assert!(!ok && text.contains("missing.txt"), "{text}");
+}
+
+#[test]
+fn the_shipped_baselines_parse_against_the_catalog() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
+    let cases: Vec<String> = std::fs::read_dir(&root)
+        .expect("catalog")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .map(|p| phongvk::suite::conformance::case_name(&p))
+        .collect();
+    let baselines: Vec<_> = std::fs::read_dir(root.join("baselines"))
+        .expect("baselines")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .collect();
+    assert!(
+        baselines.len() >= 2,
+        "one baseline per implementation tested"
+    );
+    for path in baselines {
+        phongvk::suite::conformance::baseline::Baseline::read(&path, &cases)
+            .unwrap_or_else(|e| panic!("{e}"));
+    }
 }

@@ -13,9 +13,16 @@ use super::progress;
 
 #[derive(Args)]
 pub struct ConformanceArgs {
-    /// The folder of cases.
-    #[arg(long, default_value = "tests/conformance")]
-    pub catalog: PathBuf,
+    /// The folder of cases [default: the catalog built into phongvk, written
+    /// out to OUT/catalog beside the reports].
+    #[arg(long, value_name = "DIR")]
+    pub catalog: Option<PathBuf>,
+    /// The expected failures of the device: lines `case-name,Fail` or
+    /// `case-name,Crash`, each under a `#` comment giving the reason. The run
+    /// passes only when every case does what the file expects (an unexpected
+    /// pass fails it too). The shipped ones are in tests/conformance/baselines/.
+    #[arg(long, value_name = "FILE")]
+    pub baseline: Option<PathBuf>,
     /// Only cases whose name contains this.
     #[arg(long)]
     pub filter: Option<String>,
@@ -45,8 +52,13 @@ pub struct ConformanceArgs {
 
 pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     let started = Instant::now();
+    let catalog = match &args.catalog {
+        Some(dir) => dir.clone(),
+        None => phongvk::suite::conformance::embedded::write_out(&args.out.join("catalog"))?,
+    };
     let options = phongvk::suite::conformance::Options {
-        catalog: args.catalog.clone(),
+        catalog: catalog.clone(),
+        baseline: args.baseline.clone(),
         filter: args.filter.clone(),
         out: args.out.clone(),
         jobs: args.jobs,
@@ -98,27 +110,35 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             None => eprintln!("{line}"),
         }
     };
-    let outcomes = phongvk::suite::conformance::run(&options, &progress)?;
+    let run = phongvk::suite::conformance::run(&options, &progress)?;
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    print!("{}", phongvk::suite::conformance::summary(&outcomes));
+    print!("{}", phongvk::suite::conformance::summary(&run));
     if args.compare_threads {
-        compare_single_thread(args, &outcomes)?;
+        compare_single_thread(args, &catalog, &run.cases)?;
     }
     println!(
         "reports in {} (summary.txt, report.json, junit.xml); {:.1} s",
         args.out.display(),
         started.elapsed().as_secs_f64()
     );
-    if outcomes.iter().all(|o| o.passed) {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter(format!(
-            "{} of {} conformance cases failed",
-            outcomes.iter().filter(|o| !o.passed).count(),
-            outcomes.len()
-        )))
+    let unexpected: Vec<&str> = run.unexpected().map(|c| c.name.as_str()).collect();
+    match (unexpected.is_empty(), &args.baseline) {
+        (true, _) => Ok(()),
+        (false, None) => Err(Error::InvalidParameter(format!(
+            "{} of {} conformance cases failed: {}",
+            unexpected.len(),
+            run.cases.len(),
+            unexpected.join(", ")
+        ))),
+        (false, Some(b)) => Err(Error::InvalidParameter(format!(
+            "{} of {} conformance cases did not do what {} expects: {}",
+            unexpected.len(),
+            run.cases.len(),
+            b.display(),
+            unexpected.join(", ")
+        ))),
     }
 }
 
@@ -170,6 +190,7 @@ fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -
 /// compares every case's frame hash with this run's.
 fn compare_single_thread(
     args: &ConformanceArgs,
+    catalog: &std::path::Path,
     outcomes: &[phongvk::suite::conformance::CaseOutcome],
 ) -> Result<()> {
     let out = args.out.join("single-thread");
@@ -180,7 +201,7 @@ fn compare_single_thread(
     let mut child = std::process::Command::new(&exe);
     child
         .args(["conformance", "--jobs", "1", "--catalog"])
-        .arg(&args.catalog)
+        .arg(catalog)
         .arg("--out")
         .arg(&out);
     if let Some(filter) = &args.filter {
@@ -206,13 +227,13 @@ fn compare_single_thread(
         path: report.clone(),
         source,
     })?;
-    let single: Vec<serde_json::Value> =
-        serde_json::from_str(&text).map_err(|e| Error::Encode {
-            path: report.clone(),
-            reason: e.to_string(),
-        })?;
+    let single: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Encode {
+        path: report.clone(),
+        reason: e.to_string(),
+    })?;
+    let cases = single["cases"].as_array().cloned().unwrap_or_default();
     let hash_of = |name: &str| {
-        single
+        cases
             .iter()
             .find(|o| o["name"] == name)
             .and_then(|o| o["frame_hash"].as_str().map(str::to_string))

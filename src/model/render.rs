@@ -227,6 +227,7 @@ impl ModelRenderer {
         Precision {
             sub_texel: 0.5f64.powi(limits.sub_texel_precision_bits as i32),
             mipmap: 0.5f64.powi(limits.mipmap_precision_bits as i32),
+            sub_pixel_bits: limits.sub_pixel_precision_bits,
         }
     }
 

@@ -16,6 +16,7 @@
 
 pub mod fragment;
 pub mod interval;
+pub mod lod;
 pub mod model;
 pub mod raster;
 pub mod texture;

@@ -9,7 +9,8 @@
 //!   moves the result by 2⁻⁸ × the difference between neighbouring texels;
 //!   nearest filtering may pick the neighbour within 2⁻⁸ of a texel edge;
 //! - the weight between two mip levels is only kept to `mipmapPrecisionBits`
-//!   (2⁻⁴ on lavapipe);
+//!   (2⁻⁴ on Mesa 22's lavapipe, 2⁻⁶ on Mesa 25's), and the level of detail
+//!   it comes from is known only as an interval ([`crate::reference::lod`]);
 //! - the weighted sums round in f32: 4u × the largest texel.
 
 use glam::DVec4;
@@ -27,13 +28,16 @@ pub struct Level {
     pub texels: Vec<[f32; 4]>,
 }
 
-/// The precision limits of the device, from `VkPhysicalDeviceLimits`.
+/// The precision limits of the device the verdicts use, from
+/// `VkPhysicalDeviceLimits`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Precision {
     /// 2^-subTexelPrecisionBits.
     pub sub_texel: f64,
     /// 2^-mipmapPrecisionBits.
     pub mipmap: f64,
+    /// `subPixelPrecisionBits`.
+    pub sub_pixel_bits: u32,
 }
 
 const U: f64 = 1.0 / 16_777_216.0;
@@ -112,9 +116,10 @@ pub fn bilinear(level: &Level, u: f64, v: f64, wrap: Wrap, p: Precision) -> (DVe
     (value, p.sub_texel * (along_u + along_v) + 4.0 * U * largest)
 }
 
-/// `texture(sampler, uv)` with the scene's filter, at level of detail `lod`
-/// (the GPU's, tapped with `textureQueryLod`): the envelope (lo, hi) of the
-/// values a conforming implementation may return, bounds included.
+/// `texture(sampler, uv)` with the scene's filter, at any level of detail
+/// in `lod` (after clamping to the levels; [`crate::reference::lod::sampled_range`]):
+/// the envelope (lo, hi) of the values a conforming implementation may
+/// return, bounds included.
 #[must_use]
 pub fn sample(
     levels: &[Level],
@@ -122,7 +127,7 @@ pub fn sample(
     wrap: Wrap,
     u: f64,
     v: f64,
-    lod: f64,
+    lod: (f64, f64),
     p: Precision,
 ) -> (DVec4, DVec4) {
     let Some(base) = levels.first() else {
@@ -133,18 +138,48 @@ pub fn sample(
         Filter::Nearest => nearest(base, u, v, wrap, p),
         Filter::Linear => around(bilinear(base, u, v, wrap, p)),
         Filter::Trilinear => {
+            // Between two integers the blend is linear in λ, so its extremes
+            // over the interval are at the ends and at the integers inside.
             let q = (levels.len() - 1) as f64;
-            let d = lod.clamp(0.0, q);
-            let lower = d.floor();
-            let upper = (lower + 1.0).min(q);
-            let w = d - lower;
-            let (a, ab) = bilinear(&levels[lower as usize], u, v, wrap, p);
-            let (b, bb) = bilinear(&levels[upper as usize], u, v, wrap, p);
-            let value = (1.0 - w) * a + w * b;
-            let bound = ab.max(bb) + p.mipmap * (a - b).abs() + 4.0 * U * a.abs().max(b.abs());
-            (value - bound, value + bound)
+            let (lo, hi) = (lod.0.clamp(0.0, q), lod.1.clamp(0.0, q));
+            let mut points = vec![lo, hi];
+            let mut d = lo.floor() + 1.0;
+            while d < hi {
+                points.push(d);
+                d += 1.0;
+            }
+            let (mut env_lo, mut env_hi) =
+                (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
+            for d in points {
+                let (a, b) = around(trilinear_at(levels, u, v, wrap, d, p));
+                env_lo = env_lo.min(a);
+                env_hi = env_hi.max(b);
+            }
+            (env_lo, env_hi)
         }
     }
+}
+
+/// The trilinear value at one level of detail `d` in `0..=q`, and its bound:
+/// the bilinear bounds, the blend weight δ quantized to `mipmapPrecisionBits`
+/// (Image Level(s) Selection) and the f32 rounding of the blend.
+fn trilinear_at(
+    levels: &[Level],
+    u: f64,
+    v: f64,
+    wrap: Wrap,
+    d: f64,
+    p: Precision,
+) -> (DVec4, DVec4) {
+    let q = (levels.len() - 1) as f64;
+    let lower = d.floor().min(q);
+    let upper = (lower + 1.0).min(q);
+    let w = d - lower;
+    let (a, ab) = bilinear(&levels[lower as usize], u, v, wrap, p);
+    let (b, bb) = bilinear(&levels[upper as usize], u, v, wrap, p);
+    let value = (1.0 - w) * a + w * b;
+    let bound = ab.max(bb) + p.mipmap * (a - b).abs() + 4.0 * U * a.abs().max(b.abs());
+    (value, bound)
 }
 
 /// The envelope of `filter` (nearest, or bilinear for the other two) on
@@ -313,4 +348,77 @@ pub struct SampledTexture {
     pub filter: Filter,
     /// The wrap mode.
     pub wrap: Wrap,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 2×2 checker (1 at the top left) over its 1×1 mean, 0.5.
+    fn two_levels() -> Vec<Level> {
+        let t = |v: f32| [v, v, v, 1.0];
+        vec![
+            Level {
+                width: 2,
+                height: 2,
+                texels: vec![t(1.0), t(0.0), t(0.0), t(1.0)],
+            },
+            Level {
+                width: 1,
+                height: 1,
+                texels: vec![t(0.5)],
+            },
+        ]
+    }
+
+    const P: Precision = Precision {
+        sub_texel: 1.0 / 256.0,
+        mipmap: 1.0 / 64.0,
+        sub_pixel_bits: 8,
+    };
+
+    /// The trilinear value at the top-left texel's centre: 1 − λ/2.
+    fn exact(lambda: f64) -> f64 {
+        1.0 - lambda / 2.0
+    }
+
+    #[test]
+    fn trilinear_accepts_the_lod_band_and_rejects_beyond_it() {
+        // The band the tap verdict gives a query of 0.5 on 6 mipmap bits.
+        let band = (0.5 - 2.0 / 64.0, 0.5 + 2.0 / 64.0);
+        let (lo, hi) = sample(
+            &two_levels(),
+            Filter::Trilinear,
+            Wrap::Repeat,
+            0.25,
+            0.25,
+            band,
+            P,
+        );
+        // Mesa 25's fast log2 sits up to 0.043 below the query: inside,
+        // with the weight's quantization.
+        for lambda in [0.5, 0.5 - 0.043, 0.5 + 2.0 / 64.0] {
+            assert!(lo.x <= exact(lambda) && exact(lambda) <= hi.x, "λ {lambda}");
+        }
+        // A sampler a tenth of a level off is caught.
+        for lambda in [0.5 - 0.1, 0.5 + 0.1] {
+            assert!(exact(lambda) < lo.x || exact(lambda) > hi.x, "λ {lambda}");
+        }
+    }
+
+    #[test]
+    fn trilinear_over_a_band_across_a_level_takes_both_sides() {
+        // λ ∈ [0.9, 1.1] on two levels: clamped at 1, the top level alone.
+        let (lo, hi) = sample(
+            &two_levels(),
+            Filter::Trilinear,
+            Wrap::Repeat,
+            0.25,
+            0.25,
+            (0.9, 1.1),
+            P,
+        );
+        assert!(lo.x <= exact(0.9) && hi.x >= exact(0.9));
+        assert!(lo.x <= 0.5 && 0.5 <= hi.x);
+    }
 }

@@ -51,8 +51,12 @@ pub struct PhysicalDevice {
     pub device_type: vk::PhysicalDeviceType,
     /// `driverID`.
     pub driver_id: vk::DriverId,
+    /// `driverName`, e.g. "llvmpipe".
+    pub driver_name: String,
     /// `driverInfo`, e.g. "Mesa 22.3.6".
     pub driver_info: String,
+    /// `driverVersion`, in the vendor's encoding.
+    pub driver_version: u32,
     /// `apiVersion`.
     pub api_version: u32,
     /// `limits`.
@@ -140,6 +144,11 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
                 .unwrap_or_default(),
             device_type: p.device_type,
             driver_id: driver.driver_id,
+            driver_name: driver
+                .driver_name_as_c_str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+            driver_version: p.driver_version,
             driver_info: driver
                 .driver_info_as_c_str()
                 .map(|s| s.to_string_lossy().into_owned())

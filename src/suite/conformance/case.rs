@@ -23,6 +23,7 @@ use crate::vulkan::offscreen::Frame;
 use crate::vulkan::shaders;
 
 use super::artifacts::{self, Judged};
+use super::baseline::Outcome;
 use super::diagnosis;
 use super::hash;
 use super::metamorphic;
@@ -59,22 +60,43 @@ impl Expectation {
 pub fn run(path: &Path, options: &Options) -> CaseOutcome {
     let started = Instant::now();
     let mut outcome = CaseOutcome {
-        name: path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
+        name: super::case_name(path),
         ..CaseOutcome::default()
     };
-    if let Err(e) = render_and_check(path, options, &mut outcome) {
-        outcome.details.push(e.to_string());
-    }
-    outcome.passed = outcome.details.is_empty()
+    // An error or a panic stops the case before its verdict: a crash, in
+    // a baseline's words. The panic's message is kept; the worker goes on
+    // to the next case.
+    let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        render_and_check(path, options, &mut outcome)
+    }));
+    let stopped = match checked {
+        Ok(Ok(())) => None,
+        Ok(Err(e)) => Some(e.to_string()),
+        Err(panic) => Some(format!("panicked: {}", panic_message(&*panic))),
+    };
+    outcome.passed = stopped.is_none()
+        && outcome.details.is_empty()
         && outcome.failures == 0
         && outcome.deterministic
         && outcome.validation.is_empty()
         && outcome.pixels > 0;
+    outcome.outcome = match (&stopped, outcome.passed) {
+        (Some(_), _) => Outcome::Crash,
+        (None, true) => Outcome::Pass,
+        (None, false) => Outcome::Fail,
+    };
+    outcome.details.extend(stopped);
     outcome.seconds = started.elapsed().as_secs_f64();
     outcome
+}
+
+/// The text a panic carried.
+fn panic_message(panic: &(dyn std::any::Any + Send)) -> String {
+    panic
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_string())
+        .or_else(|| panic.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "(no message)".into())
 }
 
 /// The shaders a case is judged on.

@@ -1,25 +1,39 @@
 //! JUnit XML, as CI systems read it: one `<testsuite>` with the counts
-//! (`tests`, `failures`) and the time, one `<testcase>` per case
-//! (`classname` = the topic, `name` = the file stem, `time`), and in a failed
-//! one a `<failure>` whose `message` counts the failing pixels and whose
-//! text is the details and validation messages.
+//! (`tests`, `failures`: the cases whose result the baseline did not
+//! expect), the time and `<properties>` naming the device and the limits the
+//! verdicts used; one `<testcase>` per case (`classname` = the topic, `name`
+//! = the file stem, `time`) with its `status` and `expected` as properties.
+//! An unexpected result carries a `<failure>` whose `message` says what was
+//! expected and counts the failing pixels, and whose text is the details and
+//! validation messages; an expected failure passes, with the same text in
+//! `<system-out>`.
 //!
 //! Written by hand: the format is three elements, and a crate for it would
 //! bring more code than this file. What a hand-written writer must get right
 //! is the escaping, since a case's name, its topic, a validation message or a
 //! compiler's output may hold any character.
 
-use super::CaseOutcome;
+use super::summary::expectation;
+use super::{CaseOutcome, Run};
 
 /// The JUnit XML of a run.
 #[must_use]
-pub fn xml(outcomes: &[CaseOutcome]) -> String {
-    let failures = outcomes.iter().filter(|o| !o.passed).count();
+pub fn xml(run: &Run) -> String {
+    let outcomes = &run.cases;
+    let failures = run.unexpected().count();
     let time: f64 = outcomes.iter().map(|o| o.seconds).sum();
     let mut xml = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\" time=\"{time:.3}\">\n",
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\" time=\"{time:.3}\">\n  <properties>\n",
         outcomes.len()
     );
+    let mut properties = run.device.properties();
+    if let Some(b) = &run.baseline {
+        properties.push(("baseline", b.display().to_string()));
+    }
+    for (name, value) in properties {
+        xml.push_str(&property(name, &value, "    "));
+    }
+    xml.push_str("  </properties>\n");
     for o in outcomes {
         xml.push_str(&testcase(o));
     }
@@ -27,26 +41,49 @@ pub fn xml(outcomes: &[CaseOutcome]) -> String {
     xml
 }
 
+/// One `<property>` element on its own line.
+fn property(name: &str, value: &str, indent: &str) -> String {
+    format!(
+        "{indent}<property name=\"{}\" value=\"{}\"/>\n",
+        escape(name, Place::Attribute),
+        escape(value, Place::Attribute)
+    )
+}
+
 /// One case's `<testcase>` element, on its own lines.
 fn testcase(o: &CaseOutcome) -> String {
     let mut xml = format!(
-        "  <testcase classname=\"{}\" name=\"{}\" time=\"{:.3}\">",
+        "  <testcase classname=\"{}\" name=\"{}\" time=\"{:.3}\">\n    <properties>\n",
         escape(&o.topic, Place::Attribute),
         escape(&o.name, Place::Attribute),
         o.seconds
     );
-    if !o.passed {
-        let mut body = o.details.join("\n");
-        for v in &o.validation {
-            body.push_str(&format!("\nvalidation: {v}"));
-        }
+    xml.push_str(&property("status", &format!("{:?}", o.status), "      "));
+    xml.push_str(&property(
+        "expected",
+        &format!("{:?}", o.expected),
+        "      ",
+    ));
+    xml.push_str("    </properties>\n");
+    let mut body = o.details.join("\n");
+    for v in &o.validation {
+        body.push_str(&format!("\nvalidation: {v}"));
+    }
+    if !o.status.matches() {
         xml.push_str(&format!(
-            "\n    <failure message=\"{} failing pixel(s)\">{}</failure>\n  ",
+            "    <failure message=\"{}; {} failing pixel(s)\">{}</failure>\n",
+            escape(&expectation(o), Place::Attribute),
             o.failures,
             escape(&body, Place::Text)
         ));
+    } else if !o.passed {
+        xml.push_str(&format!(
+            "    <system-out>{}\n{}</system-out>\n",
+            escape(&expectation(o), Place::Text),
+            escape(&body, Place::Text)
+        ));
     }
-    xml.push_str("</testcase>\n");
+    xml.push_str("  </testcase>\n");
     xml
 }
 
@@ -96,6 +133,15 @@ fn unrepresentable(c: char) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::suite::conformance::baseline::{Outcome, Status};
+    use crate::suite::conformance::device_report::DeviceReport;
+
+    fn run(cases: Vec<CaseOutcome>) -> Run {
+        Run {
+            cases,
+            ..Run::default()
+        }
+    }
 
     /// The worst a name, a topic or a message can hold: markup, entities,
     /// quotes, a CDATA end, a compiler's ANSI colours (ESC), NUL and other C0
@@ -119,6 +165,8 @@ mod tests {
             details: vec![format!("detail {HOSTILE}"), "second".into()],
             validation: vec![format!("message {HOSTILE}")],
             seconds: 0.25,
+            outcome: Outcome::Fail,
+            status: Status::Fail,
             ..CaseOutcome::default()
         };
         let passed = CaseOutcome {
@@ -126,7 +174,7 @@ mod tests {
             seconds: 1.0,
             ..CaseOutcome::default()
         };
-        let xml = xml(&[failed.clone(), passed]);
+        let xml = xml(&run(vec![failed.clone(), passed]));
         let doc = roxmltree::Document::parse(&xml).unwrap_or_else(|e| panic!("{e}:\n{xml}"));
         let suite = doc.root_element();
         assert!(suite.has_tag_name("testsuite"));
@@ -146,7 +194,7 @@ mod tests {
         let failure = cases[0].children().find(|n| n.has_tag_name("failure"));
         assert_eq!(
             failure.and_then(|f| f.attribute("message")),
-            Some("3 failing pixel(s)")
+            Some("Fail, where the baseline expects a pass; 3 failing pixel(s)")
         );
         let body = read_back(&format!(
             "detail {HOSTILE}\nsecond\nvalidation: message {HOSTILE}"
@@ -157,7 +205,7 @@ mod tests {
 
     #[test]
     fn the_layout_is_the_one_ci_reads() {
-        let outcomes = [
+        let outcomes = vec![
             CaseOutcome {
                 name: "a".into(),
                 topic: "terms".into(),
@@ -172,18 +220,59 @@ mod tests {
                 details: vec!["x".into()],
                 validation: vec!["v".into()],
                 seconds: 1.0,
+                outcome: Outcome::Fail,
+                status: Status::Fail,
+                ..CaseOutcome::default()
+            },
+            CaseOutcome {
+                name: "c".into(),
+                topic: "textures".into(),
+                failures: 1,
+                details: vec!["y".into()],
+                outcome: Outcome::Fail,
+                expected: Outcome::Fail,
+                expected_because: Some("known".into()),
+                status: Status::ExpectedFail,
                 ..CaseOutcome::default()
             },
         ];
-        assert_eq!(
-            xml(&outcomes),
-            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
-             <testsuite name=\"phongvk conformance\" tests=\"2\" failures=\"1\" time=\"1.500\">\n  \
-             <testcase classname=\"terms\" name=\"a\" time=\"0.500\"></testcase>\n  \
-             <testcase classname=\"msaa\" name=\"b\" time=\"1.000\">\n    \
-             <failure message=\"2 failing pixel(s)\">x\nvalidation: v</failure>\n  \
-             </testcase>\n\
-             </testsuite>\n"
+        let run = Run {
+            device: DeviceReport {
+                device: "llvmpipe".into(),
+                ..DeviceReport::default()
+            },
+            baseline: Some("base.txt".into()),
+            cases: outcomes,
+        };
+        let properties = |status: &str, expected: &str| {
+            format!(
+                "    <properties>\n      \
+                 <property name=\"status\" value=\"{status}\"/>\n      \
+                 <property name=\"expected\" value=\"{expected}\"/>\n    \
+                 </properties>\n"
+            )
+        };
+        let xml = xml(&run);
+        let expected = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+             <testsuite name=\"phongvk conformance\" tests=\"3\" failures=\"1\" time=\"1.500\">\n  \
+             <properties>\n    <property name=\"device\" value=\"llvmpipe\"/>\n";
+        assert!(xml.starts_with(expected), "{xml}");
+        assert!(
+            xml.contains("    <property name=\"baseline\" value=\"base.txt\"/>\n  </properties>\n")
         );
+        let cases = format!(
+            "  <testcase classname=\"terms\" name=\"a\" time=\"0.500\">\n{}  </testcase>\n  \
+             <testcase classname=\"msaa\" name=\"b\" time=\"1.000\">\n{}    \
+             <failure message=\"Fail, where the baseline expects a pass; 2 failing pixel(s)\">x\nvalidation: v</failure>\n  \
+             </testcase>\n  \
+             <testcase classname=\"textures\" name=\"c\" time=\"0.000\">\n{}    \
+             <system-out>Fail, as the baseline expects (known)\ny</system-out>\n  \
+             </testcase>\n\
+             </testsuite>\n",
+            properties("Pass", "Pass"),
+            properties("Fail", "Pass"),
+            properties("ExpectedFail", "Fail")
+        );
+        assert!(xml.ends_with(&cases), "{xml}");
     }
 }

@@ -36,11 +36,18 @@
 //! - [`artifacts`]: a failing case's images and repro;
 //! - [`pool`]: the workers that run the catalog's cases in parallel;
 //! - [`reports`]: the run's files, from [`summary`](summary()) and [`junit`];
-//! - [`self_test`](mod@self_test): the catalog against deliberately wrong shaders.
+//! - [`self_test`](mod@self_test): the catalog against deliberately wrong shaders;
+//! - [`baseline`]: the expected failures of a driver, and each case's
+//!   [`Status`] beside them;
+//! - [`device_report`]: which device ran, and the limits the verdicts used;
+//! - [`embedded`]: the catalog built into the binary.
 
 pub mod artifacts;
+pub mod baseline;
 pub mod case;
+pub mod device_report;
 pub mod diagnosis;
+pub mod embedded;
 pub mod hash;
 pub mod junit;
 pub mod metamorphic;
@@ -56,7 +63,10 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::suite::raster_verdict::RasterReport;
-use crate::vulkan::physical_device::DeviceChoice;
+use crate::vulkan::instance::Instance;
+use crate::vulkan::physical_device::{self, DeviceChoice};
+use baseline::{Baseline, Outcome, Status};
+use device_report::DeviceReport;
 
 // The module's main API, under the paths the CLI and the tests name.
 pub use self_test::{self_test, MutantOutcome};
@@ -80,6 +90,35 @@ pub struct Options {
     /// The user's shaders (`--shaders DIR`), judged by the raster verdict
     /// alone; `None` runs phongvk's own, with taps, under both verdicts.
     pub shaders: Option<crate::suite::user_shaders::UserShaders>,
+    /// The expected failures of the device ([`baseline`]); `None` expects
+    /// every case to pass.
+    pub baseline: Option<PathBuf>,
+}
+
+/// A whole run: the device, the baseline and every case's outcome, as
+/// `report.json` holds it.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Run {
+    /// Which device ran, and the limits the verdicts used.
+    pub device: DeviceReport,
+    /// The baseline the cases were held to, if any.
+    pub baseline: Option<PathBuf>,
+    /// Each case, in catalog order.
+    pub cases: Vec<CaseOutcome>,
+}
+
+impl Run {
+    /// Whether every case did what the baseline expects (pass, unless it
+    /// names the case).
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.cases.iter().all(|c| c.status.matches())
+    }
+
+    /// The cases whose result the baseline did not expect.
+    pub fn unexpected(&self) -> impl Iterator<Item = &CaseOutcome> {
+        self.cases.iter().filter(|c| !c.status.matches())
+    }
 }
 
 /// The outcome of one case.
@@ -93,6 +132,14 @@ pub struct CaseOutcome {
     pub description: String,
     /// Whether it passed.
     pub passed: bool,
+    /// What it did: passed, failed, or stopped before its verdict.
+    pub outcome: Outcome,
+    /// What the baseline expects of it.
+    pub expected: Outcome,
+    /// The baseline's reason (its comment), where it names the case.
+    pub expected_because: Option<String>,
+    /// The outcome beside the expectation.
+    pub status: Status,
     /// Pixels checked against the reference.
     pub pixels: usize,
     /// Failing pixels.
@@ -211,21 +258,63 @@ pub fn catalog(options: &Options) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
-/// Runs the catalog and writes the reports; `progress` is called after each case.
+/// Runs the catalog and writes the reports; `progress` is called after each
+/// case. Each case's [`Status`] holds it to the baseline, if any.
 pub fn run(
     options: &Options,
     progress: &(dyn Fn(usize, usize, &CaseOutcome) + Sync),
-) -> Result<Vec<CaseOutcome>> {
+) -> Result<Run> {
     let files = catalog(options)?;
+    let names: Vec<String> = files.iter().map(|f| case_name(f)).collect();
+    let baseline = match &options.baseline {
+        Some(path) => Baseline::read(path, &all_case_names(options)?)?,
+        None => Baseline::default(),
+    };
+    let device = describe_device(&options.device)?;
     std::fs::create_dir_all(&options.out).map_err(io(&options.out))?;
-    let outcomes = pool::in_parallel(
+    let mut cases = pool::in_parallel(
         &files,
         options.jobs,
         |path| case::run(path, options),
         |finished, outcome| progress(finished, files.len(), outcome),
     );
-    reports::write(&options.out, &outcomes)?;
-    Ok(outcomes)
+    for (case, name) in cases.iter_mut().zip(&names) {
+        let (expected, because) = baseline.expected(name);
+        case.expected = expected;
+        case.expected_because = because.map(str::to_string);
+        case.status = Status::of(case.outcome, expected);
+    }
+    let run = Run {
+        device,
+        baseline: options.baseline.clone(),
+        cases,
+    };
+    reports::write(&options.out, &run)?;
+    Ok(run)
+}
+
+/// A case's name: its file's stem.
+#[must_use]
+pub fn case_name(path: &Path) -> String {
+    path.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+/// Every case of the catalog, unfiltered: what a baseline may name.
+fn all_case_names(options: &Options) -> Result<Vec<String>> {
+    let all = Options {
+        filter: None,
+        ..options.clone()
+    };
+    Ok(catalog(&all)?.iter().map(|f| case_name(f)).collect())
+}
+
+/// The device `choice` picks, described for the reports.
+fn describe_device(choice: &DeviceChoice) -> Result<DeviceReport> {
+    let instance = Instance::new(false)?;
+    let device = physical_device::choose(&instance, choice)?;
+    Ok(DeviceReport::of(&device))
 }
 
 /// The error of a failed read or write of `path`.

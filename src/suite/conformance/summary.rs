@@ -1,12 +1,16 @@
 //! The one-paragraph summary of a run, printed at the end and written to
-//! `summary.txt`: the counts, each verdict's worst figures, the precision
-//! the shaders asked for, and the failed cases with their first details.
+//! `summary.txt`: the counts, the device and the limits the verdicts used,
+//! the baseline's tally, each verdict's worst figures, the precision the
+//! shaders asked for, and the failed cases with their first details and
+//! their expectation.
 
-use super::{CaseOutcome, RasterSummary};
+use super::baseline::{Outcome, Status};
+use super::{CaseOutcome, RasterSummary, Run};
 
-/// The summary of `outcomes`, one line per figure.
+/// The summary of `run`, one line per figure.
 #[must_use]
-pub fn summary(outcomes: &[CaseOutcome]) -> String {
+pub fn summary(run: &Run) -> String {
+    let outcomes = &run.cases;
     let passed = outcomes.iter().filter(|o| o.passed).count();
     let pixels: usize = outcomes.iter().map(|o| o.pixels).sum();
     let mut text = format!(
@@ -14,6 +18,20 @@ pub fn summary(outcomes: &[CaseOutcome]) -> String {
         outcomes.len() - passed,
         outcomes.len(),
     );
+    let d = &run.device;
+    text.push_str(&format!(
+        "device: {} ({}, {}, Vulkan {}); subPixelPrecisionBits {}, subTexelPrecisionBits {}, \
+         mipmapPrecisionBits {}, standardSampleLocations {}\n",
+        d.device,
+        d.driver_name,
+        d.driver_info,
+        d.vulkan,
+        d.sub_pixel_precision_bits,
+        d.sub_texel_precision_bits,
+        d.mipmap_precision_bits,
+        d.standard_sample_locations
+    ));
+    text.push_str(&baseline(run));
     text.push_str(&tap_verdict(outcomes));
     text.push_str(&raster_verdict(outcomes));
     text.push_str(&precision(outcomes));
@@ -113,13 +131,65 @@ fn precision(outcomes: &[CaseOutcome]) -> String {
     }
 }
 
+/// The baseline's tally: each status's count, and each case whose result
+/// it did not expect.
+fn baseline(run: &Run) -> String {
+    let Some(path) = &run.baseline else {
+        return "baseline: none (every case expected to pass)\n".into();
+    };
+    let count = |s: Status| run.cases.iter().filter(|c| c.status == s).count();
+    let mut text = format!(
+        "baseline {}: {} Pass, {} ExpectedFail, {} Fail, {} Crash, {} UnexpectedPass\n",
+        path.display(),
+        count(Status::Pass),
+        count(Status::ExpectedFail),
+        count(Status::Fail),
+        count(Status::Crash),
+        count(Status::UnexpectedPass)
+    );
+    for c in run.unexpected() {
+        text.push_str(&format!("UNEXPECTED {}: {}\n", c.name, expectation(c)));
+    }
+    text
+}
+
+/// A case's result beside its expectation, in words.
+#[must_use]
+pub fn expectation(c: &CaseOutcome) -> String {
+    let because = c
+        .expected_because
+        .as_deref()
+        .map(|r| format!(" ({r})"))
+        .unwrap_or_default();
+    match c.status {
+        Status::Pass => "passed, as expected".into(),
+        Status::ExpectedFail => format!("{:?}, as the baseline expects{because}", c.outcome),
+        Status::UnexpectedPass => format!(
+            "passed, but the baseline expects {:?}{because}: the baseline is stale",
+            c.expected
+        ),
+        Status::Fail | Status::Crash if c.expected == Outcome::Pass => {
+            format!("{:?}, where the baseline expects a pass", c.outcome)
+        }
+        Status::Fail | Status::Crash => format!(
+            "{:?}, where the baseline expects {:?}{because}",
+            c.outcome, c.expected
+        ),
+    }
+}
+
 /// Each failed case, with its first five details and validation messages.
 fn failed(outcomes: &[CaseOutcome]) -> String {
     let mut text = String::new();
     for o in outcomes.iter().filter(|o| !o.passed) {
+        let expected = if o.status == Status::ExpectedFail {
+            " (expected by the baseline)"
+        } else {
+            ""
+        };
         text.push_str(&format!(
-            "FAILED {} ({}): {} failing pixel(s)\n",
-            o.name, o.topic, o.failures
+            "FAILED {} ({}): {:?}, {} failing pixel(s){expected}\n",
+            o.name, o.topic, o.outcome, o.failures
         ));
         for d in o.details.iter().take(5) {
             text.push_str(&format!("  {d}\n"));

@@ -12,6 +12,7 @@ use super::triangles::Corners;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
 use crate::reference::interval::{self, with_relaxed, Iv, Iv3, Relaxed};
+use crate::reference::lod::{computed_range, scale_factor_range};
 use crate::reference::model::{srgb_encode, FrameU, ObjectU};
 use crate::reference::raster::{ScreenTriangle, Setup};
 use crate::reference::texture::{texture_range, Precision, SampledTexture};
@@ -86,8 +87,10 @@ impl FragmentStage<'_> {
         let texture = &self.textures[t.draw];
         let u = inputs.scalar(corners.tex.map(|c| c.x));
         let v = inputs.scalar(corners.tex.map(|c| c.y));
-        let lod = if texture.levels.len() > 1 {
-            level_of_detail(t, corners, texture, inputs.p, self.setup)
+        let lod = if let Some(base) = texture.levels.first().filter(|_| texture.levels.len() > 1) {
+            let base = (base.width, base.height);
+            let scale = scale_factor_range(t, corners.tex, base, inputs.p, self.setup);
+            computed_range(scale, self.precision)
         } else {
             (0.0, 0.0)
         };
@@ -220,61 +223,6 @@ impl Interpolants<'_> {
             v
         }
     }
-}
-
-/// The interval of the level of detail the GPU may compute for triangle
-/// `t`'s fragment at `p` (`chapters/textures.adoc`, "Scale Factor and Level
-/// of Detail"), before clamping to the levels:
-///
-/// - the derivatives are differences across the fragment's 2×2 quad, along
-///   either of its rows (`dFdx`) or columns (`dFdy`) — fine or coarse — of
-///   the interpolated coordinate at each quad pixel's centre (inside the
-///   triangle or not: helper invocations interpolate there too), each within
-///   its interpolation bound;
-/// - in texels: `m_ux = width · ∂u/∂x` and so on;
-/// - the spec lets `ρ_x = √(m_ux² + m_vx²)` be approximated by any `f_x`
-///   with `max(|m_ux|, |m_vx|) ≤ f_x ≤ √2·(|m_ux| + |m_vx|)`, likewise `ρ_y`;
-///   `λ = log2(max(ρ_x, ρ_y))`, plus 2⁻²⁰ for the f32 log2.
-fn level_of_detail(
-    t: &ScreenTriangle,
-    corners: &Corners,
-    texture: &SampledTexture,
-    p: DVec2,
-    setup: &Setup,
-) -> (f64, f64) {
-    let base = &texture.levels[0];
-    let (w, h) = (f64::from(base.width), f64::from(base.height));
-    let quad = DVec2::new((p.x / 2.0).floor() * 2.0, (p.y / 2.0).floor() * 2.0);
-    let at = |dx: f64, dy: f64| {
-        let q = quad + DVec2::new(dx + 0.5, dy + 0.5);
-        (
-            t.interpolate(q, corners.tex.map(|c| c.x), 0.0, setup),
-            t.interpolate(q, corners.tex.map(|c| c.y), 0.0, setup),
-        )
-    };
-    let (c00, c10, c01, c11) = (at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0));
-    let diff = |a: Iv, b: Iv, scale: f64| Iv {
-        lo: (a.lo - b.hi) * scale,
-        hi: (a.hi - b.lo) * scale,
-    };
-    // Along x: either row; along y: either column.
-    let m_ux = diff(c10.0, c00.0, w).hull(diff(c11.0, c01.0, w));
-    let m_vx = diff(c10.1, c00.1, h).hull(diff(c11.1, c01.1, h));
-    let m_uy = diff(c01.0, c00.0, w).hull(diff(c11.0, c10.0, w));
-    let m_vy = diff(c01.1, c00.1, h).hull(diff(c11.1, c10.1, h));
-    let least = |m: Iv| {
-        if m.lo <= 0.0 && m.hi >= 0.0 {
-            0.0
-        } else {
-            m.lo.abs().min(m.hi.abs())
-        }
-    };
-    let f_lo = |a: Iv, b: Iv| least(a).max(least(b));
-    let f_hi = |a: Iv, b: Iv| std::f64::consts::SQRT_2 * (a.magnitude() + b.magnitude());
-    let rho_lo = f_lo(m_ux, m_vx).max(f_lo(m_uy, m_vy));
-    let rho_hi = f_hi(m_ux, m_vx).max(f_hi(m_uy, m_vy));
-    let slack = 2f64.powi(-20);
-    (rho_lo.log2() - slack, rho_hi.log2() + slack)
 }
 
 /// Whether every component is a finite interval.

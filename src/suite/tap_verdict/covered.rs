@@ -16,8 +16,9 @@ use crate::mesh::Mesh;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
 use crate::reference::interval::{self, Iv, Iv3};
+use crate::reference::lod::{sampled_range, scale_factor_range};
 use crate::reference::model::{model_vert, safe_normalize, FrameU, Lit, ModelVertexOut, ObjectU};
-use crate::reference::raster::PlaneRounding;
+use crate::reference::raster::{clip_position, PlaneRounding, ScreenTriangle, Setup};
 use crate::reference::texture::{sample, Precision, SampledTexture};
 
 /// The frame's draws as the reference sees them, for every pixel.
@@ -34,6 +35,24 @@ pub(super) struct DrawnFrame<'a> {
     pub(super) precision: Precision,
     /// The framebuffer's size.
     pub(super) size: (u32, u32),
+}
+
+impl DrawnFrame<'_> {
+    /// The framebuffer for the reference rasterizer.
+    fn raster_setup(&self) -> Setup {
+        taps_setup(self.size, self.precision)
+    }
+}
+
+/// The framebuffer of a `size` taps frame for the reference rasterizer: the
+/// taps are one sample per pixel.
+pub(super) fn taps_setup(size: (u32, u32), precision: Precision) -> Setup {
+    Setup {
+        width: size.0,
+        height: size.1,
+        samples: 1,
+        sub_pixel_bits: precision.sub_pixel_bits,
+    }
 }
 
 /// What the TAPS pipeline wrote at one pixel.
@@ -76,6 +95,8 @@ pub(super) struct Verdict {
 /// per triangle rather than once per pixel.
 pub(super) struct TriangleWork {
     corners: [(DVec3, DVec3, DVec2); 3],
+    /// The triangle as the rasterizer sees it, for the level of detail.
+    screen: ScreenTriangle,
     outs: [ModelVertexOut; 3],
     /// Flat and Gouraud: each corner's candidate lights and tolerance exponent.
     per_vertex: Vec<(Vec<Lit>, f64)>,
@@ -90,15 +111,17 @@ pub(super) type TriangleCache = HashMap<(usize, usize, bool), TriangleWork>;
 
 fn triangle_work(
     mesh: &Mesh,
-    primitive: usize,
+    (draw, primitive): (usize, usize),
     back: bool,
     shading: Shading,
     o: &ObjectU,
     f: &FrameU,
+    setup: &Setup,
 ) -> Result<TriangleWork, String> {
     let corners = triangle(mesh, primitive)
         .ok_or_else(|| format!("primitive {primitive} is not a triangle of its mesh"))?;
     let outs = corners.map(|(p, n, uv)| model_vert(p, n, uv, o, f, shading));
+    let screen = screen_triangle(&corners, o, (draw, primitive), setup);
     let (mut per_vertex, mut ambiguous, mut lights) = (Vec::new(), false, None);
     if shading != Shading::Phong {
         per_vertex = outs
@@ -123,6 +146,7 @@ fn triangle_work(
     }
     Ok(TriangleWork {
         corners,
+        screen,
         outs,
         per_vertex,
         ambiguous,
@@ -131,7 +155,7 @@ fn triangle_work(
 }
 
 /// The three (position, normal, texture coordinate) corners of triangle `primitive`.
-fn triangle(mesh: &Mesh, primitive: usize) -> Option<[(DVec3, DVec3, DVec2); 3]> {
+pub(super) fn triangle(mesh: &Mesh, primitive: usize) -> Option<[(DVec3, DVec3, DVec2); 3]> {
     let idx = mesh.indices.get(3 * primitive..3 * primitive + 3)?;
     let corner = |k: usize| {
         let v = mesh.vertices.get(idx[k] as usize)?;
@@ -177,7 +201,15 @@ pub(super) fn check_covered(
     let shading = d.shading;
     let work = match cache.entry((draw, primitive, back)) {
         Entry::Occupied(e) => e.into_mut(),
-        Entry::Vacant(e) => e.insert(triangle_work(mesh, primitive, back, shading, o, drawn.f)?),
+        Entry::Vacant(e) => e.insert(triangle_work(
+            mesh,
+            (draw, primitive),
+            back,
+            shading,
+            o,
+            drawn.f,
+            &drawn.raster_setup(),
+        )?),
     };
     let vert_pos = tapped.pos.truncate();
     let raster = PlaneRounding::new(
@@ -188,13 +220,22 @@ pub(super) fn check_covered(
     );
     let (input_margin, input_reason) =
         check_inputs(work, o, shading, tapped, &raster, (draw, primitive))?;
+    let lod = sampled_lod(
+        &work.screen,
+        work.corners.map(|(_, _, uv)| uv),
+        texture,
+        tapped.tex.z,
+        pixel,
+        &drawn.raster_setup(),
+        drawn.precision,
+    )?;
     let (t_lo, t_hi) = sample(
         &texture.levels,
         texture.filter,
         texture.wrap,
         tapped.tex.x,
         tapped.tex.y,
-        tapped.tex.z,
+        lod,
         drawn.precision,
     );
     let texel = (t_lo.truncate(), t_hi.truncate());
@@ -207,11 +248,13 @@ pub(super) fn check_covered(
     };
     let margin = expected.expect.margin(tapped.color.truncate());
     let inputs = format!(
-        "triangle {primitive}, vertPos {:?}, normalInterp {:?}, texCoord {:?}, lod {}, front {front}",
+        "triangle {primitive}, vertPos {:?}, normalInterp {:?}, texCoord {:?}, queried lod {} (sampled lod {:.5}..{:.5}), front {front}",
         vert_pos.to_array(),
         tapped.normal.truncate().to_array(),
         [tapped.tex.x, tapped.tex.y],
-        tapped.tex.z
+        tapped.tex.z,
+        lod.0,
+        lod.1
     );
     Ok(Verdict {
         shading,
@@ -223,6 +266,48 @@ pub(super) fn check_covered(
         input_reason,
         inputs,
         interval_color: expected.interval_color,
+    })
+}
+
+/// `primitive` of `draw` as the rasterizer sees it, for the level of detail.
+pub(super) fn screen_triangle(
+    corners: &[(DVec3, DVec3, DVec2); 3],
+    o: &ObjectU,
+    (draw, primitive): (usize, usize),
+    setup: &Setup,
+) -> ScreenTriangle {
+    let clip = corners.map(|(p, _, _)| o.projection * o.modelview * p.extend(1.0));
+    let clip_iv = corners.map(|(p, _, _)| clip_position(&o.projection, &o.modelview, p));
+    // The orientation does not matter to interpolation.
+    ScreenTriangle::new(draw, primitive, clip, clip_iv, setup, true)
+}
+
+/// The levels of detail the sample may have used at `pixel` of `screen`
+/// (corners' coordinates `tex`) where `textureQueryLod` returned `query`
+/// ([`sampled_range`]); an error where the query itself returned a λ the
+/// spec does not allow there.
+pub(super) fn sampled_lod(
+    screen: &ScreenTriangle,
+    tex: [DVec2; 3],
+    texture: &SampledTexture,
+    query: f64,
+    pixel: (u32, u32),
+    setup: &Setup,
+    precision: Precision,
+) -> Result<(f64, f64), String> {
+    let (Some(base), true) = (texture.levels.first(), texture.levels.len() > 1) else {
+        return Ok((query, query));
+    };
+    let centre = DVec2::new(f64::from(pixel.0) + 0.5, f64::from(pixel.1) + 0.5);
+    let scale = scale_factor_range(screen, tex, (base.width, base.height), centre, setup);
+    let last = (texture.levels.len() - 1) as f64;
+    sampled_range(query, scale, last, precision).ok_or_else(|| {
+        format!(
+            "textureQueryLod returned lod {query}, but the spec's scale factor allows \
+             {:.5}..{:.5} here (± 2^-mipmapPrecisionBits, clamped to 0..={last}): \
+             the query does not return a level of detail a sample may use",
+            scale.0, scale.1
+        )
     })
 }
 

@@ -4,6 +4,7 @@
 
 use glam::{DVec3, DVec4};
 
+use super::covered::{sampled_lod, screen_triangle, taps_setup, triangle};
 use crate::codes::rgba;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
@@ -58,13 +59,28 @@ pub fn diagnose(
             n = interval::neg3(&n);
         }
         let (other, diffuse, lz) = interval::model_shade_diagnosed(&pi(pos.truncate()), &n, &o, &f);
+        // The same levels of detail as the verdict's.
+        let primitive = pos.w as usize - 1;
+        let Some(corners) = triangle(&prepared.meshes[d.mesh], primitive) else {
+            continue;
+        };
+        let setup = taps_setup((taps.width, taps.height), precision);
+        let screen = screen_triangle(&corners, &o, (draw, primitive), &setup);
+        let uv = corners.map(|(_, _, uv)| uv);
+        let Ok(lod) = sampled_lod(&screen, uv, texture, tex.z, (x, y), &setup, precision) else {
+            out.push(format!(
+                "({x}, {y}): textureQueryLod returned lod {}, which no sample may use here",
+                tex.z
+            ));
+            continue;
+        };
         let (t_lo, t_hi) = sample(
             &texture.levels,
             texture.filter,
             texture.wrap,
             tex.x,
             tex.y,
-            tex.z,
+            lod,
             precision,
         );
         let texel: interval::Iv3 = std::array::from_fn(|k| Iv {
