@@ -155,6 +155,30 @@ mod tests {
         assert_eq!(sampled_range(3.0, (0.5, 2.0), 4.0, P), None);
     }
 
+    /// llvmpipe's `lp_build_fast_log2`: exponent plus mantissa − 1.
+    fn fast_log2(x: f64) -> f64 {
+        let e = x.log2().floor();
+        e + x / e.exp2() - 1.0
+    }
+
+    #[test]
+    fn mesa_25_s_fast_log2_sample_fits_the_band_of_its_accurate_query() {
+        // The finding of issue 13, kept: Mesa 25.0.7 samples at
+        // ½·fast_log2(ρ²) and answers the query with ½·log2(ρ²). The gap
+        // peaks at 0.0430 (mantissa 1/ln 2): beyond the two computations'
+        // 2ε alone, inside 3ε with the weight's quantization.
+        let gap = (0..=100_000)
+            .map(|i| 1.0 + f64::from(i) / 100_000.0)
+            .map(|x| 0.5 * (x.log2() - fast_log2(x)))
+            .fold(0.0, f64::max);
+        assert!((gap - 0.0430).abs() < 1e-4, "{gap}");
+        assert!(gap > 2.0 * P.mipmap && gap < 3.0 * P.mipmap);
+        // Its pixel (88, 42) of texture-odd-trilinear: queried 1.35398.
+        let query: f64 = 1.353_982_925_415_039;
+        let sampled = 0.5 * fast_log2((2.0 * query).exp2());
+        assert!((sampled - 1.3165).abs() < 1e-3, "{sampled}");
+    }
+
     #[test]
     fn a_query_clamped_to_the_last_level_meets_a_larger_lod() {
         let range = sampled_range(3.0, (5.0, 6.0), 3.0, P);
