@@ -253,24 +253,27 @@ fn the_built_in_catalog_runs_from_any_directory() {
     );
 }
 
+/// The built-in case `terms-ambient-phong` from `dir`, held to a baseline
+/// `dir/base.txt` of `text`; the reports go to `dir/r`.
+fn one_case_with_baseline(dir: &Path, text: &str) -> (bool, String) {
+    std::fs::write(dir.join("base.txt"), text).expect("write");
+    let args = [
+        "--filter",
+        "terms-ambient-phong",
+        "--baseline",
+        "base.txt",
+        "--out",
+        "r",
+    ];
+    conformance_in(dir, &args)
+}
+
 #[test]
 fn an_unexpected_pass_fails_the_run_and_names_the_case() {
     let dir = fresh("baseline-stale");
-    std::fs::write(
-        dir.join("base.txt"),
-        "# reason: a bug that was fixed since\nterms-ambient-phong,Fail\n",
-    )
-    .expect("write");
-    let (ok, text) = conformance_in(
+    let (ok, text) = one_case_with_baseline(
         &dir,
-        &[
-            "--filter",
-            "terms-ambient-phong",
-            "--baseline",
-            "base.txt",
-            "--out",
-            "r",
-        ],
+        "# reason: a bug that was fixed since\nterms-ambient-phong,Fail\n",
     );
     assert!(!ok, "{text}");
     assert!(
@@ -357,14 +360,9 @@ fn an_unexpected_failure_fails_the_run_and_an_expected_one_does_not() {
 #[test]
 fn a_malformed_baseline_names_its_file_and_line() {
     let dir = fresh("baseline-bad");
-    std::fs::write(
-        dir.join("base.txt"),
-        "# fine\nterms-ambient-phong,Fail\n\n# typo\nno-such-case,Fail\n",
-    )
-    .expect("write");
-    let (ok, text) = conformance_in(
+    let (ok, text) = one_case_with_baseline(
         &dir,
-        &["--filter", "terms-ambient-phong", "--baseline", "base.txt"],
+        "# fine\nterms-ambient-phong,Fail\n\n# typo\nno-such-case,Fail\n",
     );
     assert!(!ok, "{text}");
     assert!(

@@ -15,6 +15,7 @@ use super::interpolation::{barycentrics, interpolation_margin, normal_interpolat
 use crate::mesh::Mesh;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
+use crate::model::texture::Filter;
 use crate::reference::interval::{self, Iv, Iv3};
 use crate::reference::lod::{sampled_range, scale_factor_range};
 use crate::reference::model::{model_vert, safe_normalize, FrameU, Lit, ModelVertexOut, ObjectU};
@@ -295,7 +296,9 @@ pub(super) fn sampled_lod(
     setup: &Setup,
     precision: Precision,
 ) -> Result<(f64, f64), String> {
-    let (Some(base), true) = (texture.levels.first(), texture.levels.len() > 1) else {
+    // Only a trilinear sampler has levels to choose between.
+    let mipmapped = texture.filter == Filter::Trilinear && texture.levels.len() > 1;
+    let (Some(base), true) = (texture.levels.first(), mipmapped) else {
         return Ok((query, query));
     };
     let centre = DVec2::new(f64::from(pixel.0) + 0.5, f64::from(pixel.1) + 0.5);
