@@ -395,3 +395,30 @@ fn the_shipped_baselines_parse_against_the_catalog() {
             .unwrap_or_else(|e| panic!("{e}"));
     }
 }
+
+#[test]
+fn llvmpipe_s_brilinear_shortcut_fails_the_trilinear_cases() {
+    // A driver bug the suite did not choose: GALLIVM_PERF=brilinear makes
+    // llvmpipe snap most of the blend between two mip levels to one level
+    // (lp_build_brilinear_lod), which no LOD accuracy allows. The LOD band
+    // derived in src/reference/lod.rs must still reject it.
+    let dir = fresh("brilinear");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args([
+            "conformance",
+            "--filter",
+            "texture-trilinear-clamp",
+            "--out",
+            "r",
+        ])
+        .env("GALLIVM_PERF", "brilinear")
+        .current_dir(&dir)
+        .output()
+        .expect("run phongvk conformance");
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(!run.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("FAILED texture-trilinear-clamp") && stdout.contains("`colorLinear`"),
+        "{stdout}"
+    );
+}
