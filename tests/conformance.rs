@@ -422,3 +422,42 @@ fn llvmpipe_s_brilinear_shortcut_fails_the_trilinear_cases() {
         "{stdout}"
     );
 }
+
+#[test]
+fn mutation_testing_scores_a_reproducible_sample() {
+    let dir = fresh("mutate");
+    let args = [
+        "--mutate",
+        "--sample",
+        "3",
+        "--seed",
+        "5",
+        "--filter",
+        "terms-summed-phong",
+        "--jobs",
+        "2",
+        "--out",
+        "m",
+    ];
+    let (ok, text) = conformance_in(&dir, &args);
+    assert!(ok, "{text}");
+    assert!(
+        text.contains("generated, 3 run:") && text.contains("score"),
+        "{text}"
+    );
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("m/mutation.json")).expect("mutation.json"),
+    )
+    .expect("valid JSON");
+    let mutants = json["mutants"].as_array().expect("mutants");
+    assert_eq!(mutants.len(), 3);
+    // The same seed picks the same mutants.
+    let (ok, again) = conformance_in(&dir, &args);
+    assert!(ok, "{again}");
+    let first_line = |t: &str| {
+        t.lines()
+            .find(|l| l.starts_with("mutants:"))
+            .map(|l| l.split(';').next().unwrap_or("").to_string())
+    };
+    assert_eq!(first_line(&text), first_line(&again));
+}

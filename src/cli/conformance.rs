@@ -48,6 +48,18 @@ pub struct ConformanceArgs {
     /// glsl/model.{vert,frag}. Only the raster verdict applies (no taps).
     #[arg(long, value_name = "DIR")]
     pub shaders: Option<PathBuf>,
+    /// Measure the suite's teeth: mutate the model shaders (or --shaders
+    /// DIR's), one token each, and run every mutant through the catalog's
+    /// raster verdict until a case fails; prints the mutation score and
+    /// every survivor's file:line (OUT/mutation.json has all).
+    #[arg(long)]
+    pub mutate: bool,
+    /// With --mutate: run this many mutants, chosen by --seed.
+    #[arg(long, value_name = "N", requires = "mutate")]
+    pub sample: Option<usize>,
+    /// With --mutate --sample: the seed of the choice.
+    #[arg(long, default_value_t = 1, requires = "sample")]
+    pub seed: u64,
 }
 
 pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
@@ -77,6 +89,9 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     }
     if args.self_test {
         return self_test(&options, started);
+    }
+    if args.mutate {
+        return mutate(args, options);
     }
     // On a terminal, a progress bar with the failures so far; in a log
     // (CI), one line per case.
@@ -184,6 +199,26 @@ fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -
             missed.join(", ")
         )))
     }
+}
+
+/// `--mutate`: the mutation score of the model shaders, or of `--shaders`.
+fn mutate(args: &ConformanceArgs, options: phongvk::suite::conformance::Options) -> Result<()> {
+    let options = phongvk::suite::conformance::Options {
+        shaders: None,
+        ..options
+    };
+    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
+        path: options.out.clone(),
+        source,
+    })?;
+    let report = phongvk::suite::mutation::run(
+        &options,
+        args.shaders.as_deref(),
+        args.sample.map(|n| (n, args.seed)),
+    )?;
+    print!("{}", report.text());
+    println!("report in {}", options.out.join("mutation.json").display());
+    Ok(())
 }
 
 /// Runs the same catalog in a child process with one llvmpipe thread and
