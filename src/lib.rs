@@ -112,7 +112,8 @@
 //! built into the binary, held to a driver's baseline of expected failures:
 //! [`suite::conformance::baseline`]),
 //! RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
-//! user's own port ([`suite::user_shaders`]), and randomized scenes at the
+//! user's own port ([`suite::user_shaders`]), mutants of either that measure
+//! the suite's teeth ([`suite::mutation`]), and randomized scenes at the
 //! hazards of the formulas ([`suite::stress`]). Where a pixel passes the raster
 //! verdict is one named rule: [`suite::raster_verdict::pass_rule`].
 //!
