@@ -83,6 +83,12 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
     );
 }
 
+/// A case that renders and is checked, but fails: its `[case]` names an
+/// expectation kind that does not exist.
+const BAD_EXPECT: &str =
+    "[case]\ntopic = \"x\"\ndescription = \"unknown expectation\"\nexpect = \"nothing\"\n\
+     [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n";
+
 #[test]
 fn a_failing_case_writes_its_images_and_repro() {
     // A case whose reference disagrees with the GPU: its mesh is fine but the
@@ -91,12 +97,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         .join(format!("conformance-bad-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(dir.join("catalog")).expect("dir");
-    std::fs::write(
-        dir.join("catalog/bad-expect.toml"),
-        "[case]\ntopic = \"x\"\ndescription = \"unknown expectation\"\nexpect = \"nothing\"\n\
-         [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n",
-    )
-    .expect("write");
+    std::fs::write(dir.join("catalog/bad-expect.toml"), BAD_EXPECT).expect("write");
     let options = Options {
         catalog: dir.join("catalog"),
         filter: None,
@@ -299,12 +300,7 @@ fn an_unexpected_failure_fails_the_run_and_an_expected_one_does_not() {
     let dir = fresh("baseline-fail");
     std::fs::create_dir_all(dir.join("catalog")).expect("dir");
     // Checked, and failed: its [case] names no expectation kind.
-    std::fs::write(
-        dir.join("catalog/bad-expect.toml"),
-        "[case]\ntopic = \"x\"\ndescription = \"unknown expectation\"\nexpect = \"nothing\"\n\
-         [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n",
-    )
-    .expect("write");
+    std::fs::write(dir.join("catalog/bad-expect.toml"), BAD_EXPECT).expect("write");
     // Stopped before its verdict (its mesh does not exist): a Crash.
     std::fs::write(
         dir.join("catalog/no-mesh.toml"),

@@ -16,7 +16,7 @@
 //! renders that differ.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::Serialize;
 
@@ -85,8 +85,6 @@ pub struct Entry {
 /// A parsed baseline file.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Baseline {
-    /// The file it came from (empty for none).
-    pub path: PathBuf,
     /// The cases expected not to pass.
     pub entries: BTreeMap<String, Entry>,
 }
@@ -163,10 +161,7 @@ impl Baseline {
             }
             comment.clear();
         }
-        Ok(Baseline {
-            path: path.to_path_buf(),
-            entries,
-        })
+        Ok(Baseline { entries })
     }
 
     /// What the baseline expects of `case`, and why.

@@ -11,16 +11,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::io;
 use crate::error::{Error, Result};
 
 include!(concat!(env!("OUT_DIR"), "/catalog.rs"));
-
-/// The folder of the embedded catalog's cases, once [`write_out`] has
-/// written it under `dir`.
-#[must_use]
-pub fn cases_dir(dir: &Path) -> PathBuf {
-    dir.join("conformance")
-}
 
 /// The file that marks a folder as one [`write_out`] wrote, so that a later
 /// run replaces it and nothing else.
@@ -30,10 +24,6 @@ const MARK: &str = ".phongvk-catalog";
 /// left there) and returns the folder of its cases. A `dir` that exists
 /// without the mark of an earlier run is left alone, with an error.
 pub fn write_out(dir: &Path) -> Result<PathBuf> {
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| Error::Io { path, source }
-    };
     if dir.exists() {
         if !dir.join(MARK).exists() {
             return Err(Error::InvalidParameter(format!(
@@ -53,13 +43,7 @@ pub fn write_out(dir: &Path) -> Result<PathBuf> {
         }
         std::fs::write(&path, bytes).map_err(io(&path))?;
     }
-    Ok(cases_dir(dir))
-}
-
-/// The embedded file at `name` (a path under `tests/`), if any.
-#[must_use]
-pub fn file(name: &str) -> Option<&'static [u8]> {
-    CATALOG.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+    Ok(dir.join("conformance"))
 }
 
 #[cfg(test)]
@@ -78,6 +62,8 @@ mod tests {
             let on_disk = std::fs::read(tests.join(name)).expect(name);
             assert_eq!(&on_disk[..], *bytes, "{name}");
         }
-        assert!(file("scenes/textures/test-card.png").is_some());
+        assert!(CATALOG
+            .iter()
+            .any(|(n, _)| *n == "scenes/textures/test-card.png"));
     }
 }

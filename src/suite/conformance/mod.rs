@@ -108,14 +108,8 @@ pub struct Run {
 }
 
 impl Run {
-    /// Whether every case did what the baseline expects (pass, unless it
-    /// names the case).
-    #[must_use]
-    pub fn passed(&self) -> bool {
-        self.cases.iter().all(|c| c.status.matches())
-    }
-
-    /// The cases whose result the baseline did not expect.
+    /// The cases whose result the baseline did not expect: the run passes
+    /// when there are none.
     pub fn unexpected(&self) -> impl Iterator<Item = &CaseOutcome> {
         self.cases.iter().filter(|c| !c.status.matches())
     }

@@ -229,11 +229,11 @@ pub fn run(
         spirv::without_debug(&original.fragment),
     );
     let cases = conformance::catalog(options)?;
-    // Every edit of every file.
+    // Every edit of every file, with the file's index.
     let mut all = Vec::new();
-    for (name, text) in &files {
+    for (f, (_, text)) in files.iter().enumerate() {
         for e in operators::edits(&tokens::active_tokens(text)) {
-            all.push((name.clone(), e));
+            all.push((f, e));
         }
     }
     let chosen: Vec<usize> = match sample_of {
@@ -245,12 +245,8 @@ pub fn run(
         .map(|i| work.join(format!("{i:05}")))
         .collect();
     for (&i, d) in chosen.iter().zip(&dirs) {
-        let (name, e) = &all[i];
-        let text = &files
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, t)| t.clone())
-            .unwrap_or_default();
+        let (f, e) = &all[i];
+        let (name, text) = &files[*f];
         let mut mutated = text.clone();
         mutated.replace_range(e.start..e.end, &e.replacement);
         write_set(d, &files, Some((name, &mutated)))?;
@@ -288,7 +284,7 @@ pub fn run(
         .zip(fates)
         .map(|(&i, fate)| Mutant {
             id: i,
-            file: all[i].0.clone(),
+            file: files[all[i].0].0.clone(),
             line: all[i].1.line,
             mutation: all[i].1.description.clone(),
             fate,
