@@ -70,10 +70,12 @@ fn main() {
 }
 
 /// Writes `OUT_DIR/catalog.rs`: `CATALOG`, each embedded file as its path
-/// under `tests/` and its bytes (`include_bytes!` of the absolute path).
+/// under `tests/` and its bytes. The path is `CARGO_MANIFEST_DIR` + the
+/// relative path, joined when the crate compiles, not now: cargo reuses a
+/// build script's output when the same target folder builds a checkout at
+/// another path, and an absolute path written here would point at the
+/// first checkout (found when CI's clone and this one shared a target).
 fn embed_catalog(out_dir: &Path) {
-    let root = std::env::current_dir()
-        .unwrap_or_else(|e| fail(&format!("cannot read the current directory: {e}")));
     let mut files = Vec::new();
     for dir in ["conformance", "scenes/models", "scenes/textures"] {
         let dir = Path::new("tests").join(dir);
@@ -88,9 +90,9 @@ fn embed_catalog(out_dir: &Path) {
     for file in &files {
         let under_tests = file.strip_prefix("tests").unwrap_or(file);
         rust.push_str(&format!(
-            "    ({:?}, include_bytes!({:?})),\n",
+            "    ({:?}, include_bytes!(concat!(env!(\"CARGO_MANIFEST_DIR\"), {:?}))),\n",
             under_tests.to_string_lossy(),
-            root.join(file).to_string_lossy()
+            format!("/{}", file.to_string_lossy())
         ));
     }
     rust.push_str("];\n");

@@ -19,6 +19,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         validate: true,
         shaders: None,
         baseline: None,
+        pipelines: Default::default(),
     };
     let run = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
         panic!(
@@ -107,6 +108,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         validate: true,
         shaders: None,
         baseline: None,
+        pipelines: Default::default(),
     };
     let outcomes = run(&options, &|_, _, _| {}).expect("run").cases;
     assert_eq!(outcomes.len(), 1);
@@ -152,6 +154,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         validate: true,
         shaders: None,
         baseline: None,
+        pipelines: Default::default(),
     };
     let mutants =
         phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));
@@ -204,7 +207,7 @@ fn single_threaded_lavapipe_renders_the_same_bits() {
         "{stdout}{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    assert!(stdout.contains("8 of 8 cases bit-identical"), "{stdout}");
+    assert!(stdout.contains("10 of 10 cases bit-identical"), "{stdout}");
 }
 
 /// `phongvk conformance` with `args`, from `dir`: (success, stdout + stderr).
@@ -456,4 +459,10 @@ fn mutation_testing_scores_a_reproducible_sample() {
             .map(|l| l.split(';').next().unwrap_or("").to_string())
     };
     assert_eq!(first_line(&text), first_line(&again));
+    assert!(dir.join("m/mutation-junit.xml").is_file());
+    // A floor above every possible score fails the run, saying so.
+    let mut floor = args.to_vec();
+    floor.extend(["--min-score", "100.1"]);
+    let (ok, text) = conformance_in(&dir, &floor);
+    assert!(!ok && text.contains("below --min-score"), "{text}");
 }

@@ -48,6 +48,11 @@ pub struct ConformanceArgs {
     /// glsl/model.{vert,frag}. Only the raster verdict applies (no taps).
     #[arg(long, value_name = "DIR")]
     pub shaders: Option<PathBuf>,
+    /// Render the cases with the generic pipelines, which read the light
+    /// count, kinds, transfer and mode from the uniform blocks (by default
+    /// each is specialized on what the case's scene fixes, as `render` does).
+    #[arg(long)]
+    pub generic: bool,
     /// Measure the suite's teeth: mutate the model shaders (or --shaders
     /// DIR's), one token each, and run every mutant through the catalog's
     /// raster verdict until a case fails; prints the mutation score and
@@ -60,6 +65,23 @@ pub struct ConformanceArgs {
     /// With --mutate --sample: the seed of the choice.
     #[arg(long, default_value_t = 1, requires = "sample")]
     pub seed: u64,
+    /// With --mutate: run only mutant N (by its number in the report;
+    /// repeatable), e.g. to see a survivor again after adding a case.
+    #[arg(
+        long = "mutant",
+        value_name = "N",
+        requires = "mutate",
+        conflicts_with = "sample"
+    )]
+    pub mutants: Vec<usize>,
+    /// With --mutate: fail unless the score is at least this many percent.
+    #[arg(long, value_name = "PERCENT", requires = "mutate")]
+    pub min_score: Option<f64>,
+    /// With --mutate: the reviewed list of equivalent mutants (format in
+    /// tests/conformance/mutation/equivalent.txt) [default: that file for
+    /// the model shaders, none for --shaders].
+    #[arg(long, value_name = "FILE", requires = "mutate")]
+    pub equivalents: Option<PathBuf>,
 }
 
 pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
@@ -81,6 +103,11 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
             .as_deref()
             .map(phongvk::suite::user_shaders::UserShaders::compile)
             .transpose()?,
+        pipelines: if args.generic {
+            phongvk::model::render::Pipelines::Generic
+        } else {
+            phongvk::model::render::Pipelines::Specialized
+        },
     };
     if options.shaders.is_some() && args.self_test {
         return Err(Error::InvalidParameter(
@@ -211,14 +238,38 @@ fn mutate(args: &ConformanceArgs, options: phongvk::suite::conformance::Options)
         path: options.out.clone(),
         source,
     })?;
+    use phongvk::suite::mutation::{equivalents, Choice, Equivalents};
+    // The model shaders' reviewed list is built in; a port brings its own.
+    let equivalents = match (&args.equivalents, &args.shaders) {
+        (Some(file), _) => Equivalents::read(file)?,
+        (None, None) => Equivalents::parse(
+            equivalents::MODEL_EQUIVALENTS,
+            std::path::Path::new("tests/conformance/mutation/equivalent.txt"),
+        )?,
+        (None, Some(_)) => Equivalents::default(),
+    };
     let report = phongvk::suite::mutation::run(
         &options,
         args.shaders.as_deref(),
-        args.sample.map(|n| (n, args.seed)),
+        match (args.sample, args.mutants.is_empty()) {
+            (Some(n), _) => Choice::Sample { n, seed: args.seed },
+            (None, false) => Choice::These(args.mutants.clone()),
+            (None, true) => Choice::All,
+        },
+        &equivalents,
     )?;
     print!("{}", report.text());
-    println!("report in {}", options.out.join("mutation.json").display());
-    Ok(())
+    println!(
+        "reports in {} (mutation.json, mutation-junit.xml)",
+        options.out.display()
+    );
+    match args.min_score {
+        Some(floor) if 100.0 * report.score() < floor => Err(Error::InvalidParameter(format!(
+            "mutation score {:.1} % is below --min-score {floor} %",
+            100.0 * report.score()
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// Runs the same catalog in a child process with one llvmpipe thread and
@@ -244,6 +295,9 @@ fn compare_single_thread(
     }
     if args.no_validation {
         child.arg("--no-validation");
+    }
+    if args.generic {
+        child.arg("--generic");
     }
     if let Some(dir) = &args.shaders {
         child.arg("--shaders").arg(dir);

@@ -48,6 +48,20 @@ pub enum Target {
     Diagnostics,
 }
 
+/// Which pipelines a build uses: the ones specialized on what the scene
+/// analysis knows ([`crate::model::variant`]), or the generic ones, which
+/// read the light count, kinds, transfer and mode from the uniform blocks.
+/// Both must give the same codes (tests/specialization.rs); the suite can
+/// judge either, so a port's generic branches are tested too.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum Pipelines {
+    /// Specialized, every exact skip made: what `render` and batches use.
+    #[default]
+    Specialized,
+    /// Generic, every light and back face kept: the scene exactly as written.
+    Generic,
+}
+
 /// The exact skips a build makes (each changes no output code).
 #[derive(Clone, Copy, Debug)]
 struct Skips {
@@ -150,6 +164,23 @@ impl ModelRenderer {
         replacement: Option<(&[u8], &[u8])>,
     ) -> Result<Self> {
         Self::build(device, scene, target, replacement, 1, true, Skips::ALL)
+    }
+
+    /// [`ModelRenderer::with_shaders`] or [`ModelRenderer::with_shaders_unspecialized`],
+    /// as `pipelines` says.
+    pub fn with_pipelines(
+        device: &Arc<Device>,
+        scene: &ModelScene,
+        target: Target,
+        replacement: Option<(&[u8], &[u8])>,
+        pipelines: Pipelines,
+    ) -> Result<Self> {
+        match pipelines {
+            Pipelines::Specialized => Self::with_shaders(device, scene, target, replacement),
+            Pipelines::Generic => {
+                Self::with_shaders_unspecialized(device, scene, target, replacement)
+            }
+        }
     }
 
     fn build(

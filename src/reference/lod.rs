@@ -63,10 +63,18 @@ pub fn scale_factor_range(
     let (w, h) = (f64::from(base.0), f64::from(base.1));
     let quad = DVec2::new((p.x / 2.0).floor() * 2.0, (p.y / 2.0).floor() * 2.0);
     let at = |dx: f64, dy: f64| {
+        // The linearized bound, not the corner boxes' tighter one: with
+        // that, Mesa 25's lavapipe samples up to 0.043 below the λ of every
+        // derivative the boxes allow (`lp_build_fast_log2`, 2.75·2⁻⁶ where it
+        // claims 6 bits). Whether "the LOD must be computed with
+        // mipmapPrecisionBits of accuracy" bounds the error of the log2 or
+        // only the snapping of the blend weight (the limit's own wording) is
+        // not settled here, so the scale factors keep the looser interval
+        // that both drivers meet.
         let q = quad + DVec2::new(dx + 0.5, dy + 0.5);
         (
-            t.interpolate(q, tex.map(|c| c.x), 0.0, setup),
-            t.interpolate(q, tex.map(|c| c.y), 0.0, setup),
+            t.interpolate_linearized(q, tex.map(|c| c.x), 0.0, setup),
+            t.interpolate_linearized(q, tex.map(|c| c.y), 0.0, setup),
         )
     };
     let (c00, c10, c01, c11) = (at(0.0, 0.0), at(1.0, 0.0), at(0.0, 1.0), at(1.0, 1.0));

@@ -3,6 +3,7 @@
 //! SPIR-V instructions and the GLSL.std.450 functions on one value, and what
 //! an interval allows at an 8-bit output ([`allowed_codes`]).
 
+use super::conditioning::{self, Cause};
 use super::precision::{half, inherit, ulp, ulp_half, unit, Op};
 
 /// A closed interval of reals.
@@ -256,6 +257,17 @@ impl Iv {
     pub fn safe_pow(self, y: Iv) -> Self {
         let mut out: Option<Iv> = None;
         let mut add = |v: Iv| out = Some(out.map_or(v, |o| o.hull(v)));
+        // y at its rounding of 0 where x may be 0 (x⁰ = 1, 0^y = 0), or
+        // 0 < y < 1 where x is within ten widths of 0 (the slope y·x^(y−1)
+        // grows without bound there).
+        let at_zero = (self.lo <= 0.0 && y.lo <= 0.0 && y.hi > 0.0)
+            || (y.lo < 1.0 && y.hi > 0.0 && self.hi > 0.0 && self.lo <= 10.0 * (self.hi - self.lo));
+        if at_zero {
+            conditioning::note(Cause::PowerAtZero);
+        }
+        if y.hi > 64.0 && self.lo < self.hi {
+            conditioning::note(Cause::HighExponent);
+        }
         if y.lo <= 0.0 && y.hi >= 0.0 {
             add(Iv::point(1.0));
         }

@@ -56,6 +56,7 @@
 //! Every item is used as `interval::…`: the files are this module's parts,
 //! not APIs of their own.
 
+pub mod conditioning;
 mod iv;
 mod lecture;
 mod model;

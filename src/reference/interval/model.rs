@@ -6,6 +6,7 @@
 
 use glam::DVec3;
 
+use super::conditioning::{self, Cause};
 use super::iv::Iv;
 use super::vector::{add3, dot, length, mat_vec, neg3, point3, reflect, safe_normalize, sub3, Iv3};
 use crate::model::params::LightKind;
@@ -99,6 +100,12 @@ fn shade_recording(
             attenuation = s(light.attenuation.w);
         } else {
             light_dir = sub3(&p(light.position.truncate()), vert_pos);
+            // A light close to the surface: L − P cancels, and the error of
+            // P is a large part of what is left (`conditioning`).
+            let size = |v: &Iv3| v.iter().map(|c| c.magnitude()).fold(0.0, f64::max);
+            if size(&light_dir) < 0.1 * size(vert_pos) {
+                conditioning::note(Cause::NearZeroVector);
+            }
             let distance = length(&light_dir);
             light_dir = safe_normalize(&light_dir);
             let k = light.attenuation;
@@ -119,6 +126,7 @@ fn shade_recording(
             } else if spot_cos.hi < cut {
                 s(0.0)
             } else {
+                conditioning::note(Cause::SpotEdge);
                 inside.hull(s(0.0))
             };
         }
@@ -142,6 +150,7 @@ fn shade_recording(
             // The terminator ramp; ×65536 is exact, and ×1.0 changes nothing.
             let ramp = lambertian.scaled_exact(TERMINATOR_RAMP).min_c(1.0);
             if ramp.lo < 1.0 {
+                conditioning::note(Cause::Terminator);
                 specular = specular.times(ramp);
             }
             angle_seen = spec_angle;
@@ -189,6 +198,10 @@ pub fn model_encode(c: &Iv3, f: &FrameU) -> Iv3 {
     // Interpolation may undershoot 0: clamped there first. HDR: a display
     // transfer is clamped per channel after it.
     let c = &c.map(|x| x.max_c(0.0));
+    if matches!(f.counts[1], 1 | 2) && c.iter().any(|x| x.lo < 1.0 && x.hi > 1.0) {
+        // The display clamp at 1 inside the interval (`conditioning`).
+        conditioning::note(Cause::Saturation);
+    }
     match f.counts[1] {
         1 => {
             let exponent = s(1.0).over(s(f.screen_gamma));

@@ -3,6 +3,7 @@
 //! `length`, `reflect`, and the guarded `safeNormalize`) with the precision
 //! they inherit from their definitions, and the component-wise helpers.
 
+use super::conditioning::{self, Cause};
 use super::iv::Iv;
 use super::precision::{inherit, unit, Op};
 
@@ -71,6 +72,11 @@ pub fn safe_normalize(v: &Iv3) -> Iv3 {
     let (tiny, huge) = (f64::from(NORMALIZE_TINY), f64::from(NORMALIZE_HUGE));
     let m_lo = v.iter().map(|c| c.min_magnitude()).fold(0.0, f64::max);
     let m_hi = v.iter().map(|c| c.magnitude()).fold(0.0, f64::max);
+    let widest = v.iter().map(|c| c.hi - c.lo).fold(0.0, f64::max);
+    if m_hi > 0.0 && widest > 0.01 * m_lo {
+        // Its direction is barely determined (`conditioning`).
+        conditioning::note(Cause::NearZeroVector);
+    }
     let mut out: Option<Iv3> = None;
     let mut add = |n: Iv3| {
         out = Some(match out {

@@ -147,9 +147,15 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     let messages = device.instance.messages();
     let under_test = UnderTest::of(options)?;
     outcome.relaxed = under_test.relaxed.names();
-    let mut renderer =
-        ModelRenderer::with_shaders(&device, &scene, under_test.target, under_test.replacement)?;
+    let mut renderer = ModelRenderer::with_pipelines(
+        &device,
+        &scene,
+        under_test.target,
+        under_test.replacement,
+        options.pipelines,
+    )?;
     let first = render_twice(&mut renderer, outcome)?;
+    outcome.codes = color_codes(&first)?.to_vec();
     let textures = renderer.draw_textures();
     let raster = check_raster(
         &scene,
@@ -184,6 +190,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
                 &device,
                 &scene,
                 under_test.replacement,
+                options.pipelines,
                 under_test.relaxed,
                 taps,
                 outcome,

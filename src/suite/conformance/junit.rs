@@ -89,7 +89,7 @@ fn testcase(o: &CaseOutcome) -> String {
 
 /// Where escaped text goes: a reader treats the whitespace of each differently.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Place {
+pub(crate) enum Place {
     /// An attribute value in double quotes: a reader turns a raw tab, line
     /// feed or carriage return into a space.
     Attribute,
@@ -101,7 +101,7 @@ enum Place {
 /// reader: the markup characters as entities, the whitespace the reader
 /// would fold as character references, and the characters XML 1.0 cannot
 /// carry at all, not even as a reference ([`unrepresentable`]), as U+FFFD.
-fn escape(value: &str, place: Place) -> String {
+pub(crate) fn escape(value: &str, place: Place) -> String {
     let mut xml = String::with_capacity(value.len());
     for c in value.chars() {
         match (c, place) {
@@ -242,6 +242,7 @@ mod tests {
                 ..DeviceReport::default()
             },
             baseline: Some("base.txt".into()),
+            pipelines: Default::default(),
             cases: outcomes,
         };
         let properties = |status: &str, expected: &str| {

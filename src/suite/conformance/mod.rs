@@ -62,7 +62,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::model::render::Pipelines;
+use crate::reference::interval::conditioning::Cause;
 use crate::suite::raster_verdict::RasterReport;
+use crate::suite::raster_verdict::WideChannel;
 use crate::vulkan::instance::Instance;
 use crate::vulkan::physical_device::{self, DeviceChoice};
 use baseline::{Baseline, Outcome, Status};
@@ -93,6 +96,8 @@ pub struct Options {
     /// The expected failures of the device ([`baseline`]); `None` expects
     /// every case to pass.
     pub baseline: Option<PathBuf>,
+    /// The pipelines the cases render with (`--generic`: the generic ones).
+    pub pipelines: Pipelines,
 }
 
 /// A whole run: the device, the baseline and every case's outcome, as
@@ -103,6 +108,8 @@ pub struct Run {
     pub device: DeviceReport,
     /// The baseline the cases were held to, if any.
     pub baseline: Option<PathBuf>,
+    /// The pipelines the cases rendered with.
+    pub pipelines: Pipelines,
     /// Each case, in catalog order.
     pub cases: Vec<CaseOutcome>,
 }
@@ -167,6 +174,10 @@ pub struct CaseOutcome {
     pub details: Vec<String>,
     /// Wall time of the case.
     pub seconds: f64,
+    /// The 1× render's colour codes, RGBA, row by row (not in the report):
+    /// what `--mutate` compares a mutant's render with.
+    #[serde(skip)]
+    pub codes: Vec<u8>,
 }
 
 /// The counts of one raster verdict ([`crate::suite::raster_verdict`]).
@@ -188,6 +199,15 @@ pub struct RasterSummary {
     pub widest_codes: (u16, String),
     /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
     pub width_histogram: [usize; 5],
+    /// The same with the interpolated inputs taken as exact.
+    pub exact_histogram: [usize; 5],
+    /// Full-pixel channels allowing more than 16 codes, by the cause of the
+    /// reference's ill-conditioning there: (cause, channels, the largest
+    /// condition number, the channel with it).
+    pub wide_by_cause: Vec<(String, usize, f64, String)>,
+    /// Those that met no ill-conditioned place (described): each a
+    /// looseness of the verdict.
+    pub wide_unexplained: Vec<String>,
 }
 
 impl CaseOutcome {
@@ -203,6 +223,14 @@ impl CaseOutcome {
             failures: r.failures.len(),
             widest_codes: (u16::from(r.widest_codes.0) + 1, r.widest_codes.1.clone()),
             width_histogram: r.width_histogram,
+            exact_histogram: r.exact_histogram,
+            wide_by_cause: wide_by_cause(&r.wide),
+            wide_unexplained: r
+                .wide
+                .iter()
+                .filter(|w| w.causes.is_empty())
+                .map(WideChannel::describe)
+                .collect(),
         });
         self.pixels += r.full + r.partial + r.empty;
         self.failures += r.failures.len();
@@ -281,10 +309,32 @@ pub fn run(
     let run = Run {
         device,
         baseline: options.baseline.clone(),
+        pipelines: options.pipelines,
         cases,
     };
     reports::write(&options.out, &run)?;
     Ok(run)
+}
+
+/// The wide channels grouped by their first cause (most specific first, as
+/// [`Cause::ALL`] orders them): count, largest κ, and where.
+fn wide_by_cause(wide: &[WideChannel]) -> Vec<(String, usize, f64, String)> {
+    Cause::ALL
+        .iter()
+        .filter_map(|cause| {
+            let of: Vec<&WideChannel> = wide
+                .iter()
+                .filter(|w| w.causes.first() == Some(cause))
+                .collect();
+            let worst = of.iter().max_by(|a, b| a.kappa.total_cmp(&b.kappa))?;
+            Some((
+                cause.describe().to_string(),
+                of.len(),
+                worst.kappa,
+                worst.describe(),
+            ))
+        })
+        .collect()
 }
 
 /// A case's name: its file's stem.

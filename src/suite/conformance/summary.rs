@@ -94,21 +94,79 @@ fn raster_verdict(outcomes: &[CaseOutcome]) -> String {
         total(|r| r.unconstrained),
         total(|r| r.failures)
     );
-    let histogram = rasters.iter().fold([0usize; 5], |mut h, (_, r)| {
-        for (a, b) in h.iter_mut().zip(r.width_histogram) {
-            *a += b;
-        }
-        h
-    });
-    text.push_str(&format!(
-        "allowed set per channel of the full pixels (raster verdict): 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}\n",
-        histogram[0], histogram[1], histogram[2], histogram[3], histogram[4]
-    ));
+    let sum = |of: fn(&RasterSummary) -> [usize; 5]| {
+        rasters.iter().fold([0usize; 5], |mut h, (_, r)| {
+            for (a, b) in h.iter_mut().zip(of(r)) {
+                *a += b;
+            }
+            h
+        })
+    };
+    for (what, h) in [
+        ("", sum(|r| r.width_histogram)),
+        (
+            " with the interpolated inputs taken as exact",
+            sum(|r| r.exact_histogram),
+        ),
+    ] {
+        let total: usize = h.iter().sum();
+        text.push_str(&format!(
+            "allowed set per channel of the full pixels (raster verdict){what}: 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes\n",
+            h[0], h[1], h[2], h[3], h[4],
+            100.0 * (h[0] + h[1]) as f64 / total.max(1) as f64
+        ));
+    }
     if let Some((o, r)) = rasters.iter().max_by_key(|(_, r)| r.widest_codes.0) {
         text.push_str(&format!(
             "widest allowed set of a fully covered pixel (raster verdict): {} codes, in {} ({}x) at {}\n",
             r.widest_codes.0, o.name, r.samples, r.widest_codes.1
         ));
+    }
+    text.push_str(&wide_channels(&rasters));
+    text
+}
+
+/// The channels allowing more than 16 codes, apart: by the cause of the
+/// reference's ill-conditioning, each cause with its count and its largest
+/// condition number, then every one with no cause (a looseness).
+fn wide_channels(rasters: &[(&CaseOutcome, &RasterSummary)]) -> String {
+    let mut by_cause: Vec<(String, usize, f64, String)> = Vec::new();
+    for (o, r) in rasters {
+        for (cause, n, kappa, at) in &r.wide_by_cause {
+            let at = format!("{} ({}x) at {at}", o.name, r.samples);
+            match by_cause.iter_mut().find(|(c, ..)| c == cause) {
+                Some(entry) => {
+                    entry.1 += n;
+                    if *kappa > entry.2 {
+                        (entry.2, entry.3) = (*kappa, at);
+                    }
+                }
+                None => by_cause.push((cause.clone(), *n, *kappa, at)),
+            }
+        }
+    }
+    let unexplained: Vec<String> = rasters
+        .iter()
+        .flat_map(|(o, r)| {
+            r.wide_unexplained
+                .iter()
+                .map(move |w| format!("{} ({}x) at {w}", o.name, r.samples))
+        })
+        .collect();
+    let total: usize = by_cause.iter().map(|c| c.1).sum::<usize>() + unexplained.len();
+    let mut text = format!(
+        "channels allowing more than {} codes, apart: {total}; {} where the reference is ill-conditioned, {} unexplained\n",
+        crate::suite::raster_verdict::WIDE,
+        total - unexplained.len(),
+        unexplained.len()
+    );
+    for (cause, n, kappa, at) in &by_cause {
+        text.push_str(&format!(
+            "  {cause}: {n} channel(s), largest κ {kappa:.1e} in {at}\n"
+        ));
+    }
+    for w in unexplained.iter().take(20) {
+        text.push_str(&format!("  UNEXPLAINED {w}\n"));
     }
     text
 }

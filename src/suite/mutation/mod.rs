@@ -2,7 +2,11 @@
 //! the model shaders (or of a `--shaders DIR` port) are generated
 //! systematically, one token changed each ([`operators`]), compiled, and
 //! run through the raster verdict — what a `--shaders` user gets — case by
-//! case until one fails. The mutation score is killed / (killed + survived).
+//! case until one fails: first with the specialized pipelines `render`
+//! uses, then, if every case passed, with the generic ones, whose branches
+//! read the blocks (a port has both, and the benchmark runs the generic).
+//! Within a pass the cases run in the order of the kills so far, so a
+//! killed mutant costs about one case.
 //!
 //! **Why tokens, not SPIR-V.** A mutation of the GLSL is one a port's
 //! author could write, and its file:line is where they would look; the
@@ -10,18 +14,28 @@
 //! at this level. Mutating SPIR-V would reach any language, but a change of
 //! one instruction often has no source form to show the reader.
 //!
-//! Each mutant ends as one of:
+//! Before any mutant, the original runs both passes; every case must pass,
+//! and its codes are what each survivor is compared with. Each mutant ends
+//! as one of:
 //! - **not compiled**: glslang rejects it (counted, not scored);
 //! - **identical**: its SPIR-V, debug instructions aside, is the
 //!   original's ([`spirv::without_debug`]): glslang folded the change away,
 //!   so it is equivalent by construction; not scored;
-//! - **killed** by the first case that fails, named;
-//! - **survived**: every case passed. Its file:line and mutation are listed:
-//!   each is a hole in the catalog, or an equivalent mutant to review.
+//! - **killed** by the first case that fails, named with its pass;
+//! - **equivalent**: it survived, rendered every case of both passes bit for
+//!   bit like the original, and the reviewed list ([`equivalents`]) says why
+//!   no input can tell it apart; not scored;
+//! - **survived**: every case passed. Listed with its file:line:column, the
+//!   mutation and the largest code difference it made over the catalog; one
+//!   that rendered identically is a *candidate* equivalent, to review into
+//!   the list or to kill with a new case.
 //!
-//! `--sample N --seed S` runs a reproducible subset.
+//! The score is killed / (killed + survived). `--sample N --seed S` runs a
+//! reproducible subset; `--min-score P` fails the run below P %.
 
+pub mod equivalents;
 pub mod operators;
+pub mod report;
 pub mod spirv;
 pub mod tokens;
 
@@ -30,8 +44,12 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::model::render::Pipelines;
+use crate::model::scene_file;
 use crate::suite::conformance::{self, case, pool, Options};
 use crate::suite::user_shaders::UserShaders;
+pub use equivalents::Equivalents;
+pub use report::MutationReport;
 
 /// The model shaders a port starts from, built into the binary.
 pub const MODEL_FILES: [(&str, &str); 3] = [
@@ -52,14 +70,28 @@ pub struct Mutant {
     pub file: String,
     /// The line changed.
     pub line: usize,
+    /// The column (in bytes, from 1) of the token changed.
+    pub column: usize,
     /// The change, in words.
     pub mutation: String,
     /// What became of it.
     pub fate: Fate,
 }
 
+impl Mutant {
+    /// `file:line:column: mutation`, as the reviewed list of equivalent
+    /// mutants names it.
+    #[must_use]
+    pub fn key(&self) -> String {
+        format!(
+            "{}:{}:{}: {}",
+            self.file, self.line, self.column, self.mutation
+        )
+    }
+}
+
 /// What became of a mutant.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub enum Fate {
     /// Not run yet.
     #[default]
@@ -72,62 +104,47 @@ pub enum Fate {
     Killed {
         /// The case.
         case: String,
+        /// The pass it failed in.
+        pipelines: Pipelines,
         /// Its first detail.
         detail: String,
     },
+    /// Renders every case like the original, and the reviewed list says
+    /// why it is equivalent.
+    Equivalent {
+        /// The list's reason.
+        reason: String,
+    },
     /// Every case passed.
-    Survived,
+    Survived {
+        /// Whether every case of both passes rendered bit for bit like the
+        /// original: a candidate equivalent mutant.
+        identical_renders: bool,
+        /// The largest difference of one channel's code from the
+        /// original's over the catalog, and where.
+        largest_difference: u8,
+        /// `case (x, y) channel c, pass`, where the largest difference is.
+        at: String,
+        /// Why the reviewed list's entry for it was not honoured, if any.
+        note: Option<String>,
+    },
 }
 
-/// The outcome of a mutation run.
-#[derive(Clone, Debug, Default, Serialize)]
-pub struct MutationReport {
-    /// Mutants the operators proposed over the set.
-    pub generated: usize,
-    /// Those run (all, or the sample).
-    pub mutants: Vec<Mutant>,
-    /// Wall time, seconds.
-    pub seconds: f64,
-}
-
-impl MutationReport {
-    /// How many ended as `fate` (compared by kind).
-    #[must_use]
-    pub fn count(&self, fate: fn(&Fate) -> bool) -> usize {
-        self.mutants.iter().filter(|m| fate(&m.fate)).count()
+impl Fate {
+    fn is_killed(&self) -> bool {
+        matches!(self, Fate::Killed { .. })
     }
-
-    /// killed / (killed + survived).
-    #[must_use]
-    pub fn score(&self) -> f64 {
-        let killed = self.count(|f| matches!(f, Fate::Killed { .. }));
-        let survived = self.count(|f| *f == Fate::Survived);
-        killed as f64 / (killed + survived).max(1) as f64
+    fn is_survived(&self) -> bool {
+        matches!(self, Fate::Survived { .. })
     }
-
-    /// The report as text: the counts, the score, and every survivor.
-    #[must_use]
-    pub fn text(&self) -> String {
-        let killed = self.count(|f| matches!(f, Fate::Killed { .. }));
-        let survived = self.count(|f| *f == Fate::Survived);
-        let mut text = format!(
-            "mutants: {} generated, {} run: {} not compiled, {} identical SPIR-V, {killed} killed, \
-             {survived} survived; score {:.1} % of the scored ({killed} of {}); {:.1} s\n",
-            self.generated,
-            self.mutants.len(),
-            self.count(|f| *f == Fate::NotCompiled),
-            self.count(|f| *f == Fate::Identical),
-            100.0 * self.score(),
-            killed + survived,
-            self.seconds
-        );
-        for m in self.mutants.iter().filter(|m| m.fate == Fate::Survived) {
-            text.push_str(&format!(
-                "SURVIVED #{} {}:{}: {}\n",
-                m.id, m.file, m.line, m.mutation
-            ));
-        }
-        text
+    fn is_candidate(&self) -> bool {
+        matches!(
+            self,
+            Fate::Survived {
+                identical_renders: true,
+                ..
+            }
+        )
     }
 }
 
@@ -210,13 +227,90 @@ pub fn sample(total: usize, n: usize, seed: u64) -> Vec<usize> {
     chosen
 }
 
-/// Runs the mutants of `dir`'s shaders (the model's when `None`), or the
-/// `sample` of them (count, seed), against `options`' catalog, and writes
-/// `OUT/mutation.json`.
+/// Which of the generated mutants run.
+#[derive(Clone, Debug)]
+pub enum Choice {
+    /// Every one.
+    All,
+    /// `n` of them, chosen reproducibly from `seed` ([`sample`]).
+    Sample {
+        /// How many.
+        n: usize,
+        /// The seed.
+        seed: u64,
+    },
+    /// These numbers (those past the end are left out).
+    These(Vec<usize>),
+}
+
+/// The two passes, in the order they run.
+const PASSES: [Pipelines; 2] = [Pipelines::Specialized, Pipelines::Generic];
+
+/// The original's codes: for each pass, each case's 1× render.
+type Renders = Vec<Vec<Vec<u8>>>;
+
+/// Runs the original's catalog in both passes, cases in parallel: its codes,
+/// or the error naming the first case that fails (mutants of shaders that
+/// fail already measure nothing).
+fn original_renders(
+    options: &Options,
+    shaders: &UserShaders,
+    cases: &[PathBuf],
+) -> Result<Renders> {
+    let mut renders = Vec::new();
+    for pipelines in PASSES {
+        let mine = Options {
+            shaders: Some(shaders.clone()),
+            out: options.out.join("mutants").join("original").join("report"),
+            pipelines,
+            ..options.clone()
+        };
+        let outcomes = pool::in_parallel(cases, options.jobs, |p| case::run(p, &mine), |_, _| {});
+        if let Some(failed) = outcomes.iter().find(|o| !o.passed) {
+            return Err(Error::InvalidParameter(format!(
+                "the unmutated shaders fail case {} ({pipelines:?} pipelines): {}; mutation \
+                 testing needs an original that passes",
+                failed.name,
+                failed.details.first().cloned().unwrap_or_default()
+            )));
+        }
+        renders.push(outcomes.into_iter().map(|o| o.codes).collect());
+    }
+    Ok(renders)
+}
+
+/// The largest channel difference of `codes` from `original` (RGBA rows of
+/// `width` pixels), and where, or `None` where they are identical.
+fn largest_difference(
+    codes: &[u8],
+    original: &[u8],
+    width: usize,
+) -> Option<(u8, usize, usize, usize)> {
+    if codes == original {
+        return None;
+    }
+    if codes.len() != original.len() {
+        return Some((255, 0, 0, 0));
+    }
+    let (i, d) = codes
+        .iter()
+        .zip(original)
+        .map(|(a, b)| a.abs_diff(*b))
+        .enumerate()
+        .max_by_key(|&(i, d)| (d, std::cmp::Reverse(i)))?;
+    let pixel = i / 4;
+    Some((d, pixel % width.max(1), pixel / width.max(1), i % 4))
+}
+
+/// Runs the mutants of `dir`'s shaders (the model's when `None`) that
+/// `choice` picks against `options`' catalog, honours the
+/// reviewed `equivalents`, and writes `OUT/mutation.json` and
+/// `OUT/mutation-junit.xml`.
 pub fn run(
     options: &Options,
     dir: Option<&Path>,
-    sample_of: Option<(usize, u64)>,
+    choice: Choice,
+    equivalents: &Equivalents,
 ) -> Result<MutationReport> {
     let started = std::time::Instant::now();
     let files = shader_set(dir)?;
@@ -229,6 +323,11 @@ pub fn run(
         spirv::without_debug(&original.fragment),
     );
     let cases = conformance::catalog(options)?;
+    let widths: Vec<usize> = cases
+        .iter()
+        .map(|c| scene_file::load_case(c).map(|(_, scene)| scene.width as usize))
+        .collect::<Result<_>>()?;
+    let original_codes = original_renders(options, &original, &cases)?;
     // Every edit of every file, with the file's index.
     let mut all = Vec::new();
     for (f, (_, text)) in files.iter().enumerate() {
@@ -236,9 +335,15 @@ pub fn run(
             all.push((f, e));
         }
     }
-    let chosen: Vec<usize> = match sample_of {
-        Some((n, seed)) => sample(all.len(), n, seed),
-        None => (0..all.len()).collect(),
+    let chosen: Vec<usize> = match choice {
+        Choice::Sample { n, seed } => sample(all.len(), n, seed),
+        Choice::These(mut ids) => {
+            ids.retain(|&i| i < all.len());
+            ids.sort_unstable();
+            ids.dedup();
+            ids
+        }
+        Choice::All => (0..all.len()).collect(),
     };
     let dirs: Vec<PathBuf> = chosen
         .iter()
@@ -251,6 +356,9 @@ pub fn run(
         mutated.replace_range(e.start..e.end, &e.replacement);
         write_set(d, &files, Some((name, &mutated)))?;
     }
+    // Kills so far per pass and case: each mutant tries the cases that
+    // killed most first (ties in catalog order).
+    let kills = std::sync::Mutex::new(vec![vec![0usize; cases.len()]; PASSES.len()]);
     let one = |d: &Path| -> Fate {
         let Ok(shaders) = UserShaders::compile(d) else {
             return Fate::NotCompiled;
@@ -262,48 +370,132 @@ pub fn run(
         if spirv == original_spirv {
             return Fate::Identical;
         }
-        let mine = Options {
-            shaders: Some(shaders),
-            out: d.join("report"),
-            ..options.clone()
-        };
-        for path in &cases {
-            let outcome = case::run(path, &mine);
-            if !outcome.passed {
-                return Fate::Killed {
-                    case: outcome.name,
-                    detail: outcome.details.first().cloned().unwrap_or_default(),
-                };
+        let mut largest: Option<(u8, String)> = None;
+        for (p, pipelines) in PASSES.into_iter().enumerate() {
+            let mine = Options {
+                shaders: Some(shaders.clone()),
+                out: d.join("report"),
+                pipelines,
+                ..options.clone()
+            };
+            let mut order: Vec<usize> = (0..cases.len()).collect();
+            if let Ok(k) = kills.lock() {
+                order.sort_by_key(|&c| std::cmp::Reverse(k[p][c]));
+            }
+            for c in order {
+                let outcome = case::run(&cases[c], &mine);
+                if !outcome.passed {
+                    if let Ok(mut k) = kills.lock() {
+                        k[p][c] += 1;
+                    }
+                    return Fate::Killed {
+                        case: outcome.name,
+                        pipelines,
+                        detail: outcome.details.first().cloned().unwrap_or_default(),
+                    };
+                }
+                if let Some((diff, x, y, channel)) =
+                    largest_difference(&outcome.codes, &original_codes[p][c], widths[c])
+                {
+                    if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
+                        largest = Some((
+                            diff,
+                            format!(
+                                "{} ({x}, {y}) channel {channel}, {pipelines:?}",
+                                outcome.name
+                            ),
+                        ));
+                    }
+                }
             }
         }
-        Fate::Survived
+        let (largest_difference, at) = largest.clone().unwrap_or_default();
+        Fate::Survived {
+            identical_renders: largest.is_none(),
+            largest_difference,
+            at,
+            note: None,
+        }
     };
     let fates = pool::in_parallel(&dirs, options.jobs, one, |_, _| {});
-    let mutants = chosen
+    let mut mutants: Vec<Mutant> = chosen
         .iter()
         .zip(fates)
-        .map(|(&i, fate)| Mutant {
-            id: i,
-            file: files[all[i].0].0.clone(),
-            line: all[i].1.line,
-            mutation: all[i].1.description.clone(),
-            fate,
-        })
+        .map(|(&i, fate)| mutant(&files, &all[i], i, fate))
+        .collect();
+    apply_equivalents(&mut mutants, equivalents);
+    let keys: std::collections::BTreeSet<String> = all
+        .iter()
+        .map(|edit| mutant(&files, edit, 0, Fate::Pending).key())
         .collect();
     let report = MutationReport {
         generated: all.len(),
         mutants,
+        stale_equivalents: equivalents
+            .reasons
+            .keys()
+            .filter(|k| !keys.contains(*k))
+            .cloned()
+            .collect(),
         seconds: started.elapsed().as_secs_f64(),
     };
-    let json = serde_json::to_string_pretty(&report).map_err(|e| Error::Encode {
-        path: options.out.join("mutation.json"),
+    write_reports(&options.out, &report)?;
+    Ok(report)
+}
+
+/// The mutant `edit` of file `edit.0` of `files` makes, numbered `id`.
+fn mutant(
+    files: &[(String, String)],
+    edit: &(usize, operators::Edit),
+    id: usize,
+    fate: Fate,
+) -> Mutant {
+    let (f, e) = edit;
+    let (file, text) = &files[*f];
+    Mutant {
+        id,
+        file: file.clone(),
+        line: e.line,
+        column: e.start - text[..e.start].rfind('\n').map_or(0, |n| n + 1) + 1,
+        mutation: e.description.clone(),
+        fate,
+    }
+}
+
+/// A survivor the reviewed list names becomes `Equivalent` if it rendered
+/// identically; otherwise it stays a survivor, noted.
+fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) {
+    for m in mutants.iter_mut() {
+        let Some(reason) = equivalents.reasons.get(&m.key()) else {
+            continue;
+        };
+        match &mut m.fate {
+            Fate::Survived {
+                identical_renders: true,
+                ..
+            } => {
+                m.fate = Fate::Equivalent {
+                    reason: reason.clone(),
+                }
+            }
+            Fate::Survived { note, .. } => {
+                *note = Some("listed as equivalent, but it renders differently".into())
+            }
+            _ => {}
+        }
+    }
+}
+
+/// `OUT/mutation.json` and `OUT/mutation-junit.xml`.
+fn write_reports(out: &Path, report: &MutationReport) -> Result<()> {
+    let path = out.join("mutation.json");
+    let json = serde_json::to_string_pretty(report).map_err(|e| Error::Encode {
+        path: path.clone(),
         reason: e.to_string(),
     })?;
-    std::fs::write(options.out.join("mutation.json"), json).map_err(|source| Error::Io {
-        path: options.out.join("mutation.json"),
-        source,
-    })?;
-    Ok(report)
+    std::fs::write(&path, json).map_err(|source| Error::Io { path, source })?;
+    let path = out.join("mutation-junit.xml");
+    std::fs::write(&path, report.junit()).map_err(|source| Error::Io { path, source })
 }
 
 #[cfg(test)]

@@ -5,16 +5,19 @@
 //! output's encoding ([`FragmentStage::codes_at`]); and, per pixel, each candidate
 //! shaded once ([`PixelCandidates`]).
 
+use std::cell::Cell;
+
 use glam::DVec2;
 
 use super::pass_rule::Codes;
 use super::triangles::Corners;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
+use crate::reference::interval::conditioning::{self, Cause};
 use crate::reference::interval::{self, with_relaxed, Iv, Iv3, Relaxed};
 use crate::reference::lod::{computed_range, scale_factor_range};
 use crate::reference::model::{srgb_encode, FrameU, ObjectU};
-use crate::reference::raster::{ScreenTriangle, Setup};
+use crate::reference::raster::{InterpolationPoint, ScreenTriangle, Setup};
 use crate::reference::texture::{texture_range, Precision, SampledTexture};
 
 /// The fragment stage of every set-up triangle, as intervals.
@@ -48,8 +51,25 @@ impl FragmentStage<'_> {
     pub(super) fn codes_at(&self, t: usize, p: DVec2, exact_inputs: bool) -> Option<Codes> {
         let (tri, corners) = &self.triangles[t];
         with_relaxed(self.relaxed, || {
-            self.candidate_codes(tri, corners, p, exact_inputs)
+            self.candidate_codes(tri, corners, p, exact_inputs).0
         })
+    }
+
+    /// Why triangle `t`'s set at `p` is wide: the places the reference is
+    /// ill-conditioned that its evaluation met ([`conditioning`]), and the
+    /// largest relative half-width of an interpolated input there.
+    pub(super) fn explain(&self, t: usize, p: DVec2) -> (Vec<Cause>, f64) {
+        let (tri, corners) = &self.triangles[t];
+        let ((_, widest), mut causes) = conditioning::recording(|| {
+            with_relaxed(self.relaxed, || {
+                self.candidate_codes(tri, corners, p, false)
+            })
+        });
+        // Flat and Gouraud lit the corners in the vertex stage.
+        causes.extend(&corners.light_causes);
+        causes.sort();
+        causes.dedup();
+        (causes, widest)
     }
 
     /// The allowed codes of triangle `t`'s fragment at `p`: the texel, the
@@ -61,25 +81,27 @@ impl FragmentStage<'_> {
         corners: &Corners,
         p: DVec2,
         exact_inputs: bool,
-    ) -> Option<Codes> {
+    ) -> (Option<Codes>, f64) {
         let o = &self.objects[t.draw];
         let inputs = Interpolants {
-            t,
+            at: t.at(p, self.setup),
             p,
-            setup: self.setup,
             exact: exact_inputs,
+            widest: Cell::new(0.0),
         };
         let texel = self.texel(t, corners, &inputs);
         let mut color: Option<Iv3> = None;
         for back in sides(o.flags[1] != 0, t.front_facing) {
-            let (other, diffuse) = self.light(t, corners, &inputs, back)?;
+            let Some((other, diffuse)) = self.light(t, corners, &inputs, back) else {
+                return (None, inputs.widest.get());
+            };
             let c = interval::model_color(&other, &diffuse, o.diffuse_color, &texel);
             color = Some(match color {
                 None => c,
                 Some(prev) => std::array::from_fn(|k| prev[k].hull(c[k])),
             });
         }
-        Some(self.encoded_codes(&color?))
+        (color.map(|c| self.encoded_codes(&c)), inputs.widest.get())
     }
 
     /// Every texel the sampler may return for `t`'s fragment.
@@ -95,6 +117,11 @@ impl FragmentStage<'_> {
             (0.0, 0.0)
         };
         let (t_lo, t_hi) = texture_range(texture, (u.lo, u.hi), (v.lo, v.hi), lod, self.precision);
+        if (0..3).any(|k| t_hi[k] - t_lo[k] > 2.0 / 255.0) {
+            // Wider than two codes of the texel: a texel or level boundary
+            // inside the range (`conditioning`).
+            conditioning::note(Cause::TextureFilter);
+        }
         std::array::from_fn(|k| Iv {
             lo: t_lo[k],
             hi: t_hi[k],
@@ -188,24 +215,36 @@ fn sides(two_sided: bool, front_facing: Option<bool>) -> Vec<bool> {
 
 /// One triangle's interpolated inputs at one point.
 struct Interpolants<'a> {
-    t: &'a ScreenTriangle,
+    /// The triangle's interpolation there, set up once for every input.
+    at: InterpolationPoint<'a>,
     p: DVec2,
-    setup: &'a Setup,
     /// Whether to take each interpolated value as exact (its interval's
     /// middle).
     exact: bool,
+    /// The largest relative half-width of an input interpolated so far.
+    widest: Cell<f64>,
 }
 
 impl Interpolants<'_> {
     /// An interpolated vector input from corner intervals.
     fn vector(&self, values: &[Iv3; 3]) -> Iv3 {
-        std::array::from_fn(|k| {
+        let interpolated: [Iv; 3] = std::array::from_fn(|k| {
             let mid = values.map(|v| 0.5 * (v[k].lo + v[k].hi));
             let half = values
                 .iter()
                 .map(|v| 0.5 * (v[k].hi - v[k].lo))
                 .fold(0.0, f64::max);
-            let v = self.t.interpolate(self.p, mid, half, self.setup);
+            self.at.interpolate(mid, half)
+        });
+        // Relative to the vector's size, not a component's (which may be 0).
+        let size = interpolated
+            .iter()
+            .map(|v| (0.5 * (v.lo + v.hi)).abs())
+            .fold(0.0, f64::max);
+        for v in &interpolated {
+            self.note_width(0.5 * (v.hi - v.lo), size);
+        }
+        interpolated.map(|v| {
             if self.exact {
                 return Iv::point(0.5 * (v.lo + v.hi));
             }
@@ -214,9 +253,22 @@ impl Interpolants<'_> {
         })
     }
 
+    /// Keeps the relative half-width `half / size` if it is the widest so far.
+    fn note_width(&self, half: f64, size: f64) {
+        let relative = half / size.max(1e-30);
+        if relative > 1e-3 {
+            conditioning::note(Cause::ThinTriangle);
+        }
+        if relative > self.widest.get() {
+            self.widest.set(relative);
+        }
+    }
+
     /// An interpolated scalar input from exact corner values (`texCoord`).
     fn scalar(&self, values: [f64; 3]) -> Iv {
-        let v = self.t.interpolate(self.p, values, 0.0, self.setup);
+        let v = self.at.interpolate(values, 0.0);
+        // A texture coordinate relative to the texture's size, 1.
+        self.note_width(0.5 * (v.hi - v.lo), 1.0);
         if self.exact {
             Iv::point(0.5 * (v.lo + v.hi))
         } else {

@@ -61,7 +61,7 @@ use candidate::{FragmentStage, PixelCandidates};
 use class::{Coverage, PixelClass, SampleClass};
 use pass_rule::Codes;
 // The verdict's result: part of this module's API beside `check_raster`.
-pub use report::RasterReport;
+pub use report::{RasterReport, WideChannel, WIDE};
 
 /// Runs the raster verdict on `codes` (RGBA8, `setup.width × setup.height`);
 /// `relaxed` says which operations of each stage take the half-precision
@@ -165,9 +165,13 @@ fn judge_pixel(
     let judgement = pass_rule::judge_pixel(&sets, code);
     match class {
         PixelClass::Full { owner } => {
-            report.record_full_set(i, (x, y), judgement.nearest, || {
-                stage.codes_at(owner, centre, true)
-            });
+            report.record_full_set(
+                i,
+                (x, y),
+                judgement.nearest,
+                || stage.codes_at(owner, centre, true),
+                || stage.explain(owner, centre),
+            );
         }
         PixelClass::Empty | PixelClass::Partial => {}
     }

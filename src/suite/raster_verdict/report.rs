@@ -8,6 +8,7 @@ use super::class::PixelClass;
 use super::pass_rule::Codes;
 use super::triangles::Corners;
 use crate::pixel_failure::PixelFailure;
+use crate::reference::interval::conditioning::Cause;
 use crate::reference::raster::ScreenTriangle;
 
 /// The outcome of one raster verdict.
@@ -37,9 +38,63 @@ pub struct RasterReport {
     pub empty_pixels: Vec<bool>,
     /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
     pub width_histogram: [usize; 5],
+    /// The same with the owner's interpolated inputs taken as exact: what
+    /// is left is the shading's own arithmetic, so the difference between
+    /// the two is the interpolation bound's share.
+    pub exact_histogram: [usize; 5],
     /// Per pixel: a full pixel's allowed codes per channel (the set nearest
     /// the GPU's), or `None` (the stress suite's stability check).
     pub full_sets: Vec<Option<Codes>>,
+    /// Every full-pixel channel allowing more than [`WIDE`] codes, with why.
+    pub wide: Vec<WideChannel>,
+}
+
+/// A set wider than this many codes is reported apart, with its cause.
+pub const WIDE: u8 = 16;
+
+/// A full-pixel channel whose allowed set has more than [`WIDE`] codes.
+#[derive(Clone, Debug)]
+pub struct WideChannel {
+    /// The pixel.
+    pub at: (u32, u32),
+    /// The channel (0 red, 1 green, 2 blue).
+    pub channel: usize,
+    /// The allowed codes.
+    pub codes: (u8, u8),
+    /// The same with the interpolated inputs taken as exact.
+    pub exact: (u8, u8),
+    /// The places the reference is ill-conditioned that the pixel's
+    /// evaluation met; empty: the set is wide with no such place, which
+    /// the verdict must not allow (a looseness to fix).
+    pub causes: Vec<Cause>,
+    /// The condition number: the set's width as a fraction of the code
+    /// range (beyond its width with exact inputs) over the relative error
+    /// of the input that made it (the largest relative half-width of an
+    /// interpolated input; for a set as wide with exact inputs, f32's unit
+    /// roundoff 2⁻²⁴, the shading's own arithmetic).
+    pub kappa: f64,
+}
+
+impl WideChannel {
+    /// The channel in words, for the summary.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        let (lo, hi) = self.codes;
+        let (a, b) = self.exact;
+        let causes: Vec<&str> = self.causes.iter().map(|c| c.describe()).collect();
+        format!(
+            "({}, {}) channel {}: codes {lo}..={hi} ({a}..={b} with exact inputs), κ {:.1e}, {}",
+            self.at.0,
+            self.at.1,
+            self.channel,
+            self.kappa,
+            if causes.is_empty() {
+                "no ill-conditioned place met: unexplained".to_string()
+            } else {
+                causes.join(", ")
+            }
+        )
+    }
 }
 
 impl RasterReport {
@@ -123,21 +178,36 @@ impl RasterReport {
         (x, y): (u32, u32),
         nearest: Codes,
         exact: impl Fn() -> Option<Codes>,
+        explain: impl Fn() -> (Vec<Cause>, f64),
     ) {
         self.full_sets[pixel] = Some(nearest);
+        let exact_set = exact();
+        let mut explained: Option<(Vec<Cause>, f64)> = None;
         for (k, (lo, hi)) in nearest.iter().enumerate() {
-            let bin = match hi - lo {
-                0 => 0,
-                1 => 1,
-                2 | 3 => 2,
-                4..=15 => 3,
-                _ => 4,
-            };
-            self.width_histogram[bin] += 1;
+            self.width_histogram[bin(hi - lo)] += 1;
+            let (a, b) = exact_set.map_or((0, 255), |c| c[k]);
+            self.exact_histogram[bin(b - a)] += 1;
+            if hi - lo >= WIDE {
+                let (causes, input) = explained.get_or_insert_with(&explain).clone();
+                let beyond = f64::from((hi - lo).saturating_sub(b - a)) / 255.0;
+                let kappa = if beyond > 0.0 {
+                    beyond / input.max(f64::MIN_POSITIVE)
+                } else {
+                    f64::from(b - a) / 255.0 / 2f64.powi(-24)
+                };
+                self.wide.push(WideChannel {
+                    at: (x, y),
+                    channel: k,
+                    codes: (*lo, *hi),
+                    exact: (a, b),
+                    causes,
+                    kappa,
+                });
+            }
             if hi - lo > self.widest_codes.0 {
                 // Why so wide: the same set with the reference's
                 // interpolants taken as exact.
-                let why = exact()
+                let why = exact_set
                     .map(|c| {
                         let (a, b) = c[k];
                         if b - a < hi - lo {
@@ -203,5 +273,16 @@ impl RasterReport {
                 }
             ),
         });
+    }
+}
+
+/// The histogram bin of a set `hi − lo` wide: 1, 2, 3–4, 5–16, more codes.
+fn bin(width: u8) -> usize {
+    match width {
+        0 => 0,
+        1 => 1,
+        2 | 3 => 2,
+        4..=15 => 3,
+        _ => 4,
     }
 }

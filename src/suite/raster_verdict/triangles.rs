@@ -6,6 +6,7 @@ use glam::{DVec2, DVec3};
 
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
+use crate::reference::interval::conditioning::{self, Cause};
 use crate::reference::interval::{self, Iv3};
 use crate::reference::model::{FrameU, ObjectU};
 use crate::reference::raster::{clip_position, ScreenTriangle, Setup};
@@ -23,6 +24,9 @@ pub(super) struct Corners {
     pub(super) tex: [DVec2; 3],
     /// Flat and Gouraud: the front and back light, as intervals.
     pub(super) lights: Option<[SideLights; 3]>,
+    /// Flat and Gouraud: the places the vertex stage's lighting is
+    /// ill-conditioned at these corners ([`conditioning`]).
+    pub(super) light_causes: Vec<Cause>,
 }
 
 /// Every triangle the GPU draws, with its corners as the vertex shader
@@ -57,12 +61,17 @@ pub(super) fn set_up(
                 let n4 = interval::mat_vec(&o.normal_mat, n[k].extend(0.0));
                 [n4[0], n4[1], n4[2]]
             });
-            let lights = (d.shading != Shading::Phong).then(|| {
-                [0, 1, 2].map(|k| {
-                    let (_, front, back) = interval::model_vert(p[k], n[k], o, f);
-                    (front, back)
-                })
-            });
+            let (lights, light_causes) = if d.shading == Shading::Phong {
+                (None, Vec::new())
+            } else {
+                let (lights, causes) = conditioning::recording(|| {
+                    [0, 1, 2].map(|k| {
+                        let (_, front, back) = interval::model_vert(p[k], n[k], o, f);
+                        (front, back)
+                    })
+                });
+                (Some(lights), causes)
+            };
             let tex = v.map(|v| DVec2::from(v.tex_coord.map(f64::from)));
             triangles.push((
                 t,
@@ -71,6 +80,7 @@ pub(super) fn set_up(
                     normal,
                     tex,
                     lights,
+                    light_causes,
                 },
             ));
         }

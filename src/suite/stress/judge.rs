@@ -158,6 +158,23 @@ fn conditioning(report: &RasterReport, codes: &[u8], class: &mut ClassReport) {
         class.widest_bound = report.widest_codes.0;
         class.widest_where = report.widest_codes.1.clone();
     }
+    class.width_histogram = report.width_histogram;
+    class.exact_histogram = report.exact_histogram;
+    for w in &report.wide {
+        match w.causes.first() {
+            Some(cause) => match class.wide_by_cause.iter_mut().find(|(c, _)| c == cause) {
+                Some(entry) => entry.1 += 1,
+                None => class.wide_by_cause.push((*cause, 1)),
+            },
+            None => {
+                class.wide_unexplained += 1;
+                if class.first_unexplained.is_empty() {
+                    class.first_unexplained = w.describe();
+                }
+            }
+        }
+    }
+    class.wide_by_cause.sort();
 }
 
 /// The stable check between a render (`first`) and its perturbed twin

@@ -4,6 +4,7 @@
 use serde::Serialize;
 
 use super::{Hazard, StressCase};
+use crate::reference::interval::conditioning::Cause;
 
 /// The worst figures of one hazard class.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -28,6 +29,17 @@ pub struct ClassReport {
     pub widest_bound: u8,
     /// Where that set is and why it is wide (the raster verdict's words).
     pub widest_where: String,
+    /// Full-pixel channels whose allowed set has 1, 2, 3–4, 5–16, more codes.
+    pub width_histogram: [usize; 5],
+    /// The same with the interpolated inputs taken as exact.
+    pub exact_histogram: [usize; 5],
+    /// Channels allowing more than 16 codes, by the first cause of the
+    /// reference's ill-conditioning there ([`Cause::ALL`] order).
+    pub wide_by_cause: Vec<(Cause, usize)>,
+    /// Those with no cause: each a looseness of the verdict.
+    pub wide_unexplained: usize,
+    /// The first of those, described.
+    pub first_unexplained: String,
     /// Pixels compared by the stability check.
     pub stable_pixels: usize,
     /// The largest code change between a scene and its perturbed twin on
@@ -102,8 +114,59 @@ impl std::fmt::Display for StressReport {
              and the stability check; worst error: GPU code to the middle of its set on the \
              well-conditioned pixels; stability: the largest code change under the perturbation / pixels compared"
         )?;
+        let mut all = ClassReport::default();
+        for (_, c) in drawn() {
+            for (a, b) in all.width_histogram.iter_mut().zip(c.width_histogram) {
+                *a += b;
+            }
+            for (a, b) in all.exact_histogram.iter_mut().zip(c.exact_histogram) {
+                *a += b;
+            }
+        }
+        for (what, h) in [
+            (
+                "allowed set per channel of the full pixels",
+                all.width_histogram,
+            ),
+            (
+                "the same with the interpolated inputs taken as exact",
+                all.exact_histogram,
+            ),
+        ] {
+            writeln!(
+                f,
+                "{what}: 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes",
+                h[0],
+                h[1],
+                h[2],
+                h[3],
+                h[4],
+                100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64
+            )?;
+        }
         for (hazard, c) in drawn() {
             writeln!(f, "{hazard:?}: widest set at {}", c.widest_where)?;
+            let causes: Vec<String> = c
+                .wide_by_cause
+                .iter()
+                .map(|(cause, n)| format!("{n} {}", cause.describe()))
+                .collect();
+            writeln!(
+                f,
+                "    channels over 16 codes: {} ill-conditioned ({}), {} unexplained{}",
+                c.wide_by_cause.iter().map(|(_, n)| n).sum::<usize>(),
+                if causes.is_empty() {
+                    "none".into()
+                } else {
+                    causes.join("; ")
+                },
+                c.wide_unexplained,
+                if c.first_unexplained.is_empty() {
+                    String::new()
+                } else {
+                    format!(", first {}", c.first_unexplained)
+                }
+            )?;
             if !c.first_failure.is_empty() {
                 writeln!(f, "    first failure: {}", c.first_failure)?;
             }
@@ -131,6 +194,25 @@ impl ClassReport {
         if one.widest_bound > self.widest_bound || self.widest_where.is_empty() {
             self.widest_bound = one.widest_bound;
             self.widest_where = format!("{} ({case:?})", one.widest_where);
+        }
+        for (a, b) in self.width_histogram.iter_mut().zip(one.width_histogram) {
+            *a += b;
+        }
+        for (a, b) in self.exact_histogram.iter_mut().zip(one.exact_histogram) {
+            *a += b;
+        }
+        for (cause, n) in &one.wide_by_cause {
+            match self.wide_by_cause.iter_mut().find(|(c, _)| c == cause) {
+                Some(entry) => entry.1 += n,
+                None => {
+                    self.wide_by_cause.push((*cause, *n));
+                    self.wide_by_cause.sort();
+                }
+            }
+        }
+        self.wide_unexplained += one.wide_unexplained;
+        if self.first_unexplained.is_empty() && !one.first_unexplained.is_empty() {
+            self.first_unexplained = format!("{} ({case:?})", one.first_unexplained);
         }
         self.stable_pixels += one.stable_pixels;
         self.worst_stability = self.worst_stability.max(one.worst_stability);

@@ -1,0 +1,154 @@
+//! A mutation run's outcome, as text for the terminal, `mutation.json` and
+//! `mutation-junit.xml` (one `<testcase>` per scored mutant, a survivor as
+//! its `<failure>`, so CI shows each hole in the catalog by name).
+
+use serde::Serialize;
+
+use crate::suite::conformance::junit::{escape, Place};
+
+use super::{Fate, Mutant};
+
+/// The outcome of a mutation run.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct MutationReport {
+    /// Mutants the operators proposed over the set.
+    pub generated: usize,
+    /// Those run (all, or the sample).
+    pub mutants: Vec<Mutant>,
+    /// Entries of the reviewed list of equivalent mutants that name no
+    /// mutant of the set (the shaders changed under them): to review again.
+    pub stale_equivalents: Vec<String>,
+    /// Wall time, seconds.
+    pub seconds: f64,
+}
+
+impl MutationReport {
+    /// How many ended as `fate`.
+    #[must_use]
+    pub fn count(&self, fate: fn(&Fate) -> bool) -> usize {
+        self.mutants.iter().filter(|m| fate(&m.fate)).count()
+    }
+
+    /// killed / (killed + survived): reviewed equivalents, identical SPIR-V
+    /// and mutants that do not compile are not scored.
+    #[must_use]
+    pub fn score(&self) -> f64 {
+        let killed = self.count(Fate::is_killed);
+        let survived = self.count(Fate::is_survived);
+        killed as f64 / (killed + survived).max(1) as f64
+    }
+
+    /// The report as text: the counts, the score, every survivor with the
+    /// largest difference it made, and the candidate equivalents apart.
+    #[must_use]
+    pub fn text(&self) -> String {
+        let killed = self.count(Fate::is_killed);
+        let survived = self.count(Fate::is_survived);
+        let candidates = self.count(Fate::is_candidate);
+        let in_generic = self.count(|f| {
+            matches!(
+                f,
+                Fate::Killed {
+                    pipelines: crate::model::render::Pipelines::Generic,
+                    ..
+                }
+            )
+        });
+        let mut text = format!(
+            "mutants: {} generated, {} run: {} not compiled, {} identical SPIR-V, {} reviewed \
+             equivalent; {killed} killed ({in_generic} of them only by the generic pipelines), \
+             {survived} survived ({candidates} of them candidate equivalents); score {:.1} % \
+             ({killed} of {}); {:.1} s\n",
+            self.generated,
+            self.mutants.len(),
+            self.count(|f| *f == Fate::NotCompiled),
+            self.count(|f| *f == Fate::Identical),
+            self.count(|f| matches!(f, Fate::Equivalent { .. })),
+            100.0 * self.score(),
+            killed + survived,
+            self.seconds
+        );
+        for m in &self.mutants {
+            if let Fate::Survived {
+                identical_renders: false,
+                largest_difference,
+                at,
+                note,
+            } = &m.fate
+            {
+                text.push_str(&format!(
+                    "SURVIVED #{} {}: largest code difference {largest_difference} at {at}{}\n",
+                    m.id,
+                    m.key(),
+                    note.as_deref()
+                        .map(|n| format!(" ({n})"))
+                        .unwrap_or_default()
+                ));
+            }
+        }
+        for m in self.mutants.iter().filter(|m| m.fate.is_candidate()) {
+            text.push_str(&format!(
+                "CANDIDATE EQUIVALENT #{} {}: renders every case bit for bit like the original\n",
+                m.id,
+                m.key()
+            ));
+        }
+        for stale in &self.stale_equivalents {
+            text.push_str(&format!(
+                "STALE equivalent-list entry (no such mutant): {stale}\n"
+            ));
+        }
+        text
+    }
+
+    /// The scored mutants as JUnit XML: a survivor fails.
+    #[must_use]
+    pub fn junit(&self) -> String {
+        let scored: Vec<&Mutant> = self
+            .mutants
+            .iter()
+            .filter(|m| m.fate.is_killed() || m.fate.is_survived())
+            .collect();
+        let mut xml = format!(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk mutation\" tests=\"{}\" failures=\"{}\" time=\"{:.3}\">\n",
+            scored.len(),
+            self.count(Fate::is_survived),
+            self.seconds
+        );
+        for m in scored {
+            let name = escape(&format!("#{} {}", m.id, m.key()), Place::Attribute);
+            let file = escape(&m.file, Place::Attribute);
+            match &m.fate {
+                Fate::Survived {
+                    identical_renders,
+                    largest_difference,
+                    at,
+                    ..
+                } => {
+                    let message = if *identical_renders {
+                        "survived, rendering every case like the original: a candidate equivalent"
+                            .to_string()
+                    } else {
+                        format!("survived; largest code difference {largest_difference} at {at}")
+                    };
+                    xml.push_str(&format!(
+                        "  <testcase classname=\"{file}\" name=\"{name}\">\n    <failure message=\"{}\"/>\n  </testcase>\n",
+                        escape(&message, Place::Attribute)
+                    ));
+                }
+                Fate::Killed {
+                    case,
+                    pipelines,
+                    detail,
+                } => xml.push_str(&format!(
+                    "  <testcase classname=\"{file}\" name=\"{name}\">\n    <system-out>killed by {} ({pipelines:?} pipelines): {}</system-out>\n  </testcase>\n",
+                    escape(case, Place::Text),
+                    escape(detail, Place::Text)
+                )),
+                _ => {}
+            }
+        }
+        xml.push_str("</testsuite>\n");
+        xml
+    }
+}
