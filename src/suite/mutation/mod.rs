@@ -2,11 +2,11 @@
 //! the model shaders (or of a `--shaders DIR` port) are generated
 //! systematically, one token changed each ([`operators`]), compiled, and
 //! run through the raster verdict — what a `--shaders` user gets — case by
-//! case until one fails: first with the specialized pipelines `render`
-//! uses, then, if every case passed, with the generic ones, whose branches
-//! read the blocks (a port has both, and the benchmark runs the generic).
-//! Within a pass the cases run in the order of the kills so far, so a
-//! killed mutant costs about one case.
+//! case until one fails, each case with the specialized pipelines `render`
+//! uses and with the generic ones, whose branches read the blocks (a port
+//! has both, and the benchmark runs the generic). The (pipelines, case)
+//! pairs run in the order of the kills so far, the specialized ones first
+//! at the start, so a killed mutant costs about one case.
 //!
 //! **Why tokens, not SPIR-V.** A mutation of the GLSL is one a port's
 //! author could write, and its file:line is where they would look; the
@@ -371,41 +371,46 @@ pub fn run(
             return Fate::Identical;
         }
         let mut largest: Option<(u8, String)> = None;
-        for (p, pipelines) in PASSES.into_iter().enumerate() {
-            let mine = Options {
-                shaders: Some(shaders.clone()),
-                out: d.join("report"),
-                pipelines,
-                ..options.clone()
-            };
-            let mut order: Vec<usize> = (0..cases.len()).collect();
-            if let Ok(k) = kills.lock() {
-                order.sort_by_key(|&c| std::cmp::Reverse(k[p][c]));
-            }
-            for c in order {
-                let outcome = case::run(&cases[c], &mine);
-                if !outcome.passed {
-                    if let Ok(mut k) = kills.lock() {
-                        k[p][c] += 1;
-                    }
-                    return Fate::Killed {
-                        case: outcome.name,
-                        pipelines,
-                        detail: outcome.details.first().cloned().unwrap_or_default(),
-                    };
+        let options_of = |pipelines| Options {
+            shaders: Some(shaders.clone()),
+            out: d.join("report"),
+            pipelines,
+            ..options.clone()
+        };
+        let passes = PASSES.map(options_of);
+        // Every (pass, case), the specialized pass first; those that killed
+        // most so far move to the front, so a mutant only the generic
+        // pipelines catch does not wait for the whole specialized pass.
+        let mut order: Vec<(usize, usize)> = (0..PASSES.len())
+            .flat_map(|p| (0..cases.len()).map(move |c| (p, c)))
+            .collect();
+        if let Ok(k) = kills.lock() {
+            order.sort_by_key(|&(p, c)| std::cmp::Reverse(k[p][c]));
+        }
+        for (p, c) in order {
+            let pipelines = PASSES[p];
+            let outcome = case::run(&cases[c], &passes[p]);
+            if !outcome.passed {
+                if let Ok(mut k) = kills.lock() {
+                    k[p][c] += 1;
                 }
-                if let Some((diff, x, y, channel)) =
-                    largest_difference(&outcome.codes, &original_codes[p][c], widths[c])
-                {
-                    if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
-                        largest = Some((
-                            diff,
-                            format!(
-                                "{} ({x}, {y}) channel {channel}, {pipelines:?}",
-                                outcome.name
-                            ),
-                        ));
-                    }
+                return Fate::Killed {
+                    case: outcome.name,
+                    pipelines,
+                    detail: outcome.details.first().cloned().unwrap_or_default(),
+                };
+            }
+            if let Some((diff, x, y, channel)) =
+                largest_difference(&outcome.codes, &original_codes[p][c], widths[c])
+            {
+                if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
+                    largest = Some((
+                        diff,
+                        format!(
+                            "{} ({x}, {y}) channel {channel}, {pipelines:?}",
+                            outcome.name
+                        ),
+                    ));
                 }
             }
         }
@@ -423,7 +428,7 @@ pub fn run(
         .zip(fates)
         .map(|(&i, fate)| mutant(&files, &all[i], i, fate))
         .collect();
-    apply_equivalents(&mut mutants, equivalents);
+    let killed_equivalents = apply_equivalents(&mut mutants, equivalents);
     let keys: std::collections::BTreeSet<String> = all
         .iter()
         .map(|edit| mutant(&files, edit, 0, Fate::Pending).key())
@@ -437,6 +442,7 @@ pub fn run(
             .filter(|k| !keys.contains(*k))
             .cloned()
             .collect(),
+        killed_equivalents,
         seconds: started.elapsed().as_secs_f64(),
     };
     write_reports(&options.out, &report)?;
@@ -463,10 +469,13 @@ fn mutant(
 }
 
 /// A survivor the reviewed list names becomes `Equivalent` if it rendered
-/// identically; otherwise it stays a survivor, noted.
-fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) {
+/// identically; otherwise it stays a survivor, noted. Returns the listed
+/// mutants a case killed: the list is wrong about them.
+fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) -> Vec<String> {
+    let mut killed = Vec::new();
     for m in mutants.iter_mut() {
-        let Some(reason) = equivalents.reasons.get(&m.key()) else {
+        let key = m.key();
+        let Some(reason) = equivalents.reasons.get(&key) else {
             continue;
         };
         match &mut m.fate {
@@ -481,9 +490,11 @@ fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) {
             Fate::Survived { note, .. } => {
                 *note = Some("listed as equivalent, but it renders differently".into())
             }
+            Fate::Killed { case, .. } => killed.push(format!("{key} (killed by {case})")),
             _ => {}
         }
     }
+    killed
 }
 
 /// `OUT/mutation.json` and `OUT/mutation-junit.xml`.

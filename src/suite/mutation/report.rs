@@ -18,6 +18,8 @@ pub struct MutationReport {
     /// Entries of the reviewed list of equivalent mutants that name no
     /// mutant of the set (the shaders changed under them): to review again.
     pub stale_equivalents: Vec<String>,
+    /// Entries of the list that a case killed: not equivalent after all.
+    pub killed_equivalents: Vec<String>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -91,6 +93,11 @@ impl MutationReport {
                 "CANDIDATE EQUIVALENT #{} {}: renders every case bit for bit like the original\n",
                 m.id,
                 m.key()
+            ));
+        }
+        for killed in &self.killed_equivalents {
+            text.push_str(&format!(
+                "WRONG equivalent-list entry (a case tells it apart): {killed}\n"
             ));
         }
         for stale in &self.stale_equivalents {
