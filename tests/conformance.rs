@@ -20,6 +20,8 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         shaders: None,
         baseline: None,
         pipelines: Default::default(),
+        // The floor under any sound verdict, checked below.
+        widths: phongvk::suite::raster_verdict::Widths::Explained,
     };
     let run = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
         panic!(
@@ -51,6 +53,20 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         assert!(topics.contains(topic), "no case covers {topic:?}");
     }
     assert!(outcomes.iter().all(|o| o.passed), "{summary}");
+    // The verdict allows every code the floor's GPUs (exact arithmetic at
+    // each snapping the spec allows, either UNORM rounding) may write: a
+    // channel where it does not is a verdict that fails a conformant GPU.
+    let floors: usize = outcomes
+        .iter()
+        .flat_map(|o| &o.raster)
+        .map(|r| r.floor_histogram.iter().sum::<usize>())
+        .sum();
+    assert!(floors > 500_000, "the floor covers {floors} channels");
+    for o in outcomes {
+        for r in &o.raster {
+            assert_eq!(r.floor_outside.0, 0, "{}: {:?}", o.name, r.floor_outside.1);
+        }
+    }
     assert!(
         outcomes.iter().all(|o| o.deterministic),
         "every case renders bit-identically twice"
@@ -109,6 +125,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         shaders: None,
         baseline: None,
         pipelines: Default::default(),
+        widths: Default::default(),
     };
     let outcomes = run(&options, &|_, _, _| {}).expect("run").cases;
     assert_eq!(outcomes.len(), 1);
@@ -155,6 +172,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         shaders: None,
         baseline: None,
         pipelines: Default::default(),
+        widths: Default::default(),
     };
     let mutants =
         phongvk::suite::conformance::self_test(&options).unwrap_or_else(|e| panic!("{e}"));

@@ -41,6 +41,7 @@ fn verdict(
         image,
         phongvk::suite::relaxed_precision::Stages::default(),
         renderer.precision(),
+        phongvk::suite::raster_verdict::Widths::Explained,
     )
 }
 

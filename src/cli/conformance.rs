@@ -108,6 +108,8 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         } else {
             phongvk::model::render::Pipelines::Specialized
         },
+        // The summary's histograms: what the allowed sets are made of.
+        widths: phongvk::suite::raster_verdict::Widths::Explained,
     };
     if options.shaders.is_some() && args.self_test {
         return Err(Error::InvalidParameter(
@@ -232,6 +234,9 @@ fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -
 fn mutate(args: &ConformanceArgs, options: phongvk::suite::conformance::Options) -> Result<()> {
     let options = phongvk::suite::conformance::Options {
         shaders: None,
+        // A mutant needs only pass or fail: the width histograms would
+        // double each case's verdict time.
+        widths: phongvk::suite::raster_verdict::Widths::Verdict,
         ..options
     };
     std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {

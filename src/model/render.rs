@@ -62,7 +62,10 @@ pub enum Pipelines {
     Generic,
 }
 
-/// The exact skips a build makes (each changes no output code).
+/// The skips a build makes: culled back faces change no pixel but the ties
+/// a back face won by rounding; a dropped light moves no code by more than
+/// 1 (it moves the encoded value by at most half a code), and the
+/// reference drops it too.
 #[derive(Clone, Copy, Debug)]
 struct Skips {
     /// Light each object only by the lights that can move its codes
@@ -131,6 +134,16 @@ impl ModelRenderer {
     /// are culled, decided again each frame (the cull mode is dynamic state).
     pub fn for_batch(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
         Self::build(device, scene, target, None, 2, true, Skips::BATCH)
+    }
+
+    /// Specialized like [`ModelRenderer::new`], but with every light kept for
+    /// every object and every back face drawn: the scene exactly as written.
+    /// For relations between renders of two scenes (the metamorphic checks):
+    /// the skips change no code, but they do change the linear colour, and
+    /// a light dropped below half a code in one scene may be kept in its
+    /// doubled twin.
+    pub fn as_written(device: &Arc<Device>, scene: &ModelScene, target: Target) -> Result<Self> {
+        Self::build(device, scene, target, None, 1, true, Skips::NONE)
     }
 
     /// With the generic pipelines, which read the light count, transfer,

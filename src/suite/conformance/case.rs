@@ -165,6 +165,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         color_codes(&first)?,
         under_test.relaxed,
         renderer.precision(),
+        options.widths,
     );
     outcome.add_raster(&raster, 1);
     let own_shaders = options.shaders.is_none();
@@ -190,7 +191,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
                 &device,
                 &scene,
                 under_test.replacement,
-                options.pipelines,
+                options,
                 under_test.relaxed,
                 taps,
                 outcome,
@@ -271,7 +272,7 @@ fn tap_verdict(
     outcome
         .details
         .extend(report.failures.iter().take(20).map(ToString::to_string));
-    for failure in metamorphic::check(device, scene, taps)? {
+    for failure in metamorphic::check(device, scene)? {
         outcome.details.push(failure);
         outcome.failures += 1;
     }

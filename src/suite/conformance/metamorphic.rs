@@ -103,16 +103,20 @@ fn doubled(scene: &ModelScene) -> ModelScene {
     doubled
 }
 
-/// Renders every relation's changed scene and compares its linear colour
-/// with `frame`'s (the TAPS render of `scene`) on the covered pixels.
-/// Returns one message per relation that fails, naming the first pixel.
-pub fn check(device: &Arc<Device>, scene: &ModelScene, frame: &Frame) -> Result<Vec<String>> {
-    let base = linear(frame);
-    let mask = covered(frame);
+/// Renders `scene` and every relation's changed scene, each exactly as
+/// written ([`ModelRenderer::as_written`]: the light lists of one scene are
+/// not its twin's), and compares their linear colours on the covered
+/// pixels. Returns one message per relation that fails, naming the first
+/// pixel.
+pub fn check(device: &Arc<Device>, scene: &ModelScene) -> Result<Vec<String>> {
+    let frame = ModelRenderer::as_written(device, scene, Target::Taps)?.render()?;
+    let base = linear(&frame);
+    let mask = covered(&frame);
     let width = frame.width as usize;
     let mut failures = Vec::new();
     for relation in RELATIONS {
-        let mut renderer = ModelRenderer::new(device, &relation.changed(scene), Target::Taps)?;
+        let mut renderer =
+            ModelRenderer::as_written(device, &relation.changed(scene), Target::Taps)?;
         let other = linear(&renderer.render()?);
         drop(renderer);
         let bad = (0..mask.len())

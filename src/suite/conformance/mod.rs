@@ -65,7 +65,7 @@ use crate::error::{Error, Result};
 use crate::model::render::Pipelines;
 use crate::reference::interval::conditioning::Cause;
 use crate::suite::raster_verdict::RasterReport;
-use crate::suite::raster_verdict::WideChannel;
+use crate::suite::raster_verdict::{WideChannel, Widths};
 use crate::vulkan::instance::Instance;
 use crate::vulkan::physical_device::{self, DeviceChoice};
 use baseline::{Baseline, Outcome, Status};
@@ -98,6 +98,9 @@ pub struct Options {
     pub baseline: Option<PathBuf>,
     /// The pipelines the cases render with (`--generic`: the generic ones).
     pub pipelines: Pipelines,
+    /// How much of the allowed sets' widths the raster verdict measures
+    /// (the summary's histograms); mutation runs need only the verdict.
+    pub widths: Widths,
 }
 
 /// A whole run: the device, the baseline and every case's outcome, as
@@ -201,6 +204,16 @@ pub struct RasterSummary {
     pub width_histogram: [usize; 5],
     /// The same with the interpolated inputs taken as exact.
     pub exact_histogram: [usize; 5],
+    /// The floor under any sound verdict on the channels it covers
+    /// ([`RasterReport::floor_histogram`]).
+    pub floor_histogram: [usize; 5],
+    /// The verdict's widths on those channels.
+    pub floor_covered: [usize; 5],
+    /// Full-pixel channels the floor leaves out.
+    pub floor_left_out: usize,
+    /// Channels whose floor the verdict's set does not contain (each an
+    /// unsound verdict, or a wrong floor), the first 20 described.
+    pub floor_outside: (usize, Vec<String>),
     /// Full-pixel channels allowing more than 16 codes, by the cause of the
     /// reference's ill-conditioning there: (cause, channels, the largest
     /// condition number, the channel with it).
@@ -224,6 +237,13 @@ impl CaseOutcome {
             widest_codes: (u16::from(r.widest_codes.0) + 1, r.widest_codes.1.clone()),
             width_histogram: r.width_histogram,
             exact_histogram: r.exact_histogram,
+            floor_histogram: r.floor_histogram,
+            floor_covered: r.floor_covered,
+            floor_left_out: r.floor_left_out,
+            floor_outside: (
+                r.floor_outside.len(),
+                r.floor_outside.iter().take(20).cloned().collect(),
+            ),
             wide_by_cause: wide_by_cause(&r.wide),
             wide_unexplained: r
                 .wide

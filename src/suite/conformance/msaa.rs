@@ -7,31 +7,31 @@ use std::sync::Arc;
 
 use crate::codes::color_codes;
 use crate::error::Result;
-use crate::model::render::{ModelRenderer, Pipelines, Target};
+use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
 use crate::suite::raster_verdict::{check_raster, RasterReport};
 use crate::suite::relaxed_precision::Stages;
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 
-use super::CaseOutcome;
+use super::{CaseOutcome, Options};
 
 /// Renders `scene` at its own sample count with `shaders` (`None`:
-/// phongvk's) on `pipelines`, judges the resolve with the raster verdict, and, given the
+/// phongvk's) on `options.pipelines`, judges the resolve with the raster verdict, and, given the
 /// 1× `taps` frame (phongvk's own shaders), compares the interior pixels.
 /// Adds the findings to `outcome`; returns the resolve and its verdict.
 pub fn check(
     device: &Arc<Device>,
     scene: &ModelScene,
     shaders: Option<(&[u8], &[u8])>,
-    pipelines: Pipelines,
+    options: &Options,
     relaxed: Stages,
     taps: Option<&Frame>,
     outcome: &mut CaseOutcome,
 ) -> Result<(Frame, RasterReport)> {
     let samples = scene.msaa;
     let mut renderer =
-        ModelRenderer::with_pipelines(device, scene, Target::Codes, shaders, pipelines)?;
+        ModelRenderer::with_pipelines(device, scene, Target::Codes, shaders, options.pipelines)?;
     let resolved = renderer.render()?;
     let codes = color_codes(&resolved)?;
     let raster = check_raster(
@@ -42,6 +42,7 @@ pub fn check(
         codes,
         relaxed,
         renderer.precision(),
+        options.widths,
     );
     drop(renderer);
     outcome.add_raster(&raster, samples);

@@ -11,7 +11,7 @@ use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene_file;
-use crate::suite::raster_verdict::check_raster;
+use crate::suite::raster_verdict::{check_raster, Widths};
 use crate::suite::relaxed_precision::Stages;
 use crate::suite::tap_verdict::check_model;
 use crate::vulkan::device::Device;
@@ -151,6 +151,7 @@ fn catches(path: &Path, options: &Options) -> Result<Catches> {
             color_codes(&frame)?,
             Stages::default(),
             renderer.precision(),
+            Widths::Verdict,
         );
         out.push((
             report.failures.first().map(|f| match named.first() {

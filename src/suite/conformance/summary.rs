@@ -116,6 +116,33 @@ fn raster_verdict(outcomes: &[CaseOutcome]) -> String {
             100.0 * (h[0] + h[1]) as f64 / total.max(1) as f64
         ));
     }
+    let share =
+        |h: [usize; 5]| 100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64;
+    let (floor, covered) = (sum(|r| r.floor_histogram), sum(|r| r.floor_covered));
+    text.push_str(&format!(
+        "the floor under any sound verdict (snapping and the UNORM rule at exact arithmetic; untextured 1x non-_SRGB full channels, {} of them, {} left out): \
+         1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes (this verdict on the same channels: {:.1} %)\n",
+        floor.iter().sum::<usize>(),
+        rasters.iter().map(|(_, r)| r.floor_left_out).sum::<usize>(),
+        floor[0], floor[1], floor[2], floor[3], floor[4],
+        share(floor),
+        share(covered)
+    ));
+    let outside: usize = rasters.iter().map(|(_, r)| r.floor_outside.0).sum();
+    text.push_str(&format!(
+        "floor inside the verdict's set (the verdict allows every code the floor's GPUs may write): {}\n",
+        if outside == 0 {
+            "every channel".to_string()
+        } else {
+            let (o, r) = rasters.iter().find(|(_, r)| r.floor_outside.0 > 0).expect("counted");
+            format!(
+                "NOT at {outside} channel(s), first in {} ({}x) at {}",
+                o.name,
+                r.samples,
+                r.floor_outside.1.first().cloned().unwrap_or_default()
+            )
+        }
+    ));
     if let Some((o, r)) = rasters.iter().max_by_key(|(_, r)| r.widest_codes.0) {
         text.push_str(&format!(
             "widest allowed set of a fully covered pixel (raster verdict): {} codes, in {} ({}x) at {}\n",

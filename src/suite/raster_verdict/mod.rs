@@ -38,11 +38,15 @@
 //!   and each pixel's from its samples';
 //! - `candidate.rs`: the codes a candidate triangle may write at a pixel
 //!   centre;
+//! - `floor.rs`: the codes no sound verdict can narrow a full pixel below
+//!   (the snapping and the UNORM rule at exact arithmetic), for the width
+//!   histogram's floor;
 //! - [`pass_rule`]: where a pixel passes;
 //! - `report.rs`: [`RasterReport`], and what it keeps of each pixel.
 
 mod candidate;
 mod class;
+mod floor;
 pub mod pass_rule;
 mod report;
 mod triangles;
@@ -63,10 +67,24 @@ use pass_rule::Codes;
 // The verdict's result: part of this module's API beside `check_raster`.
 pub use report::{RasterReport, WideChannel, WIDE};
 
+/// What a raster verdict measures of its allowed sets beyond judging.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Widths {
+    /// The verdict's own width histogram (and the wide channels' causes).
+    #[default]
+    Verdict,
+    /// Also the histogram with the interpolated inputs taken as exact and
+    /// the floor under any sound verdict (`floor.rs`): what the widths are
+    /// made of. It about doubles the verdict's time, so runs that only need
+    /// pass or fail (mutants) leave it out.
+    Explained,
+}
+
 /// Runs the raster verdict on `codes` (RGBA8, `setup.width × setup.height`);
 /// `relaxed` says which operations of each stage take the half-precision
-/// column.
+/// column; `widths`, how much of the allowed sets' widths to measure.
 #[must_use]
+#[allow(clippy::too_many_arguments)]
 pub fn check_raster(
     scene: &ModelScene,
     prepared: &Prepared,
@@ -75,6 +93,7 @@ pub fn check_raster(
     codes: &[u8],
     relaxed: Stages,
     precision: Precision,
+    widths: Widths,
 ) -> RasterReport {
     let f = FrameU::from_block(&prepared.frame);
     let objects = prepared.object_uniforms();
@@ -105,7 +124,15 @@ pub fn check_raster(
     let mut report = RasterReport::new(pixels, codes.len());
     for y in 0..setup.height {
         for x in 0..setup.width {
-            judge_pixel(&mut report, &stage, &coverage, background, codes, (x, y));
+            judge_pixel(
+                &mut report,
+                &stage,
+                &coverage,
+                background,
+                codes,
+                (x, y),
+                widths,
+            );
         }
     }
     report
@@ -136,6 +163,7 @@ fn judge_pixel(
     background: Codes,
     codes: &[u8],
     (x, y): (u32, u32),
+    widths: Widths,
 ) {
     let setup = stage.setup;
     let i = (y * setup.width + x) as usize;
@@ -169,7 +197,9 @@ fn judge_pixel(
                 i,
                 (x, y),
                 judgement.nearest,
+                widths == Widths::Explained,
                 || stage.codes_at(owner, centre, true),
+                || floor::floor_codes(stage, owner, centre),
                 || stage.explain(owner, centre),
             );
         }

@@ -42,6 +42,20 @@ pub struct RasterReport {
     /// is left is the shading's own arithmetic, so the difference between
     /// the two is the interpolation bound's share.
     pub exact_histogram: [usize; 5],
+    /// The floor under any sound verdict, per full-pixel channel it
+    /// covers (`floor.rs`): the codes some conformant GPU may write at
+    /// exact arithmetic, from the snapping and the UNORM rule alone.
+    pub floor_histogram: [usize; 5],
+    /// The verdict's own widths (`width_histogram`) on the channels the
+    /// floor covers, to set beside it.
+    pub floor_covered: [usize; 5],
+    /// Full-pixel channels the floor leaves out (textured, multisampled,
+    /// `_SRGB`, an uncertain side).
+    pub floor_left_out: usize,
+    /// Channels whose floor is not inside the verdict's set (described):
+    /// each one a code some conformant GPU may write that the verdict
+    /// refuses, so the verdict is unsound there (or the floor is wrong).
+    pub floor_outside: Vec<String>,
     /// Per pixel: a full pixel's allowed codes per channel (the set nearest
     /// the GPU's), or `None` (the stress suite's stability check).
     pub full_sets: Vec<Option<Codes>>,
@@ -171,24 +185,54 @@ impl RasterReport {
     /// A full pixel's allowed set `nearest`, at `(x, y)`: its channels in the
     /// width histogram, and the widest so far, with why it is so wide
     /// (`exact`: the owner's set with the reference's interpolants taken as
-    /// exact).
+    /// exact; `floor`: the codes no sound verdict can narrow below, `None`
+    /// where it is left out). With `explained` false (`Widths::Verdict`)
+    /// neither histogram is kept, and `exact` is only asked for at a set
+    /// wider than [`WIDE`] or wider than any before.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn record_full_set(
         &mut self,
         pixel: usize,
         (x, y): (u32, u32),
         nearest: Codes,
+        explained: bool,
         exact: impl Fn() -> Option<Codes>,
+        floor: impl Fn() -> Option<Codes>,
         explain: impl Fn() -> (Vec<Cause>, f64),
     ) {
         self.full_sets[pixel] = Some(nearest);
-        let exact_set = exact();
-        let mut explained: Option<(Vec<Cause>, f64)> = None;
+        let widest = nearest.iter().map(|(lo, hi)| hi - lo).max().unwrap_or(0);
+        let exact_set = if explained || widest >= WIDE || widest > self.widest_codes.0 {
+            exact()
+        } else {
+            None
+        };
+        if explained {
+            for k in 0..3 {
+                let (lo, hi) = exact_set.map_or((0, 255), |c| c[k]);
+                self.exact_histogram[bin(hi - lo)] += 1;
+            }
+            match floor() {
+                Some(set) => {
+                    for (k, ((lo, hi), (a, b))) in set.iter().zip(nearest).enumerate() {
+                        self.floor_histogram[bin(hi - lo)] += 1;
+                        self.floor_covered[bin(b - a)] += 1;
+                        if *lo < a || *hi > b {
+                            self.floor_outside.push(format!(
+                                "({x}, {y}) channel {k}: floor {lo}..={hi}, verdict {a}..={b}"
+                            ));
+                        }
+                    }
+                }
+                None => self.floor_left_out += 3,
+            }
+        }
+        let mut explained_causes: Option<(Vec<Cause>, f64)> = None;
         for (k, (lo, hi)) in nearest.iter().enumerate() {
             self.width_histogram[bin(hi - lo)] += 1;
             let (a, b) = exact_set.map_or((0, 255), |c| c[k]);
-            self.exact_histogram[bin(b - a)] += 1;
             if hi - lo >= WIDE {
-                let (causes, input) = explained.get_or_insert_with(&explain).clone();
+                let (causes, input) = explained_causes.get_or_insert_with(&explain).clone();
                 let beyond = f64::from((hi - lo).saturating_sub(b - a)) / 255.0;
                 let kappa = if beyond > 0.0 {
                     beyond / input.max(f64::MIN_POSITIVE)

@@ -8,7 +8,7 @@ use crate::codes::color_codes;
 use crate::error::Result;
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
-use crate::suite::raster_verdict::{check_raster, RasterReport};
+use crate::suite::raster_verdict::{check_raster, RasterReport, Widths};
 use crate::suite::relaxed_precision::Stages;
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
@@ -64,6 +64,7 @@ fn render_and_judge(
         codes,
         relaxed,
         renderer.precision(),
+        Widths::Explained,
     );
     Ok(Judged { frame, report })
 }
@@ -160,6 +161,9 @@ fn conditioning(report: &RasterReport, codes: &[u8], class: &mut ClassReport) {
     }
     class.width_histogram = report.width_histogram;
     class.exact_histogram = report.exact_histogram;
+    class.floor_histogram = report.floor_histogram;
+    class.floor_covered = report.floor_covered;
+    class.floor_outside = report.floor_outside.len();
     for w in &report.wide {
         match w.causes.first() {
             Some(cause) => match class.wide_by_cause.iter_mut().find(|(c, _)| c == cause) {

@@ -33,6 +33,14 @@ pub struct ClassReport {
     pub width_histogram: [usize; 5],
     /// The same with the interpolated inputs taken as exact.
     pub exact_histogram: [usize; 5],
+    /// The floor under any sound verdict, on the channels it covers
+    /// (`RasterReport::floor_histogram`), and the verdict's widths there.
+    pub floor_histogram: [usize; 5],
+    /// The verdict's own widths on the floor's channels.
+    pub floor_covered: [usize; 5],
+    /// Channels whose floor the verdict's set does not contain: codes a
+    /// conformant GPU may write that the verdict refuses (0 when sound).
+    pub floor_outside: usize,
     /// Channels allowing more than 16 codes, by the first cause of the
     /// reference's ill-conditioning there ([`Cause::ALL`] order).
     pub wide_by_cause: Vec<(Cause, usize)>,
@@ -122,6 +130,13 @@ impl std::fmt::Display for StressReport {
             for (a, b) in all.exact_histogram.iter_mut().zip(c.exact_histogram) {
                 *a += b;
             }
+            for (a, b) in all.floor_histogram.iter_mut().zip(c.floor_histogram) {
+                *a += b;
+            }
+            for (a, b) in all.floor_covered.iter_mut().zip(c.floor_covered) {
+                *a += b;
+            }
+            all.floor_outside += c.floor_outside;
         }
         for (what, h) in [
             (
@@ -132,6 +147,11 @@ impl std::fmt::Display for StressReport {
                 "the same with the interpolated inputs taken as exact",
                 all.exact_histogram,
             ),
+            (
+                "the floor under any sound verdict (snapping and the UNORM rule at exact arithmetic), on the untextured 1x channels",
+                all.floor_histogram,
+            ),
+            ("this verdict on the same channels", all.floor_covered),
         ] {
             writeln!(
                 f,
@@ -144,6 +164,11 @@ impl std::fmt::Display for StressReport {
                 100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64
             )?;
         }
+        writeln!(
+            f,
+            "channels whose floor the verdict's set does not contain (a verdict that would fail a conformant GPU): {}",
+            all.floor_outside
+        )?;
         for (hazard, c) in drawn() {
             writeln!(f, "{hazard:?}: widest set at {}", c.widest_where)?;
             let causes: Vec<String> = c
@@ -201,6 +226,13 @@ impl ClassReport {
         for (a, b) in self.exact_histogram.iter_mut().zip(one.exact_histogram) {
             *a += b;
         }
+        for (a, b) in self.floor_histogram.iter_mut().zip(one.floor_histogram) {
+            *a += b;
+        }
+        for (a, b) in self.floor_covered.iter_mut().zip(one.floor_covered) {
+            *a += b;
+        }
+        self.floor_outside += one.floor_outside;
         for (cause, n) in &one.wide_by_cause {
             match self.wide_by_cause.iter_mut().find(|(c, _)| c == cause) {
                 Some(entry) => entry.1 += n,
