@@ -22,6 +22,12 @@ impl Iv {
         Iv { lo: x, hi: x }
     }
 
+    /// The middle of the interval.
+    #[must_use]
+    pub fn mid(self) -> f64 {
+        0.5 * (self.lo + self.hi)
+    }
+
     /// Widened by `k` ULPs at each end.
     #[must_use]
     pub fn widen(self, k: f64) -> Self {

@@ -102,6 +102,8 @@ fn raster_verdict(outcomes: &[CaseOutcome]) -> String {
             h
         })
     };
+    let share =
+        |h: [usize; 5]| 100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64;
     for (what, h) in [
         ("", sum(|r| r.width_histogram)),
         (
@@ -109,15 +111,12 @@ fn raster_verdict(outcomes: &[CaseOutcome]) -> String {
             sum(|r| r.exact_histogram),
         ),
     ] {
-        let total: usize = h.iter().sum();
         text.push_str(&format!(
             "allowed set per channel of the full pixels (raster verdict){what}: 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes\n",
             h[0], h[1], h[2], h[3], h[4],
-            100.0 * (h[0] + h[1]) as f64 / total.max(1) as f64
+            share(h)
         ));
     }
-    let share =
-        |h: [usize; 5]| 100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64;
     let (floor, covered) = (sum(|r| r.floor_histogram), sum(|r| r.floor_covered));
     text.push_str(&format!(
         "the floor under any sound verdict (snapping and the UNORM rule at exact arithmetic; untextured 1x non-_SRGB full channels, {} of them, {} left out): \

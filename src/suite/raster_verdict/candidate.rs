@@ -229,7 +229,7 @@ impl Interpolants<'_> {
     /// An interpolated vector input from corner intervals.
     fn vector(&self, values: &[Iv3; 3]) -> Iv3 {
         let interpolated: [Iv; 3] = std::array::from_fn(|k| {
-            let mid = values.map(|v| 0.5 * (v[k].lo + v[k].hi));
+            let mid = values.map(|v| v[k].mid());
             let half = values
                 .iter()
                 .map(|v| 0.5 * (v[k].hi - v[k].lo))
@@ -239,14 +239,14 @@ impl Interpolants<'_> {
         // Relative to the vector's size, not a component's (which may be 0).
         let size = interpolated
             .iter()
-            .map(|v| (0.5 * (v.lo + v.hi)).abs())
+            .map(|v| v.mid().abs())
             .fold(0.0, f64::max);
         for v in &interpolated {
             self.note_width(0.5 * (v.hi - v.lo), size);
         }
         interpolated.map(|v| {
             if self.exact {
-                return Iv::point(0.5 * (v.lo + v.hi));
+                return Iv::point(v.mid());
             }
             // A relaxed input is kept to binary16 after interpolation.
             interval::input(v)
@@ -270,7 +270,7 @@ impl Interpolants<'_> {
         // A texture coordinate relative to the texture's size, 1.
         self.note_width(0.5 * (v.hi - v.lo), 1.0);
         if self.exact {
-            Iv::point(0.5 * (v.lo + v.hi))
+            Iv::point(v.mid())
         } else {
             v
         }

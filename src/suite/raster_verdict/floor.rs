@@ -37,16 +37,12 @@ use crate::reference::model::{encode, safe_normalize, shade};
 pub(super) fn floor_codes(stage: &FragmentStage, t: usize, p: DVec2) -> Option<Codes> {
     let (tri, corners) = &stage.triangles[t];
     let o = &stage.objects[tri.draw];
-    let texture = &stage.textures[tri.draw];
-    let untextured =
-        texture.levels.len() == 1 && texture.levels[0].width == 1 && texture.levels[0].height == 1;
-    if !untextured || stage.srgb_target || stage.setup.samples != 1 {
+    let draw = &stage.prepared.draws[tri.draw];
+    if draw.texture.is_some() || stage.srgb_target || stage.setup.samples != 1 {
         return None;
     }
-    // The 1×1 texture of an untextured draw is white: k_d · texel is k_d.
-    let texel = DVec3::from_array(std::array::from_fn(|k| {
-        f64::from(texture.levels[0].texels[0][k])
-    }));
+    // An untextured draw samples a 1×1 white texture: k_d · texel is k_d.
+    let texel = DVec3::ONE;
     let back = match (o.flags[1] != 0, tri.front_facing) {
         (false, _) => false,
         (true, Some(front)) => !front,
@@ -54,9 +50,9 @@ pub(super) fn floor_codes(stage: &FragmentStage, t: usize, p: DVec2) -> Option<C
     };
     let at = tri.at(p, stage.setup);
     let weights = at.snapping_weights()?;
-    let mid = |v: &Iv3| DVec3::from_array(v.map(|c| 0.5 * (c.lo + c.hi)));
+    let mid = |v: &Iv3| DVec3::from_array(v.map(|c| c.mid()));
     let mix = |w: &[f64; 3], v: [DVec3; 3]| w[0] * v[0] + w[1] * v[1] + w[2] * v[2];
-    let shading = stage.prepared.draws[tri.draw].shading;
+    let shading = draw.shading;
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for w in weights {
