@@ -63,7 +63,9 @@
 //! sampler levels), but no module imports another in a cycle:
 //! `tests/architecture.rs` checks the graph of the files.
 //!
-//! **Shared leaves.** [`error`]: one error type that names what failed.
+//! **Shared leaves.** [`error`]: one error type that names what failed;
+//! [`warning`]: what a reader or a render had to guess or drop (one line
+//! each on stderr, an error under `--strict`).
 //! [`trace`]: `--trace`. [`transform`]: the conventions (right-handed, camera
 //! looks down −Z, Vulkan Y-down clip space, pixel centres at +0.5) and the
 //! camera, model and normal matrices, all in f64. [`output`]: PNG and EXR,
@@ -138,5 +140,6 @@ pub mod trace;
 pub mod transform;
 pub mod visibility;
 pub mod vulkan;
+pub mod warning;
 
 pub use error::{Error, Result};

@@ -45,6 +45,9 @@ enum Command {
     Render(Box<cli::render::RenderArgs>),
     /// List the Vulkan devices, with the index `--device` takes.
     Devices,
+    /// What the OBJ reader makes of a file: parts, materials, textures,
+    /// counts, bounds and every warning (no rendering, no Vulkan).
+    Info(cli::info::InfoArgs),
     /// Run time against error: the sweep, its Pareto frontier, table and plot.
     ///
     /// Shadings, tessellations and sizes, each timed beside its floor and
@@ -86,7 +89,9 @@ fn run(cli: Cli) -> Result<()> {
         .unwrap_or_default();
     let messages = match cli.command {
         None => cli::render::default_job(&choice, validate)?,
+        Some(Command::Render(args)) if args.list => return cli::info::list(&args),
         Some(Command::Render(args)) => cli::render::run(&args, &choice, validate)?,
+        Some(Command::Info(args)) => return cli::info::run(&args),
         Some(Command::Devices) => return cli::devices::run(),
         Some(Command::Bench(args)) => cli::bench::run(&args, &choice, validate)?,
         Some(Command::Conformance(args)) => return cli::conformance::run(&args, choice),

@@ -4,33 +4,10 @@
 
 mod common;
 
+use common::{phongvk, text};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-
-fn phongvk(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_phongvk"))
-        .args(args)
-        .current_dir(dir)
-        // Every run is validated, like the library tests.
-        .env("PHONGVK_VALIDATION", "1")
-        .output()
-        .expect("run phongvk")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = common::output_dir().join(format!("cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
 
 /// A failure a user can act on: exit code 1 (clap's usage errors: 2), the
 /// expected words in the message, no panic, and no file left behind.
@@ -62,7 +39,7 @@ fn assert_clean_failure(dir: &Path, args: &[&str], expected: &[&str]) {
 
 #[test]
 fn default_job_writes_lecture_png() {
-    let dir = scratch("default");
+    let dir = common::scratch("cli-default");
     let out = phongvk(&dir, &[]);
     assert!(out.status.success(), "{}", text(&out));
     assert!(
@@ -91,7 +68,7 @@ fn default_job_writes_lecture_png() {
 
 #[test]
 fn render_obj_to_png_and_exr() {
-    let dir = scratch("obj");
+    let dir = common::scratch("cli-obj");
     std::fs::write(
         dir.join("quad.obj"),
         "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n",
@@ -166,7 +143,7 @@ fn render_obj_to_png_and_exr() {
 
 #[test]
 fn render_rejects_bad_obj_files_cleanly() {
-    let dir = scratch("bad-obj");
+    let dir = common::scratch("cli-bad-obj");
     std::fs::write(dir.join("broken.obj"), "v 1 2\nf 1 2 3\n").expect("write");
     std::fs::write(dir.join("empty.obj"), "").expect("write");
     std::fs::write(
@@ -198,7 +175,7 @@ fn render_rejects_bad_obj_files_cleanly() {
 
 #[test]
 fn render_rejects_bad_parameters_cleanly() {
-    let dir = scratch("bad-params");
+    let dir = common::scratch("cli-bad-params");
     assert_clean_failure(
         &dir,
         &["render", "--width", "0", "--output", "o.png"],
@@ -251,7 +228,7 @@ fn render_rejects_bad_parameters_cleanly() {
 
 #[test]
 fn no_driver_fails_with_one_line_naming_the_packages() {
-    let dir = scratch("no-driver");
+    let dir = common::scratch("cli-no-driver");
     let out = Command::new(env!("CARGO_BIN_EXE_phongvk"))
         .current_dir(&dir)
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
@@ -280,7 +257,7 @@ fn devices_lists_lavapipe_as_default() {
 
 #[test]
 fn trace_prints_every_step_in_order() {
-    let dir = scratch("trace");
+    let dir = common::scratch("cli-trace");
     let out = phongvk(
         &dir,
         &[
@@ -354,7 +331,7 @@ fn conformance_with(dir: &Path, port: &Path, filter: &str) -> Output {
 
 #[test]
 fn conformance_judges_a_users_shaders_by_the_raster_verdict() {
-    let dir = scratch("user-shaders");
+    let dir = common::scratch("cli-user-shaders");
     // A faithful port passes, and says which verdict judged it.
     let out = conformance_with(&dir, &user_port(&dir, ""), "exponent");
     let all = text(&out);
@@ -391,7 +368,7 @@ fn conformance_judges_a_users_shaders_by_the_raster_verdict() {
 
 #[test]
 fn a_users_shader_that_does_not_compile_names_the_file_and_line() {
-    let dir = scratch("user-shaders-bad");
+    let dir = common::scratch("cli-user-shaders-bad");
     let port = user_port(&dir, "this is not GLSL;");
     let out = conformance_with(&dir, &port, "exponent");
     let all = text(&out);
@@ -424,7 +401,7 @@ fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
         "render", "--sphere", "16,32", "--width", "96", "--height", "64", "--eye", "0,1,3",
         "--frames", "6", "--output", "spin.png",
     ];
-    let whole = scratch("batch-whole");
+    let whole = common::scratch("cli-batch-whole");
     let out = phongvk(&whole, &base);
     assert!(out.status.success(), "{}", text(&out));
     let names: Vec<String> = files_in(&whole).into_iter().map(|(n, _)| n).collect();
@@ -435,7 +412,7 @@ fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
             .collect::<Vec<_>>()
     );
     // Two processes, a half each, as a job array would run them.
-    let split = scratch("batch-split");
+    let split = common::scratch("cli-batch-split");
     for range in ["0..3", "3..6"] {
         let mut args = base.to_vec();
         args.extend(["--frame-range", range]);
@@ -447,7 +424,7 @@ fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
         "the halves differ from the whole"
     );
     // The plain loop writes the same bytes as the overlapped one.
-    let plain = scratch("batch-plain");
+    let plain = common::scratch("cli-batch-plain");
     let mut args = base.to_vec();
     args.push("--sequential");
     let out = phongvk(&plain, &args);
@@ -456,7 +433,7 @@ fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
     // The camera turns: consecutive frames differ, and frame 0 is the plain render.
     let frames = files_in(&whole);
     assert!(frames[0].1 != frames[1].1);
-    let single = scratch("batch-single");
+    let single = common::scratch("cli-batch-single");
     let mut args: Vec<&str> = base[..base.len() - 4].to_vec();
     args.extend(["--shading", "phong", "--output", "spin-0000.png"]);
     let out = phongvk(&single, &args);
@@ -469,7 +446,7 @@ fn a_batch_split_over_two_processes_writes_the_same_bytes_as_one() {
 
 #[test]
 fn bad_batch_options_fail_cleanly() {
-    let dir = scratch("batch-bad");
+    let dir = common::scratch("cli-batch-bad");
     let base = [
         "render", "--sphere", "8,16", "--width", "32", "--height", "32",
     ];
@@ -490,7 +467,7 @@ fn bad_batch_options_fail_cleanly() {
 
 #[test]
 fn bench_quick_writes_its_table_csv_json_and_plot() {
-    let dir = scratch("bench");
+    let dir = common::scratch("cli-bench");
     let out = phongvk(&dir, &["bench", "--quick", "--out", "report"]);
     let all = text(&out);
     assert!(out.status.success(), "{all}");

@@ -46,6 +46,11 @@ fn obj_lines() -> impl Strategy<Value = String> {
         "usemtl [a-z]{0,4}",
         "mtllib [a-z./]{0,12}",
         "o [a-z]{0,5}",
+        "[lp] [0-9 /]{0,12}",
+        "g [a-z#]{0,5}",
+        "v 1 2 3 #[ -~]{0,8}",
+        "f 1 2 3 \\\\",
+        "(vp|curv|bevel|lod|cstype) [ -~]{0,10}",
         "[ -~]{0,30}",
         Just("v nan inf -inf".to_string()),
         Just("f 1 1 1".to_string()),
@@ -58,8 +63,38 @@ fn mtl_lines() -> impl Strategy<Value = String> {
         "K[ads] [-0-9. e]{0,20}",
         "Ns [-0-9.e]{0,8}",
         "map_Kd [a-z./]{0,12}",
+        "map_Kd (-clamp on |-s [0-9 .]{0,8}|-o |-mm 1 |-bm )?[a-zA-Z.\\\\/]{0,12}",
+        "(illum|d|Tr|Ni) [-0-9.]{0,4}",
+        "K[ade] (spectral|xyz)? ?[0-9. ]{0,6}",
         "[ -~]{0,30}",
     ]
+}
+
+/// A text written in one of the encodings the reader takes, or damaged:
+/// UTF-8 with a mark, UTF-16 either way with its mark, Windows-1252 bytes
+/// in it, classic Mac line ends, or random bytes spliced in.
+fn encoded(text: &str, how: u8, noise: &[u8]) -> Vec<u8> {
+    match how % 6 {
+        0 => [b"\xEF\xBB\xBF".as_slice(), text.as_bytes()].concat(),
+        1 => [0xFE, 0xFF]
+            .into_iter()
+            .chain(text.encode_utf16().flat_map(u16::to_be_bytes))
+            .collect(),
+        2 => [0xFF, 0xFE]
+            .into_iter()
+            .chain(text.encode_utf16().flat_map(u16::to_le_bytes))
+            .collect(),
+        3 => text.replace('\n', "\r").into_bytes(),
+        4 => {
+            let mut bytes = text.as_bytes().to_vec();
+            let at = noise
+                .first()
+                .map_or(0, |&n| usize::from(n) % (bytes.len() + 1));
+            bytes.splice(at..at, noise.iter().copied());
+            bytes
+        }
+        _ => text.bytes().chain(noise.iter().copied()).collect(),
+    }
 }
 
 fn toml_lines() -> impl Strategy<Value = String> {
@@ -74,7 +109,8 @@ fn toml_lines() -> impl Strategy<Value = String> {
         // Extreme magnitudes, for the limits and the guards behind them.
         "(scale|translate|rotate|attenuation|emission) = \\[-?[0-9]{1,3}e-?[0-9]{1,3}, -?[0-9.e]{1,6}, [-0-9.e]{1,6}\\]",
         "(power|shininess|spot_exponent|spot_cutoff) = -?[0-9]{1,3}e-?[0-9]{1,3}",
-        "(two_sided|cull_back_faces|infinite_viewer) = (true|false|1)",
+        "(two_sided|cull_back_faces|infinite_viewer|fit) = (true|false|1)",
+        "frame = \"(auto|as-given|x)\"",
         "[ -~]{0,30}",
     ]
 }
@@ -113,11 +149,67 @@ fn obj_and_mtl_garbage_gives_a_mesh_or_an_error() {
             no_panic("Mesh::load_obj", obj, || {
                 phongvk::mesh::Mesh::load_obj(&path)
             })?;
-            no_panic("load_obj_parts", obj, || {
-                phongvk::mesh::load_obj_parts(&path)
+            no_panic("read_obj", obj, || {
+                phongvk::mesh::read_obj(&path, phongvk::mesh::Materials::Read)
             })
         })
         .expect("OBJ/MTL fuzzing");
+}
+
+#[test]
+fn obj_and_mtl_in_any_encoding_give_a_mesh_or_an_error() {
+    let dir = scratch("encodings");
+    let strategy = (
+        lines(obj_lines()),
+        lines(mtl_lines()),
+        (any::<u8>(), any::<u8>()),
+        prop::collection::vec(any::<u8>(), 0..24),
+    );
+    runner(300)
+        .run(&strategy, |(obj, mtl, (how_obj, how_mtl), noise)| {
+            let obj = format!("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n{obj}");
+            let mtl = format!("newmtl a\n{mtl}");
+            let path = dir.join("m.obj");
+            std::fs::write(&path, encoded(&obj, how_obj, &noise)).expect("write");
+            std::fs::write(dir.join("m.mtl"), encoded(&mtl, how_mtl, &noise)).expect("write");
+            no_panic("read_obj (encodings)", &obj, || {
+                phongvk::mesh::read_obj(&path, phongvk::mesh::Materials::Read)
+            })?;
+            // And through a scene, fitted and framed (materials, textures,
+            // clamps, the camera).
+            let scene = dir.join("s.toml");
+            std::fs::write(
+                &scene,
+                "[camera]\nframe = \"auto\"\n[[object]]\nmesh = \"m.obj\"\nfit = true\n",
+            )
+            .expect("write");
+            no_panic("scene with an encoded OBJ", &obj, || {
+                phongvk::model::scene_file::load_with_warnings(&scene)
+                    .and_then(|(s, _)| s.prepare())
+            })
+        })
+        .expect("encoding fuzzing");
+}
+
+#[test]
+fn random_bytes_as_obj_and_mtl_give_a_mesh_or_an_error() {
+    let dir = scratch("bytes");
+    let strategy = (
+        prop::collection::vec(any::<u8>(), 0..600),
+        prop::collection::vec(any::<u8>(), 0..300),
+    );
+    runner(300)
+        .run(&strategy, |(obj, mtl)| {
+            let path = dir.join("m.obj");
+            let obj = [b"mtllib m.mtl\n".as_slice(), &obj].concat();
+            std::fs::write(&path, &obj).expect("write");
+            std::fs::write(dir.join("m.mtl"), &mtl).expect("write");
+            let shown = String::from_utf8_lossy(&obj).into_owned();
+            no_panic("read_obj (bytes)", &shown, || {
+                phongvk::mesh::read_obj(&path, phongvk::mesh::Materials::Read)
+            })
+        })
+        .expect("byte fuzzing");
 }
 
 #[test]
@@ -275,27 +367,33 @@ fn extreme_values_in_a_valid_scene_give_finite_blocks_or_an_error() {
 }
 
 /// Found by the long fuzzing run: tobj 4.0.5 panics (an `unwrap` in its
-/// `parse_float3`) on an MTL colour with fewer than three numbers. The
-/// loader refuses it first, naming the MTL file and line.
+/// `parse_float3`) on an MTL colour with fewer than three numbers. The MTL
+/// reader is now the project's own: one number is grey (as the format
+/// says), none or two are an error naming the MTL file and line.
 #[test]
-fn a_short_mtl_colour_is_an_error_naming_the_line_not_a_panic() {
+fn a_short_mtl_colour_is_grey_or_an_error_naming_the_line_not_a_panic() {
     let dir = scratch("short-colour");
     std::fs::write(
         dir.join("m.obj"),
         "mtllib m.mtl\nusemtl red\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
     )
     .expect("write");
-    for (colour, line) in [("Kd 1.0", 3), ("Ka", 3), ("Ks 0.5 0.5", 3), ("Ke 1 2", 3)] {
+    let read = |colour: &str| {
         std::fs::write(dir.join("m.mtl"), format!("newmtl red\nNs 10\n{colour}\n")).expect("write");
-        let outcome =
-            std::panic::catch_unwind(|| phongvk::mesh::load_obj_parts(&dir.join("m.obj")));
-        let error = outcome
-            .unwrap_or_else(|_| panic!("{colour:?} panicked"))
-            .expect_err(colour)
-            .to_string();
-        assert!(
-            error.contains("m.mtl") && error.contains(&format!("line {line}")),
-            "{colour:?}: {error}"
-        );
+        std::panic::catch_unwind(|| {
+            phongvk::mesh::read_obj(&dir.join("m.obj"), phongvk::mesh::Materials::Read)
+        })
+        .unwrap_or_else(|_| panic!("{colour:?} panicked"))
+    };
+    let grey = read("Kd 0.5").expect("one number is grey");
+    let kd = grey.parts[0]
+        .material
+        .as_ref()
+        .and_then(|m| m.diffuse)
+        .expect("Kd");
+    assert_eq!((kd.value, kd.line), ([0.5; 3], 3));
+    for colour in ["Ka", "Ks 0.5 0.5", "Ke 1 2", "Kd 1 nan 0"] {
+        let error = read(colour).expect_err(colour).to_string();
+        assert!(error.contains("m.mtl:3:"), "{colour:?}: {error}");
     }
 }

@@ -286,36 +286,85 @@ fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
 }
 
 #[test]
-fn bad_mtl_files_name_the_mtl_file() {
+fn mtl_files_are_read_as_users_have_them_and_say_what_was_repaired() {
     let dir = common::output_dir().join(format!("bad-mtl-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("dir");
     let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
     std::fs::write(dir.join("t.obj"), obj).expect("write");
     let scene = "[[object]]\nmesh = \"t.obj\"\n";
-    // No m.mtl at all.
+    let lenient = |what: &str| {
+        scene_file::parse_with_warnings(scene, &dir.join("s.toml"))
+            .unwrap_or_else(|e| panic!("{what}: {e}"))
+    };
+    // No m.mtl at all: a warning, and the default (lecture's) material.
+    let (s, w) = lenient("missing MTL");
+    assert_eq!(
+        s.objects[0].material,
+        phongvk::model::params::Material::lecture()
+    );
+    let text: Vec<String> = w.as_slice().iter().map(ToString::to_string).collect();
+    assert!(
+        text[0].contains("t.obj:1: mtllib \"m.mtl\": no such file"),
+        "{text:?}"
+    );
+    // The strict reader (scene_file::parse) refuses the same file.
     let e = scene_file::parse(scene, &dir.join("s.toml"))
-        .expect_err("a missing MTL must fail")
+        .unwrap_err()
         .to_string();
-    assert!(e.contains("m.mtl") && e.contains("cannot read"), "{e}");
-    // Ns 0: pow(0, 0) is undefined.
+    assert!(e.contains("m.mtl") && e.contains("strict"), "{e}");
+    // Ns 0 is the guarded x^0 = 1; Ns beyond the shader's limit is clamped.
     std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 1 0 0\nNs 0\n").expect("write");
-    let e = scene_file::parse(scene, &dir.join("s.toml"))
-        .expect_err("Ns 0 must fail")
-        .to_string();
-    assert!(e.contains("m.mtl") && e.contains("Ns 0"), "{e}");
-    // A texture that is not there.
+    let (s, w) = lenient("Ns 0");
+    assert_eq!(s.objects[0].material.shininess, 0.0);
+    assert!(w.is_empty(), "{w:?}");
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl a\nKd 1 0 0\nNs 2e6\nKs -1 0.5 2\n",
+    )
+    .expect("write");
+    let (s, w) = lenient("Ns 2e6");
+    let m = s.objects[0].material;
+    assert_eq!((m.shininess, m.specular.to_array()), (1e6, [0.0, 0.5, 2.0]));
+    let text: Vec<String> = w.as_slice().iter().map(ToString::to_string).collect();
+    assert!(
+        text[0].contains("m.mtl:3: material \"a\": Ns 2000000 is outside"),
+        "{text:?}"
+    );
+    assert!(
+        text[1].contains("m.mtl:4:") && text[1].contains("Ks -1"),
+        "{text:?}"
+    );
+    // A texture that is not there: a warning, drawn untextured.
     std::fs::write(
         dir.join("m.mtl"),
         "newmtl a\nKd 1 0 0\nNs 8\nmap_Kd nothing.png\n",
     )
     .expect("write");
-    let e = scene_file::parse(scene, &dir.join("s.toml"))
-        .expect_err("a missing map_Kd must fail")
+    let (s, w) = lenient("missing map_Kd");
+    assert_eq!(s.objects[0].material.texture, None);
+    assert!(
+        w.as_slice()[0]
+            .to_string()
+            .contains("m.mtl:4: map_Kd \"nothing.png\""),
+        "{w:?}"
+    );
+    // A malformed statement is still an error, naming the MTL file and line.
+    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 1 0\n").expect("write");
+    let e = scene_file::parse_with_warnings(scene, &dir.join("s.toml"))
+        .unwrap_err()
         .to_string();
-    assert!(e.contains("nothing.png"), "{e}");
-    // A good one: the material's Kd arrives.
-    std::fs::write(dir.join("m.mtl"), "newmtl a\nKd 0.25 0.5 0.75\nNs 8\n").expect("write");
+    assert!(
+        e.contains("m.mtl:2:") && e.contains("`Kd` needs three"),
+        "{e}"
+    );
+    // A good one: the material's Kd arrives, a one-number colour is grey.
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl a\nKd 0.25 0.5 0.75\nKs 0.5\nNs 8\n",
+    )
+    .expect("write");
     let ok = scene_file::parse(scene, &dir.join("s.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(ok.objects[0].material.diffuse.to_array(), [0.25, 0.5, 0.75]);
+    assert_eq!(ok.objects[0].material.specular.to_array(), [0.5; 3]);
 }

@@ -4,6 +4,7 @@
 pub mod bench;
 pub mod conformance;
 pub mod devices;
+pub mod info;
 pub mod render;
 pub mod stress;
 

@@ -12,7 +12,10 @@ use phongvk::error::{Error, Result};
 use phongvk::lecture::lighting::{Lighting, Mode};
 use phongvk::lecture::render::Renderer;
 use phongvk::lecture::scene::Scene;
-use phongvk::mesh::Mesh;
+use phongvk::mesh::{read_obj, Materials, Mesh, ObjFile};
+use phongvk::model::coverage;
+use phongvk::model::framing;
+use phongvk::model::mtl_material::from_mtl;
 use phongvk::model::params::{Light, Material, Shading, Transfer};
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene::{ModelObject, ModelScene};
@@ -24,6 +27,7 @@ use phongvk::vulkan::device::Device;
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 use phongvk::vulkan::physical_device::DeviceChoice;
 use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, FLOAT_FORMAT};
+use phongvk::warning::Warnings;
 
 use super::progress;
 use super::values::{parse_finite, parse_pair, parse_vec3};
@@ -34,6 +38,12 @@ pub enum ShadingArg {
     Flat,
     Gouraud,
     Phong,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MaterialArg {
+    File,
+    Lecture,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -57,18 +67,33 @@ pub struct RenderArgs {
     #[arg(long, value_name = "FILE", conflicts_with_all = ["sphere", "cube"])]
     pub obj: Option<PathBuf>,
     /// Keep the OBJ's own coordinates. By default an OBJ is centred and scaled
-    /// into the unit sphere, so any model, in any units, fills the default view.
+    /// into the unit sphere, and (without --eye) the camera moved along its
+    /// view direction until the model fills the frame with a 5 % margin.
     #[arg(long, requires = "obj")]
     pub no_fit: bool,
+    /// The OBJ's materials: `file` (its MTL materials and textures, drawn
+    /// with the full model; the lecture's material where it has none) or
+    /// `lecture` (the lecture's red plastic everywhere, the lecture program).
+    #[arg(long, value_enum, default_value = "file", requires = "obj")]
+    pub material: MaterialArg,
+    /// Print what was read from the OBJ (parts, materials, textures, counts,
+    /// bounds, warnings) and render nothing; the same as `phongvk info FILE`.
+    #[arg(long, requires = "obj")]
+    pub list: bool,
+    /// Turn every warning (a repaired file, an image with nothing in it) into
+    /// an error: exit 1, and write no image.
+    #[arg(long)]
+    pub strict: bool,
     /// A UV sphere of radius 1 (the default, 64,128).
     #[arg(long, value_name = "STACKS,SLICES", value_parser = parse_pair)]
     pub sphere: Option<(u32, u32)>,
     /// The cube [-1, 1]^3 with flat face normals.
     #[arg(long)]
     pub cube: bool,
-    /// Camera position.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,3", value_parser = parse_vec3)]
-    pub eye: DVec3,
+    /// Camera position (default 0,0,3; a fitted OBJ moves the camera along
+    /// this direction until it fills the frame, unless --eye is given).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    pub eye: Option<DVec3>,
     /// Point the camera looks at.
     #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
     pub target: DVec3,
@@ -170,7 +195,14 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     // read back, each panel's caption is drawn into its codes, so the GPU
     // and the cross-check never see the captions, and only this picture has
     // them.
-    let messages = render_to_file(&path, choice, validate, |device| {
+    let job = Job {
+        output: &path,
+        choice,
+        validate,
+        strict: false,
+    };
+    // The panels always show their spheres: nothing to explain.
+    let messages = render_to_file(&job, &path, None, |device| {
         let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
         let mut frame = renderer.render(&scene)?;
         let captioned = Instant::now();
@@ -193,8 +225,11 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     Ok(messages)
 }
 
-/// `phongvk render`: a scene file with the full model, or the flags' one
-/// object with the lecture program (`--shading` switches to the full model).
+/// `phongvk render`: a scene file with the full model, an OBJ with its own
+/// materials (the full model) or the lecture's (the lecture program), or the
+/// flags' sphere or cube with the lecture program (`--shading` switches to
+/// the full model). Warnings go to stderr before the render, one line each;
+/// with `--strict` the first is the error.
 pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let started = Instant::now();
     let output = match (&args.output, &args.scene) {
@@ -211,16 +246,24 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         ShadingArg::Gouraud => Shading::Gouraud,
         ShadingArg::Phong => Shading::Phong,
     });
+    let job = Job {
+        output: &output,
+        choice,
+        validate,
+        strict: args.strict,
+    };
     if let Some(path) = &args.scene {
-        let mut scene = scene_file::load(path)?;
+        let (mut scene, warnings) = scene_file::load_with_warnings(path)?;
         if let Some(shading) = shading {
             scene.objects.iter_mut().for_each(|o| o.shading = shading);
         }
         trace::step(started, "read the scene file", path.display());
+        report(&warnings, args.strict)?;
+        report(&camera_warnings(&scene, path), args.strict)?;
         if let Some(frames) = args.frames {
-            return render_frames(&scene, args, frames, &output, choice, validate);
+            return render_frames(&scene, args, frames, &job, path);
         }
-        let messages = render_model(&scene, &output, choice, validate)?;
+        let messages = render_model(&scene, &job, path)?;
         println!(
             "wrote {} in {:.0} ms",
             output.display(),
@@ -228,25 +271,33 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         );
         return Ok(messages);
     }
-    let scene = flag_scene(args)?;
+    let mut warnings = Warnings::new();
+    let (scene, file_scene) = flag_scene(args, &mut warnings)?;
+    let about = args.obj.clone().unwrap_or_else(|| output.clone());
     trace::step(
         started,
         "build the scene",
         format_args!("{} triangles", scene.meshes[0].triangle_count()),
     );
+    report(&warnings, args.strict)?;
+    // An OBJ with its own materials is a full-model scene from the start.
+    let model = file_scene.map(|mut m| {
+        if let Some(shading) = shading {
+            m.objects.iter_mut().for_each(|o| o.shading = shading);
+        }
+        m
+    });
+    let as_model = model
+        .clone()
+        .unwrap_or_else(|| lecture_as_model(&scene, shading.unwrap_or(Shading::Phong)));
+    report(&camera_warnings(&as_model, &about), args.strict)?;
     if let Some(frames) = args.frames {
         // A batch renders with the full model (Phong shading unless asked).
-        let model = lecture_as_model(&scene, shading.unwrap_or(Shading::Phong));
-        return render_frames(&model, args, frames, &output, choice, validate);
+        return render_frames(&as_model, args, frames, &job, &about);
     }
-    let messages = match shading {
-        None => render_scene(&scene, &output, choice, validate)?,
-        Some(shading) => render_model(
-            &lecture_as_model(&scene, shading),
-            &output,
-            choice,
-            validate,
-        )?,
+    let messages = match (&model, shading) {
+        (None, None) => render_scene(&scene, &as_model, &job, &about)?,
+        _ => render_model(&as_model, &job, &about)?,
     };
     println!(
         "wrote {} in {:.0} ms",
@@ -256,25 +307,94 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     Ok(messages)
 }
 
-/// The one-object lecture scene the flags describe: the mesh (`--obj`,
-/// `--cube` or `--sphere`), the camera, the model transform and the
-/// lecture's light and material.
-fn flag_scene(args: &RenderArgs) -> Result<Scene> {
+/// Where a render goes and how strict it is.
+struct Job<'a> {
+    output: &'a Path,
+    choice: &'a DeviceChoice,
+    validate: bool,
+    strict: bool,
+}
+
+/// Prints each warning as one line on stderr; with `strict`, the first is
+/// the error instead.
+fn report(warnings: &Warnings, strict: bool) -> Result<()> {
+    if strict {
+        return Ok(phongvk::mesh::strict(warnings)?);
+    }
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(())
+}
+
+/// A camera inside an object's bounding sphere: the usual sign of a model in
+/// file units far larger than the view (`about` names the scene or OBJ).
+fn camera_warnings(scene: &ModelScene, about: &Path) -> Warnings {
+    let mut warnings = Warnings::new();
+    let spheres: Vec<(String, framing::Sphere)> = scene
+        .objects
+        .iter()
+        .zip(framing::scene_spheres(scene))
+        .map(|(o, s)| (o.name.clone(), s))
+        .collect();
+    for name in framing::camera_inside(&scene.camera, &spheres) {
+        let Some((_, s)) = spheres.iter().find(|(n, _)| *n == name) else {
+            continue;
+        };
+        warnings.push(
+            about,
+            None,
+            format!(
+                "the camera (eye {}) is inside the bounding sphere of {name:?} (centre {}, radius {:.4}): \
+                 the model is probably in units far larger than the view; \
+                 try fit = true on the object or [camera] frame = \"auto\"",
+                vec3(scene.camera.eye),
+                vec3(s.centre),
+                s.radius
+            ),
+        );
+    }
+    warnings
+}
+
+fn vec3(v: DVec3) -> String {
+    format!("{:.4},{:.4},{:.4}", v.x, v.y, v.z)
+}
+
+/// What the flags describe: the one-object lecture scene (the mesh from
+/// `--obj`, `--cube` or `--sphere`, the camera, the model transform, the
+/// lecture's light and material) and, for an OBJ drawn with its own MTL
+/// materials, the full-model scene of its parts.
+fn flag_scene(args: &RenderArgs, warnings: &mut Warnings) -> Result<(Scene, Option<ModelScene>)> {
+    let transform = ModelTransform {
+        scale: args.scale,
+        rotate_degrees: DVec3::new(0.0, args.rotate_y, 0.0),
+        translate: args.translate,
+    };
+    let mut obj = None;
     let mesh = if let Some(path) = &args.obj {
-        let mesh = Mesh::load_obj(path)?;
-        if args.no_fit {
-            mesh
+        let materials = match args.material {
+            MaterialArg::File => Materials::Read,
+            MaterialArg::Lecture => Materials::Ignore,
+        };
+        let file = read_obj(path, materials)?;
+        warnings.extend(file.warnings.clone());
+        let merged = file.merged();
+        let mesh = if args.no_fit {
+            merged
         } else {
-            mesh.fitted_to_unit_sphere()
-        }
+            merged.fitted_to_unit_sphere()
+        };
+        obj = Some(file);
+        mesh
     } else if args.cube {
         Mesh::cube()
     } else {
         let (stacks, slices) = args.sphere.unwrap_or((64, 128));
         Mesh::uv_sphere(stacks, slices)?
     };
-    let camera = Camera {
-        eye: args.eye,
+    let mut camera = Camera {
+        eye: args.eye.unwrap_or(DVec3::new(0.0, 0.0, 3.0)),
         target: args.target,
         up: args.up,
         fov_y_degrees: args.fov_y,
@@ -283,11 +403,17 @@ fn flag_scene(args: &RenderArgs) -> Result<Scene> {
         far: args.far,
         infinite_viewer: false,
     };
-    let transform = ModelTransform {
-        scale: args.scale,
-        rotate_degrees: DVec3::new(0.0, args.rotate_y, 0.0),
-        translate: args.translate,
-    };
+    // A fitted OBJ without an eye of the user's fills the frame: the camera
+    // keeps its direction and moves to where the model's bounding sphere
+    // fills the view (`framing::auto_frame`).
+    if args.obj.is_some() && !args.no_fit && args.eye.is_none() {
+        let aspect = f64::from(args.width) / f64::from(args.height.max(1));
+        if let Some(framed) =
+            framing::auto_frame(&camera, &[framing::world_sphere(&mesh, &transform)], aspect)
+        {
+            camera = framed;
+        }
+    }
     let lighting = Lighting {
         light_pos: args.light_pos,
         light_power: args.light_power,
@@ -299,7 +425,7 @@ fn flag_scene(args: &RenderArgs) -> Result<Scene> {
         },
         ..Lighting::default()
     };
-    Ok(Scene::single(
+    let scene = Scene::single(
         args.width,
         args.height,
         mesh,
@@ -307,18 +433,71 @@ fn flag_scene(args: &RenderArgs) -> Result<Scene> {
         camera,
         lighting,
         args.background,
-    ))
+    );
+    let with_materials = obj.filter(|f| f.parts.iter().any(|p| p.material.is_some()));
+    let model = match with_materials {
+        None => None,
+        Some(file) => Some(obj_model_scene(&scene, &file, args.no_fit, warnings)?),
+    };
+    Ok((scene, model))
+}
+
+/// An OBJ's parts as a full-model scene: the lecture scene's camera, light,
+/// transform and transfer, each part with its MTL material (and texture), or
+/// the lecture's material with `--shininess` where it has none; every part
+/// fitted by the whole model's bounding sphere unless `no_fit`.
+fn obj_model_scene(
+    scene: &Scene,
+    file: &ObjFile,
+    no_fit: bool,
+    warnings: &mut Warnings,
+) -> Result<ModelScene> {
+    let mut model = lecture_as_model(scene, Shading::Phong);
+    let template = model.objects[0].clone();
+    let fit = (!no_fit).then(|| file.merged().bounding_sphere());
+    model.meshes.clear();
+    model.objects.clear();
+    for (k, part) in file.parts.iter().enumerate() {
+        let material = match &part.material {
+            None => template.material,
+            Some(mtl) => {
+                let (mut material, texture) =
+                    from_mtl(mtl, warnings).map_err(Error::InvalidParameter)?;
+                if let Some(texture) = texture {
+                    model.textures.push(texture);
+                    material.texture = Some(model.textures.len() - 1);
+                }
+                material
+            }
+        };
+        model.meshes.push(match fit {
+            Some((centre, radius)) => part.mesh.fitted_by(centre, radius),
+            None => part.mesh.clone(),
+        });
+        model.objects.push(ModelObject {
+            name: part
+                .material
+                .as_ref()
+                .map_or(format!("part {k}"), |m| m.name.clone()),
+            mesh: k,
+            material,
+            ..template.clone()
+        });
+    }
+    Ok(model)
 }
 
 /// `render --frames N`: the turntable, with a progress bar on a terminal.
+/// Frames with no covered pixel are reported once, after the batch, with
+/// their numbers (an error with `--strict`).
 fn render_frames(
     scene: &ModelScene,
     args: &RenderArgs,
     frames: u32,
-    output: &Path,
-    choice: &DeviceChoice,
-    validate: bool,
+    job: &Job,
+    about: &Path,
 ) -> Result<Messages> {
+    let (output, choice, validate) = (job.output, job.choice, job.validate);
     let started = Instant::now();
     let options = phongvk::model::batch::BatchOptions {
         frames,
@@ -347,6 +526,24 @@ fn render_frames(
         bar.finish_and_clear();
     }
     drop(device);
+    let mut warnings = Warnings::new();
+    if let Some(&first) = report.uniform.first() {
+        let blank = phongvk::model::batch::turntable(scene, first, frames);
+        if let Some(why) = blank_reason(&blank) {
+            let list: Vec<String> = report.uniform.iter().map(u32::to_string).collect();
+            warnings.push(
+                about,
+                None,
+                format!(
+                    "{} of {} frames are one colour (frames {}); frame {first}: {why}",
+                    report.uniform.len(),
+                    report.frames,
+                    list.join(", ")
+                ),
+            );
+        }
+    }
+    report_after(&warnings, job.strict)?;
     println!(
         "wrote {} frames ({} .. {}) in {:.2} s ({:.1} frames/s); {:.0} ms in all",
         report.frames,
@@ -367,18 +564,13 @@ fn render_frames(
     Ok(messages)
 }
 
-fn render_scene(
-    scene: &Scene,
-    path: &Path,
-    choice: &DeviceChoice,
-    validate: bool,
-) -> Result<Messages> {
-    let outputs = match FileFormat::from_path(path)? {
+fn render_scene(scene: &Scene, as_model: &ModelScene, job: &Job, about: &Path) -> Result<Messages> {
+    let outputs = match FileFormat::from_path(job.output)? {
         FileFormat::Png => Outputs::Color(COLOR_FORMAT),
         FileFormat::Exr => Outputs::Color(FLOAT_FORMAT),
     };
     scene.validate()?;
-    render_to_file(path, choice, validate, |device| {
+    render_to_file(job, about, Some(as_model), |device| {
         let mut renderer = Renderer::new(device, scene, outputs)?;
         let frame = renderer.render(scene)?;
         Ok((frame, Box::new(renderer)))
@@ -386,15 +578,16 @@ fn render_scene(
 }
 
 /// Creates the device, lets `render` make a frame (and the objects it used),
-/// tears everything down (traced), then writes the file: the one path every
-/// render takes from device to disk.
+/// tears everything down (traced), says if the frame shows nothing of
+/// `drawn` (and why), then writes the file: the one path every render takes
+/// from device to disk.
 fn render_to_file(
-    path: &Path,
-    choice: &DeviceChoice,
-    validate: bool,
+    job: &Job,
+    about: &Path,
+    drawn: Option<&ModelScene>,
     render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any>)>,
 ) -> Result<Messages> {
-    let device = Device::new(choice, validate)?;
+    let device = Device::new(job.choice, job.validate)?;
     let messages = device.instance.messages();
     let (frame, renderer) = render(&device)?;
     let started = Instant::now();
@@ -405,8 +598,42 @@ fn render_to_file(
         "teardown",
         "every object destroyed in reverse creation order",
     );
-    write(&frame, path)?;
+    let uniform = matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if coverage::is_uniform(codes));
+    if let (true, Some(drawn)) = (uniform, drawn) {
+        let mut warnings = Warnings::new();
+        if let Some(why) = blank_reason(drawn) {
+            warnings.push(about, None, format!("the image is one colour: {why}"));
+        }
+        report_after(&warnings, job.strict)?;
+    }
+    write(&frame, job.output)?;
     Ok(messages)
+}
+
+/// Why a scene's image came out one colour: the fate of its triangles
+/// ([`coverage::fates`], stopping at the first that covers a pixel). Where
+/// some cover pixels, the one colour is how they are lit: a face seen from
+/// behind, or one no light reaches, is as dark as the background.
+fn blank_reason(scene: &ModelScene) -> Option<String> {
+    let fates = coverage::fates(scene, true);
+    Some(if fates.visible == 0 {
+        format!("no pixel is covered; {}", coverage::likely_cause(&fates))
+    } else {
+        "triangles cover pixels but all come out one colour: seen from behind \
+         (normals facing away; two_sided = true lights them) or lit by no light"
+            .to_owned()
+    })
+}
+
+/// [`report`] for what is found after the render: with `strict`, the error
+/// names it and no file is written.
+fn report_after(warnings: &Warnings, strict: bool) -> Result<()> {
+    match (strict, warnings.as_slice().first()) {
+        (true, Some(w)) => Err(Error::InvalidParameter(format!(
+            "{w} (a warning, refused as strict)"
+        ))),
+        _ => report(warnings, false),
+    }
 }
 
 /// A one-object lecture scene as a full-model scene: the lecture's light
@@ -444,18 +671,13 @@ fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
     }
 }
 
-fn render_model(
-    scene: &ModelScene,
-    path: &Path,
-    choice: &DeviceChoice,
-    validate: bool,
-) -> Result<Messages> {
-    let target = match FileFormat::from_path(path)? {
+fn render_model(scene: &ModelScene, job: &Job, about: &Path) -> Result<Messages> {
+    let target = match FileFormat::from_path(job.output)? {
         FileFormat::Png => Target::Codes,
         FileFormat::Exr => Target::Float,
     };
     scene.validate()?;
-    render_to_file(path, choice, validate, |device| {
+    render_to_file(job, about, Some(scene), |device| {
         let mut renderer = ModelRenderer::new(device, scene, target)?;
         let frame = renderer.render()?;
         Ok((frame, Box::new(renderer)))

@@ -37,24 +37,19 @@ impl Mesh {
     /// normals unchanged. A mesh whose vertices all coincide is returned as is.
     #[must_use]
     pub fn fitted_to_unit_sphere(&self) -> Mesh {
-        let position = |v: &Vertex| DVec3::from(v.position.map(f64::from));
-        let Some(first) = self.vertices.first().map(position) else {
-            return self.clone();
-        };
-        let (min, max) = self
-            .vertices
-            .iter()
-            .map(position)
-            .fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
-        let centre = (min + max) * 0.5;
-        let radius = self
-            .vertices
-            .iter()
-            .map(|v| position(v).distance(centre))
-            .fold(0.0, f64::max);
-        if !(radius > 0.0 && radius.is_finite()) {
+        let (centre, radius) = self.bounding_sphere();
+        self.fitted_by(centre, radius)
+    }
+
+    /// The mesh moved by `−centre` and scaled by `1 / radius`: the fit of a
+    /// whole model applied to one of its parts. A radius that is not
+    /// positive and finite returns the mesh as is.
+    #[must_use]
+    pub fn fitted_by(&self, centre: DVec3, radius: f64) -> Mesh {
+        if !(radius > 0.0 && radius.is_finite() && centre.is_finite()) {
             return self.clone();
         }
+        let position = |v: &Vertex| DVec3::from(v.position.map(f64::from));
         let vertices = self
             .vertices
             .iter()

@@ -26,8 +26,15 @@
 //! - `topology.rs`: [`Mesh::is_closed`] (welding by position, then counting
 //!   each edge's two directions);
 //! - `bounds.rs`: [`Mesh::bounding_sphere`], [`Mesh::fitted_to_unit_sphere`];
-//! - `obj.rs`: the OBJ/MTL reader on top of tobj, [`Mesh::load_obj`] and
-//!   [`load_obj_parts`];
+//! - `obj.rs`: the OBJ reader on top of tobj, [`read_obj`] (as users have
+//!   files, with [`crate::warning::Warnings`]) and [`Mesh::load_obj`] (strict);
+//! - `text.rs`: bytes to text (UTF-8 with or without a mark, UTF-16 with
+//!   one, Windows-1252 for lines that are not UTF-8);
+//! - `obj_statements.rs`: the statements before tobj sees them (what is not
+//!   drawn is dropped with a warning; `usemtl` becomes a group);
+//! - `mtl.rs`: the MTL reader, every value with its line;
+//! - `file_lookup.rs`: the files a model names, found as a Windows author
+//!   meant them (`\`, case, a path from another disk);
 //! - `obj_fault.rs`: the line of an OBJ error. tobj reports a fault without
 //!   its line, so the reader re-runs tobj's rules line by line to find the
 //!   first line tobj would refuse (its module doc says how, and why that
@@ -35,17 +42,23 @@
 //! - `tests/`: the unit tests, one file per concept.
 
 mod bounds;
+mod file_lookup;
+mod mtl;
 mod normals;
 mod obj;
 mod obj_fault;
+mod obj_statements;
 mod shapes;
+mod text;
 mod topology;
 
 use std::fmt;
 use std::io;
 use std::path::PathBuf;
 
-pub use obj::{load_obj_parts, MtlMaterial, ObjPart};
+pub use mtl::{At, MtlMaterial, MtlTexture};
+pub use obj::{read_obj, strict, Materials, ObjFile, ObjPart};
+pub use obj_statements::Counts;
 
 /// The most vertices a mesh may have: 2²⁴, i.e. 512 MiB of [`Vertex`] data.
 ///

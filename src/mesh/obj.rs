@@ -1,8 +1,11 @@
-//! The OBJ reader, on top of tobj: [`Mesh::load_obj`] merges a file's models
-//! into one mesh, [`load_obj_parts`] splits it by material and reads the MTL
-//! files it names.
+//! The OBJ reader, on top of tobj: [`read_obj`] reads a file as users have
+//! them (any of the encodings of [`super::text`], the statements of
+//! [`super::obj_statements`], the MTL files of [`super::mtl`], names found as
+//! [`super::file_lookup`] finds them) and says in [`Warnings`] what it had to
+//! guess or drop; [`Mesh::load_obj`] is the strict form, for files the
+//! project writes itself.
 //!
-//! tobj parses; this file runs it (with a panic caught, see
+//! tobj parses the statements; this file runs it (with a panic caught, see
 //! `run_tobj_with`), then checks what it returns against everything the
 //! renderer relies on (finite numbers, indices in range, at most
 //! [`MAX_VERTICES`] vertices, at least one triangle) and fills in the normals
@@ -13,194 +16,411 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
-use super::obj_fault::{
-    first_fault, locate_tobj_error, non_finite_line, short_colour_line, tobj_reason,
-};
+use super::mtl::{parse_mtl, MtlMaterial};
+use super::obj_fault::{first_fault, locate_tobj_error, non_finite_line, tobj_reason};
+use super::obj_statements::{read_statements, Counts, Statements};
 use super::{Mesh, MeshError, Vertex, FALLBACK_NORMAL, MAX_VERTICES, TINY_LENGTH};
+use crate::warning::Warnings;
 
 impl Mesh {
-    /// Loads an OBJ with tobj (triangulate = true, single_index = true, ignore
-    /// points and lines), merging all models into one mesh.
-    ///
-    /// - Polygons are split into triangle fans, so they must be convex.
-    /// - Texture coordinates are flipped to `[u, 1 - v]` (see the [module docs](super)).
-    ///   A model whose face corners do not all name a `vt` gets `[0, 0]`
-    ///   everywhere, since tobj then no longer says which corner had which.
-    /// - Normals from the file are normalised. Where a model has none (or not
-    ///   on every corner), and for a file normal of zero length, the vertex
-    ///   normal is computed from the faces: the sum of the un-normalised cross
-    ///   products `e1 × e2` of the triangles around it (so each face weighs by
-    ///   its area, and zero-area faces add nothing), normalised; a vertex whose
-    ///   sum is zero gets [`FALLBACK_NORMAL`].
-    /// - `mtllib` and `usemtl` are ignored (though tobj still rejects a
-    ///   `usemtl` without a name): the renderer sets its own material, and a
-    ///   file must not make us open other files.
+    /// Loads an OBJ strictly, for files the project writes itself: every
+    /// model merged into one mesh, `mtllib` and `usemtl` not opened, and any
+    /// warning [`read_obj`] would give an error. See [`read_obj`] for what
+    /// the mesh holds.
     ///
     /// # Errors
     ///
-    /// [`MeshError::Io`] if the file cannot be read, and [`MeshError::Obj`] if
-    /// it does not parse, holds no triangle, refers to a missing index, has a
-    /// non-finite number in a position, normal or texture coordinate, or has
-    /// more than [`MAX_VERTICES`] vertices. Where the fault is on one line,
-    /// the message says `path:LINE: reason`. Vertex numbers in messages count
-    /// the merged mesh's vertices, not the file's `v` lines, because tobj
-    /// renumbers them.
+    /// As [`read_obj`], and [`MeshError::Obj`] with the first warning.
     pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
-        let bytes = read_obj(path)?;
-        parse_obj(path, &bytes)
+        let file = read_obj(path, Materials::Ignore)?;
+        strict(&file.warnings)?;
+        Ok(file.merged())
     }
 }
 
-/// The OBJ file's bytes. Reading them ourselves keeps the io error's text
-/// (tobj's own `load_obj` only says "open file failed") and gives the line
-/// finder the same text the parser saw.
-fn read_obj(path: &Path) -> Result<Vec<u8>, MeshError> {
-    std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+/// A warning as an error (`--strict`, and [`Mesh::load_obj`]).
+///
+/// # Errors
+///
+/// [`MeshError::Obj`] naming the first warning's file and line.
+pub fn strict(warnings: &Warnings) -> Result<(), MeshError> {
+    match warnings.as_slice().first() {
+        None => Ok(()),
+        Some(w) => Err(MeshError::Obj {
+            path: w.file.clone(),
+            line: w.line,
+            reason: format!("{} (a warning, refused as strict)", w.message),
+        }),
+    }
 }
 
-/// A material from an OBJ's MTL file (`Ka`, `Kd`, `Ks`, `Ke`, `Ns`, `map_Kd`);
-/// what the file leaves out is `None`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MtlMaterial {
-    /// `newmtl` name.
-    pub name: String,
-    /// The MTL file it came from.
-    pub file: PathBuf,
-    /// `Ka`.
-    pub ambient: Option<[f32; 3]>,
-    /// `Kd`.
-    pub diffuse: Option<[f32; 3]>,
-    /// `Ks`.
-    pub specular: Option<[f32; 3]>,
-    /// `Ke`.
-    pub emission: Option<[f32; 3]>,
-    /// `Ns`.
-    pub shininess: Option<f32>,
-    /// `map_Kd`, resolved against the MTL file's folder.
-    pub diffuse_texture: Option<PathBuf>,
+/// Whether [`read_obj`] opens the file's MTL libraries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Materials {
+    /// Read them, and split the mesh into one [`ObjPart`] per material.
+    Read,
+    /// Leave them closed (the caller draws its own material): one part.
+    Ignore,
 }
 
 /// One part of an OBJ: the faces that use one material (or none).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObjPart {
-    /// The faces, with normals computed as [`Mesh::load_obj`] does.
+    /// The faces, with normals computed as [`read_obj`] says.
     pub mesh: Mesh,
-    /// Their `usemtl` material, if the OBJ names one its MTL files define.
+    /// Their `usemtl` material, if an MTL file defines it.
     pub material: Option<MtlMaterial>,
+    /// The `o`/`g` names of its faces, in file order, each once.
+    pub groups: Vec<String>,
 }
 
-/// Loads an OBJ and the MTL files it names (`mtllib`, relative to the OBJ),
-/// split into one [`ObjPart`] per material. A `mtllib` that cannot be read
-/// or parsed is an error naming that file.
-pub fn load_obj_parts(path: &Path) -> Result<Vec<ObjPart>, MeshError> {
-    let bytes = read_obj(path)?;
-    let folder = path.parent().unwrap_or(Path::new("")).to_path_buf();
-    let failure: std::cell::RefCell<Option<MeshError>> = std::cell::RefCell::new(None);
-    let loaded_from: std::cell::RefCell<Vec<PathBuf>> = std::cell::RefCell::new(Vec::new());
-    let loader = |name: &Path| {
-        let file = folder.join(name);
-        let result = match std::fs::read(&file) {
-            Err(source) => Err((
-                format!("cannot read the MTL file: {source}"),
-                tobj::LoadError::OpenFileFailed,
-            )),
-            Ok(text) => match short_colour_line(&text) {
-                // tobj 4.0.5 panics on these (an unwrap in parse_float3);
-                // found by tests/fuzz_parsers.rs, so refused first, by line.
-                Some((line, key)) => Err((
-                    format!("line {line}: `{key}` needs three numbers (r g b)"),
-                    tobj::LoadError::MaterialParseError,
-                )),
-                None => {
-                    tobj::load_mtl_buf(&mut &text[..]).map_err(|e| (tobj_reason(e).to_owned(), e))
-                }
-            },
+/// Everything read from an OBJ file, and what was odd about it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjFile {
+    /// The file.
+    pub path: PathBuf,
+    /// How its bytes were decoded (`UTF-8`, `UTF-16BE`, `UTF-16LE`).
+    pub encoding: &'static str,
+    /// The statements kept, by kind.
+    pub counts: Counts,
+    /// The MTL files read, in order.
+    pub mtl_files: Vec<PathBuf>,
+    /// Every material they define, in order.
+    pub materials: Vec<MtlMaterial>,
+    /// The parts: faces without a material first, then by material.
+    pub parts: Vec<ObjPart>,
+    /// What had to be guessed or dropped.
+    pub warnings: Warnings,
+}
+
+impl ObjFile {
+    /// All parts as one mesh, in part order.
+    #[must_use]
+    pub fn merged(&self) -> Mesh {
+        let mut mesh = Mesh {
+            vertices: Vec::new(),
+            indices: Vec::new(),
         };
-        match result {
-            Ok(materials) => {
-                loaded_from
-                    .borrow_mut()
-                    .extend(std::iter::repeat_n(file, materials.0.len()));
-                Ok(materials)
-            }
-            Err((reason, error)) => {
-                failure
-                    .borrow_mut()
-                    .get_or_insert(obj_error(&file, None, reason));
-                Err(error)
-            }
+        for part in &self.parts {
+            // Parts together hold at most MAX_VERTICES vertices (checked
+            // when read), so every index fits in u32.
+            let base = mesh.vertices.len() as u32;
+            mesh.vertices.extend_from_slice(&part.mesh.vertices);
+            mesh.indices
+                .extend(part.mesh.indices.iter().map(|i| i + base));
         }
-    };
-    let (models, materials) = match run_tobj_with(&bytes, &loader) {
-        Ok(Ok(loaded)) => loaded,
-        Ok(Err(error)) => {
-            return Err(obj_error(
-                path,
-                locate_tobj_error(&bytes, error),
-                tobj_reason(error).to_owned(),
-            ))
-        }
-        Err(message) => {
-            return Err(obj_error(
-                path,
-                None,
-                format!("the OBJ parser (tobj) panicked on this file ({message})"),
-            ))
-        }
-    };
-    if let Some(error) = failure.into_inner() {
-        return Err(error);
+        mesh
     }
-    split_by_material(path, &bytes, &models, &materials, &loaded_from.into_inner())
 }
 
-/// One [`ObjPart`] per material id the models use (`None` first), each with
-/// its models merged; `sources[i]` is the MTL file that defined `materials[i]`.
-fn split_by_material(
+/// Reads an OBJ (and, with [`Materials::Read`], its MTL files).
+///
+/// - Polygons are split into triangle fans, so they must be convex.
+/// - Texture coordinates are flipped to `[u, 1 - v]` (see the [module docs](super)).
+///   A model whose face corners do not all name a `vt` gets `[0, 0]`
+///   everywhere, with a warning, since tobj then no longer says which corner
+///   had which.
+/// - Normals from the file are normalised. Where a model has none (or not
+///   on every corner), and for a file normal of zero length, the vertex
+///   normal is computed from the faces: the sum of the un-normalised cross
+///   products `e1 × e2` of the triangles around it (so each face weighs by
+///   its area, and zero-area faces add nothing), normalised; a vertex whose
+///   sum is zero gets [`FALLBACK_NORMAL`].
+/// - A missing MTL file or texture, an unknown statement, a `usemtl` no MTL
+///   file defines: a warning, and the file is read on without it.
+///
+/// # Errors
+///
+/// [`MeshError::Io`] if the file cannot be read, and [`MeshError::Obj`] if
+/// it does not parse, holds no triangle, refers to a missing index (naming
+/// `v`, `vt` or `vn`), has a non-finite number in a position, normal or
+/// texture coordinate, or has more than [`MAX_VERTICES`] vertices; or if an
+/// MTL file it opens has a malformed statement. Where the fault is on one
+/// line, the message says `path:LINE: reason`. Vertex numbers in messages
+/// count the merged mesh's vertices, not the file's `v` lines, because tobj
+/// renumbers them.
+pub fn read_obj(path: &Path, materials: Materials) -> Result<ObjFile, MeshError> {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_obj_file(path, &bytes, materials)
+}
+
+/// [`read_obj`] after the file has been read.
+pub(super) fn parse_obj_file(
     path: &Path,
     bytes: &[u8],
+    materials: Materials,
+) -> Result<ObjFile, MeshError> {
+    let mut warnings = Warnings::new();
+    let decoded = super::text::decode(bytes);
+    if let Some((line, message)) = decoded.warning() {
+        warnings.push(path, line, message);
+    }
+    let statements = read_statements(path, &decoded.text, &mut warnings)
+        .map_err(|(line, reason)| obj_error(path, Some(line), reason))?;
+    let (mtl_files, library) = match materials {
+        Materials::Read => read_libraries(path, &statements, &mut warnings)?,
+        Materials::Ignore => (Vec::new(), Vec::new()),
+    };
+    let chosen = match materials {
+        Materials::Read => choose_materials(path, &statements, &library, &mtl_files, &mut warnings),
+        Materials::Ignore => vec![None; statements.usemtls.len()],
+    };
+    let text = statements.text();
+    let models = run_and_locate(path, text.as_bytes())?;
+    let parts = split_by_material(
+        path,
+        text.as_bytes(),
+        &models,
+        &statements,
+        &chosen,
+        &library,
+        &mut warnings,
+    )?;
+    Ok(ObjFile {
+        path: path.to_path_buf(),
+        encoding: decoded.encoding,
+        counts: statements.counts,
+        mtl_files,
+        materials: library,
+        parts,
+        warnings,
+    })
+}
+
+/// The MTL files the `mtllib` lines name, read in order: the files found
+/// and every material they define. One that cannot be found or read is a
+/// warning; one that has a malformed statement is an error naming its line.
+fn read_libraries(
+    path: &Path,
+    statements: &Statements,
+    warnings: &mut Warnings,
+) -> Result<(Vec<PathBuf>, Vec<MtlMaterial>), MeshError> {
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let mut files: Vec<PathBuf> = Vec::new();
+    let mut materials = Vec::new();
+    for mtllib in &statements.mtllibs {
+        let written = mtllib.value.as_str();
+        // A name may hold spaces, or a line may list several files: the
+        // whole rest first, then each word.
+        let found = match super::file_lookup::find(folder, written) {
+            Ok(found) => vec![Ok(found)],
+            Err(why) if written.split_whitespace().count() > 1 => {
+                let each: Vec<_> = written
+                    .split_whitespace()
+                    .map(|w| super::file_lookup::find(folder, w).map_err(|e| (w.to_owned(), e)))
+                    .collect();
+                if each.iter().all(Result::is_err) {
+                    vec![Err((written.to_owned(), why))]
+                } else {
+                    each
+                }
+            }
+            Err(why) => vec![Err((written.to_owned(), why))],
+        };
+        for result in found {
+            let found = match result {
+                Ok(found) => found,
+                Err((name, why)) => {
+                    warnings.push(
+                        path,
+                        Some(mtllib.line),
+                        format!("mtllib {name:?}: {why}; its materials are drawn with the default material"),
+                    );
+                    continue;
+                }
+            };
+            if let Some(guess) = &found.guess {
+                warnings.push(path, Some(mtllib.line), format!("mtllib: {guess}"));
+            }
+            if files.contains(&found.path) {
+                continue;
+            }
+            let bytes = match std::fs::read(&found.path) {
+                Ok(bytes) => bytes,
+                Err(e) => {
+                    warnings.push(
+                        path,
+                        Some(mtllib.line),
+                        format!("mtllib {}: cannot read it ({e}); its materials are drawn with the default material", found.path.display()),
+                    );
+                    continue;
+                }
+            };
+            let decoded = super::text::decode(&bytes);
+            if let Some((line, message)) = decoded.warning() {
+                warnings.push(&found.path, line, message);
+            }
+            let read = parse_mtl(&found.path, &decoded.text, warnings)
+                .map_err(|(line, reason)| obj_error(&found.path, Some(line), reason))?;
+            materials.extend(read);
+            files.push(found.path);
+        }
+    }
+    Ok((files, materials))
+}
+
+/// For each `usemtl`, the index into `library` of its material (the last
+/// definition of the name), or `None`, with a warning, for the default.
+fn choose_materials(
+    path: &Path,
+    statements: &Statements,
+    library: &[MtlMaterial],
+    mtl_files: &[PathBuf],
+    warnings: &mut Warnings,
+) -> Vec<Option<usize>> {
+    statements
+        .usemtls
+        .iter()
+        .map(|usemtl| {
+            let name = usemtl.value.as_str();
+            let found = library.iter().rposition(|m| m.name == name);
+            let line = Some(usemtl.line);
+            match (name.is_empty(), found) {
+                (false, Some(k)) => Some(k),
+                (true, Some(k)) => {
+                    warnings.push(
+                        path,
+                        line,
+                        format!(
+                            "`usemtl` without a name: the MTL's unnamed material ({}:{})",
+                            library[k].file.display(),
+                            library[k].line
+                        ),
+                    );
+                    Some(k)
+                }
+                (true, None) => {
+                    warnings.push(path, line, "`usemtl` without a name: the default material");
+                    None
+                }
+                (false, None) => {
+                    let place = if mtl_files.is_empty() {
+                        "no MTL file was read".to_owned()
+                    } else {
+                        format!(
+                            "no MTL file defines it ({})",
+                            mtl_files
+                                .iter()
+                                .map(|f| f.display().to_string())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        )
+                    };
+                    warnings.push(
+                        path,
+                        line,
+                        format!("material {name:?}: {place}; drawn with the default material"),
+                    );
+                    None
+                }
+            }
+        })
+        .collect()
+}
+
+/// tobj's models for the prepared text, or its error at the line
+/// [`super::obj_fault`] finds.
+fn run_and_locate(path: &Path, text: &[u8]) -> Result<Vec<tobj::Model>, MeshError> {
+    match run_tobj(text) {
+        Ok(Ok(models)) => Ok(models),
+        Ok(Err(error)) => Err(obj_error(
+            path,
+            locate_tobj_error(text, error),
+            tobj_reason(error).to_owned(),
+        )),
+        // The panic does not say where; a fault by tobj's own rules, if one
+        // can be found, is the likeliest place and is worth fixing anyway.
+        Err(message) => {
+            let panicked = format!("the OBJ parser (tobj) panicked on this file ({message})");
+            Err(match first_fault(text) {
+                Some((line, error)) => obj_error(
+                    path,
+                    Some(line),
+                    format!("{panicked}; this line has a fault: {}", tobj_reason(error)),
+                ),
+                None => obj_error(path, None, panicked),
+            })
+        }
+    }
+}
+
+/// One [`ObjPart`] per material the models use (`None` first, then in
+/// library order), each with its models merged.
+fn split_by_material(
+    path: &Path,
+    text: &[u8],
     models: &[tobj::Model],
-    materials: &[tobj::Material],
-    sources: &[PathBuf],
+    statements: &Statements,
+    chosen: &[Option<usize>],
+    library: &[MtlMaterial],
+    warnings: &mut Warnings,
 ) -> Result<Vec<ObjPart>, MeshError> {
-    let mut ids: Vec<Option<usize>> = models.iter().map(|m| m.mesh.material_id).collect();
+    let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
+    if total > MAX_VERTICES as usize {
+        return Err(obj_error(
+            path,
+            None,
+            format!("{total} vertices, more than the cap of {MAX_VERTICES} vertices"),
+        ));
+    }
+    let material_of = |model: &tobj::Model| {
+        statements
+            .group_of(&model.name)
+            .and_then(|g| g.usemtl)
+            .and_then(|u| chosen.get(u).copied().flatten())
+    };
+    let group_of = |model: &tobj::Model| {
+        statements
+            .group_of(&model.name)
+            .map(|g| g.name.clone())
+            .unwrap_or_default()
+    };
+    let mut ids: Vec<Option<usize>> = models.iter().map(material_of).collect();
     ids.sort();
     ids.dedup();
     let mut parts = Vec::with_capacity(ids.len());
     for id in ids {
-        let group: Vec<tobj::Model> = models
-            .iter()
-            .filter(|m| m.mesh.material_id == id)
-            .cloned()
-            .collect();
-        let mesh = merge_models(path, bytes, &group)?;
-        let material = id
-            .and_then(|i| materials.get(i).map(|m| (i, m)))
-            .map(|(i, m)| mtl_material(m, sources.get(i).cloned().unwrap_or_default()));
-        parts.push(ObjPart { mesh, material });
-    }
-    Ok(parts)
-}
-
-/// tobj's material as the renderer takes it, read from MTL file `file`.
-fn mtl_material(m: &tobj::Material, file: PathBuf) -> MtlMaterial {
-    let three = |v: Option<[f32; 3]>| v.map(|c| c.map(to_f32));
-    MtlMaterial {
-        name: m.name.clone(),
-        diffuse_texture: m
-            .diffuse_texture
+        let group: Vec<&tobj::Model> = models.iter().filter(|m| material_of(m) == id).collect();
+        let material = id.and_then(|i| library.get(i)).cloned();
+        let label = material
             .as_ref()
-            .map(|t| file.parent().unwrap_or(Path::new("")).join(t)),
-        file,
-        ambient: three(m.ambient),
-        diffuse: three(m.diffuse),
-        specular: three(m.specular),
-        emission: three(m.emissive),
-        shininess: m.shininess.map(to_f32),
+            .map_or("the faces without a material".to_owned(), |m| {
+                format!("the faces of material {:?}", m.name)
+            });
+        let mut groups: Vec<String> = Vec::new();
+        for name in group.iter().map(|m| group_of(m)) {
+            if !groups.contains(&name) {
+                groups.push(name);
+            }
+        }
+        let mesh = merge_models(path, text, &group, &label, warnings)?;
+        parts.push(ObjPart {
+            mesh,
+            material,
+            groups,
+        });
     }
+    if parts.iter().all(|p| p.mesh.indices.is_empty()) {
+        let c = statements.counts;
+        let dropped = if c.polylines + c.points > 0 {
+            format!(
+                " ({} `l` polylines and {} `p` points are not drawn)",
+                c.polylines, c.points
+            )
+        } else {
+            String::new()
+        };
+        return Err(obj_error(
+            path,
+            None,
+            format!("no triangles: the file has no face (`f` line) with three or more vertices{dropped}"),
+        ));
+    }
+    parts.retain(|p| !p.mesh.indices.is_empty());
+    Ok(parts)
 }
 
 /// What tobj made of a file: its models, its error, or its panic's message.
@@ -249,29 +469,12 @@ fn run_tobj_with(
     })
 }
 
-/// [`Mesh::load_obj`] after the file has been read.
+/// [`Mesh::load_obj`] after the file has been read (for the fuzzing tests).
+#[cfg(test)]
 pub(super) fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
-    match run_tobj(bytes) {
-        Ok(Ok(models)) => merge_models(path, bytes, &models),
-        Ok(Err(error)) => Err(obj_error(
-            path,
-            locate_tobj_error(bytes, error),
-            tobj_reason(error).to_owned(),
-        )),
-        // The panic does not say where; a fault by tobj's own rules, if one
-        // can be found, is the likeliest place and is worth fixing anyway.
-        Err(message) => {
-            let panicked = format!("the OBJ parser (tobj) panicked on this file ({message})");
-            Err(match first_fault(bytes) {
-                Some((line, error)) => obj_error(
-                    path,
-                    Some(line),
-                    format!("{panicked}; this line has a fault: {}", tobj_reason(error)),
-                ),
-                None => obj_error(path, None, panicked),
-            })
-        }
-    }
+    let file = parse_obj_file(path, bytes, Materials::Ignore)?;
+    strict(&file.warnings)?;
+    Ok(file.merged())
 }
 
 fn obj_error(path: &Path, line: Option<usize>, reason: String) -> MeshError {
@@ -298,31 +501,33 @@ fn finite_array<F: Into<f64> + Copy, const N: usize>(values: &[F]) -> Option<[f3
     (values.len() >= N && out.iter().all(|x| x.is_finite())).then_some(out)
 }
 
-/// Joins tobj's models into one mesh, checking everything the renderer relies on.
-fn merge_models(path: &Path, bytes: &[u8], models: &[tobj::Model]) -> Result<Mesh, MeshError> {
+/// Joins tobj's models into one mesh (`label` names it in warnings),
+/// checking everything the renderer relies on.
+fn merge_models(
+    path: &Path,
+    bytes: &[u8],
+    models: &[&tobj::Model],
+    label: &str,
+    warnings: &mut Warnings,
+) -> Result<Mesh, MeshError> {
     let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
-    if total > MAX_VERTICES as usize {
-        return Err(obj_error(
-            path,
-            None,
-            format!("{total} vertices, more than the cap of {MAX_VERTICES} vertices"),
-        ));
-    }
     let mut vertices = Vec::with_capacity(total);
     let mut indices = Vec::new();
     let mut needs_normal = Vec::with_capacity(total);
     for model in models {
         let base = vertices.len();
-        append_vertices(path, bytes, &model.mesh, &mut vertices, &mut needs_normal)?;
+        let dropped = append_vertices(path, bytes, &model.mesh, &mut vertices, &mut needs_normal)?;
+        if dropped {
+            warnings.push(
+                path,
+                None,
+                format!(
+                    "in {label}, some face corners name a `vt` and others do not; \
+                     their texture coordinates are dropped (all 0, 0)"
+                ),
+            );
+        }
         append_indices(path, model, base, &mut indices)?;
-    }
-
-    if indices.is_empty() {
-        return Err(obj_error(
-            path,
-            None,
-            "no triangles: the file has no face (`f` line) with three or more vertices".to_owned(),
-        ));
     }
     let mut mesh = Mesh { vertices, indices };
     if needs_normal.contains(&true) {
@@ -334,13 +539,15 @@ fn merge_models(path: &Path, bytes: &[u8], models: &[tobj::Model]) -> Result<Mes
 /// Appends one model's vertices, each with its texture coordinate flipped to
 /// `v = 0` at the top and its file normal normalised, and says for each
 /// whether it still needs a normal from the faces (none usable in the file).
+/// Returns whether it had texture coordinates on some corners only (and so
+/// dropped them).
 fn append_vertices(
     path: &Path,
     bytes: &[u8],
     mesh: &tobj::Mesh,
     vertices: &mut Vec<Vertex>,
     needs_normal: &mut Vec<bool>,
-) -> Result<(), MeshError> {
+) -> Result<bool, MeshError> {
     let base = vertices.len();
     let count = mesh.positions.len() / 3;
     // In single-index mode tobj appends a normal or texture coordinate only
@@ -384,7 +591,7 @@ fn append_vertices(
             normal: file_normal.unwrap_or(FALLBACK_NORMAL),
         });
     }
-    Ok(())
+    Ok(!has_tex_coords && !mesh.texcoords.is_empty())
 }
 
 /// Vertex `vertex` (of the merged mesh) has a non-finite `what`; the message

@@ -36,9 +36,12 @@
 //! where tobj accepts the file, and a fault of tobj's kind wherever tobj
 //! refuses it for a kind modelled here; a kind not modelled fails the test.
 //!
-//! Two more line finders use the same reading of lines: [`short_colour_line`]
-//! refuses, by line, the MTL colours on which tobj 4.0.5 panics, before tobj
-//! sees them; and [`non_finite_line`] finds the first `v`, `vt` or `vn` line
+//! The reader hands tobj text it has prepared ([`super::obj_statements`]:
+//! decoded, one `\n` per line, `usemtl` turned into `g`), so these rules
+//! see exactly the lines tobj sees, and their numbers are the file's.
+//!
+//! One more line finder uses the same reading of lines: [`non_finite_line`]
+//! finds the first `v`, `vt` or `vn` line
 //! with a NaN or infinity, which tobj accepts and the reader then refuses
 //! per merged vertex, for a hint in that message.
 
@@ -230,26 +233,6 @@ fn parse_position<'a>(mut words: impl Iterator<Item = &'a str>) -> Result<(), to
         (Some(_), Some(_)) if words.next().is_some() => Err(E::ColorParseError),
         (Some(_), Some(_)) => Ok(()),
     }
-}
-
-/// The first MTL line (1-based) whose colour (`Ka`, `Kd`, `Ks`, `Ke`) has
-/// fewer than three words after the keyword, and the keyword.
-pub(super) fn short_colour_line(text: &[u8]) -> Option<(usize, &'static str)> {
-    for (index, line) in lines(text) {
-        let Ok(line) = line else { continue };
-        let mut words = line.split_whitespace();
-        let key = match words.next() {
-            Some("Ka") => "Ka",
-            Some("Kd") => "Kd",
-            Some("Ks") => "Ks",
-            Some("Ke") => "Ke",
-            _ => continue,
-        };
-        if words.take(3).count() < 3 {
-            return Some((index, key));
-        }
-    }
-    None
 }
 
 /// How many colour components tobj keeps from a valid `v` line: of r g b, those

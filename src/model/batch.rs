@@ -59,6 +59,9 @@ pub struct BatchReport {
     pub seconds: f64,
     /// The files, in frame order.
     pub files: Vec<PathBuf>,
+    /// The turntable numbers of the frames whose every pixel is the same
+    /// ([`crate::model::coverage::is_uniform`]): the frames to explain.
+    pub uniform: Vec<u32>,
 }
 
 /// One PNG encoder per core. lavapipe's raster threads already take every
@@ -152,32 +155,46 @@ pub fn render_batch(
         .clone()
         .map(|k| frame_path(&options.output, k, options.frames))
         .collect();
+    let mut uniform = Vec::new();
     match options.pipelining {
         Pipelining::Plain => {
             for (i, k) in options.range.clone().enumerate() {
                 renderer.update(0, &turntable(scene, k, options.frames))?;
                 renderer.submit(0)?;
                 let frame = renderer.collect(0)?;
+                if is_uniform_frame(&frame) {
+                    uniform.push(k);
+                }
                 encode(&files[i], &frame, options.compression)?;
                 progress(i as u32 + 1);
             }
         }
-        Pipelining::Overlapped => overlapped(&mut renderer, scene, options, &files, progress)?,
+        Pipelining::Overlapped => {
+            uniform = overlapped(&mut renderer, scene, options, &files, progress)?;
+        }
     }
     Ok(BatchReport {
         frames: files.len() as u32,
         seconds: started.elapsed().as_secs_f64(),
         files,
+        uniform,
     })
 }
 
+/// Whether a frame's colour codes are all one value (it returns at the
+/// first pixel that differs, so an ordinary frame costs a few bytes' look).
+fn is_uniform_frame(frame: &Frame) -> bool {
+    matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if crate::model::coverage::is_uniform(codes))
+}
+
+/// The overlapped batch; returns the turntable numbers of uniform frames.
 fn overlapped(
     renderer: &mut ModelRenderer,
     scene: &ModelScene,
     options: &BatchOptions,
     files: &[PathBuf],
     progress: &(dyn Fn(u32) + Sync),
-) -> Result<()> {
+) -> Result<Vec<u32>> {
     let encoders = options.encoders.max(1);
     // Bounded, so a slow disk holds the renderer back instead of the frames
     // piling up in memory.
@@ -185,6 +202,7 @@ fn overlapped(
     let jobs: Mutex<Receiver<(usize, Frame)>> = Mutex::new(jobs);
     let written = AtomicU32::new(0);
     let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let mut uniform = Vec::new();
     let rendered = std::thread::scope(|threads| -> Result<()> {
         for _ in 0..encoders {
             threads.spawn(|| {
@@ -207,6 +225,9 @@ fn overlapped(
             options.range.clone(),
             options.frames,
             |i, frame| {
+                if is_uniform_frame(&frame) {
+                    uniform.push(options.range.start + i as u32);
+                }
                 to_encoders
                     .send((i, frame))
                     .map_err(|_| Error::InvalidParameter("the PNG encoders stopped".into()))
@@ -224,7 +245,7 @@ fn overlapped(
             failures.len()
         )));
     }
-    Ok(())
+    Ok(uniform)
 }
 
 /// Renders the turntable frames `range` (of `frames`) with every frame slot

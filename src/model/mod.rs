@@ -5,14 +5,20 @@
 //! - [`params`]: lights, materials, shadings, transfers and their limits;
 //!   [`blocks`]: the std140 blocks the shaders read, made from them;
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
-//!   [`scene_file`] reads a scene from TOML, [`texture`] its textures;
+//!   [`scene_file`] reads a scene from TOML, [`texture`] its textures,
+//!   [`mtl_material`] an OBJ's MTL materials as the model's;
 //! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
 //!   [`variant`]: what each pipeline is specialized on; `uniforms.rs`: the
 //!   blocks of each frame in flight;
-//! - [`batch`]: `render --frames N`, two frames in flight.
+//! - [`batch`]: `render --frames N`, two frames in flight;
+//! - [`framing`]: bounding spheres and a camera fitted to them (`auto_frame`);
+//!   [`coverage`]: why an image came out empty, triangle by triangle, on the CPU.
 
 pub mod batch;
 pub mod blocks;
+pub mod coverage;
+pub mod framing;
+pub mod mtl_material;
 pub mod params;
 pub mod render;
 pub mod scene;

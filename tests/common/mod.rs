@@ -54,3 +54,31 @@ pub fn write_images(name: &str, size: (u32, u32), images: [&[u8]; 3]) -> PathBuf
         .expect("write the test images");
     dir.join(format!("{name}-*.png"))
 }
+
+/// Runs the `phongvk` binary in `dir`, validated like the library tests.
+pub fn phongvk(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args(args)
+        .current_dir(dir)
+        // Every run is validated, like the library tests.
+        .env("PHONGVK_VALIDATION", "1")
+        .output()
+        .expect("run phongvk")
+}
+
+/// A run's stdout and stderr together.
+pub fn text(out: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+/// An empty folder `NAME-PID` under [`output_dir`].
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = output_dir().join(format!("{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}

@@ -180,15 +180,37 @@ fn obj_models_merge_with_offset_indices() {
 }
 
 #[test]
-fn obj_polygons_become_fans_and_points_lines_are_ignored() {
-    let mesh = load(
-        "v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\n\
-         f 1 2 3 4 5\nf 1\nf 1 2\nl 1 2\np 1\n",
-    )
-    .unwrap();
+fn obj_polygons_become_fans_and_points_lines_are_dropped_with_warnings() {
+    let file = TempObj::new(
+        b"v 0 0 0\nv 2 0 0\nv 3 1 0\nv 1 2 0\nv -1 1 0\n\
+          f 1 2 3 4 5\nf 1\nf 1 2\nl 1 2\np 1\nl 2 3 4\n",
+    );
+    let read = crate::mesh::read_obj(&file.0, crate::mesh::Materials::Ignore).unwrap();
+    let mesh = read.merged();
     assert_eq!(mesh.triangle_count(), 3);
     assert_eq!(mesh.vertices.len(), 5);
     assert!(mesh.vertices.iter().all(|v| v.normal == [0.0, 0.0, 1.0]));
+    // tobj reads `l` as a face: `l 2 3 4` would be a triangle. Dropped here.
+    let lines: Vec<(Option<usize>, usize)> = read
+        .warnings
+        .as_slice()
+        .iter()
+        .map(|w| (w.line, w.more))
+        .collect();
+    assert_eq!(
+        lines,
+        [(Some(7), 0), (Some(8), 0), (Some(9), 1), (Some(10), 0)]
+    );
+    assert!(read.warnings.as_slice()[2].message.contains("polyline"));
+    // The strict loader refuses what needed a repair, naming the first.
+    let error = Mesh::load_obj(&file.0).unwrap_err().to_string();
+    assert!(error.contains(":7: a face with 1 corner"), "{error}");
+}
+
+#[test]
+fn obj_comments_after_numbers_are_cut_and_names_keep_theirs() {
+    let mesh = load("v 0 0 0 # origin\nv 1 0 0#x\nv 0 1 0\ng part#1\nf 1 2 3 # one\n").unwrap();
+    assert_eq!(mesh.triangle_count(), 1);
 }
 
 #[test]
@@ -231,15 +253,13 @@ fn obj_parse_errors_report_the_line() {
         ("v 0 0 0\nv x 0 0\n".to_owned(), 2, "`v` line"),
         ("v 1 2 3 0\n".to_owned(), 1, "w = 0"),
         ("v 1 2 3 4 5\n".to_owned(), 1, "r g b"),
-        // tobj takes the words after x y z as w or r g b, a comment's too.
-        ("v 1 2 3 # comment\n".to_owned(), 1, "r g b"),
         ("vn 0 0\n".to_owned(), 1, "`vn`"),
         ("vt 0\n".to_owned(), 1, "`vt`"),
         (format!("{tri}f 1/a 2 3\n"), 4, "face corner"),
         (format!("{tri}f 1/1/1/1 2 3\n"), 4, "face corner"),
         (format!("{tri}f 1.5 2 3\n"), 4, "face corner"),
         (format!("{tri}f 1 2 9\n"), 4, "`v` that does not exist"),
-        (format!("{tri}f 0 1 2\n"), 4, "`v` that does not exist"),
+        (format!("{tri}f 0 1 2\n"), 4, "`v` index 0 does not exist"),
         (format!("{tri}f -1 -2 -4\n"), 4, "`v` that does not exist"),
         (
             format!("{tri}f 1 2 3\nf 1 2 4\n"),
@@ -248,8 +268,14 @@ fn obj_parse_errors_report_the_line() {
         ),
         (format!("{tri}vn 0 0 1\nf 1//1 2//1 3//7\n"), 5, "`vn`"),
         (format!("{tri}vt 0 0\nf 1/1 2/1 3/2\n"), 5, "`vt`"),
-        (format!("{tri}f\n"), 4, "no vertices"),
-        ("usemtl\n".to_owned(), 1, "`usemtl`"),
+        (format!("{tri}f 1 2 3\nf\n"), 5, "a face with 0 corner(s)"),
+        (format!("{tri}f 1/0 2/1 3/1\nvt 0 0\n"), 4, "`vt` index 0"),
+        (format!("{tri}f 1 2 3\ncurv 0 1 1 2\n"), 5, "free-form"),
+        (
+            format!("{tri}f 1 2 3\nfrobnicate\n"),
+            5,
+            "unknown statement `frobnicate`",
+        ),
         (
             "v 0 0 0 1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_owned(),
             4,
@@ -269,15 +295,19 @@ fn obj_parse_errors_report_the_line() {
 }
 
 #[test]
-fn obj_binary_garbage_is_rejected_with_its_line() {
-    let mut bytes = b"# looks fine\nv 0 0 0\n".to_vec();
+fn obj_binary_garbage_is_read_as_windows_1252_and_refused_for_what_it_lacks() {
+    // Bytes that are not UTF-8 are read as Windows-1252 (a warning, so the
+    // strict loader refuses the file at that line)...
+    let mut bytes = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n# caf\xe9\n".to_vec();
     bytes.extend([0xff, 0xfe, 0x00, 0x9f, 0x92, 0x96, b'\n', 0xc3, 0x28]);
-    let message = rejected(&bytes, Some(3));
-    assert!(message.contains("UTF-8"), "{message:?}");
-    rejected(
+    let message = rejected(&bytes, Some(5));
+    assert!(message.contains("not UTF-8"), "{message:?}");
+    // ...and a binary file is then refused for having no face.
+    let message = rejected(
         &[0x7f, b'E', b'L', b'F', 2, 1, 1, 0, 0xff, 0xff, 0x80],
-        Some(1),
+        None,
     );
+    assert!(message.contains("no triangles"), "{message:?}");
 }
 
 #[test]

@@ -76,6 +76,17 @@ pub struct CameraDesc {
     pub near: Option<f64>,
     pub far: Option<f64>,
     pub infinite_viewer: Option<bool>,
+    pub frame: Option<FrameDesc>,
+}
+
+/// `camera.frame`.
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrameDesc {
+    /// The camera as given.
+    AsGiven,
+    /// Moved along its view direction until every object fills the view.
+    Auto,
 }
 
 /// One `[[light]]`; what it leaves out is the lecture's light.
@@ -153,6 +164,7 @@ pub struct ObjectDesc {
     pub crease_angle: Option<f64>,
     pub two_sided: Option<bool>,
     pub cull: Option<CullDesc>,
+    pub fit: Option<bool>,
 }
 
 /// `object.shading`.

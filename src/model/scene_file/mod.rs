@@ -29,6 +29,9 @@
 //! far = 100
 //! infinite_viewer = false       # true: the view direction is +Z everywhere (OpenGL's
 //!                               # LOCAL_VIEWER = false), H once per directional light
+//! frame = "as-given"           # or "auto": keep the view direction, move the eye (and,
+//!                               # orthographic, the height) until every object's bounding
+//!                               # sphere fills the view with a 5 % margin; near/far follow
 //!
 //! [[light]]                    # up to 32; the defaults are the lecture's light
 //! position = [1, 1, 1, 1]      # homogeneous: w = 1 point, w = 0 directional ([x, y, z] means w = 1)
@@ -65,6 +68,8 @@
 //! crease_angle = 30            # degrees, for normals = "crease"
 //! two_sided = false            # light the back of each triangle too
 //! cull = "none"                # or "back"
+//! fit = false                  # true: centred and scaled into the unit sphere (a model in
+//!                               # file units), before the transform above
 //! ```
 
 use std::collections::BTreeMap;
@@ -78,13 +83,14 @@ use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
 use crate::model::scene::ModelScene;
 use crate::model::texture::{Filter, Texture, Wrap};
 use crate::transform::Camera;
+use crate::warning::Warnings;
 
 mod desc;
 mod objects;
 
 pub use desc::CaseDesc;
 use desc::{
-    CameraDesc, FilterDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc, SpaceDesc,
+    CameraDesc, FilterDesc, FrameDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc, SpaceDesc,
     TransferDesc, WrapDesc,
 };
 use objects::objects;
@@ -106,8 +112,15 @@ pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
 }
 
 /// Reads and checks a scene file; OBJ paths are relative to its folder.
+/// Strict: anything [`load_with_warnings`] would warn of is an error.
 pub fn load(path: &Path) -> Result<ModelScene> {
     parse(&read(path)?, path)
+}
+
+/// Reads and checks a scene file, and says what its OBJ and MTL files had
+/// to have repaired or dropped (the render goes on without it).
+pub fn load_with_warnings(path: &Path) -> Result<(ModelScene, Warnings)> {
+    parse_with_warnings(&read(path)?, path)
 }
 
 fn read(path: &Path) -> Result<String> {
@@ -117,13 +130,21 @@ fn read(path: &Path) -> Result<String> {
     })
 }
 
+/// Parses scene text strictly (a warning is an error, see [`load`]).
+pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
+    let (scene, warnings) = parse_with_warnings(text, path)?;
+    crate::mesh::strict(&warnings)?;
+    Ok(scene)
+}
+
 /// Parses scene text; `path` names the file in errors and anchors OBJ paths.
 ///
 /// The tables are read in order — output, camera, lights, materials,
 /// objects — each checked as it is read, so the first error is reported
 /// with its table's line; the whole scene is checked last.
-pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
+pub fn parse_with_warnings(text: &str, path: &Path) -> Result<(ModelScene, Warnings)> {
     let source = Source { text, path };
+    let mut warnings = Warnings::new();
     let desc = source.desc()?;
     let output = output(&source, desc.output.as_ref())?;
     let camera = camera(&source, desc.camera.as_ref())?;
@@ -131,7 +152,14 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut textures = Library::new();
     let materials = materials(&source, &desc.material, folder, &mut textures)?;
-    let (meshes, objects) = objects(&source, &desc.object, &materials, folder, &mut textures)?;
+    let (meshes, objects) = objects(
+        &source,
+        &desc.object,
+        &materials,
+        folder,
+        &mut textures,
+        &mut warnings,
+    )?;
     if objects.is_empty() {
         return Err(source.error(None, "the scene has no [[object]]".into()));
     }
@@ -147,9 +175,28 @@ pub fn parse(text: &str, path: &Path) -> Result<ModelScene> {
         textures: textures.items,
         msaa: output.msaa,
     };
+    let mut scene = scene;
+    if let Some(c) = desc
+        .camera
+        .as_ref()
+        .filter(|c| c.get_ref().frame == Some(FrameDesc::Auto))
+    {
+        let aspect = f64::from(scene.width) / f64::from(scene.height);
+        scene.camera = crate::model::framing::auto_frame(
+            &scene.camera,
+            &crate::model::framing::scene_spheres(&scene),
+            aspect,
+        )
+        .ok_or_else(|| {
+            source.error(
+                source.line(c),
+                "frame = \"auto\": no object has a finite bounding sphere to frame".into(),
+            )
+        })?;
+    }
     let output_line = desc.output.as_ref().and_then(|o| source.line(o));
     scene.validate().map_err(source.at_line(output_line))?;
-    Ok(scene)
+    Ok((scene, warnings))
 }
 
 /// The scene text and the file it came from, which every error names.

@@ -11,20 +11,24 @@ use toml::Spanned;
 use super::desc::{CullDesc, ModeDesc, NormalsDesc, ObjectDesc, ShadingDesc};
 use super::{Library, Source};
 use crate::error::Result;
-use crate::mesh::Mesh;
+use crate::mesh::{read_obj, Materials, Mesh, MtlMaterial};
+use crate::model::mtl_material::from_mtl;
 use crate::model::params::Material;
 use crate::model::scene::ModelObject;
-use crate::model::texture::{Filter, Texture, Wrap};
+use crate::model::texture::Texture;
 use crate::transform::ModelTransform;
+use crate::warning::Warnings;
 
 /// The `[[object]]`s, in order; an OBJ drawn with its MTL materials becomes
-/// one object per material. Returns the meshes they share and the objects.
+/// one object per material. Returns the meshes they share and the objects;
+/// what the OBJ and MTL files had odd goes into `warnings`.
 pub(super) fn objects(
     source: &Source,
     descs: &[Spanned<ObjectDesc>],
     materials: &BTreeMap<String, Material>,
     folder: &Path,
     textures: &mut Library<Texture>,
+    warnings: &mut Warnings,
 ) -> Result<(Library<Mesh>, Vec<ModelObject>)> {
     let mut meshes = Library::new();
     let mut objects = Vec::with_capacity(descs.len());
@@ -50,11 +54,10 @@ pub(super) fn objects(
         let parts = match named {
             // An OBJ without a named material is drawn with its MTL
             // materials, one part per material.
-            None if is_obj => {
-                obj_parts(d, &name, normals, folder, &mut meshes, textures).map_err(fail)?
-            }
+            None if is_obj => obj_parts(d, &name, normals, folder, &mut meshes, textures, warnings)
+                .map_err(fail)?,
             named => {
-                let mesh = object_mesh(d, normals, folder, &mut meshes).map_err(fail)?;
+                let mesh = object_mesh(d, normals, folder, &mut meshes, warnings).map_err(fail)?;
                 vec![(mesh, named.unwrap_or_else(Material::lecture), name.clone())]
             }
         };
@@ -121,15 +124,17 @@ impl Normals {
 }
 
 /// The one mesh of an object ("sphere", "cube" or an OBJ file), made once
-/// per source, tessellation and normals.
+/// per source, tessellation, normals and fitting.
 fn object_mesh(
     d: &ObjectDesc,
     normals: Normals,
     folder: &Path,
     meshes: &mut Library<Mesh>,
+    warnings: &mut Warnings,
 ) -> std::result::Result<usize, String> {
+    let fit = d.fit.unwrap_or(false);
     let key = format!(
-        "{}|{:?}|{:?}|{:?}|{}",
+        "{}|{:?}|{:?}|{:?}|{}|{fit}",
         d.mesh, d.stacks, d.slices, normals.kind as u8, normals.crease_degrees
     );
     meshes.shared(key, || {
@@ -137,14 +142,26 @@ fn object_mesh(
             "sphere" => Mesh::uv_sphere(d.stacks.unwrap_or(64), d.slices.unwrap_or(128))
                 .map_err(|e| e.to_string())?,
             "cube" => Mesh::cube(),
-            file => Mesh::load_obj(&folder.join(file)).map_err(|e| e.to_string())?,
+            file => {
+                // The scene names the material, so the file's MTL is not opened.
+                let obj =
+                    read_obj(&folder.join(file), Materials::Ignore).map_err(|e| e.to_string())?;
+                warnings.extend(obj.warnings.clone());
+                obj.merged()
+            }
+        };
+        let base = if fit {
+            base.fitted_to_unit_sphere()
+        } else {
+            base
         };
         Ok(normals.apply(base))
     })
 }
 
 /// The parts of an OBJ drawn with its MTL materials: (mesh index, material,
-/// name) for each, every part a mesh of its own.
+/// name) for each, every part a mesh of its own. With `fit`, the whole model
+/// (every part by the same move and scale) is fitted into the unit sphere.
 fn obj_parts(
     d: &ObjectDesc,
     name: &str,
@@ -152,56 +169,42 @@ fn obj_parts(
     folder: &Path,
     meshes: &mut Library<Mesh>,
     textures: &mut Library<Texture>,
+    warnings: &mut Warnings,
 ) -> std::result::Result<Vec<(usize, Material, String)>, String> {
     let obj: PathBuf = folder.join(&d.mesh);
-    let obj_parts = crate::mesh::load_obj_parts(&obj).map_err(|e| e.to_string())?;
-    let mut parts = Vec::with_capacity(obj_parts.len());
-    for (k, part) in obj_parts.into_iter().enumerate() {
+    let file = read_obj(&obj, Materials::Read).map_err(|e| e.to_string())?;
+    warnings.extend(file.warnings.clone());
+    let fit = d
+        .fit
+        .unwrap_or(false)
+        .then(|| file.merged().bounding_sphere());
+    let mut parts = Vec::with_capacity(file.parts.len());
+    for (k, part) in file.parts.into_iter().enumerate() {
         let material = match &part.material {
             None => Material::lecture(),
-            Some(mtl) => mtl_material(mtl, textures)?,
+            Some(mtl) => mtl_material(mtl, textures, warnings)?,
         };
         let label = part
             .material
             .as_ref()
             .map_or(format!("{name} part {k}"), |m| format!("{name}/{}", m.name));
-        parts.push((meshes.own(normals.apply(part.mesh)), material, label));
+        let mesh = match fit {
+            Some((centre, radius)) => part.mesh.fitted_by(centre, radius),
+            None => part.mesh,
+        };
+        parts.push((meshes.own(normals.apply(mesh)), material, label));
     }
     Ok(parts)
 }
 
-/// A material from an MTL file; what the file leaves out is the lecture's.
-/// `map_Kd` is loaded as a linear-filtered, repeating texture of its own.
+/// A material from an MTL file ([`crate::model::mtl_material`]), its texture
+/// kept as one of the scene's own.
 fn mtl_material(
-    mtl: &crate::mesh::MtlMaterial,
+    mtl: &MtlMaterial,
     textures: &mut Library<Texture>,
+    warnings: &mut Warnings,
 ) -> std::result::Result<Material, String> {
-    let lecture = Material::lecture();
-    let color =
-        |c: Option<[f32; 3]>, default: DVec3| c.map_or(default, |c| DVec3::from(c.map(f64::from)));
-    let shininess = mtl.shininess.map_or(lecture.shininess, f64::from);
-    let where_ = format!("{} (material {:?})", mtl.file.display(), mtl.name);
-    if !(shininess.is_finite() && shininess > 0.0) {
-        return Err(format!(
-            "{where_}: Ns {shininess} must be > 0 (pow(0, 0) is undefined)"
-        ));
-    }
-    let texture = match &mtl.diffuse_texture {
-        None => None,
-        Some(file) => {
-            let texture = Texture::load(file, Filter::Linear, Wrap::Repeat)
-                .map_err(|e| format!("{where_}: map_Kd: {e}"))?;
-            Some(textures.own(texture))
-        }
-    };
-    let material = Material {
-        ambient: color(mtl.ambient, lecture.ambient),
-        diffuse: color(mtl.diffuse, lecture.diffuse),
-        specular: color(mtl.specular, lecture.specular),
-        emission: color(mtl.emission, lecture.emission),
-        shininess,
-        texture,
-    };
-    material.validate(&where_).map_err(|e| e.to_string())?;
+    let (mut material, texture) = from_mtl(mtl, warnings)?;
+    material.texture = texture.map(|t| textures.own(t));
     Ok(material)
 }
