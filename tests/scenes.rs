@@ -327,12 +327,15 @@ fn mtl_files_are_read_as_users_have_them_and_say_what_was_repaired() {
     let m = s.objects[0].material;
     assert_eq!((m.shininess, m.specular.to_array()), (1e6, [0.0, 0.5, 2.0]));
     let text: Vec<String> = w.as_slice().iter().map(ToString::to_string).collect();
+    assert_eq!(text.len(), 2, "{text:?}");
     assert!(
-        text[0].contains("m.mtl:3: material \"a\": Ns 2000000 is outside"),
+        text.iter()
+            .any(|t| t.contains("m.mtl:3: material \"a\": Ns 2000000 is outside")),
         "{text:?}"
     );
     assert!(
-        text[1].contains("m.mtl:4:") && text[1].contains("Ks -1"),
+        text.iter()
+            .any(|t| t.contains("m.mtl:4:") && t.contains("Ks -1")),
         "{text:?}"
     );
     // A texture that is not there: a warning, drawn untextured.

@@ -337,17 +337,25 @@ fn camera_warnings(scene: &ModelScene, about: &Path) -> Warnings {
         .zip(framing::scene_spheres(scene))
         .map(|(o, s)| (o.name.clone(), s))
         .collect();
-    for name in framing::camera_inside(&scene.camera, &spheres) {
-        let Some((_, s)) = spheres.iter().find(|(n, _)| *n == name) else {
-            continue;
+    let inside = framing::camera_inside(&scene.camera, &spheres);
+    // One warning for them all (a model's parts are objects of their own),
+    // naming the largest sphere.
+    let largest = spheres
+        .iter()
+        .filter(|(n, _)| inside.contains(n))
+        .max_by(|a, b| a.1.radius.total_cmp(&b.1.radius));
+    if let Some((name, s)) = largest {
+        let others = match inside.len() {
+            1 => String::new(),
+            n => format!(" and {} other object(s)", n - 1),
         };
         warnings.push(
             about,
             None,
             format!(
-                "the camera (eye {}) is inside the bounding sphere of {name:?} (centre {}, radius {:.4}): \
-                 the model is probably in units far larger than the view; \
-                 try fit = true on the object or [camera] frame = \"auto\"",
+                "the camera (eye {}) is inside the bounding sphere of {name:?}{others} \
+                 (centre {}, radius {:.4}): the model is probably in units far larger \
+                 than the view; try fit = true on the object or [camera] frame = \"auto\"",
                 vec3(scene.camera.eye),
                 vec3(s.centre),
                 s.radius
