@@ -46,3 +46,26 @@ fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {
     // vkDestroyDevice with a live child is a validation error: none left.
     common::assert_validation_clean(&messages);
 }
+
+/// Found by CI on Debian 13's Vulkan loader (1.4.309): devices created and
+/// destroyed on two threads at once segfaulted inside the loader
+/// (KhronosGroup/Vulkan-Loader#2018; see `DEVICE_LIFETIME` in
+/// `src/vulkan/device.rs`). Four threads, each creating and destroying a
+/// validated device 12 times, must all finish, with no validation message.
+#[test]
+fn devices_created_and_destroyed_on_four_threads_at_once() {
+    let threads: Vec<_> = (0..4)
+        .map(|_| {
+            std::thread::spawn(|| {
+                for _ in 0..12 {
+                    let (device, messages) = common::validated_device();
+                    drop(device);
+                    common::assert_validation_clean(&messages);
+                }
+            })
+        })
+        .collect();
+    for t in threads {
+        t.join().expect("a thread creating devices panicked");
+    }
+}

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use ash::vk;
 
-use super::instance::Instance;
+use super::instance::{loader_state, Instance};
 use super::physical_device::{self, DeviceChoice, PhysicalDevice};
 use crate::error::{Error, Result, VkResultExt};
 use crate::trace;
@@ -65,6 +65,11 @@ impl Device {
             .queue_create_infos(std::slice::from_ref(&queue_info))
             .enabled_features(&features)
             .push_next(&mut features13);
+        // The loader records the device in its global list, unlocked
+        // ([`loader_state`]); ash loads the device's functions inside
+        // `create_device`, each a `vkGetDeviceProcAddr`, so the lock covers
+        // those too.
+        let loader = loader_state();
         // SAFETY: the physical device belongs to `instance`; the create info borrows locals.
         let device = unsafe {
             instance
@@ -72,6 +77,7 @@ impl Device {
                 .create_device(physical.handle, &create_info, None)
         }
         .vk("vkCreateDevice")?;
+        drop(loader);
         // SAFETY: family and index 0 were requested above.
         let queue = unsafe { device.get_device_queue(queue_family, 0) };
         let memory_properties = unsafe {
@@ -138,6 +144,7 @@ impl Drop for Device {
         // idle first makes sure no submitted work still uses them.
         unsafe {
             let _ = self.device.device_wait_idle();
+            let _loader = loader_state();
             self.device.destroy_device(None);
         }
     }

@@ -2,7 +2,7 @@
 //! validation layer and a debug messenger when asked for.
 
 use std::ffi::{c_char, CStr};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::Instant;
 
 use ash::vk;
@@ -12,6 +12,28 @@ use crate::error::{Error, Result, VkResultExt};
 use crate::trace;
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// The Vulkan loader's process-wide state (its lists of instances, drivers
+/// and devices), which the loader does not guard although the spec lets an
+/// application create and destroy instances and devices on several threads
+/// at once: `loader_add_logical_device` and `loader_remove_logical_device`
+/// in `loader/loader.c` change a list another thread's `vkGetDeviceProcAddr`
+/// walks (KhronosGroup/Vulkan-Loader#2018), and `vkEnumeratePhysicalDevices`
+/// unloads drivers it found no device on. CI found it on Debian 13's loader
+/// 1.4.309: a segfault at one instruction of `libvulkan.so.1.4.309`, in the
+/// stress tests and in `conformance --jobs 2`, whose threads each make their
+/// own instance and device; `tests/under_load.rs` reproduces it (four threads
+/// creating and destroying validated devices crashed 3 runs of 3 with only
+/// device creation locked). Every call that changes that state — instance
+/// creation and destruction with its messenger, enumeration, device
+/// creation and destruction — holds this lock; the work between them does not.
+static LOADER_STATE: Mutex<()> = Mutex::new(());
+
+/// Holds [`LOADER_STATE`] until dropped; a panic while it was held does not
+/// poison it (the loader's state is no worse for a panic of ours).
+pub(crate) fn loader_state() -> MutexGuard<'static, ()> {
+    LOADER_STATE.lock().unwrap_or_else(PoisonError::into_inner)
+}
 
 /// The loader, the instance and (with validation) the debug messenger.
 pub struct Instance {
@@ -37,6 +59,7 @@ impl Instance {
         // loader is designed to be loaded this way.
         let entry = unsafe { ash::Entry::load() }.map_err(|e| Error::NoLoader(e.to_string()))?;
         trace::step(started, "load libvulkan.so.1", "ash::Entry::load");
+        let _loader = loader_state();
 
         let started = Instant::now();
         // SAFETY: plain queries with no handles.
@@ -190,6 +213,7 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
+        let _loader = loader_state();
         // SAFETY: every child object holds an `Arc<Instance>`, so none is left.
         unsafe {
             if let Some((debug_utils, messenger)) = self.messenger.take() {

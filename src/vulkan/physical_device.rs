@@ -118,8 +118,10 @@ impl fmt::Display for PhysicalDevice {
 pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
     let vk_instance = &instance.instance;
     // SAFETY: valid instance; the returned handles live as long as it does.
-    let handles =
-        unsafe { vk_instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?;
+    let handles = {
+        let _loader = super::instance::loader_state();
+        unsafe { vk_instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?
+    };
     let mut devices = Vec::with_capacity(handles.len());
     for (index, handle) in handles.into_iter().enumerate() {
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
