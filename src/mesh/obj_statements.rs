@@ -27,6 +27,7 @@
 //! | a line ending in `\` | continues on the next line, as the format says |
 //! | `# …` after a geometry statement's numbers | a comment, cut off |
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use super::mtl::At;
@@ -35,8 +36,8 @@ use crate::warning::Warnings;
 /// What the statements pass found.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Statements {
-    /// One entry per line of the file: the text tobj should see there.
-    lines: Vec<String>,
+    /// The text tobj should see: one line per line of the file.
+    text: String,
     /// The `mtllib` lines: what each names (the rest of the line).
     pub mtllibs: Vec<At<String>>,
     /// The `usemtl` lines: the name (trimmed) and the line.
@@ -102,38 +103,45 @@ pub fn read_statements(
     text: &str,
     warnings: &mut Warnings,
 ) -> Result<Statements, (usize, String)> {
-    let mut s = Statements::default();
-    let raw: Vec<&str> = text.lines().collect();
-    let mut index = 0;
-    while index < raw.len() {
+    let mut s = Statements {
+        text: String::with_capacity(text.len() + 1),
+        ..Statements::default()
+    };
+    let mut raw = text.lines().enumerate().peekable();
+    while let Some((index, first)) = raw.next() {
         let line = index + 1;
         // A trailing backslash joins the next line to this statement; the
         // lines it swallowed stay, blank, so that numbering holds.
-        let mut statement = raw[index].to_owned();
+        let mut statement = std::borrow::Cow::Borrowed(first);
         let mut joined = 0;
-        while statement.trim_end().ends_with('\\') && index + joined + 1 < raw.len() {
+        while statement.trim_end().ends_with('\\') && raw.peek().is_some() {
             let cut = statement.trim_end().len() - 1;
-            statement.truncate(cut);
-            statement.push(' ');
+            let mut longer = statement[..cut].to_owned();
+            longer.push(' ');
+            if let Some((_, next)) = raw.next() {
+                longer.push_str(next);
+            }
+            statement = std::borrow::Cow::Owned(longer);
             joined += 1;
-            statement.push_str(raw[index + joined]);
         }
         let kept = one_statement(file, line, &statement, &mut s, warnings)?;
-        s.lines.push(kept);
-        s.lines.extend(std::iter::repeat_n(String::new(), joined));
-        index += 1 + joined;
+        s.text.push_str(&kept);
+        s.text.push('\n');
+        for _ in 0..joined {
+            s.text.push('\n');
+        }
     }
     Ok(s)
 }
 
 /// One statement: what tobj should see on its line.
-fn one_statement(
+fn one_statement<'a>(
     file: &Path,
     line: usize,
-    statement: &str,
+    statement: &'a str,
     s: &mut Statements,
     warnings: &mut Warnings,
-) -> Result<String, (usize, String)> {
+) -> Result<Cow<'a, str>, (usize, String)> {
     let mut content = statement.trim();
     let keyword = content.split(char::is_whitespace).next().unwrap_or("");
     // A comment after the numbers of a geometry statement (`v 1 2 3 # top`)
@@ -147,46 +155,46 @@ fn one_statement(
         .map_or((content, ""), |(k, r)| (k, r.trim()));
     let mut warn = |message: String| warnings.push(file, Some(line), message);
     match keyword {
-        "" => Ok(String::new()),
-        k if k.starts_with('#') => Ok(String::new()),
+        "" => Ok(Cow::Borrowed("")),
+        k if k.starts_with('#') => Ok(Cow::Borrowed("")),
         "v" => {
             s.counts.positions += 1;
             if rest.split_whitespace().count() == 6 {
                 warn("vertex colours (`v x y z r g b`) are not drawn; ignored".into());
             }
-            Ok(content.to_owned())
+            Ok(Cow::Borrowed(content))
         }
         "vt" => {
             s.counts.tex_coords += 1;
-            Ok(content.to_owned())
+            Ok(Cow::Borrowed(content))
         }
         "vn" => {
             s.counts.normals += 1;
-            Ok(content.to_owned())
+            Ok(Cow::Borrowed(content))
         }
-        "f" => face(rest, line, s, &mut warn),
+        "f" => face(content, rest, line, s, &mut warn),
         "o" | "g" => {
             s.counts.groups += 1;
             let usemtl = s.groups.last().and_then(|g| g.usemtl);
-            Ok(s.new_group(rest.to_owned(), usemtl))
+            Ok(Cow::Owned(s.new_group(rest.to_owned(), usemtl)))
         }
-        "s" => Ok(content.to_owned()),
+        "s" => Ok(Cow::Borrowed(content)),
         "l" => {
             s.counts.polylines += 1;
             warn("`l` (a polyline) is not drawn; ignored".into());
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
         "p" => {
             s.counts.points += 1;
             warn("`p` (points) is not drawn; ignored".into());
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
         "mtllib" => {
             s.mtllibs.push(At {
                 value: rest.to_owned(),
                 line,
             });
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
         "usemtl" => {
             s.usemtls.push(At {
@@ -194,44 +202,49 @@ fn one_statement(
                 line,
             });
             let name = s.groups.last().map(|g| g.name.clone()).unwrap_or_default();
-            Ok(s.new_group(name, Some(s.usemtls.len() - 1)))
+            Ok(Cow::Owned(s.new_group(name, Some(s.usemtls.len() - 1))))
         }
         k if FREE_FORM.contains(&k) => {
             warn(format!("free-form geometry (`{k}`) is not drawn; ignored"));
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
         k if RENDER_ATTRIBUTES.contains(&k) => {
             warn(format!(
                 "`{k}` (a render attribute) is not supported; ignored"
             ));
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
         k => {
             warn(format!("unknown statement `{k}`; ignored"));
-            Ok(String::new())
+            Ok(Cow::Borrowed(""))
         }
     }
 }
 
-/// An `f` line: dropped if it has fewer than three corners; a 0 index is
-/// an error for `v` and a warning for `vt` and `vn`.
-fn face(
+/// An `f` line (`content`, its corners `rest`): dropped if it has fewer
+/// than three corners; a 0 index is an error for `v` and a warning for `vt`
+/// and `vn`.
+fn face<'a>(
+    content: &'a str,
     rest: &str,
     line: usize,
     s: &mut Statements,
     warn: &mut impl FnMut(String),
-) -> Result<String, (usize, String)> {
-    let corners: Vec<&str> = rest.split_whitespace().collect();
-    if corners.len() < 3 {
+) -> Result<Cow<'a, str>, (usize, String)> {
+    let count = rest.split_whitespace().count();
+    if count < 3 {
         warn(format!(
-            "a face with {} corner(s) is not a polygon; dropped",
-            corners.len()
+            "a face with {count} corner(s) is not a polygon; dropped"
         ));
-        return Ok(String::new());
+        return Ok(Cow::Borrowed(""));
     }
-    for (k, corner) in corners.iter().enumerate() {
+    for (k, corner) in rest.split_whitespace().enumerate() {
         for (slot, part) in corner.split('/').enumerate().take(3) {
-            if part.parse::<i64>() != Ok(0) {
+            // Only a part made of zeros and signs can be 0; the rest are
+            // left to tobj's parse (a cheap test on every corner of a big file).
+            let maybe_zero =
+                !part.is_empty() && part.bytes().all(|b| matches!(b, b'0' | b'+' | b'-'));
+            if !maybe_zero || part.parse::<i64>() != Ok(0) {
                 continue;
             }
             let attribute = ["v", "vt", "vn"][slot];
@@ -250,7 +263,7 @@ fn face(
         }
     }
     s.counts.faces += 1;
-    Ok(format!("f {rest}"))
+    Ok(Cow::Borrowed(content))
 }
 
 impl Statements {
@@ -272,12 +285,7 @@ impl Statements {
 
     /// The text for tobj: one line per line of the file.
     #[must_use]
-    pub fn text(&self) -> String {
-        let mut text = String::with_capacity(self.lines.iter().map(|l| l.len() + 1).sum());
-        for l in &self.lines {
-            text.push_str(l);
-            text.push('\n');
-        }
-        text
+    pub fn text(&self) -> &str {
+        &self.text
     }
 }

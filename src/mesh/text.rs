@@ -13,15 +13,16 @@
 //!   matches. Each file warns once, at its first such line.
 //!
 //! Lines end at `\n`, `\r\n` or a lone `\r` (classic Mac OS); the text given
-//! back ends each line with `\n` and keeps the line count, so line numbers in
-//! messages are the file's own.
+//! back ends each line with `\n` or `\r\n` (a file wholly UTF-8 without a
+//! lone `\r` is given back as it is) and keeps the line count, so line
+//! numbers in messages are the file's own.
 
 use std::borrow::Cow;
 
 /// A file's text, and how it was decoded.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Decoded {
-    /// The lines, each ending in `\n`.
+    /// The lines, each ending in `\n` or `\r\n` (the last may have no end).
     pub text: String,
     /// `"UTF-8"`, `"UTF-16BE"` or `"UTF-16LE"`.
     pub encoding: &'static str,
@@ -78,6 +79,23 @@ pub fn decode(bytes: &[u8]) -> Decoded {
 
 /// UTF-8 line by line, a line that is not UTF-8 read as Windows-1252.
 fn decode_lines(bytes: &[u8]) -> Decoded {
+    // The common case in one pass: all UTF-8 and no lone `\r`. `\n` and
+    // `\r\n` are both line ends to every reader after this one.
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        // Most files have no `\r` at all: one fast search settles it.
+        let lone_cr = bytes.contains(&b'\r')
+            && bytes
+                .iter()
+                .enumerate()
+                .any(|(i, &b)| b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+        if !lone_cr {
+            return Decoded {
+                text: text.to_owned(),
+                encoding: "UTF-8",
+                legacy_lines: Vec::new(),
+            };
+        }
+    }
     let mut text = String::with_capacity(bytes.len() + 1);
     let mut legacy_lines = Vec::new();
     for (index, line) in split_lines(bytes).enumerate() {
@@ -145,7 +163,8 @@ mod tests {
         let plain = decode(b"v 1 2 3\r\nf 1 1 1");
         let marked = decode(b"\xEF\xBB\xBFv 1 2 3\r\nf 1 1 1");
         assert_eq!(plain, marked);
-        assert_eq!(plain.text, "v 1 2 3\nf 1 1 1\n");
+        // Wholly UTF-8 with no lone `\r`: the text as it is.
+        assert_eq!(plain.text, "v 1 2 3\r\nf 1 1 1");
         assert_eq!(plain.warning(), None);
     }
 
