@@ -50,35 +50,29 @@ impl Warnings {
     /// Adds a warning; one with the same file and message as an earlier one
     /// only counts as one more line of it.
     pub fn push(&mut self, file: &Path, line: Option<usize>, message: impl Into<String>) {
-        let message = message.into();
-        if let Some(seen) = self
-            .0
-            .iter_mut()
-            .find(|w| w.file == file && w.message == message)
-        {
-            seen.more += 1;
-            return;
-        }
-        self.0.push(Warning {
+        self.add(Warning {
             file: file.to_path_buf(),
             line,
-            message,
+            message: message.into(),
             more: 0,
         });
     }
 
-    /// Appends another list's warnings (merged as [`Warnings::push`] does).
+    /// Appends another list's warnings, merged as [`Warnings::push`] does.
     pub fn extend(&mut self, other: Warnings) {
-        for w in other.0 {
-            let more = w.more;
-            self.push(&w.file, w.line, w.message.clone());
-            if let Some(seen) = self
-                .0
-                .iter_mut()
-                .find(|s| s.file == w.file && s.message == w.message)
-            {
-                seen.more += more;
-            }
+        other.0.into_iter().for_each(|w| self.add(w));
+    }
+
+    /// The one merging rule: the same file and message count as more lines
+    /// of the first (the new one's own repeats included).
+    fn add(&mut self, w: Warning) {
+        match self
+            .0
+            .iter_mut()
+            .find(|s| s.file == w.file && s.message == w.message)
+        {
+            Some(seen) => seen.more += 1 + w.more,
+            None => self.0.push(w),
         }
     }
 

@@ -55,6 +55,8 @@ fn spider_ns_0_and_windows_texture_paths_are_read() {
     .expect("write");
     let file = read(&dir.join("spider.obj"));
     assert_eq!(file.parts.len(), 2);
+    // The fit of every part is the whole model's sphere, found without a copy.
+    assert_eq!(file.bounding_sphere(), file.merged().bounding_sphere());
     for part in &file.parts {
         let m = part.material.as_ref().expect("a material");
         assert_eq!(m.shininess.map(|s| s.value), Some(0.0));

@@ -462,7 +462,7 @@ fn obj_model_scene(
 ) -> Result<ModelScene> {
     let mut model = lecture_as_model(scene, Shading::Phong);
     let template = model.objects[0].clone();
-    let fit = (!no_fit).then(|| file.merged().bounding_sphere());
+    let fit = (!no_fit).then(|| file.bounding_sphere());
     model.meshes.clear();
     model.objects.clear();
     for (k, part) in file.parts.iter().enumerate() {

@@ -6,7 +6,7 @@
 //! project writes itself.
 //!
 //! tobj parses the statements; this file runs it (with a panic caught, see
-//! `run_tobj_with`), then checks what it returns against everything the
+//! `run_tobj`), then checks what it returns against everything the
 //! renderer relies on (finite numbers, indices in range, at most
 //! [`MAX_VERTICES`] vertices, at least one triangle) and fills in the normals
 //! a file leaves out. Where tobj refuses a file, its error has no line;
@@ -94,6 +94,25 @@ pub struct ObjFile {
 }
 
 impl ObjFile {
+    /// The whole model's bounding sphere (as [`Mesh::bounding_sphere`] of
+    /// [`ObjFile::merged`], without making that copy): the fit of every part.
+    #[must_use]
+    pub fn bounding_sphere(&self) -> (DVec3, f64) {
+        let points = || {
+            self.parts
+                .iter()
+                .flat_map(|p| &p.mesh.vertices)
+                .map(|v| DVec3::from(v.position.map(f64::from)))
+        };
+        let Some(first) = points().next() else {
+            return (DVec3::ZERO, 0.0);
+        };
+        let (lo, hi) = points().fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+        let centre = (lo + hi) * 0.5;
+        let radius = points().map(|p| (p - centre).length()).fold(0.0, f64::max);
+        (centre, radius)
+    }
+
     /// All parts as one mesh, in part order.
     #[must_use]
     pub fn merged(&self) -> Mesh {
@@ -426,20 +445,10 @@ fn split_by_material(
 /// What tobj made of a file: its models, its error, or its panic's message.
 type TobjOutcome = Result<Result<Vec<tobj::Model>, tobj::LoadError>, String>;
 
-/// Runs tobj on the file's bytes with the options [`Mesh::load_obj`] documents.
+/// Runs tobj on the prepared text with the options [`read_obj`] documents.
+/// No material library is loaded: the statements pass has turned every
+/// `mtllib` and `usemtl` into something else ([`super::obj_statements`]).
 pub(super) fn run_tobj(bytes: &[u8]) -> TobjOutcome {
-    run_tobj_with(bytes, &|_| Err(tobj::LoadError::OpenFileFailed))
-        .map(|r| r.map(|(models, _)| models))
-}
-
-/// Models and materials, or tobj's error, or a panic message.
-type TobjWithMaterials =
-    Result<Result<(Vec<tobj::Model>, Vec<tobj::Material>), tobj::LoadError>, String>;
-
-fn run_tobj_with(
-    bytes: &[u8],
-    material_loader: &dyn Fn(&Path) -> tobj::MTLLoadResult,
-) -> TobjWithMaterials {
     // With tobj's default features every field is named here; the update
     // keeps this compiling when another crate switches on one that adds
     // fields (`merging`, `reordering`).
@@ -457,8 +466,10 @@ fn run_tobj_with(
     // arithmetic.) The default panic hook still prints the panic; replacing it
     // would change process-wide state behind the caller's back.
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tobj::load_obj_buf(&mut &bytes[..], &options, material_loader)
-            .map(|(models, materials)| (models, materials.unwrap_or_default()))
+        tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .map(|(models, _)| models)
     }))
     .map_err(|payload| {
         payload

@@ -22,7 +22,7 @@
 //!   line rather than a wrong one. The rules are those of the way
 //!   [`Mesh::load_obj`](super::Mesh::load_obj) runs tobj, with no material
 //!   library loaded, so here a `usemtl` never ends a block.
-//! - Where tobj panics instead (it can, see `run_tobj_with`), there is no kind
+//! - Where tobj panics instead (it can, see `run_tobj`), there is no kind
 //!   to compare; `Mesh::load_obj` then names [`first_fault`]'s line, if any,
 //!   as the likeliest place.
 //!

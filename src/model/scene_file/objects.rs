@@ -174,10 +174,7 @@ fn obj_parts(
     let obj: PathBuf = folder.join(&d.mesh);
     let file = read_obj(&obj, Materials::Read).map_err(|e| e.to_string())?;
     warnings.extend(file.warnings.clone());
-    let fit = d
-        .fit
-        .unwrap_or(false)
-        .then(|| file.merged().bounding_sphere());
+    let fit = d.fit.unwrap_or(false).then(|| file.bounding_sphere());
     let mut parts = Vec::with_capacity(file.parts.len());
     for (k, part) in file.parts.into_iter().enumerate() {
         let material = match &part.material {
