@@ -66,6 +66,12 @@ enum Command {
 fn main() -> ExitCode {
     trace::process_start();
     let cli = Cli::parse();
+    // A run on the default device needs lavapipe's driver alone; `devices`
+    // lists every one, and a named device may be any.
+    if cli.global.device.is_none() && !matches!(cli.command, Some(Command::Devices)) {
+        // SAFETY: no other thread exists yet.
+        unsafe { phongvk::vulkan::instance::open_only_lavapipe() };
+    }
     if cli.global.trace {
         trace::enable();
     }

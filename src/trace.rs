@@ -5,6 +5,10 @@
 //! (device, formats, memory type, the layouts and masks of each barrier). Read
 //! top to bottom, the lines are the flow of the code in `src/vulkan/`, and
 //! their times are the time-to-first-pixel breakdown.
+//!
+//! Each line also gives the process's resident memory when the step ended
+//! and its peak so far (`VmRSS` and `VmHWM` of `/proc/self/status`, in MiB):
+//! a step whose peak jumps is the one that made the run's high-water mark.
 
 use std::fmt::Display;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -40,7 +44,23 @@ pub fn step(started: Instant, what: &str, detail: impl Display) {
     let now = Instant::now();
     let since_start = now.duration_since(process_start()).as_secs_f64() * 1e3;
     let took = now.duration_since(started).as_secs_f64() * 1e3;
-    eprintln!("[trace] {since_start:9.2} ms  {took:8.3} ms  {what:<28} {detail}");
+    let (rss, peak) = memory_mib();
+    eprintln!("[trace] {since_start:9.2} ms  {took:8.3} ms  {rss:6.1} {peak:6.1} MiB  {what:<28} {detail}");
+}
+
+/// The resident set and its peak, in MiB (Linux; zeros elsewhere). Read from
+/// `/proc/self/status`, which the kernel keeps exact, unlike `statm` pages
+/// times an assumed page size.
+fn memory_mib() -> (f64, f64) {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let field = |name: &str| {
+        status
+            .lines()
+            .find_map(|l| l.strip_prefix(name))
+            .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok())
+            .map_or(0.0, |kib| kib / 1024.0)
+    };
+    (field("VmRSS:"), field("VmHWM:"))
 }
 
 /// Prints a choice or a barrier that takes no measurable time of its own.

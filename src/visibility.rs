@@ -47,6 +47,15 @@ pub fn view_bounds(mesh: &Mesh, modelview: glam::DMat4) -> (DVec3, f64) {
     (modelview.transform_point3(centre), radius * scale)
 }
 
+/// Whether a mesh with view-space bounding sphere `bounds` lies wholly in
+/// front of the near plane: then, if it is closed, the camera is outside it
+/// and its back faces can never be seen. Only then does closedness change a
+/// cull decision, so only then is it worth finding ([`crate::mesh::Mesh::is_closed`]).
+#[must_use]
+pub fn seen_from_outside((centre, radius): (DVec3, f64), near: f64) -> bool {
+    centre.z + radius < -near
+}
+
 /// The cull mode and front face of an object drawn with `modelview`: its
 /// back faces are culled if it asks for it (`cull_back_faces`), or if its
 /// mesh is closed — `closed_bounds` is then `Some` of its bounding sphere
@@ -68,7 +77,7 @@ pub fn culling(
     } else {
         vk::FrontFace::COUNTER_CLOCKWISE
     };
-    let seen_from_outside = closed_bounds.is_some_and(|(centre, radius)| centre.z + radius < -near);
+    let seen_from_outside = closed_bounds.is_some_and(|bounds| seen_from_outside(bounds, near));
     let cull = if cull_back_faces || seen_from_outside {
         vk::CullModeFlags::BACK
     } else {

@@ -197,23 +197,28 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     // them.
     let job = Job {
         output: &path,
-        choice,
-        validate,
         strict: false,
     };
     // The panels always show their spheres: nothing to explain.
-    let messages = render_to_file(&job, &path, None, |device| {
-        let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
-        let mut frame = renderer.render(&scene)?;
-        let captioned = Instant::now();
-        phongvk::lecture::caption::draw_labels(&scene, &mut frame)?;
-        trace::step(
-            captioned,
-            "draw the captions",
-            "each panel's label, on the CPU into the read-back codes",
-        );
-        Ok((frame, Box::new(renderer)))
-    })?;
+    let device = Device::new(choice, validate)?;
+    let messages = render_to_file(
+        &job,
+        &path,
+        None::<&dyn Fn() -> ModelScene>,
+        device,
+        |device| {
+            let mut renderer = Renderer::new(device, &scene, Outputs::Color(COLOR_FORMAT))?;
+            let mut frame = renderer.render(&scene)?;
+            let captioned = Instant::now();
+            phongvk::lecture::caption::draw_labels(&scene, &mut frame)?;
+            trace::step(
+                captioned,
+                "draw the captions",
+                "each panel's label, on the CPU into the read-back codes",
+            );
+            Ok((frame, Box::new(renderer)))
+        },
+    )?;
     let shown = std::env::current_dir()
         .map(|d| d.join(&path))
         .unwrap_or(path);
@@ -248,12 +253,17 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     });
     let job = Job {
         output: &output,
-        choice,
-        validate,
         strict: args.strict,
     };
     if let Some(path) = &args.scene {
-        let (mut scene, warnings) = scene_file::load_with_warnings(path)?;
+        // The instance and device need nothing of the scene: they are made
+        // on a second thread while this one reads the file and its textures.
+        let (loaded, device) = std::thread::scope(|scope| {
+            let device = scope.spawn(|| Device::new(choice, validate));
+            (scene_file::load_with_warnings(path), joined(device))
+        });
+        let (mut scene, warnings) = loaded?;
+        let device = device?;
         if let Some(shading) = shading {
             scene.objects.iter_mut().for_each(|o| o.shading = shading);
         }
@@ -261,9 +271,9 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         report(&warnings, args.strict)?;
         report(&camera_warnings(&scene, path), args.strict)?;
         if let Some(frames) = args.frames {
-            return render_frames(&scene, args, frames, &job, path);
+            return render_frames(&scene, args, frames, &job, path, device);
         }
-        let messages = render_model(&scene, &job, path)?;
+        let messages = render_model(&scene, &job, path, device)?;
         println!(
             "wrote {} in {:.0} ms",
             output.display(),
@@ -272,7 +282,23 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         return Ok(messages);
     }
     let mut warnings = Warnings::new();
-    let (scene, file_scene) = flag_scene(args, &mut warnings)?;
+    // One image of the lecture program (no `--shading`, no batch): its
+    // pipeline can be made before the mesh is known.
+    let program = match (args.frames, shading, FileFormat::from_path(&output)?) {
+        (None, None, FileFormat::Png) => Some(Outputs::Color(COLOR_FORMAT)),
+        (None, None, FileFormat::Exr) => Some(Outputs::Color(FLOAT_FORMAT)),
+        _ => None,
+    };
+    // Reading and preparing an OBJ is most of a one-image run, and none of
+    // the Vulkan setup needs the mesh: the instance, the device, the lecture
+    // program and lavapipe's compile of its shaders (`Renderer::prime`) are
+    // made on a second thread meanwhile. The file's errors come first.
+    let (built, ready) = std::thread::scope(|scope| {
+        let ready = scope.spawn(|| prepare(choice, validate, args, program));
+        (flag_scene(args, &mut warnings), joined(ready))
+    });
+    let (scene, file_scene) = built?;
+    let (device, program) = ready?;
     let about = args.obj.clone().unwrap_or_else(|| output.clone());
     trace::step(
         started,
@@ -287,17 +313,31 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         }
         m
     });
-    let as_model = model
-        .clone()
-        .unwrap_or_else(|| lecture_as_model(&scene, shading.unwrap_or(Shading::Phong)));
-    report(&camera_warnings(&as_model, &about), args.strict)?;
-    if let Some(frames) = args.frames {
-        // A batch renders with the full model (Phong shading unless asked).
-        return render_frames(&as_model, args, frames, &job, &about);
-    }
-    let messages = match (&model, shading) {
-        (None, None) => render_scene(&scene, &as_model, &job, &about)?,
-        _ => render_model(&as_model, &job, &about)?,
+    let shading = shading.unwrap_or(Shading::Phong);
+    let messages = match (model, program) {
+        (None, Some(program)) => {
+            // The lecture program draws `scene`; its full-model twin (for the
+            // camera warning now and, if the image comes out one colour, the
+            // reason) is made only for those, so that once the mesh is
+            // uploaded the host holds one copy of it, `scene`'s.
+            report(
+                &camera_warnings(&lecture_as_model(&scene, shading), &about),
+                args.strict,
+            )?;
+            render_scene(&scene, &job, &about, program)?
+        }
+        (model, _) => {
+            let as_model = model.unwrap_or_else(|| lecture_as_model(&scene, shading));
+            drop(scene);
+            report(&camera_warnings(&as_model, &about), args.strict)?;
+            if let Some(frames) = args.frames {
+                // A batch renders with the full model (Phong shading unless asked).
+                return render_frames(&as_model, args, frames, &job, &about, device);
+            }
+            // An OBJ with its own materials, or `--shading`: the full model
+            // (the primed lecture program, if any, is dropped unused).
+            render_model(&as_model, &job, &about, device)?
+        }
     };
     println!(
         "wrote {} in {:.0} ms",
@@ -307,11 +347,38 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     Ok(messages)
 }
 
+/// The device, and with `program` the lecture program for one image of the
+/// flags' size, primed: the Vulkan half of a one-image run.
+fn prepare(
+    choice: &DeviceChoice,
+    validate: bool,
+    args: &RenderArgs,
+    program: Option<Outputs>,
+) -> Result<(Arc<Device>, Option<Renderer>)> {
+    let device = Device::new(choice, validate)?;
+    let program = match program {
+        Some(outputs) => {
+            let mut renderer = Renderer::program(&device, args.width, args.height, outputs, 1)?;
+            renderer.prime()?;
+            Some(renderer)
+        }
+        None => None,
+    };
+    Ok((device, program))
+}
+
+/// A scoped thread's result; its panic as an error.
+fn joined<T>(handle: std::thread::ScopedJoinHandle<'_, Result<T>>) -> Result<T> {
+    handle.join().unwrap_or_else(|_| {
+        Err(Error::InvalidParameter(
+            "the thread creating the Vulkan device panicked".into(),
+        ))
+    })
+}
+
 /// Where a render goes and how strict it is.
 struct Job<'a> {
     output: &'a Path,
-    choice: &'a DeviceChoice,
-    validate: bool,
     strict: bool,
 }
 
@@ -387,13 +454,19 @@ fn flag_scene(args: &RenderArgs, warnings: &mut Warnings) -> Result<(Scene, Opti
         };
         let file = read_obj(path, materials)?;
         warnings.extend(file.warnings.clone());
-        let merged = file.merged();
-        let mesh = if args.no_fit {
+        let with_materials = file.parts.iter().any(|p| p.material.is_some());
+        // Without materials the file's one mesh is all that is kept: moved
+        // out of it and fitted in place, no copy made.
+        let mut mesh = if with_materials {
+            let merged = file.merged();
+            obj = Some(file);
             merged
         } else {
-            merged.fitted_to_unit_sphere()
+            file.into_merged()
         };
-        obj = Some(file);
+        if !args.no_fit {
+            mesh.fit_to_unit_sphere();
+        }
         mesh
     } else if args.cube {
         Mesh::cube()
@@ -442,8 +515,7 @@ fn flag_scene(args: &RenderArgs, warnings: &mut Warnings) -> Result<(Scene, Opti
         lighting,
         args.background,
     );
-    let with_materials = obj.filter(|f| f.parts.iter().any(|p| p.material.is_some()));
-    let model = match with_materials {
+    let model = match obj {
         None => None,
         Some(file) => Some(obj_model_scene(&scene, &file, args.no_fit, warnings)?),
     };
@@ -504,8 +576,9 @@ fn render_frames(
     frames: u32,
     job: &Job,
     about: &Path,
+    device: Arc<Device>,
 ) -> Result<Messages> {
-    let (output, choice, validate) = (job.output, job.choice, job.validate);
+    let output = job.output;
     let started = Instant::now();
     let options = phongvk::model::batch::BatchOptions {
         frames,
@@ -523,7 +596,6 @@ fn render_frames(
     scene.validate()?;
     let count = options.range.len() as u64;
     let bar = progress::bar(count, "{bar:40} {pos}/{len} frames, {per_sec}, ~{eta} left");
-    let device = Device::new(choice, validate)?;
     let messages = device.instance.messages();
     let report = phongvk::model::batch::render_batch(&device, scene, &options, &|done| {
         if let Some(bar) = &bar {
@@ -572,16 +644,16 @@ fn render_frames(
     Ok(messages)
 }
 
-fn render_scene(scene: &Scene, as_model: &ModelScene, job: &Job, about: &Path) -> Result<Messages> {
-    let outputs = match FileFormat::from_path(job.output)? {
-        FileFormat::Png => Outputs::Color(COLOR_FORMAT),
-        FileFormat::Exr => Outputs::Color(FLOAT_FORMAT),
-    };
+/// One image with the lecture `program` [`prepare`] made: the meshes
+/// uploaded into it, then the frame.
+fn render_scene(scene: &Scene, job: &Job, about: &Path, mut program: Renderer) -> Result<Messages> {
     scene.validate()?;
-    render_to_file(job, about, Some(as_model), |device| {
-        let mut renderer = Renderer::new(device, scene, outputs)?;
-        let frame = renderer.render(scene)?;
-        Ok((frame, Box::new(renderer)))
+    let device = Arc::clone(program.device());
+    let drawn = || lecture_as_model(scene, Shading::Phong);
+    render_to_file(job, about, Some(&drawn), device, move |_| {
+        program.upload(scene)?;
+        let frame = program.render(scene)?;
+        Ok((frame, Box::new(program)))
     })
 }
 
@@ -592,29 +664,35 @@ fn render_scene(scene: &Scene, as_model: &ModelScene, job: &Job, about: &Path) -
 fn render_to_file(
     job: &Job,
     about: &Path,
-    drawn: Option<&ModelScene>,
-    render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any>)>,
+    drawn: Option<&dyn Fn() -> ModelScene>,
+    device: Arc<Device>,
+    render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any + Send>)>,
 ) -> Result<Messages> {
-    let device = Device::new(job.choice, job.validate)?;
     let messages = device.instance.messages();
     let (frame, renderer) = render(&device)?;
-    let started = Instant::now();
-    drop(renderer);
-    drop(device);
-    trace::step(
-        started,
-        "teardown",
-        "every object destroyed in reverse creation order",
-    );
     let uniform = matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if coverage::is_uniform(codes));
     if let (true, Some(drawn)) = (uniform, drawn) {
         let mut warnings = Warnings::new();
-        if let Some(why) = blank_reason(drawn) {
+        if let Some(why) = blank_reason(&drawn()) {
             warnings.push(about, None, format!("the image is one colour: {why}"));
         }
         report_after(&warnings, job.strict)?;
     }
-    write(&frame, job.output)?;
+    // The frame is on the host: the device can be torn down while the file
+    // is written, on the other core.
+    std::thread::scope(|scope| {
+        scope.spawn(move || {
+            let started = Instant::now();
+            drop(renderer);
+            drop(device);
+            trace::step(
+                started,
+                "teardown",
+                "every object destroyed in reverse creation order",
+            );
+        });
+        write(&frame, job.output)
+    })?;
     Ok(messages)
 }
 
@@ -679,13 +757,18 @@ fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
     }
 }
 
-fn render_model(scene: &ModelScene, job: &Job, about: &Path) -> Result<Messages> {
+fn render_model(
+    scene: &ModelScene,
+    job: &Job,
+    about: &Path,
+    device: Arc<Device>,
+) -> Result<Messages> {
     let target = match FileFormat::from_path(job.output)? {
         FileFormat::Png => Target::Codes,
         FileFormat::Exr => Target::Float,
     };
     scene.validate()?;
-    render_to_file(job, about, Some(scene), |device| {
+    render_to_file(job, about, Some(&|| scene.clone()), device, |device| {
         let mut renderer = ModelRenderer::new(device, scene, target)?;
         let frame = renderer.render()?;
         Ok((frame, Box::new(renderer)))

@@ -26,9 +26,10 @@ use crate::vulkan::shaders;
 /// A scene's meshes and the lecture program on the device, and the frame it
 /// renders into. Fields drop in reverse creation order.
 pub struct Renderer {
-    /// Per scene mesh, whether it is closed: its back faces are culled
-    /// wherever it is seen from outside ([`Scene::culling`]).
-    closed: Vec<bool>,
+    /// Per scene mesh, whether it is closed (its back faces are culled
+    /// wherever it is seen from outside, [`Scene::culling`]), once found:
+    /// only for a mesh some draw sees from outside.
+    closed: Vec<Option<bool>>,
     meshes: Vec<MeshBuffers>,
     set: DescriptorSet,
     uniforms: UniformSlots,
@@ -43,13 +44,24 @@ impl Renderer {
     pub fn new(device: &Arc<Device>, scene: &Scene, outputs: Outputs) -> Result<Self> {
         scene.validate()?;
         let draws = scene.panels.iter().map(|p| p.objects.len()).sum::<usize>();
-        let offscreen = Offscreen::new(
-            device,
-            scene.width,
-            scene.height,
-            outputs,
-            vk::SampleCountFlags::TYPE_1,
-        )?;
+        let mut renderer = Self::program(device, scene.width, scene.height, outputs, draws)?;
+        renderer.upload(scene)?;
+        Ok(renderer)
+    }
+
+    /// Everything but the meshes: the frame, the lecture pipeline and `draws`
+    /// uniform slots. It needs only the frame's size and outputs, so a caller
+    /// can make it (and [`prime`](Renderer::prime) it) while the meshes are
+    /// still being read; [`upload`](Renderer::upload) then adds them.
+    pub fn program(
+        device: &Arc<Device>,
+        width: u32,
+        height: u32,
+        outputs: Outputs,
+        draws: usize,
+    ) -> Result<Self> {
+        let offscreen =
+            Offscreen::new(device, width, height, outputs, vk::SampleCountFlags::TYPE_1)?;
         // Set 0, binding 0: the `Lecture` block, one slot per draw.
         let binding = vk::DescriptorSetLayoutBinding::default()
             .binding(0)
@@ -75,7 +87,8 @@ impl Renderer {
             },
         )?;
         let block_size = std::mem::size_of::<LectureBlock>() as u64;
-        let uniforms = UniformSlots::new(device, block_size, draws as u32, "Lecture block")?;
+        // At least one slot, for `prime`.
+        let uniforms = UniformSlots::new(device, block_size, draws.max(1) as u32, "Lecture block")?;
         let set = DescriptorSet::new(
             device,
             layout.set_layout,
@@ -86,32 +99,9 @@ impl Renderer {
                 range: block_size,
             }],
         )?;
-        let started = Instant::now();
-        let meshes = scene
-            .meshes
-            .iter()
-            .map(|m| MeshBuffers::new(device, m))
-            .collect::<Result<Vec<_>>>()?;
-        let triangles: usize = scene.meshes.iter().map(|m| m.triangle_count()).sum();
-        trace::step(
-            started,
-            "upload meshes",
-            format_args!("{} meshes, {triangles} triangles", meshes.len()),
-        );
-        let started = Instant::now();
-        let closed: Vec<bool> = scene.meshes.iter().map(Mesh::is_closed).collect();
-        trace::step(
-            started,
-            "find closed meshes",
-            format_args!(
-                "{} of {} closed: their back faces are culled where seen from outside",
-                closed.iter().filter(|c| **c).count(),
-                closed.len()
-            ),
-        );
         Ok(Renderer {
-            closed,
-            meshes,
+            closed: Vec::new(),
+            meshes: Vec::new(),
             set,
             uniforms,
             pipeline,
@@ -120,13 +110,118 @@ impl Renderer {
         })
     }
 
+    /// Uploads `scene`'s meshes (in place of any before).
+    pub fn upload(&mut self, scene: &Scene) -> Result<()> {
+        scene.validate()?;
+        let device = self.offscreen.device().clone();
+        let started = Instant::now();
+        self.meshes = scene
+            .meshes
+            .iter()
+            .map(|m| MeshBuffers::new(&device, m))
+            .collect::<Result<Vec<_>>>()?;
+        let triangles: usize = scene.meshes.iter().map(|m| m.triangle_count()).sum();
+        trace::step(
+            started,
+            "upload meshes",
+            format_args!("{} meshes, {triangles} triangles", self.meshes.len()),
+        );
+        self.closed = vec![None; scene.meshes.len()];
+        Ok(())
+    }
+
+    /// Draws one triangle that covers no pixel (it lies outside the view
+    /// volume), into the frame, and waits. lavapipe compiles a pipeline's
+    /// shaders for its state at the first draw, not at
+    /// `vkCreateGraphicsPipelines`: about 20 ms of a 1024² render's first
+    /// frame on 2 cores. Priming moves that work to wherever `prime` runs;
+    /// `phongvk render` runs it beside the OBJ read. The frame it leaves is
+    /// overwritten (cleared) by the next render.
+    pub fn prime(&mut self) -> Result<()> {
+        let started = Instant::now();
+        let device = self.offscreen.device().clone();
+        // Outside the clip volume whatever the transform's scale: x = 2 w.
+        let outside = crate::mesh::Vertex {
+            position: [2.0, 0.0, 0.0],
+            tex_coord: [0.0, 0.0],
+            normal: [0.0, 0.0, 1.0],
+        };
+        let triangle = Mesh {
+            vertices: vec![outside; 3],
+            indices: vec![0, 1, 2],
+        };
+        let mesh = MeshBuffers::new(&device, &triangle)?;
+        let identity = glam::Mat4::IDENTITY.to_cols_array();
+        let block = LectureBlock {
+            projection: identity,
+            modelview: identity,
+            normal_mat: identity,
+            light_pos: [0.0; 3],
+            light_power: 0.0,
+            light_color: [0.0; 3],
+            shininess: 1.0,
+            ambient_color: [0.0; 3],
+            screen_gamma: 1.0,
+            diffuse_color: [0.0; 3],
+            mode: 1,
+            spec_color: [0.0; 4],
+        };
+        let offsets = [self.uniforms.write(0, block.as_bytes())?];
+        let extent = self.offscreen.extent();
+        let call = DrawCall {
+            pipeline: self.pipeline.pipeline,
+            layout: self.layout.layout,
+            set: self.set.set,
+            texture_set: None,
+            dynamic_offsets: &offsets,
+            mesh: &mesh,
+            viewport: crate::vulkan::offscreen::Rect {
+                x: 0,
+                y: 0,
+                width: extent.width,
+                height: extent.height,
+            },
+            culling: Some((vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE)),
+        };
+        self.offscreen.submit(0, [0.0; 3], |d, cmd| {
+            record_draws(d, cmd, std::slice::from_ref(&call));
+            Ok(())
+        })?;
+        self.offscreen.wait(0)?;
+        trace::step(
+            started,
+            "prime the pipeline",
+            "one draw that covers no pixel: lavapipe compiles the shaders for this state",
+        );
+        Ok(())
+    }
+
     /// Renders `scene`, which must have the meshes and size this renderer
     /// was made for (its transforms, cameras and lighting may change).
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
         let mut offsets = Vec::new();
         let mut meshes = Vec::new();
         let mut viewports = Vec::new();
-        let culling = scene.culling(&self.closed);
+        let closed = &mut self.closed;
+        let culling = scene.culling_where(|m| {
+            *closed[m].get_or_insert_with(|| {
+                let started = Instant::now();
+                let is_closed = scene.meshes[m].is_closed();
+                trace::step(
+                    started,
+                    "find a closed mesh",
+                    format_args!(
+                        "mesh {m}, seen from outside: {}",
+                        if is_closed {
+                            "closed, its back faces are culled"
+                        } else {
+                            "not closed, nothing culled"
+                        }
+                    ),
+                );
+                is_closed
+            })
+        });
         for (i, (mesh, block, viewport)) in scene.draws().into_iter().enumerate() {
             let mesh = self.meshes.get(mesh).ok_or_else(|| {
                 Error::InvalidParameter(format!(

@@ -223,20 +223,34 @@ impl Scene {
     /// is closed ([`Mesh::is_closed`]).
     #[must_use]
     pub fn culling(&self, closed: &[bool]) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
-        self.panels
-            .iter()
-            .flat_map(|panel| {
-                panel.objects.iter().map(move |object| {
-                    let modelview = panel.camera.view() * object.transform.matrix();
-                    // Only a closed mesh's bounds matter (a pass over its vertices).
-                    let closed_bounds =
-                        closed.get(object.mesh).copied().unwrap_or(false).then(|| {
-                            crate::visibility::view_bounds(&self.meshes[object.mesh], modelview)
-                        });
-                    crate::visibility::culling(false, closed_bounds, modelview, panel.camera.near)
-                })
-            })
-            .collect()
+        self.culling_where(|mesh| closed.get(mesh).copied().unwrap_or(false))
+    }
+
+    /// [`Scene::culling`], asking `is_closed(mesh)` only for a mesh some draw
+    /// sees wholly from in front of the near plane
+    /// ([`crate::visibility::seen_from_outside`]): elsewhere the answer
+    /// changes nothing, and finding it welds the whole mesh.
+    pub fn culling_where(
+        &self,
+        mut is_closed: impl FnMut(usize) -> bool,
+    ) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
+        let mut out = Vec::new();
+        for panel in &self.panels {
+            for object in &panel.objects {
+                let modelview = panel.camera.view() * object.transform.matrix();
+                // A pass over the vertices; the weld of closedness costs more.
+                let bounds = crate::visibility::view_bounds(&self.meshes[object.mesh], modelview);
+                let outside = crate::visibility::seen_from_outside(bounds, panel.camera.near);
+                let closed_bounds = (outside && is_closed(object.mesh)).then_some(bounds);
+                out.push(crate::visibility::culling(
+                    false,
+                    closed_bounds,
+                    modelview,
+                    panel.camera.near,
+                ));
+            }
+        }
+        out
     }
 }
 

@@ -37,8 +37,21 @@ impl Mesh {
     /// normals unchanged. A mesh whose vertices all coincide is returned as is.
     #[must_use]
     pub fn fitted_to_unit_sphere(&self) -> Mesh {
+        let mut fitted = self.clone();
+        fitted.fit_to_unit_sphere();
+        fitted
+    }
+
+    /// [`Mesh::fitted_to_unit_sphere`] in place, with no copy of the mesh.
+    pub fn fit_to_unit_sphere(&mut self) {
         let (centre, radius) = self.bounding_sphere();
-        self.fitted_by(centre, radius)
+        if !(radius > 0.0 && radius.is_finite() && centre.is_finite()) {
+            return;
+        }
+        for v in &mut self.vertices {
+            let p = DVec3::from(v.position.map(f64::from));
+            v.position = ((p - centre) / radius).as_vec3().to_array();
+        }
     }
 
     /// The mesh moved by `−centre` and scaled by `1 / radius`: the fit of a
@@ -70,6 +83,17 @@ mod tests {
     use glam::DVec3;
 
     use crate::mesh::Mesh;
+
+    #[test]
+    fn fitting_in_place_is_fitting_by_the_bounding_sphere() {
+        let mesh = Mesh::uv_sphere(6, 9)
+            .unwrap()
+            .fitted_by(DVec3::new(-3.0, 2.0, 0.5), 0.25);
+        let (centre, radius) = mesh.bounding_sphere();
+        let mut fitted = mesh.clone();
+        fitted.fit_to_unit_sphere();
+        assert_eq!(fitted, mesh.fitted_by(centre, radius));
+    }
 
     #[test]
     fn fitting_centres_and_scales_into_the_unit_sphere() {

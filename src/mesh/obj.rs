@@ -113,6 +113,16 @@ impl ObjFile {
         (centre, radius)
     }
 
+    /// All parts as one mesh, in part order, without a copy where the file
+    /// has one part (the usual case), the file's parts given up.
+    #[must_use]
+    pub fn into_merged(mut self) -> Mesh {
+        if self.parts.len() == 1 {
+            return self.parts.remove(0).mesh;
+        }
+        self.merged()
+    }
+
     /// All parts as one mesh, in part order.
     #[must_use]
     pub fn merged(&self) -> Mesh {
@@ -159,10 +169,16 @@ impl ObjFile {
 /// count the merged mesh's vertices, not the file's `v` lines, because tobj
 /// renumbers them.
 pub fn read_obj(path: &Path, materials: Materials) -> Result<ObjFile, MeshError> {
+    let started = std::time::Instant::now();
     let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
+    crate::trace::step(
+        started,
+        "read the OBJ file",
+        format_args!("{} bytes", bytes.len()),
+    );
     parse_obj_file(path, &bytes, materials)
 }
 
@@ -172,6 +188,7 @@ pub(super) fn parse_obj_file(
     bytes: &[u8],
     materials: Materials,
 ) -> Result<ObjFile, MeshError> {
+    let started = std::time::Instant::now();
     let mut warnings = Warnings::new();
     let decoded = super::text::decode(bytes);
     if let Some((line, message)) = decoded.warning() {
@@ -179,6 +196,15 @@ pub(super) fn parse_obj_file(
     }
     let statements = read_statements(path, &decoded.text, &mut warnings)
         .map_err(|(line, reason)| obj_error(path, Some(line), reason))?;
+    crate::trace::step(
+        started,
+        "decode + statements",
+        format_args!(
+            "{}, {} lines changed for tobj",
+            decoded.encoding,
+            statements.changed_lines()
+        ),
+    );
     let (mtl_files, library) = match materials {
         Materials::Read => read_libraries(path, &statements, &mut warnings)?,
         Materials::Ignore => (Vec::new(), Vec::new()),
@@ -187,17 +213,29 @@ pub(super) fn parse_obj_file(
         Materials::Read => choose_materials(path, &statements, &library, &mtl_files, &mut warnings),
         Materials::Ignore => vec![None; statements.usemtls.len()],
     };
-    let text = statements.text();
-    let models = run_and_locate(path, text.as_bytes())?;
-    let parts = split_by_material(
-        path,
-        text.as_bytes(),
-        &models,
-        &statements,
-        &chosen,
-        &library,
-        &mut warnings,
-    )?;
+    let tobj_started = std::time::Instant::now();
+    let models = run_and_locate(path, &statements)?;
+    crate::trace::step(
+        tobj_started,
+        "tobj::load_obj_buf",
+        format_args!("{} bytes of statements parsed", decoded.text.len()),
+    );
+    if models.iter().any(|m| !m.mesh.vertex_color.is_empty()) {
+        for line in statements.coloured_vertex_lines() {
+            warnings.push(
+                path,
+                Some(line),
+                "vertex colours (`v x y z r g b`) are not drawn; ignored",
+            );
+        }
+    }
+    let checked = std::time::Instant::now();
+    let parts = split_by_material(path, &models, &statements, &chosen, &library, &mut warnings)?;
+    crate::trace::step(
+        checked,
+        "check the OBJ's numbers",
+        "finite, indices in range; missing normals from the faces",
+    );
     Ok(ObjFile {
         path: path.to_path_buf(),
         encoding: decoded.encoding,
@@ -341,20 +379,23 @@ fn choose_materials(
 }
 
 /// tobj's models for the prepared text, or its error at the line
-/// [`super::obj_fault`] finds.
-fn run_and_locate(path: &Path, text: &[u8]) -> Result<Vec<tobj::Model>, MeshError> {
-    match run_tobj(text) {
+/// [`super::obj_fault`] finds (in the text joined into one string, made only
+/// now that it is needed).
+fn run_and_locate(path: &Path, statements: &Statements) -> Result<Vec<tobj::Model>, MeshError> {
+    let outcome = run_tobj(statements.reader());
+    let text = || statements.joined().into_bytes();
+    match outcome {
         Ok(Ok(models)) => Ok(models),
         Ok(Err(error)) => Err(obj_error(
             path,
-            locate_tobj_error(text, error),
+            locate_tobj_error(&text(), error),
             tobj_reason(error).to_owned(),
         )),
         // The panic does not say where; a fault by tobj's own rules, if one
         // can be found, is the likeliest place and is worth fixing anyway.
         Err(message) => {
             let panicked = format!("the OBJ parser (tobj) panicked on this file ({message})");
-            Err(match first_fault(text) {
+            Err(match first_fault(&text()) {
                 Some((line, error)) => obj_error(
                     path,
                     Some(line),
@@ -370,7 +411,6 @@ fn run_and_locate(path: &Path, text: &[u8]) -> Result<Vec<tobj::Model>, MeshErro
 /// library order), each with its models merged.
 fn split_by_material(
     path: &Path,
-    text: &[u8],
     models: &[tobj::Model],
     statements: &Statements,
     chosen: &[Option<usize>],
@@ -415,7 +455,7 @@ fn split_by_material(
                 groups.push(name);
             }
         }
-        let mesh = merge_models(path, text, &group, &label, warnings)?;
+        let mesh = merge_models(path, statements, &group, &label, warnings)?;
         parts.push(ObjPart {
             mesh,
             material,
@@ -448,7 +488,7 @@ type TobjOutcome = Result<Result<Vec<tobj::Model>, tobj::LoadError>, String>;
 /// Runs tobj on the prepared text with the options [`read_obj`] documents.
 /// No material library is loaded: the statements pass has turned every
 /// `mtllib` and `usemtl` into something else ([`super::obj_statements`]).
-pub(super) fn run_tobj(bytes: &[u8]) -> TobjOutcome {
+pub(super) fn run_tobj(mut text: impl std::io::BufRead) -> TobjOutcome {
     // With tobj's default features every field is named here; the update
     // keeps this compiling when another crate switches on one that adds
     // fields (`merging`, `reordering`).
@@ -466,7 +506,7 @@ pub(super) fn run_tobj(bytes: &[u8]) -> TobjOutcome {
     // arithmetic.) The default panic hook still prints the panic; replacing it
     // would change process-wide state behind the caller's back.
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        tobj::load_obj_buf(&mut &bytes[..], &options, |_| {
+        tobj::load_obj_buf(&mut text, &options, |_| {
             Err(tobj::LoadError::OpenFileFailed)
         })
         .map(|(models, _)| models)
@@ -516,7 +556,7 @@ fn finite_array<F: Into<f64> + Copy, const N: usize>(values: &[F]) -> Option<[f3
 /// checking everything the renderer relies on.
 fn merge_models(
     path: &Path,
-    bytes: &[u8],
+    statements: &Statements,
     models: &[&tobj::Model],
     label: &str,
     warnings: &mut Warnings,
@@ -527,7 +567,13 @@ fn merge_models(
     let mut needs_normal = Vec::with_capacity(total);
     for model in models {
         let base = vertices.len();
-        let dropped = append_vertices(path, bytes, &model.mesh, &mut vertices, &mut needs_normal)?;
+        let dropped = append_vertices(
+            path,
+            statements,
+            &model.mesh,
+            &mut vertices,
+            &mut needs_normal,
+        )?;
         if dropped {
             warnings.push(
                 path,
@@ -554,7 +600,7 @@ fn merge_models(
 /// dropped them).
 fn append_vertices(
     path: &Path,
-    bytes: &[u8],
+    statements: &Statements,
     mesh: &tobj::Mesh,
     vertices: &mut Vec<Vertex>,
     needs_normal: &mut Vec<bool>,
@@ -567,7 +613,7 @@ fn append_vertices(
     let has_normals = mesh.normals.len() == 3 * count;
     let has_tex_coords = mesh.texcoords.len() == 2 * count;
     let non_finite = |what: &str, keyword: &str, vertex: usize| {
-        non_finite_error(path, bytes, what, keyword, vertex)
+        non_finite_error(path, statements, what, keyword, vertex)
     };
     for (i, position) in mesh.positions.chunks_exact(3).enumerate() {
         let vertex = base + i;
@@ -609,12 +655,12 @@ fn append_vertices(
 /// names the first `keyword` line with one, since tobj renumbers vertices.
 fn non_finite_error(
     path: &Path,
-    bytes: &[u8],
+    statements: &Statements,
     what: &str,
     keyword: &str,
     vertex: usize,
 ) -> MeshError {
-    let hint = match non_finite_line(bytes, keyword) {
+    let hint = match non_finite_line(statements.joined().as_bytes(), keyword) {
         Some(line) => format!(" (the first `{keyword}` line with one is line {line})"),
         None => String::new(),
     };

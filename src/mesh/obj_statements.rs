@@ -28,16 +28,29 @@
 //! | `# …` after a geometry statement's numbers | a comment, cut off |
 
 use std::borrow::Cow;
+use std::ops::Range;
 use std::path::Path;
 
 use super::mtl::At;
 use crate::warning::Warnings;
 
-/// What the statements pass found.
+/// What the statements pass found, and the text tobj should see.
+///
+/// **The text is not copied.** A 5 MB model is almost all `v`, `vn`, `vt`
+/// and `f` lines that go to tobj as they are. So the text for tobj is a list
+/// of [`Piece`]s: runs of the file's own lines, borrowed, between the few
+/// lines that changed (`g K` for a group, a blank for what is not drawn),
+/// which are kept in one buffer of their own. [`Statements::reader`] hands
+/// the pieces to tobj in order; [`Statements::joined`] makes the one string
+/// only where a fault has to be located.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Statements {
-    /// The text tobj should see: one line per line of the file.
-    text: String,
+pub struct Statements<'a> {
+    /// The decoded file.
+    source: &'a str,
+    /// The lines that changed, each ending in `\n`, back to back.
+    replaced: String,
+    /// The text for tobj, in order: one line per line of the file.
+    pieces: Vec<Piece>,
     /// The `mtllib` lines: what each names (the rest of the line).
     pub mtllibs: Vec<At<String>>,
     /// The `usemtl` lines: the name (trimmed) and the line.
@@ -46,6 +59,15 @@ pub struct Statements {
     pub groups: Vec<Group>,
     /// Counts of the statements that were kept.
     pub counts: Counts,
+}
+
+/// A stretch of the text for tobj.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Piece {
+    /// Lines of the file as they are (a range of [`Statements::source`]).
+    Source(Range<usize>),
+    /// Changed lines (a range of [`Statements::replaced`]).
+    Replaced(Range<usize>),
 }
 
 /// A run of faces under one `o`/`g` name and one `usemtl`.
@@ -96,42 +118,218 @@ const RENDER_ATTRIBUTES: [&str; 10] = [
     "stech",
 ];
 
-/// Reads the statements of a decoded OBJ (`text`, one `\n` per line);
-/// `file` names it in warnings. `Err` is a line and its reason.
-pub fn read_statements(
+/// Reads the statements of a decoded OBJ (`text`, lines ending in `\n` or
+/// `\r\n`); `file` names it in warnings. `Err` is a line and its reason.
+pub fn read_statements<'a>(
     file: &Path,
-    text: &str,
+    text: &'a str,
     warnings: &mut Warnings,
-) -> Result<Statements, (usize, String)> {
+) -> Result<Statements<'a>, (usize, String)> {
     let mut s = Statements {
-        text: String::with_capacity(text.len() + 1),
+        source: text,
         ..Statements::default()
     };
-    let mut raw = text.lines().enumerate().peekable();
-    while let Some((index, first)) = raw.next() {
-        let line = index + 1;
+    let bytes = text.as_bytes();
+    let clean = is_clean(bytes);
+    // The start of the run of unchanged lines not yet made a piece.
+    let mut run = 0;
+    let mut start = 0;
+    let mut line = 0;
+    // One search for line ends over the whole text (it keeps its vector
+    // state between lines, unlike a search started afresh on each).
+    let mut line_ends = memchr::memchr_iter(b'\n', bytes);
+    let mut end_of_line = || line_ends.next().unwrap_or(bytes.len());
+    while start < bytes.len() {
+        line += 1;
+        let end = end_of_line();
+        let next = (end + 1).min(bytes.len());
+        // Most lines are plain geometry that goes through as it is: a look at
+        // their first bytes (and, for a face, its indices) says so and counts
+        // them, with nothing allocated.
+        let line_bytes = &bytes[start..end];
+        let plain = if clean {
+            clean_geometry(line_bytes)
+        } else {
+            plain_geometry(line_bytes)
+        };
+        if let Some(kind) = plain {
+            s.counts.add(kind);
+            start = next;
+            continue;
+        }
+        // Anything else takes the full path below (on `str`, every rule).
         // A trailing backslash joins the next line to this statement; the
         // lines it swallowed stay, blank, so that numbering holds.
-        let mut statement = std::borrow::Cow::Borrowed(first);
+        let first = text[start..end]
+            .strip_suffix('\r')
+            .unwrap_or(&text[start..end]);
+        let mut statement = Cow::Borrowed(first);
+        let mut after = next;
         let mut joined = 0;
-        while statement.trim_end().ends_with('\\') && raw.peek().is_some() {
+        while statement.trim_end().ends_with('\\') && after < bytes.len() {
             let cut = statement.trim_end().len() - 1;
             let mut longer = statement[..cut].to_owned();
             longer.push(' ');
-            if let Some((_, next)) = raw.next() {
-                longer.push_str(next);
-            }
-            statement = std::borrow::Cow::Owned(longer);
+            let end = end_of_line();
+            longer.push_str(
+                text[after..end]
+                    .strip_suffix('\r')
+                    .unwrap_or(&text[after..end]),
+            );
+            statement = Cow::Owned(longer);
+            after = (end + 1).min(bytes.len());
             joined += 1;
         }
         let kept = one_statement(file, line, &statement, &mut s, warnings)?;
-        s.text.push_str(&kept);
-        s.text.push('\n');
+        if joined == 0 && *kept == *first {
+            // Unchanged after all (a `g`-free `s` line, say): part of the run.
+            start = next;
+            continue;
+        }
+        s.close_run(run..start);
+        let from = s.replaced.len();
+        s.replaced.push_str(&kept);
+        s.replaced.push('\n');
         for _ in 0..joined {
-            s.text.push('\n');
+            s.replaced.push('\n');
+        }
+        s.pieces.push(Piece::Replaced(from..s.replaced.len()));
+        line += joined;
+        start = after;
+        run = after;
+    }
+    s.close_run(run..bytes.len());
+    Ok(s)
+}
+
+/// Whether the whole text is printable ASCII, tabs and line ends, with no
+/// `#` and no `\\`: then no line holds a comment, a continuation or
+/// whitespace other than spaces and tabs, and [`clean_geometry`] decides a
+/// line from its first bytes. One pass the compiler vectorises (no early
+/// exit inside a block), about a millisecond for 5 MB.
+fn is_clean(bytes: &[u8]) -> bool {
+    bytes.chunks(4096).all(|block| {
+        block.iter().fold(true, |ok, &b| {
+            let printable = (0x20..0x7f).contains(&b) & (b != b'#') & (b != b'\\');
+            ok & (printable | (b == b'\n') | (b == b'\r') | (b == b'\t'))
+        })
+    })
+}
+
+/// [`plain_geometry`] for a line of a text [`is_clean`] accepted: a `v`,
+/// `vt` or `vn` line from its keyword alone, a face from its count of
+/// corners and a look at each `0` in it. An index of 0 is a `0` after a
+/// space, tab, `/` or sign; any such `0` sends the line the full way
+/// (which also takes `05`, harmlessly).
+fn clean_geometry(line: &[u8]) -> Option<Plain> {
+    let line = line.strip_suffix(b"\r").unwrap_or(line);
+    match line {
+        [b'v', b' ' | b'\t', ..] => Some(Plain::Position),
+        [b'v', b't', b' ' | b'\t', ..] => Some(Plain::TexCoord),
+        [b'v', b'n', b' ' | b'\t', ..] => Some(Plain::Normal),
+        [b'f', b' ' | b'\t', corners @ ..] => {
+            // One pass: count the corners, and stop at a `0` that starts an
+            // index (after a space, tab, `/` or sign).
+            let mut count = 0;
+            let mut before = b' ';
+            for &b in corners {
+                let gap = |c: u8| c == b' ' || c == b'\t';
+                if b == b'0' && (gap(before) || matches!(before, b'/' | b'+' | b'-')) {
+                    return None;
+                }
+                count += usize::from(gap(before) && !gap(b));
+                before = b;
+            }
+            (count >= 3).then_some(Plain::Face)
+        }
+        _ => None,
+    }
+}
+
+/// The statements that [`plain_geometry`] recognises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Plain {
+    Position,
+    TexCoord,
+    Normal,
+    Face,
+}
+
+/// Whether a line is a `v`, `vt`, `vn` or `f` statement that goes to tobj
+/// unchanged under every rule of [`one_statement`]: printable ASCII (so
+/// ASCII whitespace is all the whitespace there is), no `#` or `\\`, a
+/// face with three or more corners none of whose
+/// indices is made only of zeros and signs. `None` sends the line the full
+/// way, which decides it by those same rules; the fast path only ever says
+/// yes where that way would keep the line as it is (a unit test runs both).
+fn plain_geometry(line: &[u8]) -> Option<Plain> {
+    let line = line.strip_suffix(b"\r").unwrap_or(line);
+    let mut i = line.iter().position(|&b| b != b' ' && b != b'\t')?;
+    let keyword_start = i;
+    while i < line.len() && line[i] != b' ' && line[i] != b'\t' {
+        i += 1;
+    }
+    let kind = match &line[keyword_start..i] {
+        b"v" => Plain::Position,
+        b"vt" => Plain::TexCoord,
+        b"vn" => Plain::Normal,
+        b"f" => Plain::Face,
+        _ => return None,
+    };
+    let face = kind == Plain::Face;
+    let mut tokens = 0;
+    let mut in_token = false;
+    // The current index of a face corner: its length and whether every byte
+    // so far is `0`, `+` or `-` (a candidate for index 0).
+    let mut part = 0;
+    let mut zero_like = true;
+    for &b in &line[i..] {
+        match b {
+            b' ' | b'\t' => {
+                if face && part > 0 && zero_like {
+                    return None;
+                }
+                in_token = false;
+                part = 0;
+                zero_like = true;
+            }
+            b'/' if face => {
+                if part > 0 && zero_like {
+                    return None;
+                }
+                part = 0;
+                zero_like = true;
+            }
+            b'#' | b'\\' => return None,
+            0x21..=0x7e => {
+                if !in_token {
+                    tokens += 1;
+                    in_token = true;
+                }
+                part += 1;
+                zero_like &= matches!(b, b'0' | b'+' | b'-');
+            }
+            _ => return None,
         }
     }
-    Ok(s)
+    if face && part > 0 && zero_like {
+        return None;
+    }
+    match kind {
+        Plain::Face if tokens < 3 => None,
+        _ => Some(kind),
+    }
+}
+
+impl Counts {
+    fn add(&mut self, kind: Plain) {
+        match kind {
+            Plain::Position => self.positions += 1,
+            Plain::TexCoord => self.tex_coords += 1,
+            Plain::Normal => self.normals += 1,
+            Plain::Face => self.faces += 1,
+        }
+    }
 }
 
 /// One statement: what tobj should see on its line.
@@ -157,11 +355,11 @@ fn one_statement<'a>(
     match keyword {
         "" => Ok(Cow::Borrowed("")),
         k if k.starts_with('#') => Ok(Cow::Borrowed("")),
+        // Vertex colours (`v x y z r g b`) are warned of once tobj has read
+        // them ([`Statements::coloured_vertex_lines`]), so that no `v` line
+        // needs its numbers counted here.
         "v" => {
             s.counts.positions += 1;
-            if rest.split_whitespace().count() == 6 {
-                warn("vertex colours (`v x y z r g b`) are not drawn; ignored".into());
-            }
             Ok(Cow::Borrowed(content))
         }
         "vt" => {
@@ -266,7 +464,7 @@ fn face<'a>(
     Ok(Cow::Borrowed(content))
 }
 
-impl Statements {
+impl<'a> Statements<'a> {
     /// Starts group K and returns its line for tobj, `g K`.
     fn new_group(&mut self, name: String, usemtl: Option<usize>) -> String {
         self.groups.push(Group { name, usemtl });
@@ -283,9 +481,187 @@ impl Statements {
             .and_then(|k| self.groups.get(k))
     }
 
-    /// The text for tobj: one line per line of the file.
+    /// Ends the current run of unchanged lines (if it holds any).
+    fn close_run(&mut self, run: Range<usize>) {
+        if !run.is_empty() {
+            self.pieces.push(Piece::Source(run));
+        }
+    }
+
+    /// The text for tobj, piece by piece, as a reader: nothing is copied.
     #[must_use]
-    pub fn text(&self) -> &str {
-        &self.text
+    pub fn reader(&self) -> PiecesReader<'_> {
+        PiecesReader {
+            statements: self,
+            piece: 0,
+            offset: 0,
+        }
+    }
+
+    /// The lines of the `v` statements with six numbers (vertex colours), for
+    /// the warning: looked for only when tobj found colours, since a clean
+    /// `v` line is passed on from its keyword alone.
+    #[must_use]
+    pub fn coloured_vertex_lines(&self) -> Vec<usize> {
+        self.source
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| {
+                let mut words = l.split('#').next().unwrap_or("").split_whitespace();
+                words.next() == Some("v") && words.count() == 6
+            })
+            .map(|(k, _)| k + 1)
+            .collect()
+    }
+
+    /// How many of the file's lines tobj sees changed (blanked, or made `g K`).
+    #[must_use]
+    pub fn changed_lines(&self) -> usize {
+        memchr::memchr_iter(b'\n', self.replaced.as_bytes()).count()
+    }
+
+    /// The text for tobj as one string: one line per line of the file. Made
+    /// only where it is needed whole (to locate a fault after tobj failed).
+    #[must_use]
+    pub fn joined(&self) -> String {
+        let mut text = String::with_capacity(self.source.len() + 1);
+        for piece in &self.pieces {
+            text.push_str(self.piece_text(piece));
+        }
+        text
+    }
+
+    fn piece_text(&self, piece: &Piece) -> &str {
+        match piece {
+            Piece::Source(r) => &self.source[r.clone()],
+            Piece::Replaced(r) => &self.replaced[r.clone()],
+        }
+    }
+}
+
+/// [`Statements::reader`]: the pieces in order, as one stream of bytes.
+pub struct PiecesReader<'s> {
+    statements: &'s Statements<'s>,
+    piece: usize,
+    /// Bytes of the current piece already consumed.
+    offset: usize,
+}
+
+impl std::io::Read for PiecesReader<'_> {
+    fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+        use std::io::BufRead;
+        let available = self.fill_buf()?;
+        let n = available.len().min(out.len());
+        out[..n].copy_from_slice(&available[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl std::io::BufRead for PiecesReader<'_> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        let pieces = &self.statements.pieces;
+        while let Some(piece) = pieces.get(self.piece) {
+            let text = self.statements.piece_text(piece).as_bytes();
+            if self.offset < text.len() {
+                return Ok(&text[self.offset..]);
+            }
+            self.piece += 1;
+            self.offset = 0;
+        }
+        Ok(&[])
+    }
+
+    fn consume(&mut self, amount: usize) {
+        self.offset += amount;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast path may only ever say "unchanged" where the full rules
+    /// keep the line as it is and count it the same: every line of a
+    /// generated corpus is put through both.
+    #[test]
+    fn the_fast_path_agrees_with_the_full_rules() {
+        let words = [
+            "v", "vt", "vn", "f", "s", "g", "l", "1", "2", "-1", "0", "00", "+0", "-0", "1/2",
+            "1//3", "0/1", "1/0", "1/2/0", "2/2/2", "0.5", "1e3", "#", "#x", "\\", "x", "é", "\t",
+            "-", "+", "//", "7/", "/7",
+        ];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut below = |n: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as usize
+        };
+        let (mut fast, mut full, mut cleans) = (0, 0, 0);
+        for _ in 0..50_000 {
+            let mut line = String::new();
+            if below(4) == 0 {
+                line.push(' ');
+            }
+            line.push_str(["v", "vt", "vn", "f"][below(4)]);
+            for _ in 0..below(8) {
+                line.push_str([" ", "\t", "  "][below(3)]);
+                line.push_str(words[below(words.len())]);
+            }
+            let mut s = Statements::default();
+            let mut warnings = Warnings::new();
+            let kept = one_statement(Path::new("t.obj"), 1, &line, &mut s, &mut warnings);
+            let clean = is_clean(line.as_bytes());
+            let decided = [
+                plain_geometry(line.as_bytes()),
+                clean.then(|| clean_geometry(line.as_bytes())).flatten(),
+            ];
+            if clean {
+                cleans += 1;
+            }
+            for decided in decided {
+                match decided {
+                    Some(kind) => {
+                        fast += 1;
+                        let kept = kept
+                            .as_ref()
+                            .expect("the fast path took a line the rules refuse");
+                        assert_eq!(&**kept, line.trim(), "{line:?}");
+                        assert!(warnings.as_slice().is_empty(), "{line:?}");
+                        let mut counts = Counts::default();
+                        counts.add(kind);
+                        assert_eq!(counts, s.counts, "{line:?}");
+                    }
+                    None => full += 1,
+                }
+            }
+        }
+        assert!(cleans > 5_000, "{cleans} clean lines");
+        // Both ways must be taken often for the comparison to mean anything.
+        assert!(fast > 5_000 && full > 5_000, "{fast} fast, {full} full");
+    }
+
+    #[test]
+    fn unchanged_lines_are_borrowed_and_changed_ones_replaced_in_place() {
+        let text = "v 0 0 0\r\nv 1 0 0\nv 0 1 0\ng top\n# note\nf 1 2 3\nusemtl red\nf 1 2 \\\n 3\nf 3 2 1";
+        let mut warnings = Warnings::new();
+        let s = read_statements(Path::new("t.obj"), text, &mut warnings).unwrap();
+        assert_eq!(
+            s.joined(),
+            "v 0 0 0\r\nv 1 0 0\nv 0 1 0\ng 0\n\nf 1 2 3\ng 1\nf 1 2   3\n\nf 3 2 1"
+        );
+        // Three runs of the file's own lines, between the changed ones.
+        let sources = s
+            .pieces
+            .iter()
+            .filter(|p| matches!(p, Piece::Source(_)))
+            .count();
+        assert_eq!(sources, 3, "{:?}", s.pieces);
+        let mut read = String::new();
+        std::io::Read::read_to_string(&mut s.reader(), &mut read).unwrap();
+        assert_eq!(read, s.joined());
+        assert_eq!(s.counts.faces, 3);
+        assert_eq!(s.counts.positions, 3);
     }
 }

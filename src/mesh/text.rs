@@ -21,16 +21,17 @@ use std::borrow::Cow;
 
 /// A file's text, and how it was decoded.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Decoded {
-    /// The lines, each ending in `\n` or `\r\n` (the last may have no end).
-    pub text: String,
+pub struct Decoded<'a> {
+    /// The lines, each ending in `\n` or `\r\n` (the last may have no end):
+    /// the file's own bytes where they are already that (no copy).
+    pub text: Cow<'a, str>,
     /// `"UTF-8"`, `"UTF-16BE"` or `"UTF-16LE"`.
     pub encoding: &'static str,
     /// The 1-based lines that were not UTF-8 and were read as Windows-1252.
     pub legacy_lines: Vec<usize>,
 }
 
-impl Decoded {
+impl Decoded<'_> {
     /// What a warning should say about the decoding, if anything: the line
     /// and the sentence.
     #[must_use]
@@ -62,12 +63,12 @@ impl Decoded {
 /// Decodes a whole file (see the module docs). Never fails: UTF-16 with an
 /// unpaired surrogate gets U+FFFD there, as every decoder does.
 #[must_use]
-pub fn decode(bytes: &[u8]) -> Decoded {
+pub fn decode(bytes: &[u8]) -> Decoded<'_> {
     if let Some((encoding, bom)) = encoding_rs::Encoding::for_bom(bytes) {
         if encoding != encoding_rs::UTF_8 {
             let (text, _) = encoding.decode_without_bom_handling(&bytes[bom..]);
             return Decoded {
-                text: normalise_line_ends(&text),
+                text: Cow::Owned(normalise_line_ends(&text)),
                 encoding: encoding.name(),
                 legacy_lines: Vec::new(),
             };
@@ -78,19 +79,15 @@ pub fn decode(bytes: &[u8]) -> Decoded {
 }
 
 /// UTF-8 line by line, a line that is not UTF-8 read as Windows-1252.
-fn decode_lines(bytes: &[u8]) -> Decoded {
+fn decode_lines(bytes: &[u8]) -> Decoded<'_> {
     // The common case in one pass: all UTF-8 and no lone `\r`. `\n` and
     // `\r\n` are both line ends to every reader after this one.
     if let Ok(text) = std::str::from_utf8(bytes) {
         // Most files have no `\r` at all: one fast search settles it.
-        let lone_cr = bytes.contains(&b'\r')
-            && bytes
-                .iter()
-                .enumerate()
-                .any(|(i, &b)| b == b'\r' && bytes.get(i + 1) != Some(&b'\n'));
+        let lone_cr = memchr::memchr_iter(b'\r', bytes).any(|i| bytes.get(i + 1) != Some(&b'\n'));
         if !lone_cr {
             return Decoded {
-                text: text.to_owned(),
+                text: Cow::Borrowed(text),
                 encoding: "UTF-8",
                 legacy_lines: Vec::new(),
             };
@@ -112,7 +109,7 @@ fn decode_lines(bytes: &[u8]) -> Decoded {
         text.push('\n');
     }
     Decoded {
-        text,
+        text: Cow::Owned(text),
         encoding: "UTF-8",
         legacy_lines,
     }

@@ -16,8 +16,8 @@ impl Mesh {
     /// pole triangles, hence the welding and the skipping.
     #[must_use]
     pub fn is_closed(&self) -> bool {
-        // Sorting and counting, not hashing: this runs at the start of every
-        // render of a closed mesh.
+        // A hash map for the weld and a counting sort for the edges, both
+        // linear: this runs at the first render of a mesh seen from outside.
         let (welded, ids) = self.welded_by_position();
         let Some(edges) = self.directed_edges(&welded) else {
             return false;
@@ -26,29 +26,40 @@ impl Mesh {
     }
 
     /// Each vertex's id after welding, in `0..ids`, and `ids`: vertices whose
-    /// positions round to one point share an id, found by sorting.
+    /// positions round to one point share an id (the first such vertex's
+    /// place in a hash map: one pass, linear in the mesh).
     fn welded_by_position(&self) -> (Vec<u32>, usize) {
         // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
         // from angle 2π is a rounding away from the one from angle 0, and a
         // pole may be at −0 or +0.
         let (_, radius) = self.bounding_sphere();
         let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
-        let mut keyed: Vec<([i64; 3], u32)> = self
+        // Fixed seeds: the ids are the same on every run (they are only
+        // compared with each other, but a reproducible run is easier to debug).
+        let state = ahash::RandomState::with_seeds(1, 2, 3, 4);
+        let mut ids: std::collections::HashMap<u64, u32, _> =
+            std::collections::HashMap::with_capacity_and_hasher(self.vertices.len(), state);
+        // Every coordinate is within the radius of the centre, so within
+        // ±2²⁰ steps of it, or ±2²¹ of 0 for a mesh whose centre is at most a
+        // radius from the origin, beyond which the key is widened: 22 bits a
+        // coordinate, one 64-bit key, hashed in a few instructions.
+        let (centre, _) = self.bounding_sphere();
+        let welded = self
             .vertices
             .iter()
-            .zip(0u32..)
-            .map(|(v, i)| (v.position.map(|c| (f64::from(c) / step).round() as i64), i))
+            .map(|v| {
+                let grid = v
+                    .position
+                    .map(f64::from)
+                    .iter()
+                    .zip(centre.to_array())
+                    .map(|(c, o)| ((c - o) / step).round() as i64 + (1 << 21))
+                    .fold(0u64, |key, g| (key << 22) | (g as u64 & ((1 << 22) - 1)));
+                let next = ids.len() as u32;
+                *ids.entry(grid).or_insert(next)
+            })
             .collect();
-        keyed.sort_unstable();
-        let mut welded = vec![0u32; self.vertices.len()];
-        let mut id = 0u32;
-        for (k, &(key, i)) in keyed.iter().enumerate() {
-            if k > 0 && keyed[k - 1].0 != key {
-                id += 1;
-            }
-            welded[i as usize] = id;
-        }
-        (welded, id as usize + 1)
+        (welded, ids.len())
     }
 
     /// The edges of the triangles of non-zero area, between welded vertices;
@@ -97,19 +108,25 @@ fn every_edge_once_each_way(edges: &[Edge], ids: usize) -> bool {
         bucketed[fill[lo as usize]] = (hi, forward);
         fill[lo as usize] += 1;
     }
-    // Within each bucket, sorted, every edge must be exactly the pair
-    // (hi, backward), (hi, forward).
+    // Within each bucket (a vertex's few edges, about six on a triangle
+    // mesh), every edge must be there exactly twice: once each way. Counted
+    // in place, with no sort: quadratic in a bucket of six is a few dozen
+    // comparisons.
     start.windows(2).all(|range| {
-        let bucket = &mut bucketed[range[0]..range[1]];
-        bucket.sort_unstable();
-        bucket.len() % 2 == 0
-            && bucket
-                .chunks_exact(2)
-                .all(|p| p[0].0 == p[1].0 && !p[0].1 && p[1].1)
-            && bucket
-                .chunks_exact(2)
-                .zip(bucket.chunks_exact(2).skip(1))
-                .all(|(p, q)| p[0].0 != q[0].0)
+        let bucket = &bucketed[range[0]..range[1]];
+        bucket.iter().all(|&(hi, _)| {
+            let (mut forward, mut backward) = (0, 0);
+            for &(h, f) in bucket {
+                if h == hi {
+                    if f {
+                        forward += 1;
+                    } else {
+                        backward += 1;
+                    }
+                }
+            }
+            forward == 1 && backward == 1
+        })
     })
 }
 

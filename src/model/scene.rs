@@ -198,10 +198,23 @@ impl ModelScene {
         self.validate()?;
         // Closedness is a property of the mesh, found once (it welds the
         // vertices): a batch keeps it and re-decides the culling each frame.
+        // It is found only where it can change a decision: for an object
+        // that does not cull its back faces anyway and is seen from outside
+        // ([`crate::visibility::seen_from_outside`]). `false` elsewhere is
+        // always safe: not culling never changes a pixel, only the time.
         let mut closed = vec![false; self.meshes.len()];
         if cull_closed {
+            let view = self.camera.view();
+            let mut found = vec![false; self.meshes.len()];
             for object in &self.objects {
-                closed[object.mesh] = self.meshes[object.mesh].is_closed();
+                let bounds =
+                    view_bounds(&self.meshes[object.mesh], view * object.transform.matrix());
+                let decides = !object.cull_back_faces
+                    && crate::visibility::seen_from_outside(bounds, self.camera.near);
+                if decides && !found[object.mesh] {
+                    found[object.mesh] = true;
+                    closed[object.mesh] = self.meshes[object.mesh].is_closed();
+                }
             }
         }
         let FrameBlocks {

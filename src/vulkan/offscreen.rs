@@ -323,6 +323,12 @@ impl Offscreen {
         self.commands.submit(slot)
     }
 
+    /// Waits for the frame in `slot` without reading it back (a frame drawn
+    /// for its side effects, such as priming the driver's shader compiler).
+    pub fn wait(&mut self, slot: usize) -> Result<()> {
+        self.commands.wait(slot)
+    }
+
     /// Waits for the frame in `slot` and reads it back.
     pub fn collect(&mut self, slot: usize) -> Result<Frame> {
         self.commands.wait(slot)?;

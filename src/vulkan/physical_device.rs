@@ -183,8 +183,13 @@ pub fn choose(instance: &Instance, choice: &DeviceChoice) -> Result<PhysicalDevi
     };
     let chosen = match choice {
         DeviceChoice::Lavapipe => devices.iter().find(|d| d.is_lavapipe()).ok_or_else(|| {
+            let filter = super::instance::only_lavapipe().map_or(String::new(), |f| {
+                format!(
+                    " (phongvk opened only the drivers {f} selects; `--device lavapipe` opens every one)"
+                )
+            });
             Error::NoDevice(format!(
-                "lavapipe (Mesa llvmpipe) is not among the {}",
+                "lavapipe (Mesa llvmpipe) is not among the {}{filter}",
                 listing()
             ))
         })?,

@@ -60,6 +60,14 @@ unsafe extern "system" fn on_message(
     let text = unsafe { data.message_as_c_str() }
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
+    // The loader says so of each driver it skips; with the filter phongvk
+    // set itself (`instance::open_only_lavapipe`) that is the intent.
+    if id == "Loader Message"
+        && text.contains("not selected by env var 'VK_LOADER_DRIVERS_SELECT'")
+        && super::instance::only_lavapipe().is_some()
+    {
+        return vk::FALSE;
+    }
     let line = format!("{severity:?} {kind:?} [{id}] {text}");
     eprintln!("[validation] {line}");
     messages.push(line);

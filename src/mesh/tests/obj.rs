@@ -208,6 +208,29 @@ fn obj_polygons_become_fans_and_points_lines_are_dropped_with_warnings() {
 }
 
 #[test]
+fn obj_vertex_colours_are_warned_of_at_their_first_line_in_clean_and_other_files() {
+    // The second file has a comment, so its lines take the full path; the
+    // first is clean, so its `v` lines pass on their keyword alone and the
+    // colours are found after tobj read them. Both say the same.
+    for text in [
+        "s 1\nv 0 0 0 1 1 1\nv 1 0 0 1 0 0\nv 0 1 0 0 1 0\nf 1 2 3\n",
+        "s 1\nv 0 0 0 1 1 1\nv 1 0 0 1 0 0\nv 0 1 0 0 1 0 # green\nf 1 2 3\n",
+    ] {
+        let file = TempObj::new(text.as_bytes());
+        let read = crate::mesh::read_obj(&file.0, crate::mesh::Materials::Ignore).unwrap();
+        let warnings = read.warnings.as_slice();
+        assert_eq!(warnings.len(), 1, "{text:?}: {warnings:?}");
+        assert_eq!(
+            (warnings[0].line, warnings[0].more),
+            (Some(2), 2),
+            "{text:?}"
+        );
+        assert!(warnings[0].message.contains("vertex colours"));
+        assert_eq!(read.merged().triangle_count(), 1);
+    }
+}
+
+#[test]
 fn obj_comments_after_numbers_are_cut_and_names_keep_theirs() {
     let mesh = load("v 0 0 0 # origin\nv 1 0 0#x\nv 0 1 0\ng part#1\nf 1 2 3 # one\n").unwrap();
     assert_eq!(mesh.triangle_count(), 1);
