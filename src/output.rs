@@ -42,16 +42,56 @@ impl FileFormat {
 /// How hard the PNG encoder works: the file size against the encoding time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum PngCompression {
-    /// The `image` crate's fast deflate (what a single render writes).
+    /// fdeflate's fast mode with the Paeth filter: what a single render
+    /// writes, and a batch by default ([`PngCompression::encoding`] says why).
     #[default]
     Fast,
-    /// zlib's default level.
+    /// zlib's default level (6).
     Default,
     /// The smallest files, slowest.
     Best,
 }
 
-/// Writes RGBA8 pixels as a PNG, atomically, with fast compression.
+/// One setting of the PNG encoder: the deflate level and the row filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PngEncoding {
+    /// The deflate level.
+    pub compression: image::codecs::png::CompressionType,
+    /// The filter applied to each row before deflate.
+    pub filter: image::codecs::png::FilterType,
+}
+
+impl PngCompression {
+    /// The encoder setting each level means. `Fast` is the fastest setting
+    /// whose file is within 10 % of fdeflate-with-adaptive-filtering's (the
+    /// size class of `crate::bench::png_choice`), measured by
+    /// `phongvk bench --png` on a 1024² render of the 65 280-triangle
+    /// sphere (the README's table): fdeflate with Paeth alone, instead of
+    /// trying all five filters on every row, encodes it in 0.68–0.72 of the
+    /// time (medians of 15 and 7 rounds), the file 2.5 % larger. `Default` and `Best` keep adaptive
+    /// filtering, the `image` crate's choice for them.
+    #[must_use]
+    pub fn encoding(self) -> PngEncoding {
+        use image::codecs::png::{CompressionType, FilterType};
+        match self {
+            PngCompression::Fast => PngEncoding {
+                compression: CompressionType::Fast,
+                filter: FilterType::Paeth,
+            },
+            PngCompression::Default => PngEncoding {
+                compression: CompressionType::Default,
+                filter: FilterType::Adaptive,
+            },
+            PngCompression::Best => PngEncoding {
+                compression: CompressionType::Best,
+                filter: FilterType::Adaptive,
+            },
+        }
+    }
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically, at the one-image default
+/// ([`PngCompression::Fast`]).
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
     write_png_with(path, width, height, rgba, PngCompression::Fast)
 }
@@ -64,17 +104,23 @@ pub fn write_png_with(
     rgba: &[u8],
     compression: PngCompression,
 ) -> Result<()> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    let level = match compression {
-        PngCompression::Fast => CompressionType::Fast,
-        PngCompression::Default => CompressionType::Default,
-        PngCompression::Best => CompressionType::Best,
-    };
     write_atomically(path, |file| {
-        PngEncoder::new_with_quality(file, level, FilterType::Adaptive)
-            .write_image(rgba, width, height, ExtendedColorType::Rgba8)
-            .map_err(|e| e.to_string())
+        encode_png(file, width, height, rgba, compression.encoding())
     })
+}
+
+/// Encodes RGBA8 pixels as a PNG into `out` with `encoding`; the encoder's
+/// reason on failure.
+pub fn encode_png(
+    out: &mut impl Write,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    encoding: PngEncoding,
+) -> std::result::Result<(), String> {
+    image::codecs::png::PngEncoder::new_with_quality(out, encoding.compression, encoding.filter)
+        .write_image(rgba, width, height, ExtendedColorType::Rgba8)
+        .map_err(|e| e.to_string())
 }
 
 /// Writes the three images of a comparison, `<prefix>actual.png`,

@@ -48,6 +48,12 @@ pub struct BatchSpeed {
     /// plain / max(render only, plain CPU / cores): about the most
     /// overlapping can gain here (each term is a separate, noisy run).
     pub ceiling: f64,
+    /// The share of the ceiling reached: per round, max(render only, plain
+    /// CPU / cores) over the overlapped time, the three runs of a round
+    /// timed back to back; the median over the rounds. Pairing within a
+    /// round keeps the shared machine's drift out of it, which the ratio of
+    /// the medians above does not.
+    pub ceiling_share: f64,
 }
 
 /// Renders `plan`'s batch of turntable frames at 512² both ways, in the
@@ -71,6 +77,7 @@ pub(super) fn batch_speed(
     let encoders = batch::default_encoders();
     let (mut plain, mut overlapped, mut render_only) = (Vec::new(), Vec::new(), Vec::new());
     let mut plain_cpu = Vec::new();
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
     for _ in 0..plan.batch_repeats() {
         render_only.push(render_only_seconds(device, &scene, frames)?);
         for pipelining in [Pipelining::Plain, Pipelining::Overlapped] {
@@ -93,10 +100,15 @@ pub(super) fn batch_speed(
             }
         }
     }
+    let shares: Vec<f64> = render_only
+        .iter()
+        .zip(&plain_cpu)
+        .zip(&overlapped)
+        .map(|((render, cpu), overlapped)| render.max(cpu / cores as f64) / overlapped)
+        .collect();
     let (plain_s, overlapped_s) = (median(&sorted(plain)), median(&sorted(overlapped)));
     let render_only_s = median(&sorted(render_only));
     let plain_cpu_s = median(&sorted(plain_cpu));
-    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
     Ok(BatchSpeed {
         compression: format!("{compression:?}").to_lowercase(),
         frames,
@@ -108,6 +120,7 @@ pub(super) fn batch_speed(
         plain_cpu_s,
         cores,
         ceiling: plain_s / render_only_s.max(plain_cpu_s / cores as f64),
+        ceiling_share: median(&sorted(shares)),
     })
 }
 

@@ -32,7 +32,9 @@
 //! `timing` (side by side), [`ground_truth`] and [`error_stats`],
 //! [`measurement`] (one point measured), [`frontier`], [`comparison`] (two
 //! configurations against each other), [`batch_speed`], [`targets`]; then
-//! the report's forms: [`report`] (table and CSV) and [`plot`].
+//! the report's forms: [`report`] (table and CSV) and [`plot`]. Apart from
+//! the sweep: [`process`] (`--process`, two whole commands side by side)
+//! and [`png_choice`] (`--png`, the PNG encoder's settings on one image).
 
 pub mod batch_speed;
 pub mod comparison;
@@ -43,6 +45,8 @@ pub mod ground_truth;
 pub mod measurement;
 pub mod plan;
 pub mod plot;
+pub mod png_choice;
+pub mod process;
 pub mod report;
 pub mod targets;
 mod timing;

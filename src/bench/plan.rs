@@ -65,6 +65,9 @@ impl Plan {
 pub const LECTURE_TESSELLATION: (u32, u32) = (128, 256);
 /// The lecture target's image side.
 pub const LECTURE_SIZE: u32 = 1024;
+/// The lecture target's coarse sphere: 8 stacks × 16 slices (224
+/// triangles), the same pixels with hardly any rasterizer work.
+pub const LECTURE_COARSE_TESSELLATION: (u32, u32) = (8, 16);
 
 /// The configurations of `plan`: the main grid (shading × tessellation ×
 /// MSAA on the sphere at 512²), then one knob at a time around a base
@@ -191,7 +194,7 @@ fn lecture_target() -> Vec<Config> {
         // The same pixels from 224 large triangles: the lecture shader's own
         // cost, with hardly any rasterizer work beside it.
         Config {
-            tessellation: (8, 16),
+            tessellation: LECTURE_COARSE_TESSELLATION,
             ..lecture
         },
         Config {

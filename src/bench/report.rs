@@ -43,8 +43,8 @@ pub fn table(report: &BenchReport) -> String {
     }
     for b in &report.batch {
         text.push_str(&format!(
-            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput (rendering alone {:.2} s, the plain loop's CPU {:.2} s on {} cores: a ceiling of about {:.2}×)\n",
-            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.plain_cpu_s, b.cores, b.ceiling
+            "batch of {} frames at {}², PNG compression {}: plain loop {:.2} s, overlapped {:.2} s: {:.2}× the throughput (rendering alone {:.2} s, the plain loop's CPU {:.2} s on {} cores: a ceiling of about {:.2}×; {:.0}% of it, round by round)\n",
+            b.frames, b.size, b.compression, b.plain_s, b.overlapped_s, b.speedup, b.render_only_s, b.plain_cpu_s, b.cores, b.ceiling, 100.0 * b.ceiling_share
         ));
     }
     text.push_str("targets:\n");

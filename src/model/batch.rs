@@ -5,13 +5,14 @@
 //! The device, pipelines, meshes and textures are made once. Two frames are
 //! in flight ([`ModelRenderer::for_batch`]): frame k + 1 renders while the
 //! host reads frame k back, and PNG encoding runs on worker threads while
-//! the next frames render. Frame k is a pure function of (scene, k, frames),
+//! the next frames render, the files written and synced by threads of their
+//! own ([`WRITERS`]). Frame k is a pure function of (scene, k, frames),
 //! so any slice ([`BatchOptions::range`]) renders the same bytes as the
 //! whole batch: a job array can split a long render over many machines.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
-use std::sync::mpsc::{sync_channel, Receiver};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
@@ -20,7 +21,7 @@ use glam::{DQuat, DVec3};
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
-use crate::output::{write_png_with, PngCompression};
+use crate::output::{encode_png, write_bytes, PngCompression};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 
@@ -165,7 +166,7 @@ pub fn render_batch(
                 if is_uniform_frame(&frame) {
                     uniform.push(k);
                 }
-                encode(&files[i], &frame, options.compression)?;
+                write_bytes(&files[i], &encode(&files[i], &frame, options.compression)?)?;
                 progress(i as u32 + 1);
             }
         }
@@ -187,7 +188,25 @@ fn is_uniform_frame(frame: &Frame) -> bool {
     matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if crate::model::coverage::is_uniform(codes))
 }
 
+/// Threads that write the encoded files: each spends nearly all its time
+/// in `fsync` (the atomic write's), not on a core, so several overlap their
+/// waits. Measured on a 100-frame 512² batch at fast compression (2 cores):
+/// when each encoder wrote its own files, the two spent 5.0–6.7 s of
+/// thread time writing and syncing against 1.4–2.7 s encoding (3 runs),
+/// while the renderer waited 1.9–2.5 s for a free encoder; with the writes
+/// on four writers the batch was faster in 8 rounds of 8, alternating
+/// (median 7.31 s against 8.23 s on a machine loaded by other work).
+pub const WRITERS: usize = 4;
+
+/// Encoded files waiting for a writer: a few hundred KB each, so a deep
+/// queue costs little memory and absorbs a slow `fsync`.
+const WRITE_QUEUE: usize = 4 * WRITERS;
+
 /// The overlapped batch; returns the turntable numbers of uniform frames.
+/// Three stages: the renderer (this thread) hands frames to the encoders
+/// (PNG, on the cores lavapipe leaves), which hand encoded files to the
+/// writers (temporary file, `fsync`, rename): a disk that is slow to sync
+/// holds up neither the encoding nor, through it, the rendering.
 fn overlapped(
     renderer: &mut ModelRenderer,
     scene: &ModelScene,
@@ -196,28 +215,30 @@ fn overlapped(
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<Vec<u32>> {
     let encoders = options.encoders.max(1);
-    // Bounded, so a slow disk holds the renderer back instead of the frames
-    // piling up in memory.
+    // Both queues bounded, so a slow disk holds the renderer back instead
+    // of the frames piling up in memory.
     let (to_encoders, jobs) = sync_channel::<(usize, Frame)>(encoders);
     let jobs: Mutex<Receiver<(usize, Frame)>> = Mutex::new(jobs);
+    let (to_writers, encoded) = sync_channel::<(usize, Vec<u8>)>(WRITE_QUEUE);
+    let encoded: Mutex<Receiver<(usize, Vec<u8>)>> = Mutex::new(encoded);
     let written = AtomicU32::new(0);
     let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
     let mut uniform = Vec::new();
     let rendered = std::thread::scope(|threads| -> Result<()> {
         for _ in 0..encoders {
-            threads.spawn(|| {
+            let to_writers = to_writers.clone();
+            let (jobs, failures) = (&jobs, &failures);
+            threads.spawn(move || {
                 if let Err(e) = yield_to_the_renderer() {
                     eprintln!("warning: a PNG encoder keeps its priority: {e}");
                 }
-                encode_jobs(
-                    &jobs,
-                    files,
-                    options.compression,
-                    &written,
-                    &failures,
-                    progress,
-                );
+                encode_jobs(jobs, files, options.compression, &to_writers, failures);
             });
+        }
+        // The writers end when the last encoder drops its sender.
+        drop(to_writers);
+        for _ in 0..WRITERS {
+            threads.spawn(|| write_jobs(&encoded, files, &written, &failures, progress));
         }
         let result = render_in_flight(
             renderer,
@@ -277,14 +298,13 @@ pub fn render_in_flight(
 }
 
 /// One encoder thread: takes frames off `jobs` until the renderer hangs up,
-/// writes each, and counts it in `written` (or its error in `failures`).
+/// encodes each and hands it to the writers (or its error to `failures`).
 fn encode_jobs(
     jobs: &Mutex<Receiver<(usize, Frame)>>,
     files: &[PathBuf],
     compression: PngCompression,
-    written: &AtomicU32,
+    to_writers: &SyncSender<(usize, Vec<u8>)>,
     failures: &Mutex<Vec<String>>,
-    progress: &(dyn Fn(u32) + Sync),
 ) {
     loop {
         let job = match jobs.lock() {
@@ -293,13 +313,42 @@ fn encode_jobs(
         };
         let Ok((i, frame)) = job else { break };
         match encode(&files[i], &frame, compression) {
-            Ok(()) => progress(written.fetch_add(1, Ordering::Relaxed) + 1),
-            Err(e) => {
-                if let Ok(mut f) = failures.lock() {
-                    f.push(e.to_string());
+            Ok(bytes) => {
+                if to_writers.send((i, bytes)).is_err() {
+                    break;
                 }
             }
+            Err(e) => record(failures, &e),
         }
+    }
+}
+
+/// One writer thread: takes encoded files off `encoded` until the encoders
+/// hang up, writes each atomically and counts it in `written` (or its error
+/// in `failures`).
+fn write_jobs(
+    encoded: &Mutex<Receiver<(usize, Vec<u8>)>>,
+    files: &[PathBuf],
+    written: &AtomicU32,
+    failures: &Mutex<Vec<String>>,
+    progress: &(dyn Fn(u32) + Sync),
+) {
+    loop {
+        let job = match encoded.lock() {
+            Ok(receiver) => receiver.recv(),
+            Err(_) => break,
+        };
+        let Ok((i, bytes)) = job else { break };
+        match write_bytes(&files[i], &bytes) {
+            Ok(()) => progress(written.fetch_add(1, Ordering::Relaxed) + 1),
+            Err(e) => record(failures, &e),
+        }
+    }
+}
+
+fn record(failures: &Mutex<Vec<String>>, error: &Error) {
+    if let Ok(mut f) = failures.lock() {
+        f.push(error.to_string());
     }
 }
 
@@ -325,10 +374,24 @@ fn yield_to_the_renderer() -> std::result::Result<(), String> {
     }
 }
 
-fn encode(path: &Path, frame: &Frame, compression: PngCompression) -> Result<()> {
+/// A frame's PNG file, in memory.
+fn encode(path: &Path, frame: &Frame, compression: PngCompression) -> Result<Vec<u8>> {
     match frame.attachments.first() {
         Some(Pixels::Unorm8(codes)) => {
-            write_png_with(path, frame.width, frame.height, codes, compression)
+            // A 512² frame of a lit sphere encodes to a few hundred KB.
+            let mut bytes = Vec::with_capacity(codes.len() / 4);
+            encode_png(
+                &mut bytes,
+                frame.width,
+                frame.height,
+                codes,
+                compression.encoding(),
+            )
+            .map_err(|reason| Error::Encode {
+                path: path.to_path_buf(),
+                reason,
+            })?;
+            Ok(bytes)
         }
         _ => Err(Error::InvalidParameter(
             "a batch frame has no 8-bit colour attachment".into(),
