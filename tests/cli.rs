@@ -255,6 +255,44 @@ fn devices_lists_lavapipe_as_default() {
     );
 }
 
+/// The default device needs lavapipe's driver alone, so only it is opened;
+/// a named device (even `--device lavapipe`) and a user's own driver
+/// variable see every driver the loader finds, and so does `devices`
+/// (`devices_lists_lavapipe_as_default`). Validated: the loader's warnings
+/// about the drivers it skipped must not count as faults.
+#[test]
+fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
+    let dir = common::scratch("cli-drivers");
+    let render = ["--trace", "render", "--width", "16", "--height", "16", "--output", "d.png"];
+    let drivers = |out: &Output| {
+        assert!(out.status.success(), "{}", text(out));
+        let log = text(out);
+        let line = log
+            .lines()
+            .find(|l| l.contains("vkCreateInstance"))
+            .unwrap_or_else(|| panic!("no vkCreateInstance line in:\n{log}"))
+            .to_owned();
+        assert!(!log.contains("[validation]"), "{log}");
+        line
+    };
+    let default = drivers(&phongvk(&dir, &render));
+    assert!(
+        default.contains("drivers: lavapipe's only (VK_LOADER_DRIVERS_SELECT=*lvp*)"),
+        "{default}"
+    );
+    let named = drivers(&phongvk(&dir, &[&["--device", "lavapipe"][..], &render[..]].concat()));
+    assert!(named.contains("drivers: every one the loader finds"), "{named}");
+    let users = Command::new(env!("CARGO_BIN_EXE_phongvk"))
+        .args(render)
+        .current_dir(&dir)
+        .env("PHONGVK_VALIDATION", "1")
+        .env("VK_LOADER_DRIVERS_SELECT", "*")
+        .output()
+        .expect("run phongvk");
+    let users = drivers(&users);
+    assert!(users.contains("drivers: every one the loader finds"), "{users}");
+}
+
 #[test]
 fn trace_prints_every_step_in_order() {
     let dir = common::scratch("cli-trace");

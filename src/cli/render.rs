@@ -154,7 +154,7 @@ pub struct RenderArgs {
     /// whole batch: processes rendering slices write the same files.
     #[arg(long, value_name = "START..END", requires = "frames", value_parser = phongvk::model::batch::parse_range)]
     pub frame_range: Option<std::ops::Range<u32>>,
-    /// PNG compression: fast (the default), default (zlib's) or best.
+    /// PNG compression of the image or of each frame: fast (the default: fdeflate, Paeth rows), default (zlib's) or best.
     #[arg(long, value_enum, default_value = "fast")]
     pub png_compression: CompressionArg,
     /// Batch: render, wait, encode, one frame at a time (no overlap), for comparison.
@@ -198,6 +198,7 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let job = Job {
         output: &path,
         strict: false,
+        compression: output::PngCompression::Fast,
     };
     // The panels always show their spheres: nothing to explain.
     let device = Device::new(choice, validate)?;
@@ -254,6 +255,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     let job = Job {
         output: &output,
         strict: args.strict,
+        compression: args.png_compression.level(),
     };
     if let Some(path) = &args.scene {
         // The instance and device need nothing of the scene: they are made
@@ -380,6 +382,7 @@ fn joined<T>(handle: std::thread::ScopedJoinHandle<'_, Result<T>>) -> Result<T> 
 struct Job<'a> {
     output: &'a Path,
     strict: bool,
+    compression: output::PngCompression,
 }
 
 /// Prints each warning as one line on stderr; with `strict`, the first is
@@ -691,7 +694,7 @@ fn render_to_file(
                 "every object destroyed in reverse creation order",
             );
         });
-        write(&frame, job.output)
+        write(&frame, job.output, job.compression)
     })?;
     Ok(messages)
 }
@@ -775,10 +778,12 @@ fn render_model(
     })
 }
 
-fn write(frame: &Frame, path: &Path) -> Result<()> {
+fn write(frame: &Frame, path: &Path, compression: output::PngCompression) -> Result<()> {
     let started = Instant::now();
     match frame.attachments.first() {
-        Some(Pixels::Unorm8(codes)) => output::write_png(path, frame.width, frame.height, codes)?,
+        Some(Pixels::Unorm8(codes)) => {
+            output::write_png_with(path, frame.width, frame.height, codes, compression)?;
+        }
         Some(Pixels::Float(values)) => output::write_exr(path, frame.width, frame.height, values)?,
         None => {
             return Err(Error::InvalidParameter(

@@ -212,7 +212,7 @@ impl Instance {
                 vk::api_version_major(version),
                 vk::api_version_minor(version),
                 vk::api_version_patch(version),
-                only_lavapipe().map_or("every installed one".to_owned(), |f| format!("lavapipe's only ({f})")),
+                only_lavapipe().map_or("every one the loader finds".to_owned(), |f| format!("lavapipe's only ({f})")),
                 if validate { "on" } else { "off" },
                 if sync_validation { "on" } else { "off" },
                 if flags.is_empty() { "not listed" } else { "on" },
