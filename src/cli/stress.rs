@@ -86,8 +86,13 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
     if report.passed() {
         Ok(())
     } else {
+        let memory = if report.memory.passed() {
+            String::new()
+        } else {
+            format!("; {}", report.memory)
+        };
         Err(Error::Unsupported(format!(
-            "the stress suite failed: {} scene(s), {} validation message(s)",
+            "the stress suite failed: {} scene(s), {} validation message(s){memory}",
             report
                 .classes
                 .iter()

@@ -20,8 +20,9 @@
 //! proptest draws the scenes from a fixed seed, so a run is repeatable, and
 //! shrinks a failing scene to a minimal one. The device is made once per
 //! worker and dropped at the end, so the validation layer's object tracking
-//! sees every handle destroyed; the process's resident memory is sampled to
-//! show it flat.
+//! sees every handle destroyed; the process's resident memory is sampled
+//! after a tenth of each worker's scenes and at its end, and a run that grew
+//! by more than 1.1x fails ([`memory`]).
 //!
 //! This file holds what a run is: the [`Hazard`]s, a [`StressCase`], the
 //! [`Options`] and [`run`], its workers. The steps, one file each:
@@ -31,10 +32,12 @@
 //! - [`degrade`]: the ways an input mesh comes broken;
 //! - [`unguarded`]: the shader variants with one guard taken out;
 //! - [`judge`]: a case rendered and judged the three ways;
+//! - [`memory`]: the rule that fails a run whose resident memory grew;
 //! - [`report`]: the figures per hazard and their table.
 
 pub mod degrade;
 pub mod judge;
+pub mod memory;
 pub mod report;
 pub mod scene;
 pub mod strategy;
@@ -55,6 +58,7 @@ use crate::vulkan::device::Device;
 use crate::vulkan::physical_device::DeviceChoice;
 use crate::vulkan::shaders;
 
+use memory::{Resident, Verdict};
 use report::{ClassReport, StressReport};
 use unguarded::Replacement;
 
@@ -173,7 +177,7 @@ struct Shared<'a> {
 
 /// What a worker hands back: its validation messages (and proptest's
 /// minimal failing scene), and its resident memory early and at the end.
-type WorkerOutcome = (Vec<String>, (u64, u64));
+type WorkerOutcome = (Vec<String>, Resident);
 
 /// Runs `options.scenes` randomized scenes; `progress` is called after each.
 pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<StressReport> {
@@ -234,7 +238,8 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
         scenes: classes.iter().map(|(_, c)| c.scenes).sum(),
         classes,
         validation,
-        resident_kib: resident,
+        memory: Verdict::of(&resident),
+        resident,
         seconds: started.elapsed().as_secs_f64(),
     })
 }
@@ -284,7 +289,11 @@ fn worker(shared: &Shared, job: usize, cases: u32) -> Result<WorkerOutcome> {
         }
         outcome.map_err(TestCaseError::fail)
     });
-    let memory = (early_memory.load(Ordering::Relaxed), resident_kib());
+    let memory = Resident {
+        scenes: cases,
+        tenth_kib: early_memory.load(Ordering::Relaxed),
+        end_kib: resident_kib(),
+    };
     drop(device);
     let mut validation = messages.all();
     if let Err(e) = result {

@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use super::memory::{Resident, Verdict};
 use super::{Hazard, StressCase};
 use crate::reference::interval::conditioning::Cause;
 
@@ -67,18 +68,23 @@ pub struct StressReport {
     /// Validation messages (any fails the run), including handles still
     /// alive when the devices were destroyed.
     pub validation: Vec<String>,
-    /// Resident memory (KiB) after the first tenth of the scenes and at the
+    /// Resident memory after the first tenth of the scenes and at the
     /// end, per worker.
-    pub resident_kib: Vec<(u64, u64)>,
+    pub resident: Vec<Resident>,
+    /// The memory rule on those samples ([`super::memory`]).
+    pub memory: Verdict,
     /// Wall time.
     pub seconds: f64,
 }
 
 impl StressReport {
-    /// Whether every scene passed and validation stayed silent.
+    /// Whether every scene passed, validation stayed silent and resident
+    /// memory did not grow ([`super::memory`]).
     #[must_use]
     pub fn passed(&self) -> bool {
-        self.validation.is_empty() && self.classes.iter().all(|(_, c)| c.failures == 0)
+        self.validation.is_empty()
+            && self.classes.iter().all(|(_, c)| c.failures == 0)
+            && self.memory.passed()
     }
 }
 
@@ -196,14 +202,20 @@ impl std::fmt::Display for StressReport {
                 writeln!(f, "    first failure: {}", c.first_failure)?;
             }
         }
+        let samples: Vec<String> = self
+            .resident
+            .iter()
+            .map(|r| format!("{} → {}", r.tenth_kib, r.end_kib))
+            .collect();
         writeln!(
             f,
-            "{} scenes in {:.1} s; validation messages: {}; resident memory (KiB, after a tenth → end): {:?}",
+            "{} scenes in {:.1} s; validation messages: {}; resident memory (KiB, after a tenth → end, per worker): {}",
             self.scenes,
             self.seconds,
             self.validation.len(),
-            self.resident_kib
-        )
+            samples.join(", ")
+        )?;
+        writeln!(f, "{}", self.memory)
     }
 }
 
