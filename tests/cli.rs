@@ -263,7 +263,9 @@ fn devices_lists_lavapipe_as_default() {
 #[test]
 fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
     let dir = common::scratch("cli-drivers");
-    let render = ["--trace", "render", "--width", "16", "--height", "16", "--output", "d.png"];
+    let render = [
+        "--trace", "render", "--width", "16", "--height", "16", "--output", "d.png",
+    ];
     let drivers = |out: &Output| {
         assert!(out.status.success(), "{}", text(out));
         let log = text(out);
@@ -280,8 +282,14 @@ fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
         default.contains("drivers: lavapipe's only (VK_LOADER_DRIVERS_SELECT=*lvp*)"),
         "{default}"
     );
-    let named = drivers(&phongvk(&dir, &[&["--device", "lavapipe"][..], &render[..]].concat()));
-    assert!(named.contains("drivers: every one the loader finds"), "{named}");
+    let named = drivers(&phongvk(
+        &dir,
+        &[&["--device", "lavapipe"][..], &render[..]].concat(),
+    ));
+    assert!(
+        named.contains("drivers: every one the loader finds"),
+        "{named}"
+    );
     let users = Command::new(env!("CARGO_BIN_EXE_phongvk"))
         .args(render)
         .current_dir(&dir)
@@ -290,7 +298,10 @@ fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
         .output()
         .expect("run phongvk");
     let users = drivers(&users);
-    assert!(users.contains("drivers: every one the loader finds"), "{users}");
+    assert!(
+        users.contains("drivers: every one the loader finds"),
+        "{users}"
+    );
 }
 
 #[test]

@@ -301,6 +301,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     });
     let (scene, file_scene) = built?;
     let (device, program) = ready?;
+    give_back_freed_memory();
     let about = args.obj.clone().unwrap_or_else(|| output.clone());
     trace::step(
         started,
@@ -367,6 +368,25 @@ fn prepare(
         None => None,
     };
     Ok((device, program))
+}
+
+/// Hands the heap memory freed so far back to the system (glibc's
+/// `malloc_trim`): the OBJ's bytes, tobj's per-face lists and LLVM's work
+/// while compiling the shaders were freed into the heaps of two threads,
+/// which would otherwise keep them resident for the rest of the run.
+fn give_back_freed_memory() {
+    let started = Instant::now();
+    // SAFETY: malloc_trim only releases free memory; it is thread-safe.
+    let released = unsafe { libc::malloc_trim(0) };
+    trace::step(
+        started,
+        "malloc_trim",
+        if released == 1 {
+            "freed heap memory given back"
+        } else {
+            "nothing to give back"
+        },
+    );
 }
 
 /// A scoped thread's result; its panic as an error.
