@@ -15,7 +15,8 @@
 //! 1. **Instance.** [`vulkan::instance`]: load `libvulkan.so.1`, create a
 //!    Vulkan 1.3 instance with no surface extensions, with the Khronos
 //!    validation layer, synchronization validation and a debug messenger
-//!    ([`vulkan::validation`]) when asked for.
+//!    ([`vulkan::validation`]) when asked for. For the default device the
+//!    loader opens lavapipe's driver alone ([`vulkan::driver_filter`]).
 //! 2. **Physical device.** [`vulkan::physical_device`]: list the devices and
 //!    choose one explicitly (lavapipe by default).
 //! 3. **Logical device and queue.** [`vulkan::device`]: one graphics queue;

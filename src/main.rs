@@ -70,7 +70,7 @@ fn main() -> ExitCode {
     // lists every one, and a named device may be any.
     if cli.global.device.is_none() && !matches!(cli.command, Some(Command::Devices)) {
         // SAFETY: no other thread exists yet.
-        unsafe { phongvk::vulkan::instance::open_only_lavapipe() };
+        unsafe { phongvk::vulkan::driver_filter::open_only_lavapipe() };
     }
     if cli.global.trace {
         trace::enable();

@@ -6,6 +6,7 @@ pub mod commands;
 pub mod descriptors;
 pub mod device;
 pub mod draw;
+pub mod driver_filter;
 pub mod image;
 pub mod instance;
 pub mod memory;

@@ -183,7 +183,7 @@ pub fn choose(instance: &Instance, choice: &DeviceChoice) -> Result<PhysicalDevi
     };
     let chosen = match choice {
         DeviceChoice::Lavapipe => devices.iter().find(|d| d.is_lavapipe()).ok_or_else(|| {
-            let filter = super::instance::only_lavapipe().map_or(String::new(), |f| {
+            let filter = super::driver_filter::only_lavapipe().map_or(String::new(), |f| {
                 format!(
                     " (phongvk opened only the drivers {f} selects; `--device lavapipe` opens every one)"
                 )

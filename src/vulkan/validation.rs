@@ -64,7 +64,7 @@ unsafe extern "system" fn on_message(
     // set itself (`instance::open_only_lavapipe`) that is the intent.
     if id == "Loader Message"
         && text.contains("not selected by env var 'VK_LOADER_DRIVERS_SELECT'")
-        && super::instance::only_lavapipe().is_some()
+        && super::driver_filter::only_lavapipe().is_some()
     {
         return vk::FALSE;
     }
