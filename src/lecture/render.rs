@@ -131,12 +131,15 @@ impl Renderer {
     }
 
     /// Draws one triangle that covers no pixel (it lies outside the view
-    /// volume), into the frame, and waits. lavapipe compiles a pipeline's
-    /// shaders for its state at the first draw, not at
+    /// volume) into a 1×1 frame of the same formats, and waits. lavapipe
+    /// compiles a pipeline's shaders for its state at the first draw, not at
     /// `vkCreateGraphicsPipelines`: about 20 ms of a 1024² render's first
     /// frame on 2 cores. Priming moves that work to wherever `prime` runs;
-    /// `phongvk render` runs it beside the OBJ read. The frame it leaves is
-    /// overwritten (cleared) by the next render.
+    /// `phongvk render` runs it beside the OBJ read. The compiled variant
+    /// depends on the formats and the fixed state, not on the frame's size,
+    /// so the 1×1 frame is enough, and the real frame's 12 MiB of
+    /// attachments and readback stay untouched (not yet resident) until the
+    /// real render.
     pub fn prime(&mut self) -> Result<()> {
         let started = Instant::now();
         let device = self.offscreen.device().clone();
@@ -167,7 +170,14 @@ impl Renderer {
             spec_color: [0.0; 4],
         };
         let offsets = [self.uniforms.write(0, block.as_bytes())?];
-        let extent = self.offscreen.extent();
+        let mut frame = Offscreen::new(
+            &device,
+            1,
+            1,
+            self.offscreen.outputs(),
+            vk::SampleCountFlags::TYPE_1,
+        )?;
+        let extent = frame.extent();
         let call = DrawCall {
             pipeline: self.pipeline.pipeline,
             layout: self.layout.layout,
@@ -183,11 +193,11 @@ impl Renderer {
             },
             culling: Some((vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE)),
         };
-        self.offscreen.submit(0, [0.0; 3], |d, cmd| {
+        frame.submit(0, [0.0; 3], |d, cmd| {
             record_draws(d, cmd, std::slice::from_ref(&call));
             Ok(())
         })?;
-        self.offscreen.wait(0)?;
+        frame.wait(0)?;
         trace::step(
             started,
             "prime the pipeline",
