@@ -204,8 +204,16 @@ fn run_once(contender: &Contender) -> Result<(f64, u64)> {
         path: stderr_path.clone(),
         source,
     })?;
+    let mut command = Command::new(&contender.program);
+    // The driver filter this process set for itself (`main`) is not the
+    // children's: each runs in the environment the user gave phongvk, so
+    // that a reference command or an older phongvk is measured as it runs
+    // alone (a phongvk child sets the filter again for itself).
+    if let Some((variable, _)) = crate::vulkan::driver_filter::filter_set() {
+        command.env_remove(variable);
+    }
     let started = Instant::now();
-    let child = Command::new(&contender.program)
+    let child = command
         .args(&contender.args)
         .stdin(Stdio::null())
         .stdout(Stdio::null())

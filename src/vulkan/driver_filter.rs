@@ -49,6 +49,15 @@ pub unsafe fn open_only_lavapipe() -> bool {
     true
 }
 
+/// The variable and value [`open_only_lavapipe`] set, if it did: child
+/// processes are run without it (`phongvk bench --process`).
+#[must_use]
+pub fn filter_set() -> Option<(&'static str, &'static str)> {
+    ONLY_LAVAPIPE
+        .load(Ordering::Relaxed)
+        .then_some(DRIVER_FILTER)
+}
+
 /// The driver filter, if [`open_only_lavapipe`] set it: the loader's
 /// warnings that it skipped the other drivers are phongvk's own choice, not
 /// faults, and a missing lavapipe is explained with it.
