@@ -32,18 +32,17 @@ impl Mesh {
         // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
         // from angle 2π is a rounding away from the one from angle 0, and a
         // pole may be at −0 or +0.
-        let (_, radius) = self.bounding_sphere();
+        let (centre, radius) = self.bounding_sphere();
         let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
         // Fixed seeds: the ids are the same on every run (they are only
         // compared with each other, but a reproducible run is easier to debug).
         let state = ahash::RandomState::with_seeds(1, 2, 3, 4);
         let mut ids: std::collections::HashMap<u64, u32, _> =
             std::collections::HashMap::with_capacity_and_hasher(self.vertices.len(), state);
-        // Every coordinate is within the radius of the centre, so within
-        // ±2²⁰ steps of it, or ±2²¹ of 0 for a mesh whose centre is at most a
-        // radius from the origin, beyond which the key is widened: 22 bits a
-        // coordinate, one 64-bit key, hashed in a few instructions.
-        let (centre, _) = self.bounding_sphere();
+        // Every coordinate lies within the radius of the bounding sphere's
+        // centre, so within ±2²⁰ steps of it (rounding adds at most one):
+        // offset by 2²¹, each fits in 22 bits, and the three make one 64-bit
+        // key, hashed in a few instructions.
         let welded = self
             .vertices
             .iter()
@@ -140,6 +139,12 @@ mod tests {
         assert!(Mesh::uv_sphere(2, 3).unwrap().is_closed());
         assert!(Mesh::cube().is_closed());
         assert!(!Mesh::grid(4).unwrap().is_closed());
+        // Far from the origin and tiny: the weld's key is relative to the
+        // mesh's own centre and size.
+        let far = Mesh::uv_sphere(8, 16)
+            .unwrap()
+            .fitted_by(glam::DVec3::new(-4.0e4, 2.5e4, 1.0e4), 1.0e-4);
+        assert!(far.is_closed());
         // A sphere with one triangle removed has a hole.
         let mut open = Mesh::uv_sphere(8, 16).unwrap();
         open.indices.truncate(open.indices.len() - 3);
