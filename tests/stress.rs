@@ -2,7 +2,7 @@
 //! one): randomized scenes at every hazard, on lavapipe under validation.
 
 use phongvk::error::{RUNTIME_PACKAGES, VALIDATION_PACKAGE};
-use phongvk::suite::stress::{run, Options, HAZARDS};
+use phongvk::suite::stress::{run, Options, Processes, HAZARDS};
 use phongvk::vulkan::physical_device::DeviceChoice;
 
 #[test]
@@ -15,6 +15,7 @@ fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
         validate: true,
         hazards: Vec::new(),
         unguarded: None,
+        processes: Processes::One,
     };
     let report = run(&options, &|_| {}).unwrap_or_else(|e| {
         panic!(

@@ -83,6 +83,8 @@ fn the_report_fails_on_growth_alone() {
         validation: Vec::new(),
         resident: vec![resident],
         memory: Verdict::of(&[resident]),
+        processes: 1,
+        scenes_per_process: 0,
         seconds: 1.0,
     };
     let flat = report(worker(10_000, 150_000, 151_000));

@@ -1,10 +1,13 @@
 //! `phongvk stress`: randomized scenes at the hazards of the lighting formulas.
 
-use std::path::PathBuf;
+use std::io::Write;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
 use phongvk::error::{Error, Result};
+use phongvk::suite::stress::report::StressReport;
+use phongvk::suite::stress::{Chunk, Processes};
 use phongvk::vulkan::physical_device::DeviceChoice;
 
 use super::progress;
@@ -36,6 +39,28 @@ pub struct StressArgs {
     /// should fail on that guard's hazard.
     #[arg(long, value_name = "NAME")]
     pub unguarded: Option<String>,
+    /// The most scenes one process draws: each worker runs its share as
+    /// consecutive child processes of phongvk of at most N scenes, since on
+    /// Mesa 22.3's lavapipe under validation a process keeps ~20 KiB of every
+    /// scene until it ends. 1000 because a process's memory levels off after
+    /// ~500 scenes (125 / 142 / 153 MiB after 100 / 500 / 1000), so a child
+    /// of 1000 ends ~7 % above its size at 500. 0: every worker in this one
+    /// process.
+    #[arg(long, value_name = "N", default_value_t = 1000)]
+    pub scenes_per_process: u32,
+    /// A worker process's part (the parent starts these): draw --scenes
+    /// scenes of worker --job's chunk --chunk and write the report here.
+    #[arg(long, hide = true, value_name = "PATH")]
+    pub child_json: Option<PathBuf>,
+    /// A worker process: the worker whose scenes it draws.
+    #[arg(long, hide = true, default_value_t = 0)]
+    pub job: usize,
+    /// A worker process: which of the worker's children it is.
+    #[arg(long, hide = true, default_value_t = 0)]
+    pub chunk: u32,
+    /// A worker process: sample resident memory after this scene of its own.
+    #[arg(long, hide = true)]
+    pub sample_at: Option<u32>,
 }
 
 pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
@@ -51,6 +76,18 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    let processes = if args.scenes_per_process == 0 || args.child_json.is_some() {
+        Processes::One
+    } else {
+        Processes::Children {
+            program: std::env::current_exe().map_err(|e| {
+                Error::Unsupported(format!(
+                    "std::env::current_exe, to start the worker processes: {e}"
+                ))
+            })?,
+            scenes_per_process: args.scenes_per_process,
+        }
+    };
     let options = phongvk::suite::stress::Options {
         scenes: args.scenes,
         seed: args.seed,
@@ -59,7 +96,11 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         validate: !args.no_validation,
         hazards,
         unguarded: args.unguarded.clone(),
+        processes,
     };
+    if let Some(path) = &args.child_json {
+        return child(args, &options, path);
+    }
     let bar = progress::bar(
         u64::from(args.scenes),
         "{bar:40} {pos}/{len} scenes, {elapsed} elapsed, ~{eta} left",
@@ -79,9 +120,7 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
         eprintln!("validation: {message}");
     }
     if let Some(path) = &args.json {
-        let json = serde_json::to_vec_pretty(&report)
-            .map_err(|e| Error::InvalidParameter(format!("stress report as JSON: {e}")))?;
-        phongvk::output::write_bytes(path, &json)?;
+        write_json(&report, path)?;
     }
     if report.passed() {
         Ok(())
@@ -101,4 +140,29 @@ pub fn run(args: &StressArgs, device: DeviceChoice) -> Result<()> {
             report.validation.len()
         )))
     }
+}
+
+/// A worker process: its scenes drawn, its count after each printed on
+/// stdout for the parent's progress, its report written to `path`. Failed
+/// scenes are the report's to tell: only an error (no device, no report
+/// written) exits non-zero.
+fn child(args: &StressArgs, options: &phongvk::suite::stress::Options, path: &Path) -> Result<()> {
+    let chunk = Chunk {
+        job: args.job,
+        index: args.chunk,
+        sample_at: args.sample_at,
+    };
+    let progress = |done: usize| {
+        let mut out = std::io::stdout().lock();
+        // A parent that stopped reading loses only the progress.
+        let _ = writeln!(out, "{done}").and_then(|()| out.flush());
+    };
+    let report = phongvk::suite::stress::run_chunk(options, &chunk, &progress)?;
+    write_json(&report, path)
+}
+
+fn write_json(report: &StressReport, path: &Path) -> Result<()> {
+    let json = serde_json::to_vec_pretty(report)
+        .map_err(|e| Error::InvalidParameter(format!("stress report as JSON: {e}")))?;
+    phongvk::output::write_bytes(path, &json)
 }

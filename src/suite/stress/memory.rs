@@ -18,7 +18,7 @@
 //! its size at 500), so the rule cannot tell a leak from the warm-up: such
 //! a run is not judged, and says so.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The end may be at most this many times the tenth.
 pub const GROWTH_LIMIT: f64 = 1.1;
@@ -28,7 +28,7 @@ pub const GROWTH_LIMIT: f64 = 1.1;
 pub const MIN_SCENES: u32 = 5_000;
 
 /// One worker's samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Resident {
     /// Scenes the worker drew.
     pub scenes: u32,
@@ -39,7 +39,7 @@ pub struct Resident {
 }
 
 /// What the rule says of a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Verdict {
     /// Every worker ended within [`GROWTH_LIMIT`] of its tenth.
     Flat,

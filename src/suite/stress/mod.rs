@@ -18,11 +18,13 @@
 //!   overlap and are at most 2 codes wide), codes within 1 of the first.
 //!
 //! proptest draws the scenes from a fixed seed, so a run is repeatable, and
-//! shrinks a failing scene to a minimal one. The device is made once per
-//! worker and dropped at the end, so the validation layer's object tracking
-//! sees every handle destroyed; the process's resident memory is sampled
-//! after a tenth of each worker's scenes and at its end, and a run that grew
-//! by more than 1.1x fails ([`memory`]).
+//! shrinks a failing scene to a minimal one. Each worker draws its share in
+//! child processes of at most N scenes each ([`process`]; or, with
+//! [`Processes::One`], as a thread of this process); each makes its device
+//! once and drops it at its end, so the validation layer's object tracking
+//! sees every handle destroyed. The resident memory of the process drawing a
+//! worker's scenes is sampled after a tenth of them and at its end, and a run
+//! that grew by more than 1.1x fails ([`memory`]).
 //!
 //! This file holds what a run is: the [`Hazard`]s, a [`StressCase`], the
 //! [`Options`] and [`run`], its workers. The steps, one file each:
@@ -33,22 +35,25 @@
 //! - [`unguarded`]: the shader variants with one guard taken out;
 //! - [`judge`]: a case rendered and judged the three ways;
 //! - [`memory`]: the rule that fails a run whose resident memory grew;
+//! - [`process`]: a worker's share as a sequence of child processes;
 //! - [`report`]: the figures per hazard and their table.
 
 pub mod degrade;
 pub mod judge;
 pub mod memory;
+pub mod process;
 pub mod report;
 pub mod scene;
 pub mod strategy;
 pub mod unguarded;
 
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::path::PathBuf;
 use std::sync::Mutex;
 use std::time::Instant;
 
 use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
@@ -59,6 +64,7 @@ use crate::vulkan::physical_device::DeviceChoice;
 use crate::vulkan::shaders;
 
 use memory::{Resident, Verdict};
+pub use process::Chunk;
 use report::{ClassReport, StressReport};
 use unguarded::Replacement;
 
@@ -69,7 +75,7 @@ pub use judge::check_case;
 pub const SIZE: u32 = 32;
 
 /// The hazard a scene is drawn to provoke.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Hazard {
     /// A point light on, inside or just above the surface (distance → 0).
     LightAtSurface,
@@ -136,7 +142,9 @@ pub struct StressCase {
 pub struct Options {
     /// Scenes to draw in all.
     pub scenes: u32,
-    /// The proptest seed (each worker adds its index).
+    /// The proptest seed: in one process each worker adds its index; a
+    /// worker process's seed is derived from it, the worker and the chunk
+    /// ([`Chunk::seed`]).
     pub seed: u8,
     /// Workers, each with its own device.
     pub jobs: usize,
@@ -149,6 +157,27 @@ pub struct Options {
     /// Judge a variant with one guard taken out instead of the real shaders
     /// (a name from [`shaders::UNGUARDED`]): the suite's self-test.
     pub unguarded: Option<String>,
+    /// Where the scenes are drawn.
+    pub processes: Processes,
+}
+
+/// Where a run draws its scenes.
+#[derive(Clone, Debug)]
+pub enum Processes {
+    /// Every worker a thread of this process: its resident memory holds
+    /// whatever the driver and the validation layer keep of each scene,
+    /// which on Mesa 22.3 grows with the run (README, the stress section).
+    One,
+    /// Each worker draws its share as consecutive child processes of
+    /// `program` (a `phongvk` binary, its hidden `stress --child-json`),
+    /// each of at most `scenes_per_process` scenes ([`process`]): ending a
+    /// process is what gives that memory back.
+    Children {
+        /// The `phongvk` binary to start.
+        program: PathBuf,
+        /// The most scenes one child draws (at least 1).
+        scenes_per_process: u32,
+    },
 }
 
 /// The process's resident set size in KiB (Linux), or 0.
@@ -179,42 +208,40 @@ struct Shared<'a> {
 /// minimal failing scene), and its resident memory early and at the end.
 type WorkerOutcome = (Vec<String>, Resident);
 
-/// Runs `options.scenes` randomized scenes; `progress` is called after each.
+/// Runs `options.scenes` randomized scenes; `progress` is called after each
+/// with the number judged so far.
 pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<StressReport> {
-    let started = Instant::now();
     let jobs = options.jobs.clamp(1, 16);
     let per_job: Vec<u32> = (0..jobs as u32)
         .map(|j| options.scenes / jobs as u32 + u32::from(j < options.scenes % jobs as u32))
         .collect();
-    let shared = Shared {
-        options,
-        relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
-        replacement: options
-            .unguarded
-            .as_deref()
-            .map(unguarded::variant)
-            .transpose()?,
-        hazards: if options.hazards.is_empty() {
-            HAZARDS.to_vec()
-        } else {
-            options.hazards.clone()
-        },
-        classes: Mutex::new(
-            HAZARDS
-                .iter()
-                .map(|&h| (h, ClassReport::default()))
-                .collect::<Vec<_>>(),
-        ),
-        done: AtomicUsize::new(0),
-        progress,
-    };
+    match &options.processes {
+        Processes::One => in_process(options, &per_job, progress),
+        Processes::Children {
+            program,
+            scenes_per_process,
+        } => process::run(options, program, *scenes_per_process, &per_job, progress),
+    }
+}
+
+/// Every worker a thread of this process, on its own device, proptest
+/// seeded with the seed plus the worker's index.
+fn in_process(
+    options: &Options,
+    per_job: &[u32],
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<StressReport> {
+    let started = Instant::now();
+    let shared = Shared::new(options, progress)?;
     let outcomes: Vec<Result<WorkerOutcome>> = std::thread::scope(|scope| {
         let handles: Vec<_> = per_job
             .iter()
             .enumerate()
             .map(|(job, &cases)| {
                 let shared = &shared;
-                scope.spawn(move || worker(shared, job, cases))
+                let seed = [options.seed.wrapping_add(job as u8); 32];
+                let tenth = (cases / 10).max(1);
+                scope.spawn(move || worker(shared, cases, seed, Some(tenth)))
             })
             .collect();
         handles
@@ -233,20 +260,86 @@ pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<Stres
         validation.extend(messages);
         resident.push(memory);
     }
-    let classes = shared.classes.into_inner().unwrap_or_default();
-    Ok(StressReport {
-        scenes: classes.iter().map(|(_, c)| c.scenes).sum(),
-        classes,
-        validation,
-        memory: Verdict::of(&resident),
-        resident,
-        seconds: started.elapsed().as_secs_f64(),
-    })
+    Ok(shared.report(validation, resident, started))
 }
 
-/// Worker `job`: its own device, and proptest drawing `cases` scenes from
-/// the seed plus `job`, each judged and merged into the shared figures.
-fn worker(shared: &Shared, job: usize, cases: u32) -> Result<WorkerOutcome> {
+/// A worker process's part ([`process`]): `options.scenes` scenes on one
+/// device, proptest seeded from the run's seed, the worker and the chunk
+/// ([`Chunk::seed`]); its resident memory is sampled after its scene
+/// `chunk.sample_at` (where the worker's tenth falls in this chunk) and at
+/// its end.
+pub fn run_chunk(
+    options: &Options,
+    chunk: &Chunk,
+    progress: &(dyn Fn(usize) + Sync),
+) -> Result<StressReport> {
+    let started = Instant::now();
+    let shared = Shared::new(options, progress)?;
+    let (validation, memory) = worker(
+        &shared,
+        options.scenes,
+        chunk.seed(options.seed),
+        chunk.sample_at,
+    )?;
+    Ok(shared.report(validation, vec![memory], started))
+}
+
+impl<'a> Shared<'a> {
+    fn new(options: &'a Options, progress: &'a (dyn Fn(usize) + Sync)) -> Result<Self> {
+        Ok(Shared {
+            options,
+            relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
+            replacement: options
+                .unguarded
+                .as_deref()
+                .map(unguarded::variant)
+                .transpose()?,
+            hazards: if options.hazards.is_empty() {
+                HAZARDS.to_vec()
+            } else {
+                options.hazards.clone()
+            },
+            classes: Mutex::new(
+                HAZARDS
+                    .iter()
+                    .map(|&h| (h, ClassReport::default()))
+                    .collect::<Vec<_>>(),
+            ),
+            done: AtomicUsize::new(0),
+            progress,
+        })
+    }
+
+    /// The report of the scenes drawn in this process.
+    fn report(
+        self,
+        validation: Vec<String>,
+        resident: Vec<Resident>,
+        started: Instant,
+    ) -> StressReport {
+        let classes = self.classes.into_inner().unwrap_or_default();
+        StressReport {
+            scenes: classes.iter().map(|(_, c)| c.scenes).sum(),
+            classes,
+            validation,
+            memory: Verdict::of(&resident),
+            resident,
+            processes: 1,
+            scenes_per_process: 0,
+            seconds: started.elapsed().as_secs_f64(),
+        }
+    }
+}
+
+/// A worker: its own device, and proptest drawing `cases` scenes from
+/// `seed`, each judged and merged into the shared figures; resident memory
+/// sampled after scene `sample_at` (if any) and at the end.
+fn worker(
+    shared: &Shared,
+    cases: u32,
+    seed: [u8; 32],
+    sample_at: Option<u32>,
+) -> Result<WorkerOutcome> {
     let options = shared.options;
     let device = Device::new(&options.device, options.validate)?;
     let messages = device.instance.messages();
@@ -257,10 +350,7 @@ fn worker(shared: &Shared, job: usize, cases: u32) -> Result<WorkerOutcome> {
             max_shrink_iters: 64,
             ..Config::default()
         },
-        TestRng::from_seed(
-            RngAlgorithm::ChaCha,
-            &[options.seed.wrapping_add(job as u8); 32],
-        ),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &seed),
     );
     let early_memory = AtomicU64::new(0);
     let seen = AtomicUsize::new(0);
@@ -277,7 +367,7 @@ fn worker(shared: &Shared, job: usize, cases: u32) -> Result<WorkerOutcome> {
             &mut class,
         );
         let n = seen.fetch_add(1, Ordering::Relaxed) + 1;
-        if n == (cases as usize / 10).max(1) {
+        if sample_at.is_some_and(|k| n == k as usize) {
             early_memory.store(resident_kib(), Ordering::Relaxed);
         }
         // Shrinking re-runs failing variants; only the drawn cases count.

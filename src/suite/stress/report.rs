@@ -1,14 +1,14 @@
 //! What a stress run reports: per hazard, the figures of its scenes at
 //! their worst ([`ClassReport`]), and the run's table ([`StressReport`]).
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use super::memory::{Resident, Verdict};
 use super::{Hazard, StressCase};
 use crate::reference::interval::conditioning::Cause;
 
 /// The worst figures of one hazard class.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ClassReport {
     /// Scenes drawn.
     pub scenes: usize,
@@ -44,6 +44,7 @@ pub struct ClassReport {
     pub floor_outside: usize,
     /// Channels allowing more than 16 codes, by the first cause of the
     /// reference's ill-conditioning there ([`Cause::ALL`] order).
+    #[serde(deserialize_with = "causes")]
     pub wide_by_cause: Vec<(Cause, usize)>,
     /// Those with no cause: each a looseness of the verdict.
     pub wide_unexplained: usize,
@@ -58,8 +59,9 @@ pub struct ClassReport {
     pub first_failure: String,
 }
 
-/// A whole run.
-#[derive(Clone, Debug, Serialize)]
+/// A whole run, or one worker process's part of it
+/// ([`super::process`]: the parent reads its children's reports back).
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StressReport {
     /// Scenes tried (proptest's cases, shrinking steps excluded).
     pub scenes: usize,
@@ -73,6 +75,12 @@ pub struct StressReport {
     pub resident: Vec<Resident>,
     /// The memory rule on those samples ([`super::memory`]).
     pub memory: Verdict,
+    /// The processes that drew the scenes: 1 where the run drew them in
+    /// its own process.
+    pub processes: usize,
+    /// The most scenes one of them drew ([`super::Processes::Children`]);
+    /// 0 where the run drew them in its own process.
+    pub scenes_per_process: u32,
     /// Wall time.
     pub seconds: f64,
 }
@@ -207,9 +215,17 @@ impl std::fmt::Display for StressReport {
             .iter()
             .map(|r| format!("{} → {}", r.tenth_kib, r.end_kib))
             .collect();
+        let processes = if self.scenes_per_process == 0 {
+            "all in one process".to_string()
+        } else {
+            format!(
+                "the run used {} processes of ≤ {} scenes",
+                self.processes, self.scenes_per_process
+            )
+        };
         writeln!(
             f,
-            "{} scenes in {:.1} s; validation messages: {}; resident memory (KiB, after a tenth → end, per worker): {}",
+            "{} scenes in {:.1} s; validation messages: {}; resident memory (KiB, after a tenth → end, per worker; {processes}): {}",
             self.scenes,
             self.seconds,
             self.validation.len(),
@@ -219,7 +235,73 @@ impl std::fmt::Display for StressReport {
     }
 }
 
+/// `wide_by_cause` read back: a [`Cause`] is written as its variant's
+/// name (serde's derive for a unit variant), which is also its `Debug`
+/// text, so each name is looked up among [`Cause::ALL`] (`Cause` itself
+/// has no `Deserialize`).
+fn causes<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<(Cause, usize)>, D::Error> {
+    let named: Vec<(String, usize)> = Vec::deserialize(d)?;
+    named
+        .into_iter()
+        .map(|(name, n)| {
+            Cause::ALL
+                .iter()
+                .find(|c| format!("{c:?}") == name)
+                .map(|&c| (c, n))
+                .ok_or_else(|| {
+                    serde::de::Error::custom(format!("wide_by_cause: no cause named {name:?}"))
+                })
+        })
+        .collect()
+}
+
 impl ClassReport {
+    /// Adds the figures of `other`, a report of other scenes of the same
+    /// class (a worker process's), to these: counts and histograms summed,
+    /// worst figures the larger, each "first" kept where it already is
+    /// (these scenes came first) and the widest set's place taken from the
+    /// report that holds the widest. The same figures as had every scene
+    /// been [`merged`](Self::merge) into one report.
+    pub fn combine(&mut self, other: &ClassReport) {
+        self.scenes += other.scenes;
+        self.failures += other.failures;
+        self.non_finite += other.non_finite;
+        self.full_pixels += other.full_pixels;
+        self.well_conditioned += other.well_conditioned;
+        self.worst_error = self.worst_error.max(other.worst_error);
+        if other.widest_bound > self.widest_bound || self.widest_where.is_empty() {
+            self.widest_bound = other.widest_bound;
+            self.widest_where.clone_from(&other.widest_where);
+        }
+        for (mine, theirs) in [
+            (&mut self.width_histogram, &other.width_histogram),
+            (&mut self.exact_histogram, &other.exact_histogram),
+            (&mut self.floor_histogram, &other.floor_histogram),
+            (&mut self.floor_covered, &other.floor_covered),
+        ] {
+            for (a, b) in mine.iter_mut().zip(theirs) {
+                *a += b;
+            }
+        }
+        self.floor_outside += other.floor_outside;
+        for &(cause, n) in &other.wide_by_cause {
+            match self.wide_by_cause.iter_mut().find(|(c, _)| *c == cause) {
+                Some(entry) => entry.1 += n,
+                None => self.wide_by_cause.push((cause, n)),
+            }
+        }
+        self.wide_by_cause.sort();
+        self.wide_unexplained += other.wide_unexplained;
+        if self.first_unexplained.is_empty() {
+            self.first_unexplained.clone_from(&other.first_unexplained);
+        }
+        self.stable_pixels += other.stable_pixels;
+        self.worst_stability = self.worst_stability.max(other.worst_stability);
+        if self.first_failure.is_empty() {
+            self.first_failure.clone_from(&other.first_failure);
+        }
+    }
+
     /// Adds the figures `one` of a drawn `case` (and its failure, if any)
     /// to its class's.
     pub fn merge(&mut self, one: &ClassReport, failure: Option<&String>, case: &StressCase) {
