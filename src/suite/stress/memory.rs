@@ -1,7 +1,9 @@
 //! The stress run's memory rule: a run of many scenes must not grow. Each
-//! worker samples the process's resident memory after a tenth of its scenes
-//! and at its end ([`super::resident_kib`]); the run fails where the end is
-//! above [`GROWTH_LIMIT`] times the tenth.
+//! worker samples the resident memory of the process drawing its scenes
+//! ([`super::resident_kib`]) after a tenth of them and at its end — in
+//! worker processes ([`super::process`]) the child drawing the tenth and
+//! the last child at its end; the run fails where the end is above
+//! [`GROWTH_LIMIT`] times the tenth.
 //!
 //! Why a tenth, and why 1.1: by a tenth of a long run the process holds
 //! what a run needs whatever its length — the driver's JIT code for the

@@ -274,19 +274,23 @@ fn child(parent: &Parent, chunk: &Chunk, scenes: u32) -> Result<StressReport> {
     let stderr_path = stem.with_extension("stderr");
     let args = arguments(parent.options, chunk, scenes, &json);
     let what = format!(
-        "the stress child for worker {} chunk {} ({scenes} scenes, seed {} → {:?}): {} {}",
+        "the stress child for worker {} chunk {} ({scenes} scenes, its proptest seed from \
+         --seed {}, the worker and the chunk; rerun: {} {})",
         chunk.job,
         chunk.index,
         parent.options.seed,
-        chunk.seed(parent.options.seed),
         parent.program.display(),
         args.iter()
             .map(|a| a.to_string_lossy())
             .collect::<Vec<_>>()
             .join(" ")
     );
+    let io = |path: &Path, what: String| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(what),
+    };
     let stderr = std::fs::File::create(&stderr_path)
-        .map_err(|e| Error::Unsupported(format!("{}: {e}", stderr_path.display())))?;
+        .map_err(|e| io(&stderr_path, format!("creating the stderr of {what}: {e}")))?;
     let mut command = Command::new(parent.program);
     // The filter this process set for itself would reach the child as the
     // user's choice of drivers, and the loader's warnings about the drivers
@@ -304,7 +308,7 @@ fn child(parent: &Parent, chunk: &Chunk, scenes: u32) -> Result<StressReport> {
         .stdout(Stdio::piped())
         .stderr(stderr)
         .spawn()
-        .map_err(|e| Error::Unsupported(format!("starting {what}: {e}")))?;
+        .map_err(|e| io(parent.program, format!("starting {what}: {e}")))?;
     if let Some(stdout) = process.stdout.take() {
         let mut seen = 0usize;
         for line in BufReader::new(stdout).lines() {
@@ -320,29 +324,28 @@ fn child(parent: &Parent, chunk: &Chunk, scenes: u32) -> Result<StressReport> {
     }
     let status = process
         .wait()
-        .map_err(|e| Error::Unsupported(format!("waiting for {what}: {e}")))?;
+        .map_err(|e| io(parent.program, format!("waiting for {what}: {e}")))?;
     let stderr_text = std::fs::read_to_string(&stderr_path).unwrap_or_default();
     let _ = std::fs::remove_file(&stderr_path);
     let written = std::fs::read(&json);
     let _ = std::fs::remove_file(&json);
     if !status.success() {
         let lines: Vec<&str> = stderr_text.lines().collect();
-        return Err(Error::Unsupported(format!(
-            "{what} failed ({status}); the last lines of its stderr:\n{}",
-            lines[lines.len().saturating_sub(STDERR_LINES)..].join("\n")
-        )));
+        return Err(io(
+            parent.program,
+            format!(
+                "{what} failed ({status}); the last lines of its stderr:\n{}",
+                lines[lines.len().saturating_sub(STDERR_LINES)..].join("\n")
+            ),
+        ));
     }
-    let bytes = written.map_err(|e| {
-        Error::Unsupported(format!(
-            "{what} exited 0 but its report {} cannot be read: {e}",
-            json.display()
-        ))
-    })?;
+    let bytes =
+        written.map_err(|e| io(&json, format!("{what} exited 0 but left no report: {e}")))?;
     serde_json::from_slice(&bytes).map_err(|e| {
-        Error::Unsupported(format!(
-            "{what}: its report {} is not a stress report: {e}",
-            json.display()
-        ))
+        io(
+            &json,
+            format!("the report of {what} is not a stress report: {e}"),
+        )
     })
 }
 
