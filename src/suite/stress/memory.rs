@@ -1,7 +1,9 @@
 //! The stress run's memory rule: a run of many scenes must not grow. Each
-//! worker samples the process's resident memory after a tenth of its scenes
-//! and at its end ([`super::resident_kib`]); the run fails where the end is
-//! above [`GROWTH_LIMIT`] times the tenth.
+//! worker samples the resident memory of the process drawing its scenes
+//! ([`super::resident_kib`]) after a tenth of them and at its end — in
+//! worker processes ([`super::process`]) the child drawing the tenth and
+//! the last child at its end; the run fails where the end is above
+//! [`GROWTH_LIMIT`] times the tenth.
 //!
 //! Why a tenth, and why 1.1: by a tenth of a long run the process holds
 //! what a run needs whatever its length — the driver's JIT code for the
@@ -18,7 +20,7 @@
 //! its size at 500), so the rule cannot tell a leak from the warm-up: such
 //! a run is not judged, and says so.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The end may be at most this many times the tenth.
 pub const GROWTH_LIMIT: f64 = 1.1;
@@ -28,7 +30,7 @@ pub const GROWTH_LIMIT: f64 = 1.1;
 pub const MIN_SCENES: u32 = 5_000;
 
 /// One worker's samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Resident {
     /// Scenes the worker drew.
     pub scenes: u32,
@@ -39,7 +41,7 @@ pub struct Resident {
 }
 
 /// What the rule says of a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Verdict {
     /// Every worker ended within [`GROWTH_LIMIT`] of its tenth.
     Flat,
