@@ -296,10 +296,7 @@ fn child(parent: &Parent, chunk: &Chunk, scenes: u32) -> Result<StressReport> {
     // user's choice of drivers, and the loader's warnings about the drivers
     // it skips would then be messages that fail the run: the child sets
     // the filter itself, as this process did.
-    if let Some((variable, _)) = driver_filter::only_lavapipe()
-        .as_deref()
-        .and_then(|f| f.split_once('='))
-    {
+    if let Some((variable, _)) = driver_filter::filter_set() {
         command.env_remove(variable);
     }
     let mut process = command
