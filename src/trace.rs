@@ -44,21 +44,24 @@ pub fn step(started: Instant, what: &str, detail: impl Display) {
     let now = Instant::now();
     let since_start = now.duration_since(process_start()).as_secs_f64() * 1e3;
     let took = now.duration_since(started).as_secs_f64() * 1e3;
-    let (rss, peak) = memory_mib();
+    let (rss, peak) = memory_kib();
+    let (rss, peak) = (rss as f64 / 1024.0, peak as f64 / 1024.0);
     eprintln!("[trace] {since_start:9.2} ms  {took:8.3} ms  {rss:6.1} {peak:6.1} MiB  {what:<28} {detail}");
 }
 
-/// The resident set and its peak, in MiB (Linux; zeros elsewhere). Read from
-/// `/proc/self/status`, which the kernel keeps exact, unlike `statm` pages
-/// times an assumed page size.
-fn memory_mib() -> (f64, f64) {
+/// The process's resident set and its peak so far, in KiB (Linux; zeros
+/// elsewhere): `VmRSS` and `VmHWM` of `/proc/self/status`, which the kernel
+/// keeps exact, unlike `statm` pages times an assumed page size. `--trace`
+/// and the stress suite's memory samples both read it here.
+#[must_use]
+pub fn memory_kib() -> (u64, u64) {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     let field = |name: &str| {
         status
             .lines()
             .find_map(|l| l.strip_prefix(name))
-            .and_then(|rest| rest.split_whitespace().next()?.parse::<f64>().ok())
-            .map_or(0.0, |kib| kib / 1024.0)
+            .and_then(|rest| rest.split_whitespace().next()?.parse::<u64>().ok())
+            .unwrap_or(0)
     };
     (field("VmRSS:"), field("VmHWM:"))
 }

@@ -63,7 +63,5 @@ pub fn filter_set() -> Option<(&'static str, &'static str)> {
 /// faults, and a missing lavapipe is explained with it.
 #[must_use]
 pub fn only_lavapipe() -> Option<String> {
-    ONLY_LAVAPIPE
-        .load(Ordering::Relaxed)
-        .then(|| format!("{}={}", DRIVER_FILTER.0, DRIVER_FILTER.1))
+    filter_set().map(|(variable, value)| format!("{variable}={value}"))
 }

@@ -183,10 +183,7 @@ pub enum Processes {
 /// The process's resident set size in KiB (Linux), or 0.
 #[must_use]
 pub fn resident_kib() -> u64 {
-    std::fs::read_to_string("/proc/self/statm")
-        .ok()
-        .and_then(|s| s.split_whitespace().nth(1)?.parse::<u64>().ok())
-        .map_or(0, |pages| pages * 4)
+    crate::trace::memory_kib().0
 }
 
 /// What every worker shares: the shaders judged, the hazards drawn, and the
@@ -244,14 +241,7 @@ fn in_process(
                 scope.spawn(move || worker(shared, cases, seed, Some(tenth)))
             })
             .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(Error::InvalidParameter("a stress worker panicked".into()))
-                })
-            })
-            .collect()
+        joined(handles)
     });
     let mut validation = Vec::new();
     let mut resident = Vec::new();
@@ -405,4 +395,16 @@ fn count(shared: &Shared, class: &ClassReport, failure: Option<&String>, case: &
         // Under the lock, so the counts reach `progress` in order.
         (shared.progress)(shared.done.fetch_add(1, Ordering::Relaxed) + 1);
     }
+}
+
+/// Each worker's outcome, in order; a worker's panic as its error. One rule
+/// for both ways of running ([`process::run`] too).
+fn joined<T>(handles: Vec<std::thread::ScopedJoinHandle<'_, Result<T>>>) -> Vec<Result<T>> {
+    handles
+        .into_iter()
+        .map(|h| {
+            h.join()
+                .unwrap_or_else(|_| Err(Error::InvalidParameter("a stress worker panicked".into())))
+        })
+        .collect()
 }

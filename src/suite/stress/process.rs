@@ -138,14 +138,7 @@ pub fn run(
                 })
             })
             .collect();
-        handles
-            .into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(Error::InvalidParameter("a stress worker panicked".into()))
-                })
-            })
-            .collect()
+        super::joined(handles)
     });
     let mut classes: Vec<(Hazard, ClassReport)> = HAZARDS
         .iter()
