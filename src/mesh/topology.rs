@@ -4,10 +4,6 @@
 
 use super::Mesh;
 
-/// An edge of a triangle between welded vertices: `(lo, hi, forward)`, the
-/// lower and the higher id, and whether the triangle runs it `lo → hi`.
-type Edge = (u32, u32, bool);
-
 impl Mesh {
     /// Whether the mesh is closed: with vertices welded by position, every
     /// edge of a triangle of non-zero area is shared by exactly two such
@@ -19,113 +15,114 @@ impl Mesh {
         // A hash map for the weld and a counting sort for the edges, both
         // linear: this runs at the first render of a mesh seen from outside.
         let (welded, ids) = self.welded_by_position();
-        let Some(edges) = self.directed_edges(&welded) else {
+        let Some(triangles) = self.welded_triangles(&welded) else {
             return false;
         };
-        !edges.is_empty() && every_edge_once_each_way(&edges, ids)
+        !triangles.is_empty() && every_edge_once_each_way(&triangles, ids)
     }
 
     /// Each vertex's id after welding, in `0..ids`, and `ids`: vertices whose
     /// positions round to one point share an id (the first such vertex's
     /// place in a hash map: one pass, linear in the mesh).
     fn welded_by_position(&self) -> (Vec<u32>, usize) {
-        // Welded on a grid of 2⁻²⁰ of the mesh's size: a seam vertex computed
+        // Welded on a grid of 2⁻¹⁹ of the mesh's size: a seam vertex computed
         // from angle 2π is a rounding away from the one from angle 0, and a
         // pole may be at −0 or +0.
         let (centre, radius) = self.bounding_sphere();
-        let step = radius.max(f64::MIN_POSITIVE) * 2f64.powi(-20);
+        let per_step = 2f64.powi(19) / radius.max(f64::MIN_POSITIVE);
         // Fixed seeds: the ids are the same on every run (they are only
         // compared with each other, but a reproducible run is easier to debug).
         let state = ahash::RandomState::with_seeds(1, 2, 3, 4);
         let mut ids: std::collections::HashMap<u64, u32, _> =
             std::collections::HashMap::with_capacity_and_hasher(self.vertices.len(), state);
         // Every coordinate lies within the radius of the bounding sphere's
-        // centre, so within ±2²⁰ steps of it (rounding adds at most one):
-        // offset by 2²¹, each fits in 22 bits, and the three make one 64-bit
-        // key, hashed in a few instructions.
+        // centre, so within ±2¹⁹ steps of it: offset by 2²⁰, each is positive
+        // and below 2²¹, and the three make one key of 63 bits, hashed in a
+        // few instructions. (Three of 22 bits would not fit in 64: the top
+        // bits of x were lost, and points a radius apart in x shared a key.)
+        // Positive, `+ 0.5` then truncation rounds to the nearest step
+        // without a call to libm's `round`.
+        let offset = f64::from(1u32 << 20) + 0.5;
         let welded = self
             .vertices
             .iter()
             .map(|v| {
-                let grid = v
-                    .position
-                    .map(f64::from)
-                    .iter()
-                    .zip(centre.to_array())
-                    .map(|(c, o)| ((c - o) / step).round() as i64 + (1 << 21))
-                    .fold(0u64, |key, g| (key << 22) | (g as u64 & ((1 << 22) - 1)));
+                let grid = |axis: usize| {
+                    let steps = (f64::from(v.position[axis]) - centre[axis]) * per_step;
+                    (steps + offset) as u64 & ((1 << 21) - 1)
+                };
+                let key = grid(0) << 42 | grid(1) << 21 | grid(2);
                 let next = ids.len() as u32;
-                *ids.entry(grid).or_insert(next)
+                *ids.entry(key).or_insert(next)
             })
             .collect();
         (welded, ids.len())
     }
 
-    /// The edges of the triangles of non-zero area, between welded vertices;
-    /// `None` if an index is out of range or such a triangle has an edge
-    /// welded shut, either of which leaves the mesh not closed.
-    fn directed_edges(&self, welded: &[u32]) -> Option<Vec<Edge>> {
-        let n = self.vertices.len();
-        let mut edges: Vec<Edge> = Vec::with_capacity(self.indices.len());
+    /// The welded ids of the triangles of non-zero area; `None` if an index
+    /// is out of range or such a triangle has an edge welded shut, either of
+    /// which leaves the mesh not closed.
+    fn welded_triangles(&self, welded: &[u32]) -> Option<Vec<[u32; 3]>> {
+        let mut triangles = Vec::with_capacity(self.indices.len() / 3);
         for t in self.indices.chunks_exact(3) {
-            if t.iter().any(|&i| i as usize >= n) {
+            let [a, b, c] = [t[0], t[1], t[2]].map(|i| welded.get(i as usize).copied());
+            let (Some(a), Some(b), Some(c)) = (a, b, c) else {
                 return None;
-            }
-            let w = [t[0], t[1], t[2]].map(|i| welded[i as usize]);
+            };
             let p = [t[0], t[1], t[2]]
                 .map(|i| glam::DVec3::from(self.vertices[i as usize].position.map(f64::from)));
             if (p[1] - p[0]).cross(p[2] - p[0]).length_squared() == 0.0 {
                 continue;
             }
-            for k in 0..3 {
-                let (a, b) = (w[k], w[(k + 1) % 3]);
-                if a == b {
-                    return None;
-                }
-                edges.push((a.min(b), a.max(b), a < b));
+            if a == b || b == c || c == a {
+                return None;
             }
+            triangles.push([a, b, c]);
         }
-        Some(edges)
+        Some(triangles)
     }
 }
 
-/// Whether every edge, between welded ids `0..ids`, is there exactly twice:
-/// once each way.
-fn every_edge_once_each_way(edges: &[Edge], ids: usize) -> bool {
+/// Whether every edge of `triangles`, between welded ids `0..ids`, is there
+/// exactly twice: once each way.
+fn every_edge_once_each_way(triangles: &[[u32; 3]], ids: usize) -> bool {
+    // An edge `a → b` of a triangle, kept at its lower id `lo` as
+    // `hi << 1 | forward`, `forward` when it runs `lo → hi`.
+    let edges = || {
+        triangles.iter().flat_map(|&[a, b, c]| {
+            [(a, b), (b, c), (c, a)]
+                .map(|(a, b)| (a.min(b), u64::from(a.max(b)) << 1 | u64::from(a < b)))
+        })
+    };
     // Bucketed by lo (a counting sort): then each bucket is a vertex's few
     // edges.
-    let mut start = vec![0usize; ids + 1];
-    for &(lo, _, _) in edges {
+    let mut start = vec![0u32; ids + 1];
+    for (lo, _) in edges() {
         start[lo as usize + 1] += 1;
     }
     for v in 1..start.len() {
         start[v] += start[v - 1];
     }
     let mut fill = start.clone();
-    let mut bucketed = vec![(0u32, false); edges.len()];
-    for &(lo, hi, forward) in edges {
-        bucketed[fill[lo as usize]] = (hi, forward);
+    let mut bucketed = vec![0u64; 3 * triangles.len()];
+    for (lo, key) in edges() {
+        bucketed[fill[lo as usize] as usize] = key;
         fill[lo as usize] += 1;
     }
-    // Within each bucket (a vertex's few edges, about six on a triangle
-    // mesh), every edge must be there exactly twice: once each way. Counted
-    // in place, with no sort: quadratic in a bucket of six is a few dozen
-    // comparisons.
+    // Sorted, a bucket of a closed mesh is pairs `hi << 1`, `hi << 1 | 1`
+    // of distinct `hi`: each edge once backward, once forward. A bucket is
+    // about six edges on a triangle mesh (an insertion sort), but a pole a
+    // UV sphere welds shut has one per segment: sorting keeps that bucket
+    // n log n where counting in place would be quadratic.
     start.windows(2).all(|range| {
-        let bucket = &bucketed[range[0]..range[1]];
-        bucket.iter().all(|&(hi, _)| {
-            let (mut forward, mut backward) = (0, 0);
-            for &(h, f) in bucket {
-                if h == hi {
-                    if f {
-                        forward += 1;
-                    } else {
-                        backward += 1;
-                    }
-                }
-            }
-            forward == 1 && backward == 1
-        })
+        let bucket = &mut bucketed[range[0] as usize..range[1] as usize];
+        bucket.sort_unstable();
+        bucket.len() % 2 == 0
+            && bucket.chunks_exact(2).enumerate().all(|(j, pair)| {
+                pair[0] & 1 == 0
+                    && pair[1] == pair[0] | 1
+                    && (j == 0 || bucket[2 * j - 1] >> 1 != pair[0] >> 1)
+            })
     })
 }
 
@@ -138,6 +135,12 @@ mod tests {
         assert!(Mesh::uv_sphere(8, 16).unwrap().is_closed());
         assert!(Mesh::uv_sphere(2, 3).unwrap().is_closed());
         assert!(Mesh::cube().is_closed());
+        // Each pole welds 1024 vertices into one, with 1024 edges in its
+        // bucket: sorted, not counted pairwise.
+        assert!(Mesh::uv_sphere(4, 1024).unwrap().is_closed());
+        // Points a radius apart in x, alike in y and z: once a weld key too
+        // narrow for its three coordinates made them one vertex.
+        assert!(Mesh::uv_sphere(4, 64).unwrap().is_closed());
         assert!(!Mesh::grid(4).unwrap().is_closed());
         // Far from the origin and tiny: the weld's key is relative to the
         // mesh's own centre and size.
