@@ -18,6 +18,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        isolate: None,
         baseline: None,
         pipelines: Default::default(),
         // The floor under any sound verdict, checked below.
@@ -123,6 +124,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        isolate: None,
         baseline: None,
         pipelines: Default::default(),
         widths: Default::default(),
@@ -170,6 +172,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         device: DeviceChoice::Lavapipe,
         validate: true,
         shaders: None,
+        isolate: None,
         baseline: None,
         pipelines: Default::default(),
         widths: Default::default(),

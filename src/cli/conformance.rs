@@ -44,8 +44,11 @@ pub struct ConformanceArgs {
     #[arg(long)]
     pub compare_threads: bool,
     /// Judge your own GLSL port instead of phongvk's shaders: DIR/model.vert
-    /// and DIR/model.frag, compiled at run time, keeping the interface of
-    /// glsl/model.{vert,frag}. Only the raster verdict applies (no taps).
+    /// and DIR/model.frag (the model's interface), or DIR/lecture.vert and
+    /// DIR/lecture.frag (the lecture's), compiled at run time; the interface
+    /// is checked before anything runs. Only the raster verdict applies (no
+    /// taps). The contract: README, "Testing your own shaders: the port's
+    /// contract"; two complete ports are in tests/ports/.
     #[arg(long, value_name = "DIR")]
     pub shaders: Option<PathBuf>,
     /// Render the cases with the generic pipelines, which read the light
@@ -82,6 +85,14 @@ pub struct ConformanceArgs {
     /// the model shaders, none for --shaders].
     #[arg(long, value_name = "FILE", requires = "mutate")]
     pub equivalents: Option<PathBuf>,
+    /// Run this one case file here and write its outcome as JSON to
+    /// --child-json: a `--shaders` run's child process for each case
+    /// (`suite/conformance/isolation.rs`).
+    #[arg(long, value_name = "FILE", hide = true, requires = "child_json")]
+    pub child_case: Option<PathBuf>,
+    /// Where --child-case writes its outcome.
+    #[arg(long, value_name = "FILE", hide = true, requires = "child_case")]
+    pub child_json: Option<PathBuf>,
 }
 
 pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
@@ -110,7 +121,19 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         },
         // The summary's histograms: what the allowed sets are made of.
         widths: phongvk::suite::raster_verdict::Widths::Explained,
+        // A port's cases each in a process of their own (a child runs its
+        // one case here).
+        isolate: match (&args.shaders, &args.child_case) {
+            (Some(_), None) => Some(std::env::current_exe().map_err(|source| Error::Io {
+                path: "phongvk".into(),
+                source,
+            })?),
+            _ => None,
+        },
     };
+    if let (Some(case), Some(json)) = (&args.child_case, &args.child_json) {
+        return run_child(case, json, &options);
+    }
     if options.shaders.is_some() && args.self_test {
         return Err(Error::InvalidParameter(
             "--self-test runs phongvk's own mutants; it does not take --shaders".into(),
@@ -124,7 +147,9 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     }
     // On a terminal, a progress bar with the failures so far; in a log
     // (CI), one line per case.
-    let total = phongvk::suite::conformance::catalog(&options)?.len();
+    let total = phongvk::suite::conformance::judged_catalog(&options)?
+        .0
+        .len();
     let bar = progress::bar(
         total as u64,
         "{bar:40} {pos}/{len} cases, {elapsed} elapsed, ~{eta} left  {msg}",
@@ -186,6 +211,26 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     }
 }
 
+/// `--child-case FILE --child-json PATH`: the one case, here, its outcome
+/// written to `PATH` (a failing case's artifacts go to `--out` as in any
+/// run). The parent reads the outcome; a crash here is the case's `Crash`.
+fn run_child(
+    case: &std::path::Path,
+    json: &std::path::Path,
+    options: &phongvk::suite::conformance::Options,
+) -> Result<()> {
+    std::fs::create_dir_all(&options.out).map_err(|source| Error::Io {
+        path: options.out.clone(),
+        source,
+    })?;
+    let outcome = phongvk::suite::conformance::case::run(case, options);
+    let text = serde_json::to_vec(&outcome).map_err(|e| Error::Encode {
+        path: json.to_path_buf(),
+        reason: e.to_string(),
+    })?;
+    phongvk::output::write_bytes(json, &text)
+}
+
 /// `--self-test`: the catalog against each deliberately wrong shader, one
 /// line per mutant with the cases that caught it; fails unless each is caught.
 fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -> Result<()> {
@@ -234,6 +279,8 @@ fn self_test(options: &phongvk::suite::conformance::Options, started: Instant) -
 fn mutate(args: &ConformanceArgs, options: phongvk::suite::conformance::Options) -> Result<()> {
     let options = phongvk::suite::conformance::Options {
         shaders: None,
+        // Mutants run in this process (suite::mutation's own workers).
+        isolate: None,
         // A mutant needs only pass or fail: the width histograms would
         // double each case's verdict time.
         widths: phongvk::suite::raster_verdict::Widths::Verdict,

@@ -160,6 +160,17 @@ pub struct RenderArgs {
     /// Batch: render, wait, encode, one frame at a time (no overlap), for comparison.
     #[arg(long, requires = "frames")]
     pub sequential: bool,
+    /// Render SCENE (a scene file or a conformance case) with your own port
+    /// of the shaders instead of phongvk's, as `phongvk conformance
+    /// --shaders DIR` judges it: DIR/model.{vert,frag} or
+    /// DIR/lecture.{vert,frag} (README, "Testing your own shaders"). One PNG.
+    #[arg(
+        long,
+        value_name = "DIR",
+        requires = "scene",
+        conflicts_with = "frames"
+    )]
+    pub shaders: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -275,7 +286,10 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         if let Some(frames) = args.frames {
             return render_frames(&scene, args, frames, &job, path, device);
         }
-        let messages = render_model(&scene, &job, path, device)?;
+        let messages = match &args.shaders {
+            Some(dir) => render_port(&scene, &job, path, device, dir)?,
+            None => render_model(&scene, &job, path, device)?,
+        };
         println!(
             "wrote {} in {:.0} ms",
             output.display(),
@@ -795,6 +809,54 @@ fn render_model(
         let mut renderer = ModelRenderer::new(device, scene, target)?;
         let frame = renderer.render()?;
         Ok((frame, Box::new(renderer)))
+    })
+}
+
+/// `render SCENE --shaders DIR`: the scene drawn with a user's port, as the
+/// conformance suite draws a case with it (a lecture port from the model's
+/// own blocks, `lecture_port`), into a PNG.
+fn render_port(
+    scene: &ModelScene,
+    job: &Job,
+    about: &Path,
+    device: Arc<Device>,
+    dir: &Path,
+) -> Result<Messages> {
+    use phongvk::suite::conformance::{case::Expectation, lecture_port};
+    use phongvk::suite::interface::Contract;
+    if FileFormat::from_path(job.output)? != FileFormat::Png {
+        return Err(Error::InvalidParameter(format!(
+            "{}: a port's colour is 8-bit codes: --shaders writes a PNG",
+            job.output.display()
+        )));
+    }
+    let port = phongvk::suite::user_shaders::UserShaders::compile(dir)?;
+    scene.validate()?;
+    let shaders = (port.vertex.as_slice(), port.fragment.as_slice());
+    render_to_file(job, about, Some(&|| scene.clone()), device, |device| {
+        match port.contract {
+            Contract::Model => {
+                let mut renderer =
+                    ModelRenderer::with_shaders(device, scene, Target::Codes, Some(shaders))?;
+                let frame = renderer.render()?;
+                Ok((frame, Box::new(renderer) as Box<dyn std::any::Any + Send>))
+            }
+            Contract::Lecture => {
+                lecture_port::lecture_can_draw(scene, Expectation::Shading).map_err(|reason| {
+                    Error::InvalidParameter(format!(
+                        "{}: the lecture program cannot draw this scene: {reason}",
+                        about.display()
+                    ))
+                })?;
+                // The model's renderer prepares the blocks the port draws from.
+                let model = ModelRenderer::new(device, scene, Target::Codes)?;
+                let mut frames = lecture_port::render(device, scene, model.prepared(), shaders, 1)?;
+                let frame = frames.pop().ok_or_else(|| {
+                    Error::InvalidParameter("the lecture port rendered no frame".into())
+                })?;
+                Ok((frame, Box::new(model) as Box<dyn std::any::Any + Send>))
+            }
+        }
     })
 }
 

@@ -19,7 +19,7 @@ use crate::vulkan::descriptors::{DescriptorSet, UniformBinding, UniformSlots};
 use crate::vulkan::device::Device;
 use crate::vulkan::draw::{record_draws, DrawCall};
 use crate::vulkan::mesh_buffers::MeshBuffers;
-use crate::vulkan::offscreen::{check_viewport, Frame, Offscreen};
+use crate::vulkan::offscreen::{check_viewport, Frame, Offscreen, Rect};
 use crate::vulkan::pipeline::{Outputs, Pipeline, PipelineDesc, PipelineLayout};
 use crate::vulkan::shaders;
 
@@ -60,6 +60,32 @@ impl Renderer {
         outputs: Outputs,
         draws: usize,
     ) -> Result<Self> {
+        let fragment = match outputs {
+            Outputs::Color(_) => shaders::LECTURE_FRAG,
+            Outputs::Taps(..) => shaders::LECTURE_TAPS_FRAG,
+        };
+        Self::program_with(
+            device,
+            width,
+            height,
+            outputs,
+            draws,
+            (shaders::LECTURE_VERT, fragment),
+        )
+    }
+
+    /// [`program`](Renderer::program) with other SPIR-V for the two stages:
+    /// a user's port of the lecture's shaders (`phongvk conformance
+    /// --shaders DIR`), whose interface `crate::suite::interface` has
+    /// checked against the `Lecture` contract before this is called.
+    pub fn program_with(
+        device: &Arc<Device>,
+        width: u32,
+        height: u32,
+        outputs: Outputs,
+        draws: usize,
+        (vertex, fragment): (&[u8], &[u8]),
+    ) -> Result<Self> {
         let offscreen =
             Offscreen::new(device, width, height, outputs, vk::SampleCountFlags::TYPE_1)?;
         // Set 0, binding 0: the `Lecture` block, one slot per draw.
@@ -69,16 +95,12 @@ impl Renderer {
             .descriptor_count(1)
             .stage_flags(vk::ShaderStageFlags::VERTEX | vk::ShaderStageFlags::FRAGMENT);
         let layout = PipelineLayout::new(device, std::slice::from_ref(&binding))?;
-        let fragment = match outputs {
-            Outputs::Color(_) => shaders::LECTURE_FRAG,
-            Outputs::Taps(..) => shaders::LECTURE_TAPS_FRAG,
-        };
         let pipeline = Pipeline::new(
             device,
             &layout,
             &PipelineDesc {
                 name: "lecture",
-                vertex: shaders::LECTURE_VERT,
+                vertex,
                 fragment,
                 color_formats: &outputs.formats(),
                 specialization: &[],
@@ -113,20 +135,25 @@ impl Renderer {
     /// Uploads `scene`'s meshes (in place of any before).
     pub fn upload(&mut self, scene: &Scene) -> Result<()> {
         scene.validate()?;
+        self.upload_meshes(&scene.meshes)
+    }
+
+    /// Uploads `meshes` (in place of any before), which the draws of
+    /// [`render_draws`](Renderer::render_draws) index.
+    pub fn upload_meshes(&mut self, meshes: &[Mesh]) -> Result<()> {
         let device = self.offscreen.device().clone();
         let started = Instant::now();
-        self.meshes = scene
-            .meshes
+        self.meshes = meshes
             .iter()
             .map(|m| MeshBuffers::new(&device, m))
             .collect::<Result<Vec<_>>>()?;
-        let triangles: usize = scene.meshes.iter().map(|m| m.triangle_count()).sum();
+        let triangles: usize = meshes.iter().map(|m| m.triangle_count()).sum();
         trace::step(
             started,
             "upload meshes",
             format_args!("{} meshes, {triangles} triangles", self.meshes.len()),
         );
-        self.closed = vec![None; scene.meshes.len()];
+        self.closed = vec![None; meshes.len()];
         Ok(())
     }
 
@@ -209,9 +236,6 @@ impl Renderer {
     /// Renders `scene`, which must have the meshes and size this renderer
     /// was made for (its transforms, cameras and lighting may change).
     pub fn render(&mut self, scene: &Scene) -> Result<Frame> {
-        let mut offsets = Vec::new();
-        let mut meshes = Vec::new();
-        let mut viewports = Vec::new();
         let closed = &mut self.closed;
         let culling = scene.culling_where(|m| {
             *closed[m].get_or_insert_with(|| {
@@ -232,7 +256,25 @@ impl Renderer {
                 is_closed
             })
         });
-        for (i, (mesh, block, viewport)) in scene.draws().into_iter().enumerate() {
+        let background = scene.background.as_vec3().to_array();
+        self.render_draws(&scene.draws(), &culling, background)
+    }
+
+    /// Renders `draws` (mesh, `Lecture` block, viewport), each with its
+    /// `culling`, over `background` (as stored): [`render`](Renderer::render)
+    /// once the scene is turned into blocks, and the way in for blocks made
+    /// elsewhere — the conformance suite's lecture ports get the very f32
+    /// values the model's blocks hold, which its verdict reads.
+    pub fn render_draws(
+        &mut self,
+        draws: &[(usize, LectureBlock, Rect)],
+        culling: &[(vk::CullModeFlags, vk::FrontFace)],
+        background: [f32; 3],
+    ) -> Result<Frame> {
+        let mut offsets = Vec::new();
+        let mut meshes = Vec::new();
+        let mut viewports = Vec::new();
+        for (i, &(mesh, block, viewport)) in draws.iter().enumerate() {
             let mesh = self.meshes.get(mesh).ok_or_else(|| {
                 Error::InvalidParameter(format!(
                     "mesh {mesh} was not uploaded ({} meshes)",
@@ -256,7 +298,6 @@ impl Renderer {
                 culling: culling.get(i).copied(),
             })
             .collect();
-        let background = scene.background.as_vec3().to_array();
         self.offscreen.render(background, |d, cmd| {
             record_draws(d, cmd, &calls);
             Ok(())

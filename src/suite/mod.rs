@@ -10,6 +10,7 @@
 //! - [`stress`]: randomized scenes at the hazards of the formulas.
 
 pub mod conformance;
+pub mod interface;
 pub mod mutation;
 pub mod raster_verdict;
 pub mod relaxed_precision;

@@ -20,6 +20,8 @@ use crate::error::{Error, Result};
 pub struct UserShaders {
     /// Where they came from.
     pub dir: PathBuf,
+    /// Which interface they keep.
+    pub contract: crate::suite::interface::Contract,
     /// `model.vert` as SPIR-V.
     pub vertex: Vec<u8>,
     /// `model.frag` as SPIR-V.
@@ -48,11 +50,23 @@ impl UserShaders {
                 }
             })
         };
-        let vertex = stage("model.vert")?;
-        let fragment = stage("model.frag")?;
+        let contract = if dir.join("lecture.vert").exists() {
+            crate::suite::interface::Contract::Lecture
+        } else {
+            crate::suite::interface::Contract::Model
+        };
+        let (vertex, fragment) = match contract {
+            crate::suite::interface::Contract::Lecture => {
+                (stage("lecture.vert")?, stage("lecture.frag")?)
+            }
+            crate::suite::interface::Contract::Model => {
+                (stage("model.vert")?, stage("model.frag")?)
+            }
+        };
         let relaxed = crate::suite::relaxed_precision::Stages::of(&vertex, &fragment)?;
         Ok(UserShaders {
             dir: dir.to_path_buf(),
+            contract,
             vertex,
             fragment,
             relaxed,

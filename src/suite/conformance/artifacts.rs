@@ -30,6 +30,7 @@ pub struct Judged {
 pub fn write(
     out: &Path,
     case: &Path,
+    shaders: Option<&Path>,
     outcome: &CaseOutcome,
     report: &ModelReport,
     renders: &[Judged],
@@ -43,7 +44,7 @@ pub fn write(
         write_raster_images(&dir, judged)?;
     }
     write_tap_images(&dir, &first.frame, report)?;
-    write_repro(&dir, case, outcome, report)?;
+    write_repro(&dir, case, shaders, outcome, report)?;
     std::fs::copy(case, dir.join("case.toml")).map_err(io(case))?;
     Ok(())
 }
@@ -120,14 +121,26 @@ fn write_tap_images(dir: &Path, frame: &Frame, report: &ModelReport) -> Result<(
     output::write_png(&dir.join("heatmap.png"), w, h, &heat)
 }
 
-/// `repro.txt`: the command that renders the case, then every failing
+/// `repro.txt`: the command that renders the case — with the user's
+/// shaders where they were judged (`--shaders DIR`) — then every failing
 /// pixel, detail and validation message.
-fn write_repro(dir: &Path, case: &Path, outcome: &CaseOutcome, report: &ModelReport) -> Result<()> {
+fn write_repro(
+    dir: &Path,
+    case: &Path,
+    shaders: Option<&Path>,
+    outcome: &CaseOutcome,
+    report: &ModelReport,
+) -> Result<()> {
+    let absolute = |p: &Path| p.canonicalize().unwrap_or_else(|_| p.to_path_buf());
+    let port = shaders
+        .map(|d| format!(" --shaders {}", absolute(d).display()))
+        .unwrap_or_default();
     let mut repro = format!(
-        "# Repro for conformance case {}\n# {}\n\nphongvk render {} --validate\n\nFailing pixels (x, y): reason\n",
+        "# Repro for conformance case {}\n# {}\n\nphongvk render {}{port} --validate --output {}.png\n\nFailing pixels (x, y): reason\n",
         outcome.name,
         outcome.description,
-        case.canonicalize().unwrap_or_else(|_| case.to_path_buf()).display()
+        absolute(case).display(),
+        outcome.name
     );
     for f in &report.failures {
         repro.push_str(&format!("{f}\n"));

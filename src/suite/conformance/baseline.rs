@@ -23,7 +23,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 
 /// What a case did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub enum Outcome {
     /// Every check held.
     #[default]
@@ -35,7 +35,7 @@ pub enum Outcome {
 }
 
 /// A case's result beside its expectation, in deqp-runner's words.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub enum Status {
     /// Expected to pass, and passed.
     #[default]

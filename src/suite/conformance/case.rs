@@ -9,12 +9,13 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use crate::codes::color_codes;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
 use crate::model::scene_file::{self, CaseDesc};
 use crate::reference::interval::with_relaxed;
 use crate::reference::texture::SampledTexture;
+use crate::suite::interface::Contract;
 use crate::suite::raster_verdict::check_raster;
 use crate::suite::relaxed_precision::Stages;
 use crate::suite::tap_verdict::{check_model, ModelReport};
@@ -26,6 +27,7 @@ use super::artifacts::{self, Judged};
 use super::baseline::Outcome;
 use super::diagnosis;
 use super::hash;
+use super::lecture_port;
 use super::metamorphic;
 use super::msaa;
 use super::{CaseOutcome, Options};
@@ -105,6 +107,9 @@ struct UnderTest<'a> {
     target: Target,
     /// The user's vertex and fragment SPIR-V; `None` for phongvk's own.
     replacement: Option<(&'a [u8], &'a [u8])>,
+    /// Whether they are a port of the lecture's two shaders, drawn by the
+    /// lecture program ([`lecture_port`]), not the model's.
+    lecture: bool,
     /// The precision column each kind of operation gets, from the SPIR-V's
     /// RelaxedPrecision decorations.
     relaxed: Stages,
@@ -118,11 +123,13 @@ impl<'a> UnderTest<'a> {
             Some(user) => UnderTest {
                 target: Target::Codes,
                 replacement: Some((user.vertex.as_slice(), user.fragment.as_slice())),
+                lecture: user.contract == Contract::Lecture,
                 relaxed: user.relaxed,
             },
             None => UnderTest {
                 target: Target::Taps,
                 replacement: None,
+                lecture: false,
                 relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
             },
         })
@@ -147,14 +154,32 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
     let messages = device.instance.messages();
     let under_test = UnderTest::of(options)?;
     outcome.relaxed = under_test.relaxed.names();
+    if under_test.lecture {
+        // The guard of a run's catalog, again: only such a case reaches here.
+        lecture_port::lecture_can_draw(&scene, expectation).map_err(|reason| {
+            Error::InvalidParameter(format!(
+                "the lecture program cannot draw this case: {reason}"
+            ))
+        })?;
+    }
+    // For a lecture port, the model's renderer with phongvk's shaders is
+    // made but never drawn with: it prepares what the verdict reads (the
+    // blocks, the meshes as drawn, the rasterization setup), and the port
+    // draws from those same blocks.
     let mut renderer = ModelRenderer::with_pipelines(
         &device,
         &scene,
         under_test.target,
-        under_test.replacement,
+        under_test.replacement.filter(|_| !under_test.lecture),
         options.pipelines,
     )?;
-    let first = render_twice(&mut renderer, outcome)?;
+    let first = match under_test.replacement {
+        Some(shaders) if under_test.lecture => {
+            let (a, b) = lecture_port::render_twice(&device, &scene, renderer.prepared(), shaders)?;
+            compare_renders(a, &b, outcome)
+        }
+        _ => render_twice(&mut renderer, outcome)?,
+    };
     outcome.codes = color_codes(&first)?.to_vec();
     let textures = renderer.draw_textures();
     let raster = check_raster(
@@ -214,7 +239,8 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         })
         .chain(resolved)
         .collect();
-        artifacts::write(&options.out, path, outcome, &report, &renders)?;
+        let shaders = options.shaders.as_ref().map(|u| u.dir.as_path());
+        artifacts::write(&options.out, path, shaders, outcome, &report, &renders)?;
     }
     Ok(())
 }
@@ -224,14 +250,20 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
 fn render_twice(renderer: &mut ModelRenderer, outcome: &mut CaseOutcome) -> Result<Frame> {
     let first = renderer.render()?;
     let second = renderer.render()?;
-    outcome.deterministic = first == second;
+    Ok(compare_renders(first, &second, outcome))
+}
+
+/// Records whether `second` is bit-identical to `first`, and `first`'s
+/// hash: `first`.
+fn compare_renders(first: Frame, second: &Frame, outcome: &mut CaseOutcome) -> Frame {
+    outcome.deterministic = first == *second;
     outcome.frame_hash = hash::frame_hash(&first);
     if !outcome.deterministic {
         outcome
             .details
             .push("the two renders of the case differ".into());
     }
-    Ok(first)
+    first
 }
 
 /// The tap verdict on phongvk's own shaders (the only ones with taps): every

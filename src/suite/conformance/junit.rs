@@ -244,6 +244,7 @@ mod tests {
             baseline: Some("base.txt".into()),
             pipelines: Default::default(),
             cases: outcomes,
+            ..Run::default()
         };
         let properties = |status: &str, expected: &str| {
             format!(

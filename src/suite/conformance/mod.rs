@@ -29,12 +29,16 @@
 //! each case, the [`catalog`] and [`run`]. The steps, one file each:
 //!
 //! - [`case`]: one case, from its file to its outcome;
+//! - [`lecture_port`]: which cases a port of the lecture's shaders is
+//!   judged on, and its draws;
 //! - [`metamorphic`]: the relations that hold exactly between renders;
 //! - [`diagnosis`]: the failing operation named, from the DIAG variant;
 //! - [`msaa`]: the 4× resolve of an `msaa` case and its interior pixels;
 //! - [`hash`]: the frame hash that compares runs;
 //! - [`artifacts`]: a failing case's images and repro;
 //! - [`pool`]: the workers that run the catalog's cases in parallel;
+//! - [`isolation`]: a port's cases each in a child process, so a crash in
+//!   the driver is the case's `Crash`;
 //! - [`reports`]: the run's files, from [`summary`](summary()) and [`junit`];
 //! - [`self_test`](mod@self_test): the catalog against deliberately wrong shaders;
 //! - [`baseline`]: the expected failures of a driver, and each case's
@@ -49,7 +53,9 @@ pub mod device_report;
 pub mod diagnosis;
 pub mod embedded;
 pub mod hash;
+pub mod isolation;
 pub mod junit;
+pub mod lecture_port;
 pub mod metamorphic;
 pub mod msaa;
 pub mod pool;
@@ -59,7 +65,7 @@ pub mod summary;
 
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::model::render::Pipelines;
@@ -101,6 +107,10 @@ pub struct Options {
     /// How much of the allowed sets' widths the raster verdict measures
     /// (the summary's histograms); mutation runs need only the verdict.
     pub widths: Widths,
+    /// A phongvk binary to run each case in, a child process per case
+    /// ([`isolation`]): what a user's port runs with, since a crash of the
+    /// driver on it must not take the run down. `None` runs the cases here.
+    pub isolate: Option<PathBuf>,
 }
 
 /// A whole run: the device, the baseline and every case's outcome, as
@@ -113,8 +123,14 @@ pub struct Run {
     pub baseline: Option<PathBuf>,
     /// The pipelines the cases rendered with.
     pub pipelines: Pipelines,
+    /// Which interface the shaders under test keep: phongvk's own, or a
+    /// port of the model's or of the lecture's.
+    pub shaders: String,
     /// Each case, in catalog order.
     pub cases: Vec<CaseOutcome>,
+    /// For a port of the lecture's shaders, the catalog's cases the lecture
+    /// program cannot draw, each with why; they are not run.
+    pub not_drawn: Vec<lecture_port::NotDrawn>,
 }
 
 impl Run {
@@ -125,8 +141,9 @@ impl Run {
     }
 }
 
-/// The outcome of one case.
-#[derive(Clone, Debug, Default, Serialize)]
+/// The outcome of one case (read back from a case's child process,
+/// [`isolation`]).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct CaseOutcome {
     /// File stem.
     pub name: String,
@@ -184,7 +201,7 @@ pub struct CaseOutcome {
 }
 
 /// The counts of one raster verdict ([`crate::suite::raster_verdict`]).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RasterSummary {
     /// Samples per pixel of the render judged.
     pub samples: u32,
@@ -300,13 +317,34 @@ pub fn catalog(options: &Options) -> Result<Vec<PathBuf>> {
     Ok(files)
 }
 
+/// The cases a run judges: the [`catalog`], less, for a port of the
+/// lecture's shaders, those the lecture program cannot draw (returned with
+/// why, [`lecture_port::partition`]).
+pub fn judged_catalog(options: &Options) -> Result<(Vec<PathBuf>, Vec<lecture_port::NotDrawn>)> {
+    let files = catalog(options)?;
+    Ok(match &options.shaders {
+        Some(user) if user.contract == crate::suite::interface::Contract::Lecture => {
+            let (drawn, not_drawn) = lecture_port::partition(files);
+            if drawn.is_empty() {
+                return Err(Error::InvalidParameter(format!(
+                    "{}: the lecture program can draw none of the {} case(s) selected",
+                    options.catalog.display(),
+                    not_drawn.len()
+                )));
+            }
+            (drawn, not_drawn)
+        }
+        _ => (files, Vec::new()),
+    })
+}
+
 /// Runs the catalog and writes the reports; `progress` is called after each
 /// case. Each case's [`Status`] holds it to the baseline, if any.
 pub fn run(
     options: &Options,
     progress: &(dyn Fn(usize, usize, &CaseOutcome) + Sync),
 ) -> Result<Run> {
-    let files = catalog(options)?;
+    let (files, not_drawn) = judged_catalog(options)?;
     let names: Vec<String> = files.iter().map(|f| case_name(f)).collect();
     let baseline = match &options.baseline {
         Some(path) => Baseline::read(path, &all_case_names(options)?)?,
@@ -317,7 +355,10 @@ pub fn run(
     let mut cases = pool::in_parallel(
         &files,
         options.jobs,
-        |path| case::run(path, options),
+        |path| match &options.isolate {
+            Some(program) => isolation::run_in_child(path, options, program),
+            None => case::run(path, options),
+        },
         |finished, outcome| progress(finished, files.len(), outcome),
     );
     for (case, name) in cases.iter_mut().zip(&names) {
@@ -330,7 +371,12 @@ pub fn run(
         device,
         baseline: options.baseline.clone(),
         pipelines: options.pipelines,
+        shaders: match &options.shaders {
+            Some(user) => format!("{}: {}", user.dir.display(), user.contract.describe()),
+            None => "phongvk's own".into(),
+        },
         cases,
+        not_drawn,
     };
     reports::write(&options.out, &run)?;
     Ok(run)

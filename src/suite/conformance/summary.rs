@@ -18,6 +18,20 @@ pub fn summary(run: &Run) -> String {
         outcomes.len() - passed,
         outcomes.len(),
     );
+    text.push_str(&format!("shaders: {}\n", run.shaders));
+    if !run.not_drawn.is_empty() {
+        text.push_str(&format!(
+            "judged on the {} of {} catalog case(s) the lecture program can draw; not run \
+             (report.json says why of each): {}\n",
+            outcomes.len(),
+            outcomes.len() + run.not_drawn.len(),
+            run.not_drawn
+                .iter()
+                .map(|n| n.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     let d = &run.device;
     text.push_str(&format!(
         "device: {} ({}, {}, Vulkan {}); subPixelPrecisionBits {}, subTexelPrecisionBits {}, \
