@@ -49,6 +49,16 @@ pub enum Error {
     },
     /// A parameter given by the user is out of its range.
     InvalidParameter(String),
+    /// A user's shader port (`--shaders DIR`) that phongvk cannot run: the
+    /// wrong files, or an interface other than the one phongvk provides.
+    ShaderPort {
+        /// The port's folder.
+        dir: PathBuf,
+        /// What is wrong, in one sentence.
+        summary: String,
+        /// One line per mismatch, each naming its file.
+        lines: Vec<String>,
+    },
     /// An image could not be encoded.
     Encode {
         /// The file being written.
@@ -84,6 +94,17 @@ impl fmt::Display for Error {
                         Error::SceneFile { path, line: Some(line), reason } => write!(f, "{}:{line}: {reason}", path.display()),
             Error::SceneFile { path, line: None, reason } => write!(f, "{}: {reason}", path.display()),
             Error::InvalidParameter(reason) => write!(f, "invalid parameter: {reason}"),
+            Error::ShaderPort {
+                dir,
+                summary,
+                lines,
+            } => {
+                write!(f, "{}: {summary}", dir.display())?;
+                for line in lines {
+                    write!(f, "\n  {line}")?;
+                }
+                Ok(())
+            }
             Error::Encode { path, reason } => write!(f, "{}: cannot encode: {reason}", path.display()),
         }
     }

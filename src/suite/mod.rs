@@ -7,9 +7,11 @@
 //! - [`conformance`]: the catalog of cases under both verdicts, its reports;
 //! - [`relaxed_precision`]: which operations a shader's SPIR-V relaxes;
 //! - [`user_shaders`]: a user's own port, compiled at run time;
+//! - [`interface`]: a port's interface against phongvk's, before anything runs;
 //! - [`stress`]: randomized scenes at the hazards of the formulas.
 
 pub mod conformance;
+pub mod interface;
 pub mod mutation;
 pub mod raster_verdict;
 pub mod relaxed_precision;
