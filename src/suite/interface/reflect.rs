@@ -194,12 +194,15 @@ fn string(words: &[u32]) -> (String, usize) {
     (String::from_utf8_lossy(&bytes).into_owned(), words.len())
 }
 
+/// One decoration and its first literal operand, if it has one.
+type Decoration = (u32, Option<u32>);
+
 #[derive(Default)]
 struct Decorations {
-    /// Per id: (decoration, its first literal).
-    of: HashMap<u32, Vec<(u32, Option<u32>)>>,
+    /// Per id.
+    of: HashMap<u32, Vec<Decoration>>,
     /// Per (struct, member).
-    members: HashMap<(u32, u32), Vec<(u32, Option<u32>)>>,
+    members: HashMap<(u32, u32), Vec<Decoration>>,
 }
 
 impl Decorations {
