@@ -7,6 +7,7 @@
 //! - [`conformance`]: the catalog of cases under both verdicts, its reports;
 //! - [`relaxed_precision`]: which operations a shader's SPIR-V relaxes;
 //! - [`user_shaders`]: a user's own port, compiled at run time;
+//! - [`interface`]: a port's interface against phongvk's, before anything runs;
 //! - [`stress`]: randomized scenes at the hazards of the formulas.
 
 pub mod conformance;
