@@ -237,15 +237,7 @@ pub fn shade(
     f: &FrameU,
     flip: Option<Flip>,
 ) -> (Lit, Branches) {
-    // An orthographic camera looks along -Z from everywhere; so does an
-    // infinite viewer.
-    let infinite_viewer = f.counts[3] != 0;
-    let view_dir = if f.counts[2] != 0 || infinite_viewer {
-        DVec3::Z
-    } else {
-        safe_normalize(-vert_pos)
-    };
-    let shininess = o.shininess;
+    let view_dir = view_dir(vert_pos, f);
     let mut light_out = Lit {
         other: o.emission_color,
         diffuse: DVec3::ZERO,
@@ -256,81 +248,167 @@ pub fn shade(
         pow_sensitivity: 0.0,
     };
     for j in o.lights(f.lights.len()) {
-        let light = &f.lights[j];
-        // The generic pipeline's tests; `attenuated` only lets the shader
-        // skip `length()` where the divisor is k.x exactly.
-        let (positional, spot) = match light.kind() {
-            LightKind::Directional => (false, false),
-            LightKind::DirectionalSpot => (false, true),
-            LightKind::Point { .. } => (true, false),
-            LightKind::Spot { .. } => (true, true),
-        };
-        let mut light_dir;
-        let mut attenuation;
-        if !positional {
-            light_dir = safe_normalize(light.position.truncate());
-            attenuation = light.attenuation.w;
-        } else {
-            light_dir = light.position.truncate() - vert_pos;
-            let distance = light_dir.length();
-            light_dir = safe_normalize(light_dir);
-            let k = light.attenuation;
-            attenuation = k.w
-                / (k.x + k.y * distance + k.z * distance * distance)
-                    .max(ATTENUATION_DIVISOR_MIN.into());
-        }
-        if spot {
-            let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
-            let exponent = light.spot_params.x;
-            // exponent 0 is a flat cone (safe_pow: x⁰ = 1).
-            let spot = safe_pow(spot_cos.max(0.0), exponent);
-            let edge = spot_cos - light.spot_direction.w;
-            branches.min_abs_spot_edge = branches.min_abs_spot_edge.min(edge.abs());
-            let inside = (edge >= 0.0) != (flip == Some(Flip::SpotEdge(j)));
-            attenuation *= if inside { spot } else { 0.0 };
-        }
-
-        let light_dot_normal = light_dir.dot(normal);
-        branches.min_abs_light_dot_normal = branches
-            .min_abs_light_dot_normal
-            .min(light_dot_normal.abs());
-        let lambertian = light_dot_normal.max(0.0);
-        let mut specular = 0.0;
-
-        if (lambertian > 0.0) != (flip == Some(Flip::Specular(j))) {
-            // this is blinn phong
-            let half_dir = if infinite_viewer && !positional {
-                light.half_dir
-            } else {
-                safe_normalize(light_dir + view_dir)
-            };
-            let mut spec_angle = half_dir.dot(normal).clamp(0.0, 1.0);
-            specular = safe_pow(spec_angle, shininess);
-
-            // this is phong (for comparison)
-            if o.flags[0] == 2 {
-                let reflect_dir = reflect(-light_dir, normal);
-                spec_angle = reflect_dir.dot(view_dir).clamp(0.0, 1.0);
-                // note that the exponent is different here
-                specular = safe_pow(spec_angle, shininess / 4.0);
-            }
-            specular *= (lambertian * TERMINATOR_RAMP).min(1.0);
-            let exponent = if o.flags[0] == 2 {
-                shininess / 4.0
-            } else {
-                shininess
-            };
-            if spec_angle > 0.0 {
-                branches.pow_sensitivity = branches
-                    .pow_sensitivity
-                    .max(exponent * (0.66 + 0.4 / spec_angle));
-            }
-        }
-        light_out.other += o.ambient_color * light.ambient
-            + o.spec_color * specular * light.specular * attenuation;
-        light_out.diffuse += lambertian * light.diffuse * attenuation;
+        let t = light_terms(j, vert_pos, normal, view_dir, o, f, flip, &mut branches);
+        light_out.other += t.ambient + t.specular_term;
+        light_out.diffuse += t.diffuse;
     }
     (light_out, branches)
+}
+
+/// One light's pass through the loop of `shade()`: its intermediates, with
+/// the shader's names, and the terms it adds to `light.other` and
+/// `light.diffuse`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightTerms {
+    /// The light's index in the `Frame` block (`j`).
+    pub j: usize,
+    /// `lambertian`: max(N·L, 0).
+    pub lambertian: f64,
+    /// `specAngle`: N·H (Blinn–Phong) or R·V (Phong, `mode == 2`), clamped;
+    /// 0 where the specular branch is not taken.
+    pub spec_angle: f64,
+    /// The spot factor (`spot`, or 0 outside the cone); 1 for a light with
+    /// no cone.
+    pub spot: f64,
+    /// `attenuation`, the spot factor included.
+    pub attenuation: f64,
+    /// `specular`: `safePow(specAngle, …)` times the terminator ramp.
+    pub specular: f64,
+    /// `ambientColor.rgb * lights[j].ambient.rgb`.
+    pub ambient: DVec3,
+    /// `specColor.rgb * specular * lights[j].specular.rgb * attenuation`.
+    pub specular_term: DVec3,
+    /// `lambertian * lights[j].diffuse.rgb * attenuation` (before k_d and
+    /// the texel).
+    pub diffuse: DVec3,
+}
+
+/// `shade()` taken apart: the emission and every light's terms, in the
+/// shader's order (for explaining a failing pixel; [`shade`] sums the same
+/// terms).
+#[must_use]
+pub fn shade_parts(vert_pos: DVec3, normal: DVec3, o: &ObjectU, f: &FrameU) -> Vec<LightTerms> {
+    let view_dir = view_dir(vert_pos, f);
+    let mut branches = Branches {
+        min_abs_light_dot_normal: f64::INFINITY,
+        min_abs_spot_edge: f64::INFINITY,
+        pow_sensitivity: 0.0,
+    };
+    o.lights(f.lights.len())
+        .into_iter()
+        .map(|j| light_terms(j, vert_pos, normal, view_dir, o, f, None, &mut branches))
+        .collect()
+}
+
+/// `viewDir` of `shade()`.
+fn view_dir(vert_pos: DVec3, f: &FrameU) -> DVec3 {
+    // An orthographic camera looks along -Z from everywhere; so does an
+    // infinite viewer.
+    if f.counts[2] != 0 || f.counts[3] != 0 {
+        DVec3::Z
+    } else {
+        safe_normalize(-vert_pos)
+    }
+}
+
+/// The body of `shade()`'s loop for light `j`.
+#[allow(clippy::too_many_arguments)]
+fn light_terms(
+    j: usize,
+    vert_pos: DVec3,
+    normal: DVec3,
+    view_dir: DVec3,
+    o: &ObjectU,
+    f: &FrameU,
+    flip: Option<Flip>,
+    branches: &mut Branches,
+) -> LightTerms {
+    let infinite_viewer = f.counts[3] != 0;
+    let shininess = o.shininess;
+    let light = &f.lights[j];
+    // The generic pipeline's tests; `attenuated` only lets the shader
+    // skip `length()` where the divisor is k.x exactly.
+    let (positional, spot) = match light.kind() {
+        LightKind::Directional => (false, false),
+        LightKind::DirectionalSpot => (false, true),
+        LightKind::Point { .. } => (true, false),
+        LightKind::Spot { .. } => (true, true),
+    };
+    let mut light_dir;
+    let mut attenuation;
+    if !positional {
+        light_dir = safe_normalize(light.position.truncate());
+        attenuation = light.attenuation.w;
+    } else {
+        light_dir = light.position.truncate() - vert_pos;
+        let distance = light_dir.length();
+        light_dir = safe_normalize(light_dir);
+        let k = light.attenuation;
+        attenuation = k.w
+            / (k.x + k.y * distance + k.z * distance * distance)
+                .max(ATTENUATION_DIVISOR_MIN.into());
+    }
+    let mut spot_factor = 1.0;
+    if spot {
+        let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
+        let exponent = light.spot_params.x;
+        // exponent 0 is a flat cone (safe_pow: x⁰ = 1).
+        let spot = safe_pow(spot_cos.max(0.0), exponent);
+        let edge = spot_cos - light.spot_direction.w;
+        branches.min_abs_spot_edge = branches.min_abs_spot_edge.min(edge.abs());
+        let inside = (edge >= 0.0) != (flip == Some(Flip::SpotEdge(j)));
+        spot_factor = if inside { spot } else { 0.0 };
+        attenuation *= spot_factor;
+    }
+
+    let light_dot_normal = light_dir.dot(normal);
+    branches.min_abs_light_dot_normal = branches
+        .min_abs_light_dot_normal
+        .min(light_dot_normal.abs());
+    let lambertian = light_dot_normal.max(0.0);
+    let mut specular = 0.0;
+    let mut spec_angle = 0.0;
+
+    if (lambertian > 0.0) != (flip == Some(Flip::Specular(j))) {
+        // this is blinn phong
+        let half_dir = if infinite_viewer && !positional {
+            light.half_dir
+        } else {
+            safe_normalize(light_dir + view_dir)
+        };
+        spec_angle = half_dir.dot(normal).clamp(0.0, 1.0);
+        specular = safe_pow(spec_angle, shininess);
+
+        // this is phong (for comparison)
+        if o.flags[0] == 2 {
+            let reflect_dir = reflect(-light_dir, normal);
+            spec_angle = reflect_dir.dot(view_dir).clamp(0.0, 1.0);
+            // note that the exponent is different here
+            specular = safe_pow(spec_angle, shininess / 4.0);
+        }
+        specular *= (lambertian * TERMINATOR_RAMP).min(1.0);
+        let exponent = if o.flags[0] == 2 {
+            shininess / 4.0
+        } else {
+            shininess
+        };
+        if spec_angle > 0.0 {
+            branches.pow_sensitivity = branches
+                .pow_sensitivity
+                .max(exponent * (0.66 + 0.4 / spec_angle));
+        }
+    }
+    LightTerms {
+        j,
+        lambertian,
+        spec_angle,
+        spot: spot_factor,
+        attenuation,
+        specular,
+        ambient: o.ambient_color * light.ambient,
+        specular_term: o.spec_color * specular * light.specular * attenuation,
+        diffuse: lambertian * light.diffuse * attenuation,
+    }
 }
 
 /// `encode()`: the output transfer of the frame.
