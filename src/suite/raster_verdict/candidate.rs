@@ -7,16 +7,19 @@
 
 use std::cell::Cell;
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 
+use super::explain::PixelParts;
 use super::pass_rule::Codes;
 use super::triangles::Corners;
-use crate::model::params::Shading;
+use crate::model::params::{Shading, Transfer};
 use crate::model::scene::Prepared;
 use crate::reference::interval::conditioning::{self, Cause};
 use crate::reference::interval::{self, with_relaxed, Iv, Iv3, Relaxed};
 use crate::reference::lod::{computed_range, scale_factor_range};
-use crate::reference::model::{srgb_encode, FrameU, ObjectU};
+use crate::reference::model::{
+    safe_normalize, shade_parts, srgb_encode, FrameU, LightTerms, ObjectU,
+};
 use crate::reference::raster::{InterpolationPoint, ScreenTriangle, Setup};
 use crate::reference::texture::{texture_range, Precision, SampledTexture};
 
@@ -70,6 +73,74 @@ impl FragmentStage<'_> {
         causes.sort();
         causes.dedup();
         (causes, widest)
+    }
+
+    /// The reference's parts of triangle `t`'s linear colour at `p`, point
+    /// estimates: the interpolants' and the texel's middles, the model in
+    /// f64 ([`shade_parts`]), for explaining a failing pixel.
+    pub(super) fn parts_at(&self, t: usize, p: DVec2) -> PixelParts {
+        let (tri, corners) = &self.triangles[t];
+        let o = &self.objects[tri.draw];
+        let inputs = Interpolants {
+            at: tri.at(p, self.setup),
+            p,
+            exact: true,
+            widest: Cell::new(0.0),
+        };
+        let texel = self.texel(tri, corners, &inputs);
+        let texel = DVec3::new(texel[0].mid(), texel[1].mid(), texel[2].mid());
+        // The side lit: the back where two-sided lighting surely sees it.
+        let back = o.flags[1] != 0 && tri.front_facing == Some(false);
+        let sign = if back { -1.0 } else { 1.0 };
+        let mid = |v: &Iv3| DVec3::new(v[0].mid(), v[1].mid(), v[2].mid());
+        let at_corner = |k: usize| {
+            let normal = safe_normalize(mid(&corners.normal[k])) * sign;
+            shade_parts(mid(&corners.vert_pos[k]), normal, o, self.f)
+        };
+        let lights = match self.prepared.draws[tri.draw].shading {
+            Shading::Phong => {
+                let pos = mid(&inputs.vector(&corners.vert_pos));
+                let normal = safe_normalize(mid(&inputs.vector(&corners.normal))) * sign;
+                shade_parts(pos, normal, o, self.f)
+            }
+            // The provoking vertex is the first.
+            Shading::Flat => at_corner(0),
+            Shading::Gouraud => {
+                let c = [at_corner(0), at_corner(1), at_corner(2)];
+                (0..c[0].len())
+                    .map(|i| interpolated_terms(&inputs, [&c[0][i], &c[1][i], &c[2][i]]))
+                    .collect()
+            }
+        };
+        let kd_texel = o.diffuse_color * texel;
+        PixelParts {
+            triangle: (tri.draw, tri.primitive),
+            emission: o.emission_color,
+            kd_texel,
+            diffuse_colours: lights
+                .iter()
+                .map(|l| self.f.lights[l.j].diffuse * kd_texel)
+                .collect(),
+            specular_colours: lights
+                .iter()
+                .map(|l| o.spec_color * self.f.lights[l.j].specular)
+                .collect(),
+            lights,
+            phong: o.flags[0] == 2,
+            transfer: self.transfer(),
+        }
+    }
+
+    /// The output transfer the frame asks for, the `_SRGB` target's included.
+    fn transfer(&self) -> Transfer {
+        if self.srgb_target {
+            return Transfer::SrgbTarget;
+        }
+        match self.f.counts[1] {
+            1 => Transfer::Gamma(self.f.screen_gamma),
+            2 => Transfer::Srgb,
+            _ => Transfer::Linear,
+        }
     }
 
     /// The allowed codes of triangle `t`'s fragment at `p`: the texel, the
@@ -277,6 +348,30 @@ impl Interpolants<'_> {
     }
 }
 
+/// Gouraud: a light's terms at the corners, interpolated term by term (each
+/// part is what the vertex stage hands on, interpolated).
+fn interpolated_terms(inputs: &Interpolants, c: [&LightTerms; 3]) -> LightTerms {
+    let s = |f: fn(&LightTerms) -> f64| inputs.scalar(c.map(f)).mid();
+    let v = |f: fn(&LightTerms) -> DVec3| {
+        DVec3::new(
+            inputs.scalar(c.map(|t| f(t).x)).mid(),
+            inputs.scalar(c.map(|t| f(t).y)).mid(),
+            inputs.scalar(c.map(|t| f(t).z)).mid(),
+        )
+    };
+    LightTerms {
+        j: c[0].j,
+        lambertian: s(|t| t.lambertian),
+        spec_angle: s(|t| t.spec_angle),
+        spot: s(|t| t.spot),
+        attenuation: s(|t| t.attenuation),
+        specular: s(|t| t.specular),
+        ambient: v(|t| t.ambient),
+        specular_term: v(|t| t.specular_term),
+        diffuse: v(|t| t.diffuse),
+    }
+}
+
 /// Whether every component is a finite interval.
 fn bounded(v: &Iv3) -> bool {
     v.iter().all(|c| c.lo.is_finite() && c.hi.is_finite())
@@ -331,6 +426,20 @@ impl<'s, 'a> PixelCandidates<'s, 'a> {
             .iter()
             .find(|(u, _)| *u == t)
             .and_then(|(_, c)| *c)
+    }
+
+    /// The triangle whose allowed codes are `nearest`, among those shaded
+    /// here (the one the failing pixel was judged against).
+    pub(super) fn judged_against(&self, nearest: Codes) -> Option<usize> {
+        self.shaded
+            .iter()
+            .find(|(_, c)| *c == Some(nearest))
+            .map(|(t, _)| *t)
+    }
+
+    /// The point the candidates are shaded at.
+    pub(super) fn centre(&self) -> DVec2 {
+        self.centre
     }
 
     /// Every triangle shaded here, in order, with its allowed codes.

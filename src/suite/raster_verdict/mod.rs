@@ -42,10 +42,13 @@
 //!   (the snapping and the UNORM rule at exact arithmetic), for the width
 //!   histogram's floor;
 //! - [`pass_rule`]: where a pixel passes;
+//! - `explain.rs`: what a failing pixel says about the port (the channel,
+//!   the reference's parts there, and which part the codes fit);
 //! - `report.rs`: [`RasterReport`], and what it keeps of each pixel.
 
 mod candidate;
 mod class;
+mod explain;
 mod floor;
 pub mod pass_rule;
 mod report;
@@ -63,6 +66,7 @@ use crate::reference::texture::{Precision, SampledTexture};
 use crate::suite::relaxed_precision::Stages;
 use candidate::{FragmentStage, PixelCandidates};
 use class::{Coverage, PixelClass, SampleClass};
+use explain::FailingPixel;
 use pass_rule::Codes;
 // The verdict's result: part of this module's API beside `check_raster`.
 pub use report::{RasterReport, WideChannel, WIDE};
@@ -135,6 +139,7 @@ pub fn check_raster(
             );
         }
     }
+    report.explain_failures();
     report
 }
 
@@ -212,7 +217,22 @@ fn judge_pixel(
             .iter()
             .any(SampleClass::may_be_background)
             .then_some(background);
-        report.record_failure((x, y), class, code, judgement.miss, &candidates, background);
+        // The triangle the pixel was judged against, for the explanation.
+        let judged = match class {
+            PixelClass::Full { owner } => Some(owner),
+            PixelClass::Partial if states.len() == 1 => {
+                candidates.judged_against(judgement.nearest)
+            }
+            PixelClass::Empty | PixelClass::Partial => None,
+        };
+        let failing = FailingPixel {
+            at: (x, y),
+            code,
+            nearest: judgement.nearest,
+            miss: judgement.miss,
+            parts: judged.map(|t| stage.parts_at(t, candidates.centre())),
+        };
+        report.record_failure(class, failing, &candidates, background);
     }
 }
 

@@ -5,6 +5,7 @@
 
 use super::candidate::PixelCandidates;
 use super::class::PixelClass;
+use super::explain::{explain_case, FailingPixel};
 use super::pass_rule::Codes;
 use super::triangles::Corners;
 use crate::pixel_failure::PixelFailure;
@@ -61,6 +62,14 @@ pub struct RasterReport {
     pub full_sets: Vec<Option<Codes>>,
     /// Every full-pixel channel allowing more than [`WIDE`] codes, with why.
     pub wide: Vec<WideChannel>,
+    /// Which single part of the reference's colour the failing pixels'
+    /// codes fit, in one line (`explain.rs`); `None` where nothing failed
+    /// or no failing pixel was judged against one triangle. The same line
+    /// ends the first failure's reason, so it shows wherever the failures
+    /// do.
+    pub explanation: Option<String>,
+    /// The failing pixels, for the explanation.
+    failing: Vec<FailingPixel>,
 }
 
 /// A set wider than this many codes is reported apart, with its cause.
@@ -281,19 +290,19 @@ impl RasterReport {
         self.margins[pixel] = miss as f32;
     }
 
-    /// A failing pixel at `(x, y)` of class `class`, `miss` codes outside,
-    /// with every candidate shaded there and the background's codes where
-    /// it may show.
+    /// A failing pixel of class `class`, with every candidate shaded there
+    /// and the background's codes where it may show: its channels, the
+    /// reference's parts (`explain.rs`), and, at a pixel with several
+    /// options, each candidate's codes.
     pub(super) fn record_failure(
         &mut self,
-        (x, y): (u32, u32),
         class: PixelClass,
-        code: [u8; 4],
-        miss: u32,
+        pixel: FailingPixel,
         shaded: &PixelCandidates,
         background: Option<Codes>,
     ) {
-        let owners: Vec<String> = shaded
+        let mut reason = format!("raster verdict: {}", pixel.describe(class.name()));
+        let options: Vec<String> = shaded
             .shaded()
             .map(|(tri, c)| {
                 format!(
@@ -304,19 +313,28 @@ impl RasterReport {
                 )
             })
             .collect();
+        if options.len() > 1 || background.is_some() {
+            reason.push_str(&format!("; candidates: {}", options.join("; ")));
+            if let Some(background) = background {
+                reason.push_str(&format!("; background {background:?}"));
+            }
+        }
         self.failures.push(PixelFailure {
-            x,
-            y,
-            reason: format!(
-                "raster verdict ({} pixel): codes {code:?} outside the allowed set by {miss} code(s); candidates: {}{}",
-                class.name(),
-                if owners.is_empty() { "none".into() } else { owners.join("; ") },
-                match background {
-                    Some(background) => format!("; background {background:?}"),
-                    None => String::new(),
-                }
-            ),
+            x: pixel.at.0,
+            y: pixel.at.1,
+            reason,
         });
+        self.failing.push(pixel);
+    }
+
+    /// Once every pixel is judged: which part the failing pixels' codes
+    /// fit, kept in `explanation` and ending the first failure's reason.
+    pub(super) fn explain_failures(&mut self) {
+        let failing = std::mem::take(&mut self.failing);
+        self.explanation = explain_case(&failing).map(|line| format!("diagnosis: {line}"));
+        if let (Some(line), Some(first)) = (&self.explanation, self.failures.first_mut()) {
+            first.reason.push_str(&format!("\n    {line}"));
+        }
     }
 }
 
