@@ -128,9 +128,15 @@ impl PixelParts {
         self.lights
             .iter()
             .map(|l| {
+                // The shader computes no specular angle where N·L ≤ 0.
+                let spec_angle = if l.lambertian > 0.0 {
+                    format!("{:.4}", l.spec_angle)
+                } else {
+                    "not computed (N·L ≤ 0)".into()
+                };
                 format!(
-                    "light {}: N·L {:.4}, {angle} {:.4}, attenuation {:.4}, spot {:.4}",
-                    l.j, l.lambertian, l.spec_angle, l.attenuation, l.spot
+                    "light {}: N·L {:.4}, {angle} {spec_angle}, attenuation {:.4}, spot {:.4}",
+                    l.j, l.lambertian, l.attenuation, l.spot
                 )
             })
             .collect::<Vec<_>>()
@@ -171,7 +177,12 @@ pub(super) fn encode(c: f64, transfer: Transfer) -> f64 {
 /// ≤ 1 + slack (the transfer clamps negatives to 0) and above at 255 (it
 /// clamps at 1).
 pub(super) fn linear_interval(code: u8, slack: f64, transfer: Transfer) -> (f64, f64) {
-    let slack = slack + if transfer == Transfer::SrgbTarget { 1.0 } else { 0.0 };
+    let slack = slack
+        + if transfer == Transfer::SrgbTarget {
+            1.0
+        } else {
+            0.0
+        };
     let v_lo = (f64::from(code) - 1.0 - slack) / 255.0;
     let v_hi = (f64::from(code) + 1.0 + slack) / 255.0;
     let decode = |v: f64| match transfer {
@@ -389,13 +400,19 @@ struct PartFit {
     at_worst: Option<(f64, (f64, f64))>,
 }
 
-/// Over a case's failing pixels (the worst [`FIT_PIXELS`]), which single
+/// Over a case's failing pixels (the worst, and up to [`FIT_PIXELS`] in all
+/// spread over the rest by miss), which single
 /// part's change explains them, in one line; `None` without a pixel the
 /// reference's parts are known at.
 pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
-    let mut worst: Vec<&FailingPixel> = pixels.iter().filter(|p| p.parts.is_some()).collect();
-    worst.sort_by_key(|p| std::cmp::Reverse(p.miss));
-    worst.truncate(FIT_PIXELS);
+    let mut sorted: Vec<&FailingPixel> = pixels.iter().filter(|p| p.parts.is_some()).collect();
+    sorted.sort_by_key(|p| std::cmp::Reverse(p.miss));
+    // The worst first, then spread evenly over the rest by miss: the
+    // worst alone are often neighbours, whose light terms hardly differ,
+    // and cannot tell a constant factor from one that tracks a term.
+    let step = sorted.len().div_ceil(FIT_PIXELS).max(1);
+    let worst: Vec<&FailingPixel> = sorted.iter().step_by(step).copied().collect();
+    let total = sorted.len();
     let first = worst.first()?;
     let first_parts = first.parts.as_ref()?;
     let count = first_parts.parts().len();
@@ -409,7 +426,11 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
             lo.saturating_sub(c).max(c.saturating_sub(hi))
         })
         .unwrap_or(0);
-    let terms: Vec<String> = first_parts.light_terms().into_iter().map(|(n, _)| n).collect();
+    let terms: Vec<String> = first_parts
+        .light_terms()
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
     let mut results: Vec<PartFit> = Vec::new();
     for index in 0..count {
         // Pixels with another light list or mesh have other parts: the
@@ -432,16 +453,26 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
         changes.extend(terms.iter().map(|t| Change::Times(t)));
         changes.extend(terms.iter().map(|t| Change::Over(t)));
         let change = if fitted.len() == m {
-            changes.iter().find_map(|&c| {
-                let constant = consistent(c, &fitted)?;
-                let v = value_text(constant);
-                Some(match c {
-                    Change::Factor => format!("x{v}"),
-                    Change::Offset => format!("{v} added to its scalar"),
-                    Change::Times(t) => format!("x{v} times {t}"),
-                    Change::Over(t) => format!("x{v} divided by {t}"),
+            // A light term the part tracks exactly (x1 of it) says most:
+            // the port multiplies by it or leaves it out; then a constant
+            // factor, an offset, and a term with another factor.
+            let exact_term = changes.iter().copied().find(|&c| {
+                matches!(c, Change::Times(_) | Change::Over(_))
+                    && consistent(c, &fitted).is_some_and(|(lo, hi)| lo <= 1.0 && 1.0 <= hi)
+            });
+            exact_term
+                .into_iter()
+                .chain(changes.iter().copied())
+                .find_map(|c| {
+                    let constant = consistent(c, &fitted)?;
+                    let v = value_text(constant);
+                    Some(match c {
+                        Change::Factor => format!("x{v}"),
+                        Change::Offset => format!("{v} added to its scalar"),
+                        Change::Times(t) => format!("x{v} times {t}"),
+                        Change::Over(t) => format!("x{v} divided by {t}"),
+                    })
                 })
-            })
         } else {
             None
         };
@@ -460,10 +491,12 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
     let best = results.iter().map(|r| r.fits).max().unwrap_or(0);
     let at = |r: &PartFit| match r.at_worst {
         Some((expected, fitted)) => format!(
-            "{}: {expected:.4} expected, the codes fit {} in {}",
+            "{}: {expected:.4} expected, the codes fit {} ({} at ({}, {}))",
             r.name,
             value_text(fitted),
-            CHANNEL[channel]
+            CHANNEL[channel],
+            first.at.0,
+            first.at.1
         ),
         None => r.name.clone(),
     };
@@ -476,7 +509,8 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
         ));
     }
     let top: Vec<&PartFit> = results.iter().filter(|r| r.fits == best).collect();
-    let consistent_top: Vec<&PartFit> = top.iter().copied().filter(|r| r.change.is_some()).collect();
+    let consistent_top: Vec<&PartFit> =
+        top.iter().copied().filter(|r| r.change.is_some()).collect();
     let others = |named: &[&PartFit]| -> String {
         let rest: Vec<&str> = top
             .iter()
@@ -492,23 +526,28 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
             )
         }
     };
+    let spread = if total > m {
+        format!(", the worst and a spread of the {total} failing")
+    } else {
+        String::new()
+    };
     let line = match consistent_top.as_slice() {
         [one] => format!(
-            "the differences fit {} ({} at {best} of {m} pixels){}",
+            "the differences fit {} ({} at {best} of {m} pixels{spread}){}",
             at(one),
             one.change.as_deref().unwrap_or_default(),
             others(&[one])
         ),
         [] if top.len() == 1 => format!(
-            "the differences fit {} alone at {best} of {m} pixels, but no one factor, offset or light term fits them all",
+            "the differences fit {} alone at {best} of {m} pixels{spread}, but no one factor, offset or light term fits them all",
             at(top[0])
         ),
         [] => format!(
-            "no single part explains the differences: {} each fit(s) {best} of {m} pixels alone, with no one change across them",
+            "no single part explains the differences: {} each fit(s) {best} of {m} pixels{spread} alone, with no one change across them",
             top.iter().map(|r| r.name.as_str()).collect::<Vec<_>>().join(", ")
         ),
         several => format!(
-            "the differences fit {} equally (at {best} of {m} pixels){}",
+            "the differences fit {} equally (at {best} of {m} pixels{spread}){}",
             several
                 .iter()
                 .map(|r| format!("{} ({})", at(r), r.change.as_deref().unwrap_or_default()))
@@ -518,4 +557,126 @@ pub(super) fn explain_case(pixels: &[FailingPixel]) -> Option<String> {
         ),
     };
     Some(line)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One light with the lecture's red material: ambient 0.1, diffuse
+    /// 0.5·N·L·attenuation, white specular.
+    fn parts(lambertian: f64, attenuation: f64, specular: f64) -> PixelParts {
+        let ambient = DVec3::new(0.1, 0.0, 0.0);
+        let kd = DVec3::new(0.5, 0.0, 0.0);
+        PixelParts {
+            triangle: (0, 0),
+            emission: DVec3::ZERO,
+            kd_texel: kd,
+            lights: vec![LightTerms {
+                j: 0,
+                lambertian,
+                spec_angle: 0.0,
+                spot: 1.0,
+                attenuation,
+                specular,
+                ambient,
+                specular_term: DVec3::ONE * specular * attenuation,
+                diffuse: DVec3::ONE * lambertian * attenuation,
+            }],
+            diffuse_colours: vec![kd],
+            specular_colours: vec![DVec3::ONE],
+            phong: false,
+            transfer: Transfer::Gamma(2.2),
+        }
+    }
+
+    /// The pixel a port writes with the reference's parts but `linear`.
+    fn pixel(parts: PixelParts, linear: DVec3) -> FailingPixel {
+        let code = |c: f64| (encode(c, parts.transfer) * 255.0).round() as u8;
+        let reference = parts.linear();
+        let set = |c: f64| (code(c).saturating_sub(1), code(c));
+        FailingPixel {
+            at: (0, 0),
+            code: [code(linear.x), code(linear.y), code(linear.z), 255],
+            nearest: [set(reference.x), set(reference.y), set(reference.z)],
+            miss: 10,
+            parts: Some(parts),
+        }
+    }
+
+    const AMBIENT: usize = 1;
+    const DIFFUSE: usize = 2;
+    const SPECULAR: usize = 3;
+
+    #[test]
+    fn a_code_inverts_the_transfer_on_its_whole_interval() {
+        // Code 128 of gamma 2.2 comes from an encoded 127/255..=129/255.
+        let (lo, hi) = linear_interval(128, 0.0, Transfer::Gamma(2.2));
+        assert!((lo - (127.0_f64 / 255.0).powf(2.2)).abs() < 1e-15);
+        assert!((hi - (129.0_f64 / 255.0).powf(2.2)).abs() < 1e-15);
+        // The clamps leave the ends open.
+        assert_eq!(linear_interval(0, 0.0, Transfer::Srgb).0, f64::NEG_INFINITY);
+        assert_eq!(linear_interval(255, 0.0, Transfer::Srgb).1, f64::INFINITY);
+        // An _SRGB target's encoder may be one code off.
+        let (a, _) = linear_interval(100, 0.0, Transfer::Srgb);
+        let (b, _) = linear_interval(100, 0.0, Transfer::SrgbTarget);
+        assert!(b < a);
+    }
+
+    #[test]
+    fn where_only_ambient_contributes_the_codes_fit_the_ambient_part() {
+        // Past the terminator: ambient alone, and the port wrote 0.2.
+        let p = pixel(parts(0.0, 2.0, 0.0), DVec3::new(0.2, 0.0, 0.0));
+        let (lo, hi) = fit(&p, AMBIENT).expect("the ambient part fits");
+        assert!(lo < 2.0 && 2.0 < hi, "{lo}..{hi}");
+        // Diffuse may take the difference too (its colour is red) ...
+        assert!(fit(&p, DIFFUSE).is_some());
+        // ... but not specular: it is white, and G and B stayed 0.
+        assert_eq!(fit(&p, SPECULAR), None);
+    }
+
+    #[test]
+    fn a_part_the_reference_has_at_zero_still_fits_by_its_colour() {
+        // The port added white specular where the reference has none.
+        let p = pixel(parts(0.0, 1.0, 0.0), DVec3::new(0.15, 0.05, 0.05));
+        let (lo, hi) = fit(&p, SPECULAR).expect("the specular part fits");
+        assert!(lo < 0.05 && 0.05 < hi, "{lo}..{hi}");
+        assert_eq!(fit(&p, AMBIENT), None, "ambient is red alone");
+    }
+
+    #[test]
+    fn a_factor_that_tracks_the_attenuation_names_the_part_and_the_term() {
+        // The ambient part times the attenuation, at pixels lit and unlit
+        // with several attenuations.
+        let pixels: Vec<FailingPixel> = [(0.0, 1.5), (0.0, 2.5), (0.3, 2.0), (0.6, 3.0)]
+            .into_iter()
+            .map(|(l, a)| {
+                let reference = parts(l, a, 0.0);
+                let port = reference.linear() + DVec3::new(0.1 * (a - 1.0), 0.0, 0.0);
+                pixel(reference, port)
+            })
+            .collect();
+        let line = explain_case(&pixels).expect("a line");
+        assert!(
+            line.starts_with("the differences fit the ambient part"),
+            "{line}"
+        );
+        assert!(line.contains("times light 0's attenuation"), "{line}");
+        assert!(line.contains("at 4 of 4 pixels"), "{line}");
+    }
+
+    #[test]
+    fn the_message_names_only_the_failing_channel() {
+        let p = pixel(parts(0.3, 1.0, 0.0), DVec3::new(0.5, 0.0, 0.0));
+        let text = p.describe("full");
+        assert!(text.starts_with("full pixel: R code "), "{text}");
+        assert!(
+            !text.contains("G code") && !text.contains("A code"),
+            "{text}"
+        );
+        assert!(
+            text.contains("G 0 in ") && text.contains("R: ambient 0.1000"),
+            "{text}"
+        );
+    }
 }
