@@ -271,6 +271,13 @@ impl CaseOutcome {
         });
         self.pixels += r.full + r.partial + r.empty;
         self.failures += r.failures.len();
+        // What the failures have in common, first: which part of the
+        // model they fit (`raster_verdict::explain`).
+        self.details.extend(
+            r.explanation
+                .iter()
+                .map(|line| format!("{samples}x: {line}")),
+        );
         self.details.extend(
             r.failures
                 .iter()

@@ -21,7 +21,9 @@
 //! - **identical**: its SPIR-V, debug instructions aside, is the
 //!   original's ([`spirv::without_debug`]): glslang folded the change away,
 //!   so it is equivalent by construction; not scored;
-//! - **killed** by the first case that fails, named with its pass;
+//! - **killed** by the first case that fails, named with its pass — or by
+//!   the interface check (`crate::suite::interface`), which refuses it
+//!   before any case runs, as it would refuse a user's port;
 //! - **equivalent**: it survived, rendered every case of both passes bit for
 //!   bit like the original, and the reviewed list ([`equivalents`]) says why
 //!   no input can tell it apart; not scored;
@@ -360,8 +362,18 @@ pub fn run(
     // killed most first (ties in catalog order).
     let kills = std::sync::Mutex::new(vec![vec![0usize; cases.len()]; PASSES.len()]);
     let one = |d: &Path| -> Fate {
-        let Ok(shaders) = UserShaders::compile(d) else {
-            return Fate::NotCompiled;
+        let shaders = match UserShaders::compile(d) {
+            Ok(shaders) => shaders,
+            // Refused before any case, with its mismatch named: caught, as
+            // a user's port with that change would be.
+            Err(Error::ShaderPort { lines, .. }) => {
+                return Fate::Killed {
+                    case: "the interface check".into(),
+                    pipelines: Pipelines::Specialized,
+                    detail: lines.first().cloned().unwrap_or_default(),
+                }
+            }
+            Err(_) => return Fate::NotCompiled,
         };
         let spirv = (
             spirv::without_debug(&shaders.vertex),

@@ -328,13 +328,11 @@ impl RasterReport {
     }
 
     /// Once every pixel is judged: which part the failing pixels' codes
-    /// fit, kept in `explanation` and ending the first failure's reason.
+    /// fit, kept in `explanation` (the case's first detail, before its
+    /// failing pixels: `CaseOutcome::add_raster`).
     pub(super) fn explain_failures(&mut self) {
         let failing = std::mem::take(&mut self.failing);
         self.explanation = explain_case(&failing).map(|line| format!("diagnosis: {line}"));
-        if let (Some(line), Some(first)) = (&self.explanation, self.failures.first_mut()) {
-            first.reason.push_str(&format!("\n    {line}"));
-        }
     }
 }
 
