@@ -822,7 +822,7 @@ fn render_port(
     device: Arc<Device>,
     dir: &Path,
 ) -> Result<Messages> {
-    use phongvk::suite::conformance::{case::Expectation, lecture_port};
+    use phongvk::suite::conformance::{expectation::Expectation, lecture_port};
     use phongvk::suite::interface::Contract;
     if FileFormat::from_path(job.output)? != FileFormat::Png {
         return Err(Error::InvalidParameter(format!(

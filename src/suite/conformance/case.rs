@@ -26,36 +26,12 @@ use crate::vulkan::shaders;
 use super::artifacts::{self, Judged};
 use super::baseline::Outcome;
 use super::diagnosis;
+use super::expectation::Expectation;
 use super::hash;
 use super::lecture_port;
 use super::metamorphic;
 use super::msaa;
 use super::{CaseOutcome, Options};
-
-/// What a case expects of its renders (`[case] expect`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Expectation {
-    /// `"shading"` (the default): every pixel against the reference, under
-    /// validation, and the two renders bit-identical.
-    Shading,
-    /// `"msaa"`: the 1× render as for `Shading`, and the case's multisampled
-    /// resolve as [`msaa`] checks it.
-    Msaa,
-}
-
-impl Expectation {
-    /// The expectation `expect` names (absent: `Shading`), or the message
-    /// that says it names none.
-    pub fn from_name(expect: Option<&str>) -> std::result::Result<Self, String> {
-        match expect.unwrap_or("shading") {
-            "shading" => Ok(Expectation::Shading),
-            "msaa" => Ok(Expectation::Msaa),
-            unknown => Err(format!(
-                "unknown expect = {unknown:?} (\"shading\" or \"msaa\")"
-            )),
-        }
-    }
-}
 
 /// Runs the case in `path`: its outcome, with the error that stopped it, if
 /// any, as its last detail.

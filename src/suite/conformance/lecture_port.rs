@@ -35,7 +35,7 @@ use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Rect};
 use crate::vulkan::pipeline::Outputs;
 
-use super::case::Expectation;
+use super::expectation::Expectation;
 
 /// Whether the lecture program can draw `scene` as the model does: `Ok`, or
 /// the first term it lacks, in words (the table above, in its order).

@@ -17,7 +17,7 @@
 //! failing case, its images (actual, expected, difference, heat map, for
 //! each verdict) and a repro.
 //!
-//! Expectation kinds (`[case] expect`, [`case::Expectation`]):
+//! Expectation kinds (`[case] expect`, [`expectation::Expectation`]):
 //! - `"shading"` (default): every pixel against the reference, under
 //!   validation, and the two renders bit-identical.
 //! - `"msaa"`: the 1× render passes as above; the 4× resolve passes the
@@ -29,6 +29,7 @@
 //! each case, the [`catalog`] and [`run`]. The steps, one file each:
 //!
 //! - [`case`]: one case, from its file to its outcome;
+//! - [`expectation`]: what a case expects of its renders (`[case] expect`);
 //! - [`lecture_port`]: which cases a port of the lecture's shaders is
 //!   judged on, and its draws;
 //! - [`metamorphic`]: the relations that hold exactly between renders;
@@ -52,6 +53,7 @@ pub mod case;
 pub mod device_report;
 pub mod diagnosis;
 pub mod embedded;
+pub mod expectation;
 pub mod hash;
 pub mod isolation;
 pub mod junit;
