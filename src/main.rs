@@ -17,7 +17,11 @@ mod cli;
 #[command(
     name = "phongvk",
     version,
-    about = "The lecture's Phong / Blinn-Phong lighting, rendered offscreen on Vulkan (lavapipe by default)"
+    about = "The lecture's Phong / Blinn-Phong lighting, rendered offscreen on Vulkan (lavapipe by default)",
+    after_help = "Exit status: 0 success; 1 the run failed (bad input, a failed check or case, a \
+validation message, an I/O error), with `error: …` naming the file and the reason; 2 the command \
+line is wrong (an unknown or contradictory flag, a bad value, a flag that cannot apply beside a \
+scene file)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -29,7 +33,7 @@ struct Cli {
 #[derive(Args)]
 struct Global {
     /// Vulkan device: an index from `phongvk devices`, or part of its name (default: lavapipe).
-    #[arg(long, global = true, value_name = "NAME|INDEX")]
+    #[arg(long, global = true, value_name = "NAME|INDEX", value_parser = clap::builder::NonEmptyStringValueParser::new())]
     device: Option<String>,
     /// Enable the Khronos validation layer (also: PHONGVK_VALIDATION=1); any message fails the run.
     #[arg(long, global = true)]
@@ -65,7 +69,7 @@ enum Command {
 
 fn main() -> ExitCode {
     trace::process_start();
-    let cli = Cli::parse();
+    let cli = parse();
     // A run on the default device needs lavapipe's driver alone; `devices`
     // lists every one, and a named device may be any.
     if cli.global.device.is_none() && !matches!(cli.command, Some(Command::Devices)) {
@@ -82,6 +86,35 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The command line, parsed; clap's own errors and the refusals below exit
+/// 2, as a wrong command line does. `render`'s arguments learn which flags
+/// were given (not left at their defaults): those override a scene file's
+/// values, and the rest must not.
+fn parse() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = Cli::command().get_matches();
+    let mut cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let (Some(Command::Render(args)), Some(sub)) =
+        (&mut cli.command, matches.subcommand_matches("render"))
+    {
+        args.given = sub
+            .ids()
+            .filter(|id| {
+                sub.value_source(id.as_str()) == Some(clap::parser::ValueSource::CommandLine)
+            })
+            .map(|id| id.as_str().to_owned())
+            .collect();
+        if args.scene.is_some() {
+            if let Err(message) = cli::beside_scene::check(&args.given) {
+                Cli::command()
+                    .error(clap::error::ErrorKind::ArgumentConflict, message)
+                    .exit();
+            }
+        }
+    }
+    cli
 }
 
 fn run(cli: Cli) -> Result<()> {

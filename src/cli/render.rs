@@ -52,7 +52,27 @@ pub enum ModeArg {
     Phong,
 }
 
+/// `--transfer`: how the linear colour becomes the stored value.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TransferArg {
+    /// The lecture's `pow(c, 1/gamma)` (`--gamma`, or the scene's).
+    Gamma,
+    /// The exact sRGB curve, in the shader.
+    Srgb,
+    /// An `_SRGB` target that encodes on store.
+    SrgbTarget,
+    /// No encoding (for EXR).
+    Linear,
+}
+
 #[derive(Args)]
+#[command(
+    after_help = "Beside a scene file, these flags override the scene's value: --width, \
+--height, --eye, --target, --up, --fov-y, --near, --far, --background, --shading, --mode, --msaa, \
+--transfer, --gamma (the gamma of the gamma transfer). The flags that build a render without a \
+scene (--obj, --sphere, --cube and their --scale, --rotate-y, --translate, --shininess, \
+--light-pos, --light-power) are refused beside one."
+)]
 pub struct RenderArgs {
     /// A scene file (TOML, see the README): lights, materials, objects, camera.
     /// The mesh, camera, model and lighting flags below are for rendering
@@ -88,35 +108,35 @@ pub struct RenderArgs {
     #[arg(long, value_name = "STACKS,SLICES", value_parser = parse_pair)]
     pub sphere: Option<(u32, u32)>,
     /// The cube [-1, 1]^3 with flat face normals.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "sphere")]
     pub cube: bool,
     /// Camera position (default 0,0,3; a fitted OBJ moves the camera along
     /// this direction until it fills the frame, unless --eye is given).
-    #[arg(long, value_name = "X,Y,Z", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", value_parser = parse_vec3)]
     pub eye: Option<DVec3>,
     /// Point the camera looks at.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
     pub target: DVec3,
     /// Up direction.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,1,0", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", default_value = "0,1,0", value_parser = parse_vec3)]
     pub up: DVec3,
     /// Vertical field of view in degrees.
-    #[arg(long, value_name = "DEGREES", default_value_t = 45.0, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, value_name = "DEGREES", default_value_t = 45.0, value_parser = parse_finite)]
     pub fov_y: f64,
     /// Near clip distance.
-    #[arg(long, default_value_t = 0.1, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.1, value_parser = parse_finite)]
     pub near: f64,
     /// Far clip distance.
-    #[arg(long, default_value_t = 100.0, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 100.0, value_parser = parse_finite)]
     pub far: f64,
     /// Model scale per axis (non-uniform and negative allowed).
-    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
     pub scale: DVec3,
     /// Model rotation about Y, in degrees.
-    #[arg(long, value_name = "DEGREES", default_value_t = 0.0, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, value_name = "DEGREES", default_value_t = 0.0, value_parser = parse_finite)]
     pub rotate_y: f64,
     /// Model translation.
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", default_value = "0,0,0", value_parser = parse_vec3)]
     pub translate: DVec3,
     /// Image width.
     #[arg(long, default_value_t = 1024)]
@@ -128,19 +148,19 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value = "blinn-phong")]
     pub mode: ModeArg,
     /// The lecture's `shininess`.
-    #[arg(long, default_value_t = 16.0, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 16.0, value_parser = parse_finite)]
     pub shininess: f64,
     /// Light position in view space.
-    #[arg(long, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "X,Y,Z", default_value = "1,1,1", value_parser = parse_vec3)]
     pub light_pos: DVec3,
     /// The lecture's `lightPower`.
-    #[arg(long, default_value_t = 40.0, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 40.0, value_parser = parse_finite)]
     pub light_power: f64,
     /// The lecture's `screenGamma`.
-    #[arg(long, default_value_t = 2.2, value_parser = parse_finite)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 2.2, value_parser = parse_finite)]
     pub gamma: f64,
     /// Clear colour, as stored (0..1 per channel).
-    #[arg(long, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
     pub background: DVec3,
     /// Output file: .png (8-bit) or .exr (32-bit float of the shader's output).
     /// Default: render.png, or the scene file's name with .png.
@@ -171,6 +191,17 @@ pub struct RenderArgs {
         conflicts_with = "frames"
     )]
     pub shaders: Option<PathBuf>,
+    /// Beside a scene file: samples per pixel, 1 or 4 (`[output] msaa`).
+    #[arg(long, value_name = "N", requires = "scene")]
+    pub msaa: Option<u32>,
+    /// Beside a scene file: the output transfer (`[output] transfer`).
+    #[arg(long, value_enum, requires = "scene")]
+    pub transfer: Option<TransferArg>,
+    /// The ids of the flags given on the command line (filled by `main`
+    /// from clap's matches): what overrides a scene's value, since a flag
+    /// left at its default must not.
+    #[arg(skip)]
+    pub given: Vec<String>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -251,8 +282,12 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     let started = Instant::now();
     let output = match (&args.output, &args.scene) {
         (Some(output), _) => output.clone(),
+        // The whole stem: `shot.v1.toml` writes `shot.v1.png`, not `shot.png`
+        // (`with_extension` would take `.v1` for the extension).
         (None, Some(scene)) => {
-            PathBuf::from(scene.file_stem().unwrap_or_default()).with_extension("png")
+            let mut name = scene.file_stem().unwrap_or_default().to_os_string();
+            name.push(".png");
+            PathBuf::from(name)
         }
         (None, None) => PathBuf::from("render.png"),
     };
@@ -277,9 +312,8 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         });
         let (mut scene, warnings) = loaded?;
         let device = device?;
-        if let Some(shading) = shading {
-            scene.objects.iter_mut().for_each(|o| o.shading = shading);
-        }
+        super::beside_scene::apply(&mut scene, args)
+            .map_err(|reason| Error::InvalidParameter(format!("{}: {reason}", path.display())))?;
         trace::step(started, "read the scene file", path.display());
         report(&warnings, args.strict)?;
         report(&camera_warnings(&scene, path), args.strict)?;
@@ -662,8 +696,9 @@ fn render_frames(
     }
     report_after(&warnings, job.strict)?;
     println!(
-        "wrote {} frames ({} .. {}) in {:.2} s ({:.1} frames/s); {:.0} ms in all",
+        "wrote {} frame{} ({} .. {}) in {:.2} s ({:.1} frames/s); {:.0} ms in all",
         report.frames,
+        if report.frames == 1 { "" } else { "s" },
         report
             .files
             .first()
