@@ -26,7 +26,7 @@ use phongvk::transform::{Camera, ModelTransform};
 use phongvk::vulkan::device::Device;
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 use phongvk::vulkan::physical_device::DeviceChoice;
-use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT, FLOAT_FORMAT};
+use phongvk::vulkan::pipeline::{Outputs, COLOR_FORMAT};
 use phongvk::warning::Warnings;
 
 use super::progress;
@@ -334,9 +334,11 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     let mut warnings = Warnings::new();
     // One image of the lecture program (no `--shading`, no batch): its
     // pipeline can be made before the mesh is known.
+    // An EXR holds scene-linear values, which the lecture's shader (its
+    // gamma is in the shader) cannot write: the full model draws it, with
+    // no transfer (`render_model`).
     let program = match (args.frames, shading, FileFormat::from_path(&output)?) {
         (None, None, FileFormat::Png) => Some(Outputs::Color(COLOR_FORMAT)),
-        (None, None, FileFormat::Exr) => Some(Outputs::Color(FLOAT_FORMAT)),
         _ => None,
     };
     // Reading and preparing an OBJ is most of a one-image run, and none of
@@ -835,9 +837,18 @@ fn render_model(
     about: &Path,
     device: Arc<Device>,
 ) -> Result<Messages> {
-    let target = match FileFormat::from_path(job.output)? {
-        FileFormat::Png => Target::Codes,
-        FileFormat::Exr => Target::Float,
+    // An EXR is scene-linear and unclamped whatever the display transfer:
+    // the transfer (and its clamp) belongs to a display image, a PNG.
+    let linear;
+    let (target, scene) = match FileFormat::from_path(job.output)? {
+        FileFormat::Png => (Target::Codes, scene),
+        FileFormat::Exr => {
+            linear = ModelScene {
+                transfer: Transfer::Linear,
+                ..scene.clone()
+            };
+            (Target::Float, &linear)
+        }
     };
     scene.validate()?;
     render_to_file(job, about, Some(&|| scene.clone()), device, |device| {
