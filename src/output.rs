@@ -90,13 +90,33 @@ impl PngCompression {
     }
 }
 
+/// What a PNG's codes mean, so that a viewer decodes them as they were
+/// encoded: without a chunk a viewer assumes sRGB, which is wrong for the
+/// lecture's gamma codes and for linear data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PngColour {
+    /// The exact sRGB curve's codes (the shader's or an `_SRGB` target's):
+    /// an `sRGB` chunk, with the `gAMA` of 1/2.2 the PNG specification
+    /// (11.3.2.5) asks for beside it, for decoders that know only `gAMA`.
+    Srgb,
+    /// `pow(c, 1/gamma)` codes: a `gAMA` chunk of 1/gamma.
+    Gamma(f64),
+    /// Linear values, or codes that are no colour at all (a heat map, a
+    /// difference, a plot): no chunk, since none would be true.
+    Linear,
+}
+
+/// `gAMA`'s value for the sRGB fallback, 1/2.2 as the specification writes it.
+const SRGB_FALLBACK_GAMMA: u32 = 45_455;
+
 /// Writes RGBA8 pixels as a PNG, atomically, at the one-image default
-/// ([`PngCompression::Fast`]).
+/// ([`PngCompression::Fast`]), with no colour chunk.
 pub fn write_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
     write_png_with(path, width, height, rgba, PngCompression::Fast)
 }
 
-/// Writes RGBA8 pixels as a PNG, atomically, with `compression`.
+/// Writes RGBA8 pixels as a PNG, atomically, with `compression` and no
+/// colour chunk ([`write_png_tagged`] says what the codes hold).
 pub fn write_png_with(
     path: &Path,
     width: u32,
@@ -104,13 +124,26 @@ pub fn write_png_with(
     rgba: &[u8],
     compression: PngCompression,
 ) -> Result<()> {
+    write_png_tagged(path, width, height, rgba, compression, PngColour::Linear)
+}
+
+/// Writes RGBA8 pixels as a PNG, atomically, with `compression`, its
+/// colour chunks saying what the codes hold (`colour`).
+pub fn write_png_tagged(
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    compression: PngCompression,
+    colour: PngColour,
+) -> Result<()> {
     write_atomically(path, |file| {
-        encode_png(file, width, height, rgba, compression.encoding())
+        encode_png_tagged(file, width, height, rgba, compression.encoding(), colour)
     })
 }
 
-/// Encodes RGBA8 pixels as a PNG into `out` with `encoding`; the encoder's
-/// reason on failure.
+/// Encodes RGBA8 pixels as a PNG into `out` with `encoding` and no colour
+/// chunk; the encoder's reason on failure.
 pub fn encode_png(
     out: &mut impl Write,
     width: u32,
@@ -118,9 +151,109 @@ pub fn encode_png(
     rgba: &[u8],
     encoding: PngEncoding,
 ) -> std::result::Result<(), String> {
-    image::codecs::png::PngEncoder::new_with_quality(out, encoding.compression, encoding.filter)
-        .write_image(rgba, width, height, ExtendedColorType::Rgba8)
-        .map_err(|e| e.to_string())
+    encode_png_tagged(out, width, height, rgba, encoding, PngColour::Linear)
+}
+
+/// Encodes RGBA8 pixels as a PNG into `out` with `encoding`, tagged with
+/// `colour`. The `png` crate directly, not `image`'s encoder, because only
+/// it writes `sRGB` and `gAMA`; the settings map as `image` maps them.
+pub fn encode_png_tagged(
+    out: &mut impl Write,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+    encoding: PngEncoding,
+    colour: PngColour,
+) -> std::result::Result<(), String> {
+    use image::codecs::png::{CompressionType, FilterType};
+    let expected = u64::from(width) * u64::from(height) * 4;
+    if rgba.len() as u64 != expected {
+        return Err(format!(
+            "{} bytes of pixels for a {width}x{height} RGBA8 image ({expected} expected)",
+            rgba.len()
+        ));
+    }
+    if let PngColour::Gamma(gamma) = colour {
+        if !(gamma.is_finite() && gamma > 0.0) {
+            return Err(format!("gamma {gamma} must be finite and > 0 to be tagged"));
+        }
+    }
+    let mut encoder = png::Encoder::new(out, width, height);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(match encoding.compression {
+        CompressionType::Default => png::Compression::Balanced,
+        CompressionType::Best => png::Compression::High,
+        CompressionType::Uncompressed | CompressionType::Level(0) => {
+            png::Compression::NoCompression
+        }
+        // Fast, and a level, which the deflate setting below overrides.
+        _ => png::Compression::Fast,
+    });
+    if let CompressionType::Level(n @ 1..) = encoding.compression {
+        encoder.set_deflate_compression(png::DeflateCompression::Level(n));
+    }
+    encoder.set_filter(match encoding.filter {
+        FilterType::NoFilter => png::Filter::NoFilter,
+        FilterType::Sub => png::Filter::Sub,
+        FilterType::Up => png::Filter::Up,
+        FilterType::Avg => png::Filter::Avg,
+        FilterType::Paeth => png::Filter::Paeth,
+        _ => png::Filter::Adaptive,
+    });
+    match colour {
+        PngColour::Srgb => {
+            encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+            encoder.set_source_gamma(png::ScaledFloat::from_scaled(SRGB_FALLBACK_GAMMA));
+        }
+        // gAMA holds the encoding exponent, 1/gamma.
+        PngColour::Gamma(gamma) => {
+            encoder.set_source_gamma(png::ScaledFloat::new((1.0 / gamma) as f32))
+        }
+        PngColour::Linear => {}
+    }
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(rgba).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
+}
+
+/// Checks that the folder `path` would be written into exists and is a
+/// writable folder, before any work is spent on what goes into it; nothing
+/// is created. `path` is the output file (its folder is checked), or a file
+/// name alone (the current folder).
+///
+/// # Errors
+///
+/// [`Error::Io`] naming the folder, with the OS's reason (not found, not a
+/// folder, permission denied, read-only file system).
+pub fn check_output_dir(path: &Path) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let io = |source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(dir).map_err(io)?;
+    if !meta.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::NotADirectory,
+            "not a folder, so the output cannot be written into it",
+        )));
+    }
+    // Permission bits do not say it all (root, ACLs, a read-only mount):
+    // creating and removing a probe file is the one true test, and the
+    // same step the atomic write takes first.
+    let probe = dir.join(format!(".phongvk-probe.{}.tmp", std::process::id()));
+    std::fs::OpenOptions::new()
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(&probe)
+        .map_err(io)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// Writes the three images of a comparison, `<prefix>actual.png`,

@@ -21,7 +21,7 @@ use glam::{DQuat, DVec3};
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
-use crate::output::{encode_png, write_bytes, PngCompression};
+use crate::output::{encode_png_tagged, write_bytes, PngColour, PngCompression};
 use crate::vulkan::device::Device;
 use crate::vulkan::offscreen::{Frame, Pixels};
 
@@ -138,6 +138,9 @@ pub fn validate(options: &BatchOptions) -> Result<()> {
             options.output.display()
         )));
     }
+    // Before the device is opened and the first frame rendered: a missing
+    // or read-only folder would otherwise be found only at the first write.
+    crate::output::check_output_dir(&options.output)?;
     Ok(())
 }
 
@@ -157,6 +160,7 @@ pub fn render_batch(
         .map(|k| frame_path(&options.output, k, options.frames))
         .collect();
     let mut uniform = Vec::new();
+    let colour = scene.transfer.png_colour();
     match options.pipelining {
         Pipelining::Plain => {
             for (i, k) in options.range.clone().enumerate() {
@@ -166,12 +170,15 @@ pub fn render_batch(
                 if is_uniform_frame(&frame) {
                     uniform.push(k);
                 }
-                write_bytes(&files[i], &encode(&files[i], &frame, options.compression)?)?;
+                write_bytes(
+                    &files[i],
+                    &encode(&files[i], &frame, options.compression, colour)?,
+                )?;
                 progress(i as u32 + 1);
             }
         }
         Pipelining::Overlapped => {
-            uniform = overlapped(&mut renderer, scene, options, &files, progress)?;
+            uniform = overlapped(&mut renderer, scene, options, &files, colour, progress)?;
         }
     }
     Ok(BatchReport {
@@ -212,6 +219,7 @@ fn overlapped(
     scene: &ModelScene,
     options: &BatchOptions,
     files: &[PathBuf],
+    colour: PngColour,
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<Vec<u32>> {
     let encoders = options.encoders.max(1);
@@ -222,7 +230,7 @@ fn overlapped(
     let (to_writers, encoded) = sync_channel::<(usize, Vec<u8>)>(WRITE_QUEUE);
     let encoded: Mutex<Receiver<(usize, Vec<u8>)>> = Mutex::new(encoded);
     let written = AtomicU32::new(0);
-    let failures: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let failures: Mutex<Failures> = Mutex::new(Failures::default());
     let mut uniform = Vec::new();
     let rendered = std::thread::scope(|threads| -> Result<()> {
         for _ in 0..encoders {
@@ -232,7 +240,13 @@ fn overlapped(
                 if let Err(e) = yield_to_the_renderer() {
                     eprintln!("warning: a PNG encoder keeps its priority: {e}");
                 }
-                encode_jobs(jobs, files, options.compression, &to_writers, failures);
+                encode_jobs(
+                    jobs,
+                    files,
+                    (options.compression, colour),
+                    &to_writers,
+                    failures,
+                );
             });
         }
         // The writers end when the last encoder drops its sender.
@@ -259,14 +273,48 @@ fn overlapped(
     });
     // On an error, frames still in flight are waited for when the renderer drops.
     rendered?;
-    let failures = failures.into_inner().unwrap_or_default();
-    if let Some(first) = failures.first() {
-        return Err(Error::InvalidParameter(format!(
-            "{} frame(s) could not be written; the first: {first}",
-            failures.len()
-        )));
+    match failures.into_inner().unwrap_or_default().into_error() {
+        Some(error) => Err(error),
+        None => Ok(uniform),
     }
-    Ok(uniform)
+}
+
+/// The frames an encoder or writer could not finish: the first error
+/// itself, so that a write's failure stays an [`Error::Io`] naming its file,
+/// and how many more there were.
+#[derive(Default)]
+struct Failures {
+    first: Option<Error>,
+    more: usize,
+}
+
+impl Failures {
+    fn record(&mut self, error: Error) {
+        match self.first {
+            None => self.first = Some(error),
+            Some(_) => self.more += 1,
+        }
+    }
+
+    /// The first error, its reason telling of the others.
+    fn into_error(self) -> Option<Error> {
+        let first = self.first?;
+        if self.more == 0 {
+            return Some(first);
+        }
+        let others = format!("(and {} more frame(s) not written)", self.more);
+        Some(match first {
+            Error::Io { path, source } => Error::Io {
+                path,
+                source: std::io::Error::new(source.kind(), format!("{source} {others}")),
+            },
+            Error::Encode { path, reason } => Error::Encode {
+                path,
+                reason: format!("{reason} {others}"),
+            },
+            other => Error::InvalidParameter(format!("{other} {others}")),
+        })
+    }
 }
 
 /// Renders the turntable frames `range` (of `frames`) with every frame slot
@@ -302,9 +350,9 @@ pub fn render_in_flight(
 fn encode_jobs(
     jobs: &Mutex<Receiver<(usize, Frame)>>,
     files: &[PathBuf],
-    compression: PngCompression,
+    (compression, colour): (PngCompression, PngColour),
     to_writers: &SyncSender<(usize, Vec<u8>)>,
-    failures: &Mutex<Vec<String>>,
+    failures: &Mutex<Failures>,
 ) {
     loop {
         let job = match jobs.lock() {
@@ -312,13 +360,13 @@ fn encode_jobs(
             Err(_) => break,
         };
         let Ok((i, frame)) = job else { break };
-        match encode(&files[i], &frame, compression) {
+        match encode(&files[i], &frame, compression, colour) {
             Ok(bytes) => {
                 if to_writers.send((i, bytes)).is_err() {
                     break;
                 }
             }
-            Err(e) => record(failures, &e),
+            Err(e) => record(failures, e),
         }
     }
 }
@@ -330,7 +378,7 @@ fn write_jobs(
     encoded: &Mutex<Receiver<(usize, Vec<u8>)>>,
     files: &[PathBuf],
     written: &AtomicU32,
-    failures: &Mutex<Vec<String>>,
+    failures: &Mutex<Failures>,
     progress: &(dyn Fn(u32) + Sync),
 ) {
     loop {
@@ -341,14 +389,14 @@ fn write_jobs(
         let Ok((i, bytes)) = job else { break };
         match write_bytes(&files[i], &bytes) {
             Ok(()) => progress(written.fetch_add(1, Ordering::Relaxed) + 1),
-            Err(e) => record(failures, &e),
+            Err(e) => record(failures, e),
         }
     }
 }
 
-fn record(failures: &Mutex<Vec<String>>, error: &Error) {
+fn record(failures: &Mutex<Failures>, error: Error) {
     if let Ok(mut f) = failures.lock() {
-        f.push(error.to_string());
+        f.record(error);
     }
 }
 
@@ -374,18 +422,24 @@ fn yield_to_the_renderer() -> std::result::Result<(), String> {
     }
 }
 
-/// A frame's PNG file, in memory.
-fn encode(path: &Path, frame: &Frame, compression: PngCompression) -> Result<Vec<u8>> {
+/// A frame's PNG file, in memory, tagged with what its codes hold.
+fn encode(
+    path: &Path,
+    frame: &Frame,
+    compression: PngCompression,
+    colour: PngColour,
+) -> Result<Vec<u8>> {
     match frame.attachments.first() {
         Some(Pixels::Unorm8(codes)) => {
             // A 512² frame of a lit sphere encodes to a few hundred KB.
             let mut bytes = Vec::with_capacity(codes.len() / 4);
-            encode_png(
+            encode_png_tagged(
                 &mut bytes,
                 frame.width,
                 frame.height,
                 codes,
                 compression.encoding(),
+                colour,
             )
             .map_err(|reason| Error::Encode {
                 path: path.to_path_buf(),

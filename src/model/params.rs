@@ -342,4 +342,17 @@ impl Transfer {
             Transfer::SrgbTarget | Transfer::Linear => 0,
         }
     }
+
+    /// What the 8-bit codes of an image with this transfer hold, for the
+    /// PNG's colour chunks: the sRGB curve whether the shader or an `_SRGB`
+    /// target applied it.
+    #[must_use]
+    pub fn png_colour(self) -> crate::output::PngColour {
+        use crate::output::PngColour;
+        match self {
+            Transfer::Gamma(gamma) => PngColour::Gamma(gamma),
+            Transfer::Srgb | Transfer::SrgbTarget => PngColour::Srgb,
+            Transfer::Linear => PngColour::Linear,
+        }
+    }
 }
