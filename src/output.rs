@@ -206,10 +206,11 @@ pub fn encode_png_tagged(
             encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
             encoder.set_source_gamma(png::ScaledFloat::from_scaled(SRGB_FALLBACK_GAMMA));
         }
-        // gAMA holds the encoding exponent, 1/gamma.
-        PngColour::Gamma(gamma) => {
-            encoder.set_source_gamma(png::ScaledFloat::new((1.0 / gamma) as f32))
-        }
+        // gAMA holds the encoding exponent, 1/gamma, in units of 1e-5,
+        // rounded (the crate's f32 constructor truncates 1/2.2 to 45454).
+        PngColour::Gamma(gamma) => encoder.set_source_gamma(png::ScaledFloat::from_scaled(
+            (100_000.0 / gamma).round().clamp(1.0, f64::from(u32::MAX)) as u32,
+        )),
         PngColour::Linear => {}
     }
     let mut writer = encoder.write_header().map_err(|e| e.to_string())?;

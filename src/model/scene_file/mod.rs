@@ -148,7 +148,7 @@ pub fn parse_with_warnings(text: &str, path: &Path) -> Result<(ModelScene, Warni
     let desc = source.desc()?;
     let output = output(&source, desc.output.as_ref())?;
     let camera = camera(&source, desc.camera.as_ref())?;
-    let lights = lights(&source, &desc.light)?;
+    let lights = lights(&source, &desc.light, &mut warnings)?;
     let folder = path.parent().unwrap_or(Path::new("."));
     let mut textures = Library::new();
     let materials = materials(&source, &desc.material, folder, &mut textures)?;
@@ -356,8 +356,22 @@ fn camera(source: &Source, desc: Option<&Spanned<CameraDesc>>) -> Result<Camera>
     Ok(camera)
 }
 
-/// The `[[light]]`s, each checked, then their number.
-fn lights(source: &Source, descs: &[Spanned<LightDesc>]) -> Result<Vec<Light>> {
+/// The `[[light]]`s, each checked, then their number; keys that change
+/// nothing, and a scene without a light, go into `warnings`.
+fn lights(
+    source: &Source,
+    descs: &[Spanned<LightDesc>],
+    warnings: &mut Warnings,
+) -> Result<Vec<Light>> {
+    if descs.is_empty() {
+        // Ambient, diffuse and specular are all per light (as OpenGL's
+        // GL_LIGHTi), so the image holds the background and emission only.
+        warnings.push(
+            source.path,
+            None,
+            "no [[light]]: only emission is drawn (ambient, diffuse and specular come from lights)",
+        );
+    }
     let mut lights = Vec::with_capacity(descs.len());
     for (i, l) in descs.iter().enumerate() {
         let line = source.line(l);
@@ -366,6 +380,7 @@ fn lights(source: &Source, descs: &[Spanned<LightDesc>]) -> Result<Vec<Light>> {
         light
             .validate(&format!("light {}", i + 1))
             .map_err(source.at_line(line))?;
+        unused_light_keys(source, i, l, &light, warnings);
         lights.push(light);
     }
     if lights.len() > MAX_LIGHTS {
@@ -380,6 +395,72 @@ fn lights(source: &Source, descs: &[Spanned<LightDesc>]) -> Result<Vec<Light>> {
         ));
     }
     Ok(lights)
+}
+
+/// Warns of the keys of light `i` (read as `light`) that its kind ignores,
+/// each at its own line where the table is written out: `attenuation` on a
+/// directional light (no distance: `att = power`), `spot_direction` and
+/// `spot_exponent` without a cone (`spot_cutoff` 180), and a cone on a
+/// directional light, which OpenGL allows but which is one constant factor
+/// over the whole scene, since the light comes from one direction.
+fn unused_light_keys(
+    source: &Source,
+    i: usize,
+    desc: &Spanned<LightDesc>,
+    light: &Light,
+    warnings: &mut Warnings,
+) {
+    let table = source.line(desc);
+    let d = desc.get_ref();
+    let directional = light.position.w == 0.0;
+    let cone = light.spot_cutoff_degrees != 180.0;
+    let mut warn = |key: &str, why: String| {
+        let line = table.and_then(|t| key_line(source.text, t, key)).or(table);
+        warnings.push(source.path, line, format!("light {}: `{key}` {why}", i + 1));
+    };
+    if directional && d.attenuation.is_some() {
+        warn(
+            "attenuation",
+            "is ignored: a directional light (position w = 0) has no distance, its attenuation is `power` alone".into(),
+        );
+    }
+    if !cone {
+        for (key, given) in [
+            ("spot_direction", d.spot_direction.is_some()),
+            ("spot_exponent", d.spot_exponent.is_some()),
+        ] {
+            if given {
+                warn(
+                    key,
+                    "is ignored: the light has no cone (spot_cutoff is 180)".into(),
+                );
+            }
+        }
+    } else if directional {
+        warn(
+            "spot_cutoff",
+            "on a directional light (position w = 0): the cone is tested against the one direction the light comes from, so the whole scene is lit with one spot factor (or not at all), not a cone".into(),
+        );
+    }
+}
+
+/// The line of `key = …` in the table whose header or first key is on
+/// `table` (1-based): the first line from there, before the next header,
+/// that starts with the key. `None` for a table written inline.
+fn key_line(text: &str, table: usize, key: &str) -> Option<usize> {
+    for (k, line) in text.lines().enumerate().skip(table - 1) {
+        let line = line.trim_start();
+        if line.starts_with('[') && k + 1 > table {
+            return None;
+        }
+        if let Some(rest) = line.strip_prefix(key) {
+            let rest = rest.trim_start();
+            if rest.starts_with('=') {
+                return Some(k + 1);
+            }
+        }
+    }
+    None
 }
 
 /// One `[[light]]`; what it leaves out is [`Light::lecture`]'s. Its kind

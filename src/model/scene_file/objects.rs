@@ -68,6 +68,17 @@ pub(super) fn objects(
         };
         transform.validate().map_err(source.at_line(line))?;
         for (mesh, material, name) in parts {
+            if is_obj && material.texture.is_some() && !has_tex_coords(&meshes.items[mesh]) {
+                let material_name = d.material.as_deref().unwrap_or(&name);
+                warnings.push(
+                    source.path,
+                    line,
+                    format!(
+                        "object {name:?}: material {material_name:?} has a texture, but the OBJ {:?} gives its faces no texture coordinates (`vt`): every pixel samples the texture at (0, 0)",
+                        d.mesh
+                    ),
+                );
+            }
             objects.push(ModelObject {
                 name,
                 mesh,
@@ -81,6 +92,13 @@ pub(super) fn objects(
         }
     }
     Ok((meshes, objects))
+}
+
+/// Whether a mesh read from an OBJ has texture coordinates: the reader
+/// gives every vertex (0, 0) where the faces name no `vt`, and a file whose
+/// every `vt` is the corner samples one texel all the same.
+fn has_tex_coords(mesh: &Mesh) -> bool {
+    mesh.vertices.iter().any(|v| v.tex_coord != [0.0, 0.0])
 }
 
 /// How an object's normals are made (`normals`, `crease_angle`).
