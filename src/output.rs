@@ -330,3 +330,46 @@ fn temp_path(path: &Path) -> PathBuf {
         .unwrap_or_default();
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_output_folder_is_checked_and_nothing_is_created() {
+        let base = std::env::temp_dir().join(format!("phongvk-outdir-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        std::fs::create_dir_all(&base).expect("create");
+        assert!(check_output_dir(&base.join("a.png")).is_ok());
+        // A bare file name is the current folder's.
+        assert!(check_output_dir(Path::new("a.png")).is_ok());
+        let missing = base.join("missing");
+        match check_output_dir(&missing.join("a.png")) {
+            Err(Error::Io { path, source }) => {
+                assert_eq!(path, missing);
+                assert_eq!(source.kind(), std::io::ErrorKind::NotFound);
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(!missing.exists());
+        // A file where the folder should be.
+        std::fs::write(base.join("file"), b"x").expect("write");
+        assert!(matches!(
+            check_output_dir(&base.join("file").join("a.png")),
+            Err(Error::Io { .. })
+        ));
+        // The probe is gone again.
+        let left: Vec<_> = std::fs::read_dir(&base).expect("list").collect();
+        assert_eq!(left.len(), 1, "{left:?}");
+        let _ = std::fs::remove_dir_all(&base);
+    }
+
+    #[test]
+    fn a_gamma_that_cannot_be_tagged_is_refused() {
+        let mut out = Vec::new();
+        let encoding = PngCompression::Fast.encoding();
+        let colour = PngColour::Gamma(0.0);
+        assert!(encode_png_tagged(&mut out, 1, 1, &[0; 4], encoding, colour).is_err());
+        assert!(encode_png_tagged(&mut out, 2, 1, &[0; 4], encoding, PngColour::Linear).is_err());
+    }
+}

@@ -569,3 +569,21 @@ fn line_of(text: &str, offset: usize) -> usize {
         .count()
         + 1
 }
+
+#[cfg(test)]
+mod tests {
+    use super::key_line;
+
+    #[test]
+    fn a_keys_line_is_found_in_its_own_table_only() {
+        let text = "[[light]]\nposition = [1, 1, 1, 0]\nattenuation = [1, 0, 1]\n\n[[light]]\nspot_exponent = 2\n";
+        assert_eq!(key_line(text, 1, "attenuation"), Some(3));
+        assert_eq!(key_line(text, 1, "spot_exponent"), None);
+        assert_eq!(key_line(text, 5, "spot_exponent"), Some(6));
+        // A key that only starts with another's name is not it.
+        assert_eq!(
+            key_line("[[light]]\nspot_exponent2 = 1\n", 1, "spot_exponent"),
+            None
+        );
+    }
+}
