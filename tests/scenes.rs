@@ -292,7 +292,7 @@ fn mtl_files_are_read_as_users_have_them_and_say_what_was_repaired() {
     std::fs::create_dir_all(&dir).expect("dir");
     let obj = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n";
     std::fs::write(dir.join("t.obj"), obj).expect("write");
-    let scene = "[[object]]\nmesh = \"t.obj\"\n";
+    let scene = "[[light]]\n\n[[object]]\nmesh = \"t.obj\"\n";
     let lenient = |what: &str| {
         scene_file::parse_with_warnings(scene, &dir.join("s.toml"))
             .unwrap_or_else(|e| panic!("{what}: {e}"))
