@@ -290,6 +290,17 @@ pub fn write_exr(path: &Path, width: u32, height: u32, rgba: &[f32]) -> Result<(
     })
 }
 
+/// RGBA f32 pixels as an OpenEXR file in memory (a batch's frames are
+/// encoded on worker threads and written by others).
+pub fn encode_exr(width: u32, height: u32, rgba: &[f32]) -> std::result::Result<Vec<u8>, String> {
+    let bytes: Vec<u8> = rgba.iter().flat_map(|v| v.to_le_bytes()).collect();
+    let mut out = std::io::Cursor::new(Vec::with_capacity(bytes.len() / 2));
+    image::codecs::openexr::OpenExrEncoder::new(&mut out)
+        .write_image(&bytes, width, height, ExtendedColorType::Rgba32F)
+        .map_err(|e| e.to_string())?;
+    Ok(out.into_inner())
+}
+
 /// Writes `bytes` (a report) atomically.
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomically(path, |file| {

@@ -506,7 +506,10 @@ fn bad_batch_options_fail_cleanly() {
             &["4..9", "0..6"],
         ),
         (&["--frames", "6", "--frame-range", "3..3"], &["empty"]),
-        (&["--frames", "6", "--output", "spin.exr"], &["PNG"]),
+        (
+            &["--frames", "6", "--output", "spin.tga"],
+            &[".png", ".exr"],
+        ),
     ] {
         let mut args = base.to_vec();
         args.extend_from_slice(extra);

@@ -1,6 +1,7 @@
 //! An EXR is scene-linear and unclamped whatever the scene's display
 //! transfer: the PNG of the same scene is the EXR's values through that
-//! transfer, clamped, within the UNORM rule's one code.
+//! transfer, clamped, within the UNORM rule's one code; and a batch writes
+//! EXR frames as it writes PNG ones.
 
 mod common;
 
@@ -73,4 +74,35 @@ material = "lecture"
         }
     }
     assert_eq!(compared, 48 * 48 * 3);
+
+    // A batch: `spin.exr` writes spin-0000.exr …, each linear too, and its
+    // frame 0 is the single EXR (the same camera, the same renderer kind).
+    let out = phongvk(
+        &dir,
+        &[
+            "render",
+            "srgb.toml",
+            "--frames",
+            "3",
+            "--output",
+            "spin.exr",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    for k in 0..3 {
+        let frame = dir.join(format!("spin-{k:04}.exr"));
+        let frame = image::open(&frame).unwrap_or_else(|e| panic!("{}: {e}", frame.display()));
+        assert!(
+            frame.to_rgba32f().pixels().any(|p| p[0] > 1.0),
+            "frame {k} is clamped"
+        );
+    }
+    let first = image::open(dir.join("spin-0000.exr"))
+        .expect("frame 0")
+        .to_rgba32f();
+    assert_eq!(
+        first.as_raw(),
+        exr.as_raw(),
+        "frame 0 differs from the single EXR"
+    );
 }

@@ -192,10 +192,11 @@ fn spot_and_attenuation_keys_a_light_ignores_warn_at_their_lines() {
 #[test]
 fn a_batch_into_a_missing_folder_fails_before_rendering_as_an_io_error() {
     let dir = scratch("outputs-missing-dir");
-    let started = std::time::Instant::now();
-    let out = phongvk(
-        &dir,
-        &[
+    // A batch and a single image alike: refused before any Vulkan object
+    // exists (the trace shows no instance), as an I/O error.
+    for frames in [Some("6"), None] {
+        let mut args = vec![
+            "--trace",
             "render",
             "--sphere",
             "8,16",
@@ -203,22 +204,49 @@ fn a_batch_into_a_missing_folder_fails_before_rendering_as_an_io_error() {
             "32",
             "--height",
             "32",
-            "--frames",
-            "6",
             "--output",
             "missing-dir/spin.png",
+        ];
+        if let Some(n) = frames {
+            args.extend(["--frames", n]);
+        }
+        let out = phongvk(&dir, &args);
+        let said = text(&out);
+        assert_eq!(out.status.code(), Some(1), "{said}");
+        assert!(
+            said.contains("missing-dir: No such file or directory"),
+            "{said}"
+        );
+        assert!(!said.contains("invalid parameter"), "{said}");
+        assert!(
+            !said.contains("vkCreateInstance"),
+            "it rendered first: {said}"
+        );
+        assert!(!dir.join("missing-dir").exists(), "the folder was created");
+    }
+}
+
+#[test]
+fn a_single_images_png_is_tagged_with_its_transfer() {
+    let dir = scratch("outputs-tagged-one");
+    // The lecture program: its shader's gamma 2.2.
+    let out = phongvk(
+        &dir,
+        &[
+            "render", "--sphere", "8,16", "--width", "32", "--height", "32", "--output", "l.png",
         ],
     );
-    let said = text(&out);
-    assert_eq!(out.status.code(), Some(1), "{said}");
-    assert!(
-        said.contains("missing-dir: No such file or directory"),
-        "{said}"
-    );
-    assert!(!said.contains("invalid parameter"), "{said}");
-    assert!(!dir.join("missing-dir").exists(), "the folder was created");
-    // Nothing rendered: well under the time of six frames under validation.
-    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(chunks(&dir.join("l.png")), (false, Some(45_455)));
+    // A scene with the sRGB curve.
+    std::fs::write(
+        dir.join("scene.toml"),
+        format!("{SMALL}transfer = \"srgb\"\n\n[[light]]\n\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n"),
+    )
+    .expect("write");
+    let out = phongvk(&dir, &["render", "scene.toml", "--output", "s.png"]);
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(chunks(&dir.join("s.png")), (true, Some(45_455)));
 }
 
 #[test]

@@ -247,6 +247,14 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
     let messages = render_to_file(
         &job,
         &path,
+        // The lecture's shader ends in `pow(c, 1/screenGamma)`: 2.2 in
+        // every panel of the default job.
+        output::PngColour::Gamma(
+            scene
+                .panels
+                .first()
+                .map_or(2.2, |p| p.lighting.screen_gamma),
+        ),
         None::<&dyn Fn() -> ModelScene>,
         device,
         |device| {
@@ -291,8 +299,10 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         }
         (None, None) => PathBuf::from("render.png"),
     };
-    // Refuse a bad output name before any work is done.
+    // Refuse a bad output name, or a folder that cannot take the file,
+    // before any work is done.
     FileFormat::from_path(&output)?;
+    output::check_output_dir(&output)?;
     let shading = args.shading.map(|s| match s {
         ShadingArg::Flat => Shading::Flat,
         ShadingArg::Gouraud => Shading::Gouraud,
@@ -724,7 +734,13 @@ fn render_scene(scene: &Scene, job: &Job, about: &Path, mut program: Renderer) -
     scene.validate()?;
     let device = Arc::clone(program.device());
     let drawn = || lecture_as_model(scene, Shading::Phong);
-    render_to_file(job, about, Some(&drawn), device, move |_| {
+    // The lecture's shader ends in `pow(c, 1/screenGamma)`.
+    let gamma = scene
+        .panels
+        .first()
+        .map_or(2.2, |p| p.lighting.screen_gamma);
+    let colour = output::PngColour::Gamma(gamma);
+    render_to_file(job, about, colour, Some(&drawn), device, move |_| {
         program.upload(scene)?;
         let frame = program.render(scene)?;
         Ok((frame, Box::new(program)))
@@ -738,6 +754,7 @@ fn render_scene(scene: &Scene, job: &Job, about: &Path, mut program: Renderer) -
 fn render_to_file(
     job: &Job,
     about: &Path,
+    colour: output::PngColour,
     drawn: Option<&dyn Fn() -> ModelScene>,
     device: Arc<Device>,
     render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any + Send>)>,
@@ -765,7 +782,7 @@ fn render_to_file(
                 "every object destroyed in reverse creation order",
             );
         });
-        write(&frame, job.output, job.compression)
+        write(&frame, job.output, job.compression, colour)
     })?;
     Ok(messages)
 }
@@ -851,11 +868,19 @@ fn render_model(
         }
     };
     scene.validate()?;
-    render_to_file(job, about, Some(&|| scene.clone()), device, |device| {
-        let mut renderer = ModelRenderer::new(device, scene, target)?;
-        let frame = renderer.render()?;
-        Ok((frame, Box::new(renderer)))
-    })
+    let colour = scene.transfer.png_colour();
+    render_to_file(
+        job,
+        about,
+        colour,
+        Some(&|| scene.clone()),
+        device,
+        |device| {
+            let mut renderer = ModelRenderer::new(device, scene, target)?;
+            let frame = renderer.render()?;
+            Ok((frame, Box::new(renderer)))
+        },
+    )
 }
 
 /// `render SCENE --shaders DIR`: the scene drawn with a user's port, as the
@@ -879,38 +904,56 @@ fn render_port(
     let port = phongvk::suite::user_shaders::UserShaders::compile(dir)?;
     scene.validate()?;
     let shaders = (port.vertex.as_slice(), port.fragment.as_slice());
-    render_to_file(job, about, Some(&|| scene.clone()), device, |device| {
-        match port.contract {
-            Contract::Model => {
-                let mut renderer =
-                    ModelRenderer::with_shaders(device, scene, Target::Codes, Some(shaders))?;
-                let frame = renderer.render()?;
-                Ok((frame, Box::new(renderer) as Box<dyn std::any::Any + Send>))
+    let colour = scene.transfer.png_colour();
+    render_to_file(
+        job,
+        about,
+        colour,
+        Some(&|| scene.clone()),
+        device,
+        |device| {
+            match port.contract {
+                Contract::Model => {
+                    let mut renderer =
+                        ModelRenderer::with_shaders(device, scene, Target::Codes, Some(shaders))?;
+                    let frame = renderer.render()?;
+                    Ok((frame, Box::new(renderer) as Box<dyn std::any::Any + Send>))
+                }
+                Contract::Lecture => {
+                    lecture_port::lecture_can_draw(scene, Expectation::Shading).map_err(
+                        |reason| {
+                            Error::InvalidParameter(format!(
+                                "{}: the lecture program cannot draw this scene: {reason}",
+                                about.display()
+                            ))
+                        },
+                    )?;
+                    // The model's renderer prepares the blocks the port draws from.
+                    let model = ModelRenderer::new(device, scene, Target::Codes)?;
+                    let mut frames =
+                        lecture_port::render(device, scene, model.prepared(), shaders, 1)?;
+                    let frame = frames.pop().ok_or_else(|| {
+                        Error::InvalidParameter("the lecture port rendered no frame".into())
+                    })?;
+                    Ok((frame, Box::new(model) as Box<dyn std::any::Any + Send>))
+                }
             }
-            Contract::Lecture => {
-                lecture_port::lecture_can_draw(scene, Expectation::Shading).map_err(|reason| {
-                    Error::InvalidParameter(format!(
-                        "{}: the lecture program cannot draw this scene: {reason}",
-                        about.display()
-                    ))
-                })?;
-                // The model's renderer prepares the blocks the port draws from.
-                let model = ModelRenderer::new(device, scene, Target::Codes)?;
-                let mut frames = lecture_port::render(device, scene, model.prepared(), shaders, 1)?;
-                let frame = frames.pop().ok_or_else(|| {
-                    Error::InvalidParameter("the lecture port rendered no frame".into())
-                })?;
-                Ok((frame, Box::new(model) as Box<dyn std::any::Any + Send>))
-            }
-        }
-    })
+        },
+    )
 }
 
-fn write(frame: &Frame, path: &Path, compression: output::PngCompression) -> Result<()> {
+/// Writes the frame's colour: a PNG tagged with what its codes hold
+/// (`colour`: an sRGB or gAMA chunk, none for linear data), or an EXR.
+fn write(
+    frame: &Frame,
+    path: &Path,
+    compression: output::PngCompression,
+    colour: output::PngColour,
+) -> Result<()> {
     let started = Instant::now();
     match frame.attachments.first() {
         Some(Pixels::Unorm8(codes)) => {
-            output::write_png_with(path, frame.width, frame.height, codes, compression)?;
+            output::write_png_tagged(path, frame.width, frame.height, codes, compression, colour)?;
         }
         Some(Pixels::Float(values)) => output::write_exr(path, frame.width, frame.height, values)?,
         None => {

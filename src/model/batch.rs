@@ -1,6 +1,6 @@
 //! Batch rendering: a turntable of `frames` frames of one scene, each camera
 //! position rotated about the target around the up axis, written as
-//! `NAME-0000.png`, `NAME-0001.png`, … .
+//! `NAME-0000.png`, `NAME-0001.png`, … (or `.exr`: scene-linear frames).
 //!
 //! The device, pipelines, meshes and textures are made once. Two frames are
 //! in flight ([`ModelRenderer::for_batch`]): frame k + 1 renders while the
@@ -41,7 +41,8 @@ pub struct BatchOptions {
     pub frames: u32,
     /// The frames this run renders, `start..end` within `0..frames`.
     pub range: std::ops::Range<u32>,
-    /// `NAME.png`: frame k goes to `NAME-kkkk.png` ([`frame_path`]).
+    /// `NAME.png` or `NAME.exr`: frame k goes to `NAME-kkkk.png` (or
+    /// `.exr`, [`frame_path`]).
     pub output: PathBuf,
     /// PNG compression level.
     pub compression: PngCompression,
@@ -103,7 +104,11 @@ pub fn frame_path(output: &Path, frame: u32, frames: u32) -> PathBuf {
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "frame".into());
-    output.with_file_name(format!("{stem}-{frame:0digits$}.png"))
+    // The output's own extension: `spin.exr` → `spin-0007.exr`.
+    let extension = output
+        .extension()
+        .map_or_else(|| "png".into(), |e| e.to_string_lossy().into_owned());
+    output.with_file_name(format!("{stem}-{frame:0digits$}.{extension}"))
 }
 
 /// Frame `frame` of `frames`: the camera's eye rotated about the target,
@@ -132,12 +137,8 @@ pub fn validate(options: &BatchOptions) -> Result<()> {
             options.range.start, options.range.end, options.frames
         )));
     }
-    if crate::output::FileFormat::from_path(&options.output)? != crate::output::FileFormat::Png {
-        return Err(Error::InvalidParameter(format!(
-            "{}: a batch writes PNG frames; name the output NAME.png",
-            options.output.display()
-        )));
-    }
+    // NAME.png or NAME.exr (anything else is refused here, naming both).
+    crate::output::FileFormat::from_path(&options.output)?;
     // Before the device is opened and the first frame rendered: a missing
     // or read-only folder would otherwise be found only at the first write.
     crate::output::check_output_dir(&options.output)?;
@@ -153,7 +154,20 @@ pub fn render_batch(
 ) -> Result<BatchReport> {
     validate(options)?;
     let started = Instant::now();
-    let mut renderer = ModelRenderer::for_batch(device, scene, Target::Codes)?;
+    // EXR frames are scene-linear and unclamped, whatever the display
+    // transfer (as a single EXR is): the scene drawn with none.
+    let linear;
+    let (target, scene) = match crate::output::FileFormat::from_path(&options.output)? {
+        crate::output::FileFormat::Png => (Target::Codes, scene),
+        crate::output::FileFormat::Exr => {
+            linear = ModelScene {
+                transfer: crate::model::params::Transfer::Linear,
+                ..scene.clone()
+            };
+            (Target::Float, &linear)
+        }
+    };
+    let mut renderer = ModelRenderer::for_batch(device, scene, target)?;
     let files: Vec<PathBuf> = options
         .range
         .clone()
@@ -192,7 +206,16 @@ pub fn render_batch(
 /// Whether a frame's colour codes are all one value (it returns at the
 /// first pixel that differs, so an ordinary frame costs a few bytes' look).
 fn is_uniform_frame(frame: &Frame) -> bool {
-    matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if crate::model::coverage::is_uniform(codes))
+    match frame.attachments.first() {
+        Some(Pixels::Unorm8(codes)) => crate::model::coverage::is_uniform(codes),
+        // Every pixel's four floats the first pixel's, bit for bit.
+        Some(Pixels::Float(values)) => values.chunks_exact(4).all(|p| {
+            p.iter()
+                .zip(&values[..4])
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        }),
+        None => false,
+    }
 }
 
 /// Threads that write the encoded files: each spends nearly all its time
@@ -422,7 +445,8 @@ fn yield_to_the_renderer() -> std::result::Result<(), String> {
     }
 }
 
-/// A frame's PNG file, in memory, tagged with what its codes hold.
+/// A frame's file, in memory: a PNG tagged with what its codes hold, or an
+/// EXR of its linear values.
 fn encode(
     path: &Path,
     frame: &Frame,
@@ -447,8 +471,13 @@ fn encode(
             })?;
             Ok(bytes)
         }
-        _ => Err(Error::InvalidParameter(
-            "a batch frame has no 8-bit colour attachment".into(),
+        Some(Pixels::Float(values)) => crate::output::encode_exr(frame.width, frame.height, values)
+            .map_err(|reason| Error::Encode {
+                path: path.to_path_buf(),
+                reason,
+            }),
+        None => Err(Error::InvalidParameter(
+            "a batch frame has no colour attachment".into(),
         )),
     }
 }
