@@ -103,9 +103,12 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
 
 /// A case that renders and is checked, but fails: its `[case]` names an
 /// expectation kind that does not exist.
+// With a light: a case file is read strictly, and a scene without one
+// warns (only emission would be drawn), which would stop it before its
+// verdict.
 const BAD_EXPECT: &str =
     "[case]\ntopic = \"x\"\ndescription = \"unknown expectation\"\nexpect = \"nothing\"\n\
-     [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n";
+     [output]\nwidth = 32\nheight = 32\n[[light]]\n[[object]]\nmesh = \"sphere\"\nstacks = 8\nslices = 16\n";
 
 #[test]
 fn a_failing_case_writes_its_images_and_repro() {
@@ -329,7 +332,7 @@ fn an_unexpected_failure_fails_the_run_and_an_expected_one_does_not() {
     std::fs::write(
         dir.join("catalog/no-mesh.toml"),
         "[case]\ntopic = \"x\"\ndescription = \"missing mesh\"\n\
-         [output]\nwidth = 32\nheight = 32\n[[object]]\nmesh = \"nowhere.obj\"\n",
+         [output]\nwidth = 32\nheight = 32\n[[light]]\n[[object]]\nmesh = \"nowhere.obj\"\n",
     )
     .expect("write");
     let catalog = ["--catalog", "catalog", "--out", "r"];

@@ -157,10 +157,11 @@ mod tests {
 
     #[test]
     fn a_flag_that_builds_the_file_less_scene_is_refused_by_name() {
-        assert!(check(&["width".into(), "eye".into()]).is_ok());
-        let message = check(&["gamma".into(), "width".into(), "scale".into()]).unwrap_err();
+        assert!(check(&["width".into(), "eye".into(), "gamma".into()]).is_ok());
+        let message = check(&["light_pos".into(), "width".into(), "scale".into()]).unwrap_err();
         assert!(message.contains("--scale (the scene sets each [[object]]'s scale)"));
-        assert!(message.contains("--gamma (the scene sets [output] transfer and gamma)"));
+        assert!(message.contains("--light-pos (the scene sets each [[light]]'s position)"));
+        assert!(!message.contains("--width ("), "{message}");
         assert!(message.contains("--fov-y"));
     }
 }
