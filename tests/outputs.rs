@@ -93,15 +93,38 @@ fn lines_and_points_are_skipped_with_a_warning_and_never_filled() {
     assert!(!dir.join("strict.png").exists());
 }
 
+/// assimp's `OBJ/testline.obj` (Debian's assimp-testmodels), reproduced
+/// here as it is, so the test needs no package (and runs in the Mesa 25
+/// root, which has none): a cube's eight corners and six `l` polylines.
+const TESTLINE_OBJ: &str = "# Vertex list
+
+v -0.5 -0.5 0.5
+v -0.5 -0.5 -0.5
+v -0.5 0.5 -0.5
+v -0.5 0.5 0.5
+v 0.5 -0.5 0.5
+v 0.5 -0.5 -0.5
+v 0.5 0.5 -0.5
+v 0.5 0.5 0.5
+
+# Point/Line/Face list
+
+usemtl Default
+l 4 3 2 1
+l 2 6 5 1
+l 3 7 6 2
+l 8 7 3 4
+l 5 8 4 1
+l 6 7 8 5
+
+# End of file
+";
+
 #[test]
 fn assimps_testline_is_not_a_filled_box_but_a_clear_error() {
-    let file = Path::new("/usr/share/assimp/models/OBJ/testline.obj");
-    assert!(
-        file.exists(),
-        "{} is missing: install the package assimp-testmodels",
-        file.display()
-    );
     let dir = scratch("outputs-testline");
+    let file = dir.join("testline.obj");
+    std::fs::write(&file, TESTLINE_OBJ).expect("write testline.obj");
     let out = phongvk(
         &dir,
         &[
