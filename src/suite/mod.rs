@@ -8,6 +8,7 @@
 //! - [`relaxed_precision`]: which operations a shader's SPIR-V relaxes;
 //! - [`user_shaders`]: a user's own port, compiled at run time;
 //! - [`interface`]: a port's interface against phongvk's, before anything runs;
+//! - [`spirv_words`]: a SPIR-V module read into words and instructions, for both;
 //! - [`stress`]: randomized scenes at the hazards of the formulas.
 
 pub mod conformance;
@@ -15,6 +16,7 @@ pub mod interface;
 pub mod mutation;
 pub mod raster_verdict;
 pub mod relaxed_precision;
+pub mod spirv_words;
 pub mod stress;
 pub mod tap_verdict;
 pub mod user_shaders;

@@ -18,7 +18,6 @@ use std::collections::HashSet;
 use crate::error::{Error, Result};
 use crate::reference::interval::{Op, Relaxed};
 
-const MAGIC: u32 = 0x0723_0203;
 const OP_EXT_INST_IMPORT: u32 = 11;
 const OP_EXT_INST: u32 = 12;
 const OP_VARIABLE: u32 = 59;
@@ -58,30 +57,9 @@ fn glsl_kinds(instruction: u32) -> &'static [Op] {
 
 /// The kinds of operation `spirv` relaxes; `name` is for errors.
 pub fn relaxed_kinds(spirv: &[u8], name: &str) -> Result<Relaxed> {
-    let bad = |reason: &str| Error::InvalidParameter(format!("{name}: not SPIR-V: {reason}"));
-    if spirv.len() % 4 != 0 || spirv.len() < 20 {
-        return Err(bad(
-            "its length is not a whole number of words past the header",
-        ));
-    }
-    let words: Vec<u32> = spirv
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
-    if words[0] != MAGIC {
-        return Err(bad("wrong magic number (or big-endian)"));
-    }
-    let mut instructions = Vec::new();
-    let mut at = 5;
-    while at < words.len() {
-        let count = (words[at] >> 16) as usize;
-        let opcode = words[at] & 0xffff;
-        if count == 0 || at + count > words.len() {
-            return Err(bad(&format!("instruction at word {at} runs past the end")));
-        }
-        instructions.push((opcode, &words[at + 1..at + count]));
-        at += count;
-    }
+    let bad = |reason: String| Error::InvalidParameter(format!("{name}: not SPIR-V: {reason}"));
+    let words = super::spirv_words::words(spirv).map_err(bad)?;
+    let instructions = super::spirv_words::instructions(&words).map_err(bad)?;
     let relaxed_ids: HashSet<u32> = instructions
         .iter()
         .filter(|(op, operands)| {

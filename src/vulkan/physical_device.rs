@@ -36,6 +36,18 @@ impl DeviceChoice {
             Err(_) => DeviceChoice::Name(text.trim().to_string()),
         }
     }
+
+    /// The `--device` arguments that choose this device again, for a child
+    /// process of phongvk (none for the default, lavapipe, so the child
+    /// opens lavapipe's driver alone, as this process did).
+    #[must_use]
+    pub fn arguments(&self) -> Vec<std::ffi::OsString> {
+        match self {
+            DeviceChoice::Lavapipe => Vec::new(),
+            DeviceChoice::Index(i) => vec!["--device".into(), i.to_string().into()],
+            DeviceChoice::Name(name) => vec!["--device".into(), name.into()],
+        }
+    }
 }
 
 /// What the renderer needs to know about a physical device.

@@ -19,7 +19,6 @@ use std::process::{Command, Stdio};
 use std::time::Instant;
 
 use crate::vulkan::driver_filter;
-use crate::vulkan::physical_device::DeviceChoice;
 
 use super::baseline::Outcome;
 use super::{CaseOutcome, Options};
@@ -103,12 +102,7 @@ pub fn run_in_child(path: &Path, options: &Options, program: &Path) -> CaseOutco
 
 /// The child's command line after the program.
 fn arguments(options: &Options, case: &Path, json: &Path) -> Vec<OsString> {
-    let mut args: Vec<OsString> = Vec::new();
-    match &options.device {
-        DeviceChoice::Lavapipe => {}
-        DeviceChoice::Index(i) => args.extend(["--device".into(), i.to_string().into()]),
-        DeviceChoice::Name(name) => args.extend(["--device".into(), name.into()]),
-    }
+    let mut args: Vec<OsString> = options.device.arguments();
     args.extend([
         "conformance".into(),
         "--catalog".into(),
@@ -194,7 +188,7 @@ mod tests {
             filter: None,
             out: dir.join("out"),
             jobs: 1,
-            device: DeviceChoice::Lavapipe,
+            device: crate::vulkan::physical_device::DeviceChoice::Lavapipe,
             validate: true,
             shaders: None,
             baseline: None,

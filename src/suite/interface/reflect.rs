@@ -12,7 +12,7 @@ use std::collections::{HashMap, HashSet};
 
 use super::types::{Image, Member, Scalar, Type};
 
-const MAGIC: u32 = 0x0723_0203;
+use crate::suite::spirv_words;
 
 const OP_NAME: u32 = 5;
 const OP_MEMBER_NAME: u32 = 6;
@@ -325,27 +325,8 @@ impl Reader<'_> {
 /// Reads the interface of `spirv` (little-endian bytes); an error says why
 /// the bytes are not a SPIR-V module.
 pub fn read(spirv: &[u8]) -> Result<Module, String> {
-    if spirv.len() % 4 != 0 || spirv.len() < 20 {
-        return Err("its length is not a whole number of words past the header".into());
-    }
-    let words: Vec<u32> = spirv
-        .chunks_exact(4)
-        .map(|w| u32::from_le_bytes([w[0], w[1], w[2], w[3]]))
-        .collect();
-    if words[0] != MAGIC {
-        return Err("wrong magic number (or big-endian)".into());
-    }
-    let mut instructions = Vec::new();
-    let mut at = 5;
-    while at < words.len() {
-        let count = (words[at] >> 16) as usize;
-        let opcode = words[at] & 0xffff;
-        if count == 0 || at + count > words.len() {
-            return Err(format!("the instruction at word {at} runs past the end"));
-        }
-        instructions.push((opcode, &words[at + 1..at + count]));
-        at += count;
-    }
+    let words = spirv_words::words(spirv)?;
+    let instructions = spirv_words::instructions(&words)?;
     let mut reader = Reader {
         types: HashMap::new(),
         constants: HashMap::new(),
@@ -529,7 +510,7 @@ mod tests {
     fn garbage_is_refused() {
         assert!(read(&[1, 2, 3]).is_err());
         assert!(read(&[0; 24]).is_err());
-        let mut header: Vec<u8> = [MAGIC, 0x0001_0600, 0, 10, 0, 5 << 16]
+        let mut header: Vec<u8> = [spirv_words::MAGIC, 0x0001_0600, 0, 10, 0, 5 << 16]
             .iter()
             .flat_map(|w| w.to_le_bytes())
             .collect();

@@ -28,7 +28,6 @@ use std::time::Instant;
 
 use crate::error::{Error, Result};
 use crate::vulkan::driver_filter;
-use crate::vulkan::physical_device::DeviceChoice;
 
 use super::memory::{Resident, Verdict};
 use super::report::{ClassReport, StressReport};
@@ -218,12 +217,7 @@ fn worker(parent: &Parent, job: usize, scenes: u32, per_process: u32) -> Result<
 /// The child's command line after the program: the run's options for
 /// `scenes` scenes of `chunk`, its report to `json`.
 fn arguments(options: &Options, chunk: &Chunk, scenes: u32, json: &Path) -> Vec<OsString> {
-    let mut args: Vec<OsString> = Vec::new();
-    match &options.device {
-        DeviceChoice::Lavapipe => {}
-        DeviceChoice::Index(i) => args.extend(["--device".into(), i.to_string().into()]),
-        DeviceChoice::Name(name) => args.extend(["--device".into(), name.into()]),
-    }
+    let mut args: Vec<OsString> = options.device.arguments();
     args.extend([
         "stress".into(),
         "--child-json".into(),
