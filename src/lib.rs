@@ -94,7 +94,8 @@
 //! (Phong). [`model::params`] its parameters and [`model::params::LightKind`],
 //! [`model::blocks`] the std140 blocks, [`model::scene`]
 //! lights, materials and objects, [`model::scene_file`] the TOML reader,
-//! [`model::texture`] diffuse textures (uploaded with mipmaps by
+//! [`model::texture`] diffuse textures (read a band of rows at a time by
+//! [`model::texel_rows`], uploaded with mipmaps by
 //! [`vulkan::texture_image`]), [`model::render`] one pipeline per variant the
 //! draws use ([`model::variant`]), [`model::batch`] `render --frames N` with two frames in flight.
 //!

@@ -230,6 +230,7 @@ fn scene_garbage_gives_a_scene_or_an_error() {
 
 #[test]
 fn texture_garbage_gives_an_image_or_an_error() {
+    use phongvk::model::texel_rows::TexelRows;
     use phongvk::model::texture::{Filter, Texture, Wrap};
     let dir = scratch("png");
     // A valid PNG, then cut and flipped bytes of it, and random bytes.
@@ -256,9 +257,21 @@ fn texture_garbage_gives_an_image_or_an_error() {
             };
             let path = dir.join("t.png");
             std::fs::write(&path, &bytes).expect("write");
-            no_panic("Texture::load", &format!("{} bytes", bytes.len()), || {
-                Texture::load(&path, Filter::Trilinear, Wrap::Repeat)
-            })
+            // The header at load, the texels at upload: both are read.
+            no_panic(
+                "Texture::load + TexelRows",
+                &format!("{} bytes", bytes.len()),
+                || {
+                    Texture::load(&path, Filter::Trilinear, Wrap::Repeat).and_then(|texture| {
+                        let mut rows = TexelRows::open(&texture)?;
+                        let mut out = vec![0u8; rows.row_bytes()];
+                        for _ in 0..texture.height {
+                            rows.read(&mut out)?;
+                        }
+                        Ok(texture)
+                    })
+                },
+            )
         })
         .expect("texture fuzzing");
 }

@@ -44,7 +44,9 @@ fn render(scene: &ModelScene) -> Rendered {
     let rendered = Rendered {
         frame,
         prepared: renderer.prepared().clone(),
-        textures: renderer.draw_textures(),
+        textures: renderer
+            .draw_textures()
+            .expect("read back the texture levels"),
         precision: renderer.precision(),
         messages,
     };

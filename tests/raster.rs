@@ -36,7 +36,9 @@ fn verdict(
     check_raster(
         scene,
         renderer.prepared(),
-        &renderer.draw_textures(),
+        &renderer
+            .draw_textures()
+            .expect("read back the texture levels"),
         renderer.raster_setup(samples),
         image,
         phongvk::suite::relaxed_precision::Stages::default(),

@@ -53,7 +53,9 @@ fn every_shipped_scene_matches_the_reference() {
         let report = check_model(
             &scene,
             renderer.prepared(),
-            &renderer.draw_textures(),
+            &renderer
+                .draw_textures()
+                .expect("read back the texture levels"),
             renderer.precision(),
             &frame,
         );
@@ -216,7 +218,9 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
     let (device, messages) = common::validated_device();
     let mut renderer = ModelRenderer::new(&device, &scene, Target::Taps).expect("renderer");
     let frame = renderer.render().expect("render");
-    let honest = renderer.draw_textures();
+    let honest = renderer
+        .draw_textures()
+        .expect("read back the texture levels");
     let precision = renderer.precision();
     assert!(check_model(&scene, renderer.prepared(), &honest, precision, &frame).passed());
     for (object, change) in [
@@ -246,40 +250,82 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
     common::assert_validation_clean(&messages);
 }
 
+/// The GPU's mip chain of an 8-bit sRGB texture, read back: level 0 is the
+/// file's codes, code for code; each level below is the 2×2 mean of the one
+/// above, taken in linear light and stored as sRGB codes again.
+///
+/// The bound, per channel: `vkCmdBlitImage` decodes the sRGB source before
+/// it filters and encodes for the sRGB destination (`chapters/copies.adoc`).
+/// Each of the four source codes decodes to within its half-code interval
+/// ([`srgb8_texel`]); the destination texel's centre falls on the corner the
+/// four share, so the linear filter weighs each by exactly 1/4 (even sides);
+/// the encode may be 0.6 codes off before rounding (D3D10's linear→sRGB
+/// rule, the one `lp_bld_format_srgb.c` writes against; the Vulkan spec
+/// states none), and rounding adds 0.5. Alpha is UNORM: the mean of the four
+/// codes, with the same 0.6 + 0.5.
 #[test]
-fn gpu_mipmaps_are_the_box_filter_of_the_level_above() {
-    use phongvk::model::texture::{Filter, Texture, Wrap};
-    use phongvk::reference::texture::{box_downsample, Level};
+fn gpu_mipmaps_are_the_srgb_box_filter_of_the_level_above() {
+    use phongvk::model::texture::{Filter, TexelFormat, Texture, Wrap};
+    use phongvk::reference::model::srgb_encode;
+    use phongvk::reference::texture::{srgb8_texel, LevelTexels};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textures/test-card.png");
     let texture = Texture::load(&path, Filter::Trilinear, Wrap::Repeat).expect("texture");
+    assert_eq!(
+        texture.format,
+        TexelFormat::Srgb8,
+        "an 8-bit PNG goes as sRGB codes"
+    );
+    let file = image::open(&path).expect("decode").to_rgba8();
     let (device, messages) = common::validated_device();
     let image =
         phongvk::vulkan::texture_image::TextureImage::new(&device, &texture).expect("upload");
-    assert_eq!(image.levels.len(), 7, "64x64 has 7 levels");
-    assert_eq!(
-        image.levels[0].texels, texture.texels,
-        "level 0 is the upload, bit for bit"
-    );
-    for pair in image.levels.windows(2) {
-        let expected: Level = box_downsample(&pair[0]);
-        assert_eq!(
-            (expected.width, expected.height),
-            (pair[1].width, pair[1].height)
-        );
-        // Each texel is the mean of four, sampled at their shared corner, where
-        // the bilinear weights are exactly 1/2: only the f32 sums round (3u of
-        // the largest texel).
-        for (got, want) in pair[1].texels.iter().zip(&expected.texels) {
-            for k in 0..4 {
-                let bound = 3.0 * f32::EPSILON * want[k].abs().max(1e-30);
-                assert!(
-                    (got[k] - want[k]).abs() <= bound,
-                    "level {}: {got:?} vs {want:?}",
-                    pair[1].width
-                );
+    let levels = image.read_levels().expect("read back");
+    assert_eq!(levels.len(), 7, "64x64 has 7 levels");
+    let codes = |l: usize| match &levels[l].texels {
+        LevelTexels::Srgb8(codes) => codes.clone(),
+        LevelTexels::Float(_) => panic!("level {l} is not sRGB codes"),
+    };
+    let base: Vec<[u8; 4]> = file.pixels().map(|p| p.0).collect();
+    assert_eq!(codes(0), base, "level 0 is the file's codes, bit for bit");
+    let mut worst: f64 = 0.0;
+    for l in 1..levels.len() {
+        let (above, below) = (codes(l - 1), codes(l));
+        let (w, h) = (levels[l].width as usize, levels[l].height as usize);
+        let wa = levels[l - 1].width as usize;
+        for y in 0..h {
+            for x in 0..w {
+                let four = [(0, 0), (1, 0), (0, 1), (1, 1)]
+                    .map(|(dx, dy)| above[(2 * y + dy) * wa + 2 * x + dx]);
+                let got = below[y * w + x];
+                for k in 0..4 {
+                    let (lo, hi) = if k < 3 {
+                        let mean = |side: f64| {
+                            four.iter()
+                                .map(|t| {
+                                    let (v, s) = srgb8_texel(t[k]);
+                                    v + side * s
+                                })
+                                .sum::<f64>()
+                                / 4.0
+                        };
+                        let code = |v: f64| srgb_encode(v.clamp(0.0, 1.0)) * 255.0;
+                        (code(mean(-1.0)), code(mean(1.0)))
+                    } else {
+                        let mean = four.iter().map(|t| f64::from(t[3])).sum::<f64>() / 4.0;
+                        (mean, mean)
+                    };
+                    let c = f64::from(got[k]);
+                    worst = worst.max((c - (lo + hi) / 2.0).abs());
+                    assert!(
+                        lo - 1.1 <= c && c <= hi + 1.1,
+                        "level {l} texel ({x}, {y}) channel {k}: code {c}, \
+                         from {four:?} the blit may give [{lo:.2}, {hi:.2}] ± 1.1"
+                    );
+                }
             }
         }
     }
+    println!("the blit's codes are at most {worst:.2} from the exact mean's");
     drop(image);
     drop(device);
     common::assert_validation_clean(&messages);

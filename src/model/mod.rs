@@ -23,6 +23,7 @@ pub mod params;
 pub mod render;
 pub mod scene;
 pub mod scene_file;
+pub mod texel_rows;
 pub mod texture;
 mod uniforms;
 pub mod variant;

@@ -6,6 +6,7 @@
 //! the scene's draws use ([`crate::model::variant`]: only those are built),
 //! and the scene's meshes, recorded into an [`Offscreen`] frame.
 
+use std::cell::OnceCell;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -14,7 +15,7 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
-use crate::model::texture::Texture;
+use crate::model::texture::{Filter, Texture, Wrap};
 use crate::model::uniforms::Uniforms;
 use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
@@ -293,16 +294,17 @@ impl ModelRenderer {
         }
     }
 
-    /// The texture each draw samples, as the GPU holds it (levels read back).
-    #[must_use]
-    pub fn draw_textures(&self) -> Vec<SampledTexture> {
+    /// The texture each draw samples, as the GPU holds it: its levels read
+    /// back (the first time only; a plain render never asks). Call between
+    /// frames, not while one is in flight.
+    pub fn draw_textures(&self) -> Result<Vec<SampledTexture>> {
         self.prepared
             .draws
             .iter()
             .map(|d| {
                 self.textures[d.texture.map_or(0, |t| t + 1)]
-                    .sampled
-                    .clone()
+                    .sampled()
+                    .cloned()
             })
             .collect()
     }
@@ -516,11 +518,28 @@ fn variant_pipelines(
     Ok(pipelines)
 }
 
-/// A texture on the device, with its levels as the GPU holds them (read
-/// back), which the cross-check samples.
+/// A texture on the device, and its levels as the GPU holds them, read
+/// back the first time a check asks ([`ModelRenderer::draw_textures`]).
 struct DeviceTexture {
     image: TextureImage,
-    sampled: SampledTexture,
+    filter: Filter,
+    wrap: Wrap,
+    sampled: OnceCell<SampledTexture>,
+}
+
+impl DeviceTexture {
+    /// The levels, read back on first use.
+    fn sampled(&self) -> Result<&SampledTexture> {
+        if let Some(sampled) = self.sampled.get() {
+            return Ok(sampled);
+        }
+        let levels = self.image.read_levels()?;
+        Ok(self.sampled.get_or_init(|| SampledTexture {
+            levels,
+            filter: self.filter,
+            wrap: self.wrap,
+        }))
+    }
 }
 
 /// The scene's textures on the device, each with the descriptor set that
@@ -534,12 +553,12 @@ fn upload_textures(
     let mut textures = Vec::with_capacity(scene_textures.len() + 1);
     for texture in std::iter::once(&Texture::white()).chain(scene_textures) {
         let image = TextureImage::new(device, texture)?;
-        let sampled = SampledTexture {
-            levels: image.levels.clone(),
+        textures.push(DeviceTexture {
+            image,
             filter: texture.filter,
             wrap: texture.wrap,
-        };
-        textures.push(DeviceTexture { image, sampled });
+            sampled: OnceCell::new(),
+        });
     }
     let texture_sets = textures
         .iter()

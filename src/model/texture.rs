@@ -1,5 +1,5 @@
-//! Diffuse textures on the CPU: loaded from PNG or JPEG (or built in), decoded
-//! from sRGB to linear, with the sampler settings the scene chose.
+//! Diffuse textures on the CPU: where the texels come from, the format
+//! they go to the device in, and the sampler settings the scene chose.
 //!
 //! Conventions, written once:
 //!
@@ -7,18 +7,30 @@
 //!   is at ((i + 0.5)/W, (j + 0.5)/H), as Vulkan samples it.
 //! - v = 0 is the **top** row of the file. (OBJ's v = 0 is the bottom; the
 //!   OBJ loader flips it, see [`crate::mesh`].)
-//! - Files are sRGB-encoded; they are decoded here with the exact sRGB curve
-//!   (in f64, rounded once to f32) and uploaded as linear
-//!   `R32G32B32A32_SFLOAT`, so the GPU filters linear values and no
-//!   hardware decoder's approximation enters the picture.
+//! - An 8-bit PNG or JPEG holds sRGB codes. They go to the device as they
+//!   are, in `R8G8B8A8_SRGB`, and the sampler decodes them (the spec's
+//!   "Texel Decode": as UNORM, then the sRGB EOTF on R, G and B) before it
+//!   filters. 4 bytes a texel, and no decode on the host.
+//! - A source with more than 8 bits (a 16-bit PNG) or with floats (OpenEXR,
+//!   scene-linear) needs more than `R8G8B8A8_SRGB` holds: it is decoded on the
+//!   host (16-bit sRGB with the exact curve in f64, rounded once to f32) and
+//!   goes as linear `R32G32B32A32_SFLOAT`, as the built-in textures do.
+//! - Loading a file reads its header only (size, channels, bit depth), so a
+//!   scene's mistakes are found before any Vulkan object exists; the texels
+//!   are decoded once, at upload, a band of rows at a time straight into the
+//!   staging memory ([`crate::model::texel_rows`]): the host never holds the
+//!   whole image of a PNG.
 
-use std::path::Path;
+use std::io::BufReader;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use crate::error::{Error, Result};
-use crate::reference::model::srgb_decode;
 
-/// The largest texture side accepted from a file.
-pub const MAX_TEXTURE_SIDE: u32 = 8192;
+/// The largest side a file may claim before the device is asked: a guard
+/// against a tiny file that claims a huge image. The device's own limit
+/// (`maxImageDimension2D`) is checked at upload, and named when exceeded.
+pub const MAX_TEXTURE_SIDE: u32 = 65_536;
 
 /// Texture filtering, as the scene names it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,7 +54,59 @@ pub enum Wrap {
     Mirror,
 }
 
-/// A texture: linear RGBA texels, row 0 at the top, and how to sample it.
+/// The format a texture's texels go to the device in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TexelFormat {
+    /// `R8G8B8A8_SRGB`: the file's 8-bit sRGB codes, decoded by the sampler.
+    Srgb8,
+    /// `R32G32B32A32_SFLOAT`: linear values, decoded on the host.
+    LinearFloat,
+}
+
+impl TexelFormat {
+    /// Bytes of one texel in this format.
+    #[must_use]
+    pub fn bytes(self) -> usize {
+        match self {
+            TexelFormat::Srgb8 => 4,
+            TexelFormat::LinearFloat => 16,
+        }
+    }
+}
+
+/// The kinds of image file a texture is read from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FileKind {
+    /// PNG: rows decoded one after another (or whole, when interlaced).
+    Png {
+        /// Adam7-interlaced: its rows come in seven passes, so it is decoded whole.
+        interlaced: bool,
+    },
+    /// JPEG, decoded whole.
+    Jpeg,
+    /// OpenEXR: scene-linear floats, decoded whole.
+    Exr,
+}
+
+/// Where a texture's texels come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// An image file, read again at upload.
+    File {
+        /// The file.
+        path: PathBuf,
+        /// What it is.
+        kind: FileKind,
+        /// 16 bits a sample (PNG only).
+        sixteen_bit: bool,
+    },
+    /// Linear RGBA held in memory, `width × height`, row-major from the top
+    /// (the built-in textures).
+    Linear(Arc<Vec<[f32; 4]>>),
+}
+
+/// A texture: where its texels come from, their size and device format,
+/// and how to sample it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     /// Where it came from, for messages.
@@ -51,57 +115,56 @@ pub struct Texture {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// Linear RGBA, `width × height`, row-major from the top.
-    pub texels: Vec<[f32; 4]>,
+    /// The texels' source.
+    pub source: Source,
+    /// The format on the device.
+    pub format: TexelFormat,
+    /// Which source channel each of R, G, B, A takes (`[0, 1, 2, 3]` but
+    /// for the metamorphic channel permutation), applied as the texels are
+    /// written for upload.
+    pub channels: [usize; 4],
     /// Filtering.
     pub filter: Filter,
     /// Wrapping, in both directions.
     pub wrap: Wrap,
 }
 
+/// The channel order that keeps every channel where it is.
+pub const SAME_CHANNELS: [usize; 4] = [0, 1, 2, 3];
+
 impl Texture {
-    /// Loads a PNG or JPEG file and decodes it from sRGB.
+    /// Opens a PNG, JPEG or OpenEXR file and reads its header: its size and
+    /// the format its texels need. The texels are read at upload.
     pub fn load(path: &Path, filter: Filter, wrap: Wrap) -> Result<Self> {
-        let bytes = std::fs::read(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let reader = image::ImageReader::new(std::io::Cursor::new(&bytes))
-            .with_guessed_format()
-            .map_err(|source| Error::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
-        let mut reader = reader;
-        // Bound the decoder's allocation before it is made: a tiny file may claim a huge image.
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(MAX_TEXTURE_SIDE);
-        limits.max_image_height = Some(MAX_TEXTURE_SIDE);
-        limits.max_alloc = Some(1 << 30);
-        reader.limits(limits);
-        let decoded = reader
-            .decode()
-            .map_err(|e| Error::InvalidParameter(format!("{}: {e}", path.display())))?;
-        let rgba = decoded.to_rgba8();
-        let (width, height) = rgba.dimensions();
+        let (width, height, kind, sixteen_bit) = read_header(path)?;
         if width == 0 || height == 0 {
             return Err(Error::InvalidParameter(format!(
                 "{}: the image is empty",
                 path.display()
             )));
         }
-        let texels = rgba
-            .pixels()
-            .map(|p| {
-                let c = |k: usize| srgb_decode(f64::from(p[k]) / 255.0) as f32;
-                [c(0), c(1), c(2), f32::from(p[3]) / 255.0]
-            })
-            .collect();
+        if width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE {
+            return Err(Error::InvalidParameter(format!(
+                "{}: {width}x{height} exceeds the limit of {MAX_TEXTURE_SIDE} texels a side \
+                 phongvk reads (the device's maxImageDimension2D is checked at upload)",
+                path.display()
+            )));
+        }
+        let format = match (kind, sixteen_bit) {
+            (FileKind::Exr, _) | (_, true) => TexelFormat::LinearFloat,
+            _ => TexelFormat::Srgb8,
+        };
         Ok(Texture {
             name: path.display().to_string(),
             width,
             height,
-            texels,
+            source: Source::File {
+                path: path.to_path_buf(),
+                kind,
+                sixteen_bit,
+            },
+            format,
+            channels: SAME_CHANNELS,
             filter,
             wrap,
         })
@@ -126,26 +189,48 @@ impl Texture {
                 [r, g, bl, 1.0]
             })
             .collect();
-        Texture {
-            name: format!("checker {cells}x{cells}"),
-            width: side,
-            height: side,
+        Texture::linear(
+            format!("checker {cells}x{cells}"),
+            side,
+            side,
             texels,
             filter,
             wrap,
-        }
+        )
     }
 
     /// The 1×1 white texture untextured materials sample: k_d × 1 = k_d exactly.
     #[must_use]
     pub fn white() -> Self {
+        Texture::linear(
+            "white".into(),
+            1,
+            1,
+            vec![[1.0; 4]],
+            Filter::Nearest,
+            Wrap::Repeat,
+        )
+    }
+
+    /// A texture of linear texels held in memory.
+    #[must_use]
+    pub fn linear(
+        name: String,
+        width: u32,
+        height: u32,
+        texels: Vec<[f32; 4]>,
+        filter: Filter,
+        wrap: Wrap,
+    ) -> Self {
         Texture {
-            name: "white".into(),
-            width: 1,
-            height: 1,
-            texels: vec![[1.0; 4]],
-            filter: Filter::Nearest,
-            wrap: Wrap::Repeat,
+            name,
+            width,
+            height,
+            source: Source::Linear(Arc::new(texels)),
+            format: TexelFormat::LinearFloat,
+            channels: SAME_CHANNELS,
+            filter,
+            wrap,
         }
     }
 
@@ -159,38 +244,149 @@ impl Texture {
     }
 }
 
+/// The size, kind and sample depth of an image file, from its header.
+fn read_header(path: &Path) -> Result<(u32, u32, FileKind, bool)> {
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let bad =
+        |e: &dyn std::fmt::Display| Error::InvalidParameter(format!("{}: {e}", path.display()));
+    let file = std::fs::File::open(path).map_err(io)?;
+    let reader = image::ImageReader::new(BufReader::new(file))
+        .with_guessed_format()
+        .map_err(io)?;
+    match reader.format() {
+        Some(image::ImageFormat::Png) => {
+            let file = std::fs::File::open(path).map_err(io)?;
+            let png = png::Decoder::new(BufReader::new(file))
+                .read_info()
+                .map_err(|e| bad(&e))?;
+            let info = png.info();
+            Ok((
+                info.width,
+                info.height,
+                FileKind::Png {
+                    interlaced: info.interlaced,
+                },
+                info.bit_depth == png::BitDepth::Sixteen,
+            ))
+        }
+        Some(format @ (image::ImageFormat::Jpeg | image::ImageFormat::OpenExr)) => {
+            let (width, height) = reader.into_dimensions().map_err(|e| bad(&e))?;
+            let kind = if format == image::ImageFormat::Jpeg {
+                FileKind::Jpeg
+            } else {
+                FileKind::Exr
+            };
+            Ok((width, height, kind, false))
+        }
+        Some(other) => Err(bad(&format_args!(
+            "{other:?} images are not read as textures (PNG, JPEG or OpenEXR)"
+        ))),
+        None => Err(bad(&"not a PNG, JPEG or OpenEXR image")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::texel_rows::TexelRows;
+    use crate::reference::model::srgb_decode;
     use image::ImageEncoder;
 
     fn temp(name: &str) -> std::path::PathBuf {
         std::env::temp_dir().join(format!("phongvk-texture-{}-{name}", std::process::id()))
     }
 
-    #[test]
-    fn png_and_jpeg_load_and_decode_srgb() {
+    /// Every row of `texture`, in its device format.
+    fn all_rows(texture: &Texture) -> Vec<u8> {
+        let mut rows = TexelRows::open(texture).expect("open");
+        let mut out = vec![0u8; rows.row_bytes() * texture.height as usize];
+        rows.read(&mut out).expect("read");
+        out
+    }
+
+    fn picture() -> image::RgbImage {
         let mut rgb = image::RgbImage::new(8, 4);
         for (x, y, p) in rgb.enumerate_pixels_mut() {
             *p = image::Rgb([(x * 30) as u8, (y * 60) as u8, 128]);
         }
-        let png = temp("t.png");
-        let jpeg = temp("t.jpg");
+        rgb
+    }
+
+    #[test]
+    fn an_8_bit_png_or_jpeg_goes_as_its_srgb_codes() {
+        let rgb = picture();
+        let (png, jpeg) = (temp("t.png"), temp("t.jpg"));
         rgb.save(&png).expect("png");
         rgb.save(&jpeg).expect("jpeg");
         let a = Texture::load(&png, Filter::Linear, Wrap::Repeat).expect("load png");
-        assert_eq!((a.width, a.height), (8, 4));
-        // Code 128 decodes to the exact sRGB value 0.2158605, not 128/255.
-        assert!(
-            (a.texels[0][2] - 0.215_860_5).abs() < 1e-6,
-            "{}",
-            a.texels[0][2]
+        assert_eq!((a.width, a.height, a.format), (8, 4, TexelFormat::Srgb8));
+        let codes = all_rows(&a);
+        let expected: Vec<u8> = rgb.pixels().flat_map(|p| [p[0], p[1], p[2], 255]).collect();
+        assert_eq!(
+            codes, expected,
+            "the codes as the file holds them, alpha 255"
         );
-        assert_eq!(a.texels[0][3], 1.0);
         let b = Texture::load(&jpeg, Filter::Linear, Wrap::Repeat).expect("load jpeg");
-        assert_eq!((b.width, b.height), (8, 4));
+        assert_eq!((b.width, b.height, b.format), (8, 4, TexelFormat::Srgb8));
         // JPEG is lossy: the same picture within a few codes.
-        assert!((b.texels[0][2] - a.texels[0][2]).abs() < 0.05);
+        for (x, y) in all_rows(&b).iter().zip(&expected) {
+            assert!(x.abs_diff(*y) <= 12, "{x} vs {y}");
+        }
+        // The channel permutation of the metamorphic check: R ← G ← B ← R.
+        let mut rotated = a.clone();
+        rotated.channels = [1, 2, 0, 3];
+        let turned = all_rows(&rotated);
+        for (t, e) in turned.chunks(4).zip(expected.chunks(4)) {
+            assert_eq!(t, [e[1], e[2], e[0], e[3]]);
+        }
+    }
+
+    #[test]
+    fn a_16_bit_png_is_decoded_exactly_to_linear_floats() {
+        let mut rgb = image::ImageBuffer::<image::Rgb<u16>, Vec<u16>>::new(3, 2);
+        for (x, y, p) in rgb.enumerate_pixels_mut() {
+            *p = image::Rgb([(x * 20_000) as u16, (y * 50_000) as u16, 32_768]);
+        }
+        let path = temp("t16.png");
+        rgb.save(&path).expect("png16");
+        let t = Texture::load(&path, Filter::Linear, Wrap::Repeat).expect("load");
+        assert_eq!(
+            t.format,
+            TexelFormat::LinearFloat,
+            "more than 8 bits needs float"
+        );
+        let floats: Vec<f32> = all_rows(&t)
+            .chunks_exact(4)
+            .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        for (texel, p) in floats.chunks(4).zip(rgb.pixels()) {
+            for k in 0..3 {
+                let exact = srgb_decode(f64::from(p[k]) / 65535.0) as f32;
+                assert_eq!(texel[k], exact, "code {}", p[k]);
+            }
+            assert_eq!(texel[3], 1.0);
+        }
+    }
+
+    #[test]
+    fn an_exr_goes_as_its_linear_floats() {
+        let values: Vec<f32> = vec![0.25, 2.5, 0.0, 1.0, 7.0, 0.125, 0.5, 0.5];
+        let bytes = crate::output::encode_exr(2, 1, &values).expect("encode");
+        let path = temp("t.exr");
+        std::fs::write(&path, bytes).expect("write");
+        let t = Texture::load(&path, Filter::Linear, Wrap::Repeat).expect("load");
+        assert_eq!(
+            (t.width, t.height, t.format),
+            (2, 1, TexelFormat::LinearFloat)
+        );
+        let floats: Vec<f32> = all_rows(&t)
+            .chunks_exact(4)
+            .map(|b| f32::from_ne_bytes([b[0], b[1], b[2], b[3]]))
+            .collect();
+        assert_eq!(floats, values, "scene-linear, unclamped, as stored");
     }
 
     #[test]
@@ -224,9 +420,21 @@ mod tests {
         std::fs::write(&huge, &big).expect("write");
         let e = Texture::load(&huge, Filter::Linear, Wrap::Repeat).expect_err("huge");
         assert!(
-            e.to_string().contains("huge.png") && e.to_string().to_lowercase().contains("limit"),
+            e.to_string().contains("huge.png") && e.to_string().contains("limit of 65536"),
             "{e}"
         );
+        // A header that is fine and data that ends early: the upload's read
+        // fails naming the file and the row.
+        let good = temp("cut.png");
+        picture().save(&good).expect("png");
+        let mut bytes = std::fs::read(&good).expect("read");
+        bytes.truncate(bytes.len() - 30);
+        std::fs::write(&good, &bytes).expect("write");
+        let t = Texture::load(&good, Filter::Linear, Wrap::Repeat).expect("the header is fine");
+        let mut rows = TexelRows::open(&t).expect("open");
+        let mut out = vec![0u8; rows.row_bytes() * 4];
+        let e = rows.read(&mut out).expect_err("cut");
+        assert!(e.to_string().contains("cut.png"), "{e}");
         let missing = temp("missing.png");
         let e = Texture::load(&missing, Filter::Linear, Wrap::Repeat).expect_err("missing");
         assert!(e.to_string().contains("missing.png"), "{e}");

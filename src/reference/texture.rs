@@ -4,6 +4,10 @@
 //! Each function returns the value and a per-channel bound on how far a
 //! conforming implementation may be from it:
 //!
+//! - each texel is first decoded from the level's format ("Texel Decode"):
+//!   exactly for a float format; for `R8G8B8A8_SRGB`, as UNORM and then
+//!   through the sRGB EOTF, to within half a code on the sRGB side
+//!   ([`srgb8_texel`] gives the derivation);
 //! - texel coordinates are only kept to `subTexelPrecisionBits` (2⁻⁸ of a
 //!   texel on lavapipe): a bilinear weight may be off by that much, which
 //!   moves the result by 2⁻⁸ × the difference between neighbouring texels;
@@ -13,9 +17,12 @@
 //!   it comes from is known only as an interval ([`crate::reference::lod`]);
 //! - the weighted sums round in f32: 4u × the largest texel.
 
+use std::sync::OnceLock;
+
 use glam::DVec4;
 
 use crate::model::texture::{Filter, Wrap};
+use crate::reference::model::{srgb_decode, srgb_encode};
 
 /// One mip level: width, height, texels (row 0 at the top).
 #[derive(Clone, Debug, PartialEq)]
@@ -24,8 +31,98 @@ pub struct Level {
     pub width: u32,
     /// Height in texels.
     pub height: u32,
-    /// Linear RGBA texels.
-    pub texels: Vec<[f32; 4]>,
+    /// The texels, as the level holds them.
+    pub texels: LevelTexels,
+}
+
+/// A level's texels in the image's format.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LevelTexels {
+    /// `R32G32B32A32_SFLOAT`: linear RGBA, read as they are.
+    Float(Vec<[f32; 4]>),
+    /// `R8G8B8A8_SRGB`: sRGB codes, decoded by the sampler.
+    Srgb8(Vec<[u8; 4]>),
+}
+
+impl Level {
+    /// Texel `index` (row-major from the top): its linear value and how far a
+    /// conforming decode may be from it, per channel.
+    #[must_use]
+    pub fn decoded(&self, index: usize) -> (DVec4, DVec4) {
+        match &self.texels {
+            LevelTexels::Float(texels) => {
+                let t = texels[index];
+                (
+                    DVec4::new(t[0].into(), t[1].into(), t[2].into(), t[3].into()),
+                    DVec4::ZERO,
+                )
+            }
+            LevelTexels::Srgb8(codes) => {
+                let c = codes[index];
+                let [(r, sr), (g, sg), (b, sb)] = [c[0], c[1], c[2]].map(srgb8_texel);
+                // Alpha is UNORM: c/255, rounded to f32.
+                let a = f64::from(c[3]) / 255.0;
+                (DVec4::new(r, g, b, a), DVec4::new(sr, sg, sb, a * U))
+            }
+        }
+    }
+
+    /// How many texels the level holds.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        match &self.texels {
+            LevelTexels::Float(t) => t.len(),
+            LevelTexels::Srgb8(t) => t.len(),
+        }
+    }
+
+    /// Whether it holds none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// An 8-bit sRGB code's linear value (the exact EOTF of c/255) and how far a
+/// conforming sampler's decode may be from it.
+///
+/// The Vulkan spec's "Texel Decode" (`chapters/images.adoc`) converts the
+/// code as UNORM and applies the sRGB EOTF of the Khronos Data Format
+/// Specification, and states no precision for it. The bound taken here is
+/// the weakest one that keeps the code's meaning: the decoded value, encoded
+/// again exactly, lies within half a code of c — that is, in
+/// [EOTF((c − ½)/255), EOTF((c + ½)/255)], with the linear segment carried
+/// below 0 and the power segment above 1. A decode outside it would name
+/// another code. It is D3D10's rule ("error on the srgb side not larger than
+/// 0.5"), which llvmpipe's `lp_bld_format_srgb.c` cites for the cubic it
+/// decodes with (±0.35 codes, its comment says; `tests/srgb_texels.rs`
+/// measures every code on each driver). The bound is taken symmetric: the
+/// larger of the two sides.
+#[must_use]
+pub fn srgb8_texel(code: u8) -> (f64, f64) {
+    static TABLE: OnceLock<[(f64, f64); 256]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|c| {
+            let eotf = |v: f64| {
+                if v < 0.0 {
+                    v / 12.92
+                } else {
+                    srgb_decode(v)
+                }
+            };
+            let value = srgb_decode(c as f64 / 255.0);
+            let below = value - eotf((c as f64 - 0.5) / 255.0);
+            let above = eotf((c as f64 + 0.5) / 255.0) - value;
+            (value, below.max(above))
+        })
+    })[usize::from(code)]
+}
+
+/// The 8-bit sRGB code a linear value in [0, 1] encodes to, exactly
+/// (rounded to nearest): what an ideal `R8G8B8A8_SRGB` store holds.
+#[must_use]
+pub fn srgb8_code(linear: f64) -> u8 {
+    (srgb_encode(linear.clamp(0.0, 1.0)) * 255.0).round() as u8
 }
 
 /// The precision limits of the device the verdicts use, from
@@ -62,13 +159,13 @@ pub fn wrap_index(i: i64, n: u32, wrap: Wrap) -> u32 {
     wrapped as u32
 }
 
-fn texel(level: &Level, i: i64, j: i64, wrap: Wrap) -> DVec4 {
+/// Texel (i, j) after wrapping: its value and its decode's bound.
+fn texel(level: &Level, i: i64, j: i64, wrap: Wrap) -> (DVec4, DVec4) {
     let (x, y) = (
         wrap_index(i, level.width, wrap),
         wrap_index(j, level.height, wrap),
     );
-    let t = level.texels[(y * level.width + x) as usize];
-    DVec4::new(t[0].into(), t[1].into(), t[2].into(), t[3].into())
+    level.decoded((y * level.width + x) as usize)
 }
 
 /// NEAREST on one level: the envelope (lo, hi) of the texels a conforming
@@ -79,14 +176,14 @@ pub fn nearest(level: &Level, u: f64, v: f64, wrap: Wrap, p: Precision) -> (DVec
     let (mut lo, mut hi) = (DVec4::splat(f64::INFINITY), DVec4::splat(f64::NEG_INFINITY));
     for dx in [-p.sub_texel, p.sub_texel] {
         for dy in [-p.sub_texel, p.sub_texel] {
-            let t = texel(
+            let (t, slack) = texel(
                 level,
                 (x + dx).floor() as i64,
                 (y + dy).floor() as i64,
                 wrap,
             );
-            lo = lo.min(t);
-            hi = hi.max(t);
+            lo = lo.min(t - slack);
+            hi = hi.max(t + slack);
         }
     }
     (lo, hi)
@@ -102,18 +199,24 @@ pub fn bilinear(level: &Level, u: f64, v: f64, wrap: Wrap, p: Precision) -> (DVe
     let (i0, j0) = (x.floor(), y.floor());
     let (alpha, beta) = (x - i0, y - j0);
     let (i0, j0) = (i0 as i64, j0 as i64);
-    let t00 = texel(level, i0, j0, wrap);
-    let t10 = texel(level, i0 + 1, j0, wrap);
-    let t01 = texel(level, i0, j0 + 1, wrap);
-    let t11 = texel(level, i0 + 1, j0 + 1, wrap);
+    let (t00, s00) = texel(level, i0, j0, wrap);
+    let (t10, s10) = texel(level, i0 + 1, j0, wrap);
+    let (t01, s01) = texel(level, i0, j0 + 1, wrap);
+    let (t11, s11) = texel(level, i0 + 1, j0 + 1, wrap);
     let value = (1.0 - alpha) * (1.0 - beta) * t00
         + alpha * (1.0 - beta) * t10
         + (1.0 - alpha) * beta * t01
         + alpha * beta * t11;
-    let along_u = (t10 - t00).abs().max((t11 - t01).abs());
-    let along_v = (t01 - t00).abs().max((t11 - t10).abs());
-    let largest = t00.abs().max(t10.abs()).max(t01.abs()).max(t11.abs());
-    (value, p.sub_texel * (along_u + along_v) + 4.0 * U * largest)
+    // Each decoded texel within its slack: the weights sum to 1, so the sum
+    // is within the largest slack, and neighbours differ by up to twice it more.
+    let slack = s00.max(s10).max(s01).max(s11);
+    let along_u = (t10 - t00).abs().max((t11 - t01).abs()) + 2.0 * slack;
+    let along_v = (t01 - t00).abs().max((t11 - t10).abs()) + 2.0 * slack;
+    let largest = t00.abs().max(t10.abs()).max(t01.abs()).max(t11.abs()) + slack;
+    (
+        value,
+        slack + p.sub_texel * (along_u + along_v) + 4.0 * U * largest,
+    )
 }
 
 /// `texture(sampler, uv)` with the scene's filter, at any level of detail
@@ -178,6 +281,9 @@ fn trilinear_at(
     let (a, ab) = bilinear(&levels[lower as usize], u, v, wrap, p);
     let (b, bb) = bilinear(&levels[upper as usize], u, v, wrap, p);
     let value = (1.0 - w) * a + w * b;
+    // (1 − w')a' + w'b' − ((1 − w)a + wb) = (1 − w')(a' − a) + w'(b' − b)
+    // + (w − w')(a − b): within the larger level bound plus the weight's
+    // quantization times the exact values' gap.
     let bound = ab.max(bb) + p.mipmap * (a - b).abs() + 4.0 * U * a.abs().max(b.abs());
     (value, bound)
 }
@@ -209,9 +315,9 @@ pub fn level_range(
         };
         for j in span(v.0, v.1, h) {
             for i in span(u.0, u.1, w) {
-                let t = texel(level, i, j, wrap);
-                lo = lo.min(t);
-                hi = hi.max(t);
+                let (t, slack) = texel(level, i, j, wrap);
+                lo = lo.min(t - slack);
+                hi = hi.max(t + slack);
             }
         }
         return (lo, hi);
@@ -301,42 +407,15 @@ pub fn envelope(levels: &[Level], wrap: Wrap, u: (f64, f64), v: (f64, f64)) -> (
         let (j0, j1) = span(v.0, v.1, level.height);
         for j in j0..=j1 {
             for i in i0..=i1 {
-                let t = texel(level, i, j, wrap);
-                lo = lo.min(t);
-                hi = hi.max(t);
+                let (t, slack) = texel(level, i, j, wrap);
+                lo = lo.min(t - slack);
+                hi = hi.max(t + slack);
             }
         }
     }
     // The weighted sums round in f32.
     let slack = 4.0 * U * hi.abs().max(lo.abs());
     (lo - slack, hi + slack)
-}
-
-/// The next mip level as `vkCmdBlitImage` with a linear filter makes it from
-/// an even-sized level: each texel the mean of the 2×2 block below it (the
-/// destination texel's centre falls on the corner of four source texels).
-/// Odd sides sample between texels with other weights; the cross-check reads
-/// the GPU's levels back instead of trusting this.
-#[must_use]
-pub fn box_downsample(level: &Level) -> Level {
-    let (w, h) = ((level.width / 2).max(1), (level.height / 2).max(1));
-    let at = |x: u32, y: u32| {
-        let t =
-            level.texels[(y.min(level.height - 1) * level.width + x.min(level.width - 1)) as usize];
-        DVec4::new(t[0].into(), t[1].into(), t[2].into(), t[3].into())
-    };
-    let texels = (0..w * h)
-        .map(|i| {
-            let (x, y) = (i % w * 2, i / w * 2);
-            let mean = (at(x, y) + at(x + 1, y) + at(x, y + 1) + at(x + 1, y + 1)) * 0.25;
-            mean.as_vec4().to_array()
-        })
-        .collect();
-    Level {
-        width: w,
-        height: h,
-        texels,
-    }
 }
 
 /// A texture as the GPU holds it: its levels (read back) and sampler settings.
@@ -361,12 +440,12 @@ mod tests {
             Level {
                 width: 2,
                 height: 2,
-                texels: vec![t(1.0), t(0.0), t(0.0), t(1.0)],
+                texels: LevelTexels::Float(vec![t(1.0), t(0.0), t(0.0), t(1.0)]),
             },
             Level {
                 width: 1,
                 height: 1,
-                texels: vec![t(0.5)],
+                texels: LevelTexels::Float(vec![t(0.5)]),
             },
         ]
     }

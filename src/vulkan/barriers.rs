@@ -126,6 +126,60 @@ pub fn undefined_to_transfer_dst(
     )
 }
 
+/// Texture upload: level 0 stays in TRANSFER_DST_OPTIMAL between two bands.
+///
+/// Why: each band of rows is copied in a submission of its own, and two
+/// may be in flight at once (two staging buffers take turns). The copies
+/// write the same level (other rows, but one subresource), so the later one
+/// waits for the earlier one's write (write-after-write).
+pub fn band_to_next_band(image: vk::Image) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier_levels(
+        image,
+        (0, 1),
+        (
+            vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        ),
+        (
+            vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_WRITE,
+        ),
+        (
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+        ),
+    )
+}
+
+/// Texture readback: every level from SHADER_READ_ONLY to TRANSFER_SRC_OPTIMAL.
+///
+/// Why: a check asks for the levels after frames sampled them; the copy to
+/// the readback buffer needs the transfer-source layout. The frames only
+/// read the image (write-after-read: an execution dependency on the
+/// fragment shader, source access NONE), and the upload's writes were made
+/// visible to all reads by the barrier that ended it.
+pub fn shader_read_to_transfer_src(
+    image: vk::Image,
+    levels: u32,
+) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier_levels(
+        image,
+        (0, levels),
+        (
+            vk::PipelineStageFlags2::FRAGMENT_SHADER,
+            vk::AccessFlags2::NONE,
+        ),
+        (
+            vk::PipelineStageFlags2::COPY,
+            vk::AccessFlags2::TRANSFER_READ,
+        ),
+        (
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+        ),
+    )
+}
+
 /// Mipmap generation: one level from TRANSFER_DST to TRANSFER_SRC_OPTIMAL,
 /// after it was written and before it is read.
 ///

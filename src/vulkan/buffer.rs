@@ -128,6 +128,35 @@ impl Buffer {
         Ok(())
     }
 
+    /// Lets `fill` write `len` bytes at `offset` straight into the mapping
+    /// (a texture band decoded in place, no copy on the host) and, for
+    /// non-coherent memory, flushes the mapping after.
+    pub fn write_with(
+        &mut self,
+        offset: vk::DeviceSize,
+        len: usize,
+        fill: impl FnOnce(&mut [u8]) -> Result<()>,
+    ) -> Result<()> {
+        assert!(
+            offset + len as u64 <= self.size,
+            "write past the end of the buffer"
+        );
+        // SAFETY: the range was checked against the mapped size; the caller
+        // waited for every submit that read this buffer; `&mut self` keeps
+        // every other view of the mapping away while `fill` runs.
+        let bytes =
+            unsafe { std::slice::from_raw_parts_mut(self.mapped.add(offset as usize), len) };
+        fill(bytes)?;
+        if !self.coherent {
+            let range = vk::MappedMemoryRange::default()
+                .memory(self.memory)
+                .size(vk::WHOLE_SIZE);
+            unsafe { self.device.device.flush_mapped_memory_ranges(&[range]) }
+                .vk("vkFlushMappedMemoryRanges")?;
+        }
+        Ok(())
+    }
+
     /// The buffer's bytes as the device left them. Call only after the fence
     /// of a submit that ended with a TRANSFER_WRITE → HOST_READ barrier.
     pub fn read(&self) -> Result<&[u8]> {

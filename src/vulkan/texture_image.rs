@@ -1,12 +1,23 @@
-//! Textures on the device: a sampled image with its mip chain built on the
-//! GPU by `vkCmdBlitImage`, its sampler, and the levels read back, so the
-//! cross-check samples exactly the texels the GPU samples.
+//! Textures on the device: a sampled image in the texture's format
+//! (`R8G8B8A8_SRGB` for an 8-bit file, `R32G32B32A32_SFLOAT` otherwise, see
+//! [`crate::model::texture`]), its mip chain built on the GPU by
+//! `vkCmdBlitImage`, and its sampler.
 //!
-//! [`TextureImage::new`] is one submission, in these steps: check the format
-//! and size, create the image (all levels, TRANSFER_DST), fill a staging
-//! buffer, copy it into level 0, blit each level from the one above, copy
-//! every level into a readback buffer, hand the image to the fragment shader,
-//! and after the wait read the levels and create the sampler.
+//! [`TextureImage::new`], in order:
+//!
+//! 1. check the format's features, and the size against `maxImageDimension2D`;
+//! 2. create the image, all levels;
+//! 3. level 0, a band of rows at a time: decode the band straight into the
+//!    staging buffer ([`crate::model::texel_rows`]), copy it into the image,
+//!    submit and wait (the one staging buffer is reused, so a 8192² texture
+//!    needs 8 MiB of it, not 256);
+//! 4. one submission: blit each level from the one above (the blit decodes
+//!    an sRGB source before it filters and encodes for an sRGB destination,
+//!    `chapters/copies.adoc`), then hand every level to the fragment shader;
+//! 5. create the sampler.
+//!
+//! Nothing is read back then. A check that must sample exactly what the GPU
+//! samples asks [`TextureImage::read_levels`].
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -18,87 +29,202 @@ use super::buffer::Buffer;
 use super::commands::Commands;
 use super::device::Device;
 use super::image::Image;
-use super::pipeline::FLOAT_FORMAT;
 use crate::error::{Error, Result, VkResultExt};
-use crate::model::texture::{Filter, Texture, Wrap};
-use crate::reference::texture::Level;
+use crate::model::texel_rows::TexelRows;
+use crate::model::texture::{Filter, TexelFormat, Texture, Wrap};
+use crate::reference::texture::{Level, LevelTexels};
 use crate::trace;
 
-/// Bytes per texel of [`FLOAT_FORMAT`] (RGBA, four f32).
-const TEXEL_BYTES: u64 = 16;
+/// The most bytes of level 0 one band of the upload carries.
+const BAND_BYTES: usize = 8 << 20;
 
-/// A texture image, its sampler, and its levels as the GPU holds them.
+/// A texture image and its sampler.
 pub struct TextureImage {
     /// The sampler (its filter and wrap mode are the texture's).
     pub sampler: vk::Sampler,
-    /// Every mip level, read back after the GPU built them.
-    pub levels: Vec<Level>,
     /// The image and its view of all levels.
     pub image: Image,
+    /// The texels' format.
+    pub format: TexelFormat,
+    /// Width and height of each level, level 0 first.
+    sizes: Vec<(u32, u32)>,
     device: Arc<Device>,
 }
 
+/// The Vulkan format of a texel format.
+#[must_use]
+pub fn vk_format(format: TexelFormat) -> vk::Format {
+    match format {
+        TexelFormat::Srgb8 => vk::Format::R8G8B8A8_SRGB,
+        TexelFormat::LinearFloat => vk::Format::R32G32B32A32_SFLOAT,
+    }
+}
+
 impl TextureImage {
-    /// Uploads `texture` through a staging buffer, builds its mip chain on the
-    /// GPU, reads every level back, and leaves the image ready to sample.
+    /// Uploads `texture` a band of rows at a time, builds its mip chain on the
+    /// GPU, and leaves the image ready to sample.
     pub fn new(device: &Arc<Device>, texture: &Texture) -> Result<Self> {
         let started = Instant::now();
-        check_supported(device, texture)?;
+        let format = vk_format(texture.format);
+        check_supported(device, texture, format)?;
         let levels = texture.mip_levels();
-        let image = create_image(device, texture, levels)?;
-        let staging = staging_buffer(device, texture)?;
-        let layout = LevelLayout::new(texture, levels);
-        let readback = Buffer::new(
-            device,
-            layout.total,
-            vk::BufferUsageFlags::TRANSFER_DST,
-            vk::MemoryPropertyFlags::HOST_CACHED,
-            "texture readback buffer",
-        )?;
-
+        let sizes: Vec<(u32, u32)> = (0..levels)
+            .map(|l| ((texture.width >> l).max(1), (texture.height >> l).max(1)))
+            .collect();
+        let image = create_image(device, texture, format, levels)?;
+        let bands = upload_base_level(device, &image, texture)?;
         let mut commands = Commands::new(device)?;
+
         let d = &device.device;
         let cmd = commands.begin()?;
-        record_upload(d, cmd, image.image, &staging, &layout);
-        record_mip_chain(d, cmd, image.image, &layout);
-        record_readback(d, cmd, image.image, &readback, &layout);
+        record_mip_chain(d, cmd, image.image, &sizes);
+        barriers::record(
+            d,
+            cmd,
+            "texture ready",
+            &[barriers::transfer_src_to_shader_read(image.image, levels)],
+            &[],
+        );
         commands.submit_and_wait()?;
-
-        let levels_read = layout.read_levels(readback.read()?);
         let sampler = create_sampler(d, texture, levels)?;
         trace::step(
             started,
             "texture upload + mipmaps",
             format_args!(
-                "{}: {}x{} {FLOAT_FORMAT:?}, {levels} levels by vkCmdBlitImage, {:?} filter, {:?} wrap",
+                "{}: {}x{} {format:?}, level 0 in {bands} band(s), {levels} levels by \
+                 vkCmdBlitImage, {:?} filter, {:?} wrap",
                 texture.name, texture.width, texture.height, texture.filter, texture.wrap
             ),
         );
         drop(commands);
         Ok(TextureImage {
             sampler,
-            levels: levels_read,
             image,
+            format: texture.format,
+            sizes,
             device: Arc::clone(device),
         })
     }
+
+    /// Every mip level as the GPU holds it, copied back: what the
+    /// cross-check samples. Call only while no submitted work samples the image.
+    pub fn read_levels(&self) -> Result<Vec<Level>> {
+        let started = Instant::now();
+        let texel_bytes = self.format.bytes() as u64;
+        let level_bytes = |(w, h): (u32, u32)| u64::from(w) * u64::from(h) * texel_bytes;
+        let offsets: Vec<u64> = self
+            .sizes
+            .iter()
+            .scan(0u64, |at, &size| {
+                let here = *at;
+                *at += level_bytes(size);
+                Some(here)
+            })
+            .collect();
+        let total: u64 = self.sizes.iter().map(|&size| level_bytes(size)).sum();
+        let readback = Buffer::new(
+            &self.device,
+            total,
+            vk::BufferUsageFlags::TRANSFER_DST,
+            vk::MemoryPropertyFlags::HOST_CACHED,
+            "texture readback buffer",
+        )?;
+        let levels = self.sizes.len() as u32;
+        let mut commands = Commands::new(&self.device)?;
+        let d = &self.device.device;
+        let cmd = commands.begin()?;
+        let image = self.image.image;
+        barriers::record(
+            d,
+            cmd,
+            "texture to readback",
+            &[barriers::shader_read_to_transfer_src(image, levels)],
+            &[],
+        );
+        let regions: Vec<_> = (0..levels)
+            .map(|l| level_copy(self.sizes[l as usize], l, offsets[l as usize]))
+            .collect();
+        // SAFETY: the command buffer is recording; every level is in TRANSFER_SRC.
+        unsafe {
+            d.cmd_copy_image_to_buffer(
+                cmd,
+                image,
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                readback.buffer,
+                &regions,
+            );
+        }
+        barriers::record(
+            d,
+            cmd,
+            "texture read back",
+            &[barriers::transfer_src_to_shader_read(image, levels)],
+            &[barriers::transfer_write_to_host_read(readback.buffer)],
+        );
+        commands.submit_and_wait()?;
+        let bytes = readback.read()?;
+        let read = self
+            .sizes
+            .iter()
+            .zip(&offsets)
+            .map(|(&(width, height), &offset)| {
+                let level =
+                    &bytes[offset as usize..(offset + level_bytes((width, height))) as usize];
+                let texels = match self.format {
+                    TexelFormat::Srgb8 => LevelTexels::Srgb8(
+                        level
+                            .chunks_exact(4)
+                            .map(|t| [t[0], t[1], t[2], t[3]])
+                            .collect(),
+                    ),
+                    TexelFormat::LinearFloat => LevelTexels::Float(
+                        level
+                            .chunks_exact(16)
+                            .map(|t| {
+                                std::array::from_fn(|k| {
+                                    f32::from_ne_bytes([
+                                        t[4 * k],
+                                        t[4 * k + 1],
+                                        t[4 * k + 2],
+                                        t[4 * k + 3],
+                                    ])
+                                })
+                            })
+                            .collect(),
+                    ),
+                };
+                Level {
+                    width,
+                    height,
+                    texels,
+                }
+            })
+            .collect();
+        trace::step(
+            started,
+            "texture readback",
+            format_args!("{levels} levels, {total} B"),
+        );
+        Ok(read)
+    }
 }
 
-/// The device can sample, copy and blit [`FLOAT_FORMAT`] images, and one of
-/// the texture's size.
-fn check_supported(device: &Device, texture: &Texture) -> Result<()> {
+/// The device can sample, copy and blit `format` images, and one of the
+/// texture's size (`maxImageDimension2D`, named when exceeded).
+fn check_supported(device: &Device, texture: &Texture, format: vk::Format) -> Result<()> {
     let needed = vk::FormatFeatureFlags::SAMPLED_IMAGE
         | vk::FormatFeatureFlags::SAMPLED_IMAGE_FILTER_LINEAR
         | vk::FormatFeatureFlags::TRANSFER_SRC
         | vk::FormatFeatureFlags::TRANSFER_DST
         | vk::FormatFeatureFlags::BLIT_SRC
         | vk::FormatFeatureFlags::BLIT_DST;
-    device.require_format(FLOAT_FORMAT, needed)?;
+    device.require_format(format, needed)?;
     let max = device.physical.limits.max_image_dimension2_d;
     if texture.width > max || texture.height > max {
         return Err(Error::InvalidParameter(format!(
-            "texture {}: {}x{} exceeds maxImageDimension2D {max}",
-            texture.name, texture.width, texture.height
+            "texture {}: {}x{} exceeds the largest 2D image {} takes, \
+             maxImageDimension2D = {max} texels a side",
+            texture.name, texture.width, texture.height, device.physical.name
         )));
     }
     Ok(())
@@ -107,7 +233,12 @@ fn check_supported(device: &Device, texture: &Texture) -> Result<()> {
 /// The image and its memory, with `levels` mip levels: sampled by the
 /// shader, written by the upload and the blits, read by the blits and the
 /// readback.
-fn create_image(device: &Arc<Device>, texture: &Texture, levels: u32) -> Result<Image> {
+fn create_image(
+    device: &Arc<Device>,
+    texture: &Texture,
+    format: vk::Format,
+    levels: u32,
+) -> Result<Image> {
     let extent = vk::Extent2D {
         width: texture.width,
         height: texture.height,
@@ -115,7 +246,7 @@ fn create_image(device: &Arc<Device>, texture: &Texture, levels: u32) -> Result<
     Image::with_levels(
         device,
         extent,
-        FLOAT_FORMAT,
+        format,
         vk::ImageUsageFlags::SAMPLED
             | vk::ImageUsageFlags::TRANSFER_DST
             | vk::ImageUsageFlags::TRANSFER_SRC,
@@ -125,92 +256,73 @@ fn create_image(device: &Arc<Device>, texture: &Texture, levels: u32) -> Result<
     )
 }
 
-/// A host-visible buffer holding the texels of level 0, rows packed.
-fn staging_buffer(device: &Arc<Device>, texture: &Texture) -> Result<Buffer> {
-    let bytes: Vec<u8> = texture
-        .texels
-        .iter()
-        .flatten()
-        .flat_map(|c| c.to_ne_bytes())
-        .collect();
-    let mut staging = Buffer::new(
-        device,
-        bytes.len() as u64,
-        vk::BufferUsageFlags::TRANSFER_SRC,
-        vk::MemoryPropertyFlags::empty(),
-        "texture staging buffer",
-    )?;
-    staging.write(0, &bytes)?;
-    Ok(staging)
-}
-
-/// The mip levels' sizes, and where each lies in the readback buffer: one
-/// after another from level 0, rows packed.
-struct LevelLayout {
-    /// Width and height of each level, level 0 first.
-    sizes: Vec<(u32, u32)>,
-    /// Byte offset of each level.
-    offsets: Vec<u64>,
-    /// Bytes of all levels.
-    total: u64,
-}
-
-impl LevelLayout {
-    /// Level `l` is the texture halved `l` times, at least 1×1.
-    fn new(texture: &Texture, levels: u32) -> Self {
-        let sizes: Vec<(u32, u32)> = (0..levels)
-            .map(|l| ((texture.width >> l).max(1), (texture.height >> l).max(1)))
-            .collect();
-        let offsets: Vec<u64> = sizes
-            .iter()
-            .scan(0u64, |at, &size| {
-                let here = *at;
-                *at += level_bytes(size);
-                Some(here)
+/// Step 3: level 0, a band of rows at a time. Two staging buffers take
+/// turns: while the device copies one band into the image, the host decodes
+/// the next into the other, once that buffer's previous copy is waited for.
+/// Every level is left in TRANSFER_DST. Returns how many bands it took.
+fn upload_base_level(device: &Arc<Device>, image: &Image, texture: &Texture) -> Result<u32> {
+    let mut rows = TexelRows::open(texture)?;
+    let row_bytes = rows.row_bytes();
+    let band_rows = (BAND_BYTES / row_bytes).clamp(1, texture.height as usize) as u32;
+    let bands = texture.height.div_ceil(band_rows);
+    let slots = bands.min(2);
+    let mut commands = Commands::with_slots(device, slots)?;
+    let mut staging = (0..slots)
+        .map(|slot| {
+            Buffer::new(
+                device,
+                u64::from(band_rows) * row_bytes as u64,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+                vk::MemoryPropertyFlags::empty(),
+                &format!("texture staging band {slot}"),
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let d = &device.device;
+    let levels = texture.mip_levels();
+    for band in 0..bands {
+        let slot = (band % slots) as usize;
+        let top = band * band_rows;
+        let count = band_rows.min(texture.height - top);
+        // The copy that last read this buffer is done before the host overwrites it.
+        commands.wait(slot)?;
+        staging[slot].write_with(0, count as usize * row_bytes, |out| rows.read(out))?;
+        let cmd = commands.begin_slot(slot)?;
+        let barrier = if band == 0 {
+            barriers::undefined_to_transfer_dst(image.image, levels)
+        } else {
+            barriers::band_to_next_band(image.image)
+        };
+        barriers::record(d, cmd, "texture band", &[barrier], &[]);
+        let copy = vk::BufferImageCopy::default()
+            .buffer_offset(0)
+            .image_subresource(color_layers(0))
+            .image_offset(vk::Offset3D {
+                x: 0,
+                y: top as i32,
+                z: 0,
             })
-            .collect();
-        let total: u64 = sizes.iter().map(|&size| level_bytes(size)).sum();
-        LevelLayout {
-            sizes,
-            offsets,
-            total,
+            .image_extent(vk::Extent3D {
+                width: texture.width,
+                height: count,
+                depth: 1,
+            });
+        // SAFETY: the command buffer is recording; level 0 is in TRANSFER_DST.
+        unsafe {
+            d.cmd_copy_buffer_to_image(
+                cmd,
+                staging[slot].buffer,
+                image.image,
+                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                &[copy],
+            );
         }
+        commands.submit(slot)?;
     }
-
-    /// How many levels there are.
-    fn levels(&self) -> u32 {
-        // At most 32, one per bit of a u32 size.
-        self.sizes.len() as u32
+    for slot in 0..slots as usize {
+        commands.wait(slot)?;
     }
-
-    /// Each level's texels from the readback buffer's `bytes`.
-    fn read_levels(&self, bytes: &[u8]) -> Vec<Level> {
-        self.sizes
-            .iter()
-            .zip(&self.offsets)
-            .map(|(&(width, height), &offset)| {
-                let len = level_bytes((width, height)) as usize;
-                let texels = bytes[offset as usize..offset as usize + len]
-                    .chunks_exact(TEXEL_BYTES as usize)
-                    .map(|t| {
-                        std::array::from_fn(|k| {
-                            f32::from_ne_bytes([t[4 * k], t[4 * k + 1], t[4 * k + 2], t[4 * k + 3]])
-                        })
-                    })
-                    .collect();
-                Level {
-                    width,
-                    height,
-                    texels,
-                }
-            })
-            .collect()
-    }
-}
-
-/// Bytes of one level of this size.
-fn level_bytes((width, height): (u32, u32)) -> u64 {
-    u64::from(width) * u64::from(height) * TEXEL_BYTES
+    Ok(bands)
 }
 
 /// Mip level `level` of the colour aspect, one layer.
@@ -236,34 +348,6 @@ fn level_copy((w, h): (u32, u32), level: u32, offset: u64) -> vk::BufferImageCop
         })
 }
 
-/// Records: every level to TRANSFER_DST, then the staging buffer into level 0.
-fn record_upload(
-    d: &ash::Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    staging: &Buffer,
-    layout: &LevelLayout,
-) {
-    let levels = layout.levels();
-    barriers::record(
-        d,
-        cmd,
-        "texture upload",
-        &[barriers::undefined_to_transfer_dst(image, levels)],
-        &[],
-    );
-    // SAFETY: the command buffer is recording; the image is in the layout given.
-    unsafe {
-        d.cmd_copy_buffer_to_image(
-            cmd,
-            staging.buffer,
-            image,
-            vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-            &[level_copy(layout.sizes[0], 0, 0)],
-        );
-    }
-}
-
 /// Records the mip chain: each level blitted (linear) from the one above,
 /// once that one is written and turned TRANSFER_SRC; the last level is
 /// turned too, so every level ends in TRANSFER_SRC_OPTIMAL.
@@ -271,9 +355,9 @@ fn record_mip_chain(
     d: &ash::Device,
     cmd: vk::CommandBuffer,
     image: vk::Image,
-    layout: &LevelLayout,
+    sizes: &[(u32, u32)],
 ) {
-    let levels = layout.levels();
+    let levels = sizes.len() as u32;
     let corner = |(w, h): (u32, u32)| vk::Offset3D {
         x: w as i32,
         y: h as i32,
@@ -289,15 +373,9 @@ fn record_mip_chain(
         );
         let blit = vk::ImageBlit2::default()
             .src_subresource(color_layers(level - 1))
-            .src_offsets([
-                vk::Offset3D::default(),
-                corner(layout.sizes[level as usize - 1]),
-            ])
+            .src_offsets([vk::Offset3D::default(), corner(sizes[level as usize - 1])])
             .dst_subresource(color_layers(level))
-            .dst_offsets([
-                vk::Offset3D::default(),
-                corner(layout.sizes[level as usize]),
-            ]);
+            .dst_offsets([vk::Offset3D::default(), corner(sizes[level as usize])]);
         let info = vk::BlitImageInfo2::default()
             .src_image(image)
             .src_image_layout(vk::ImageLayout::TRANSFER_SRC_OPTIMAL)
@@ -315,38 +393,6 @@ fn record_mip_chain(
         "last mip level written",
         &[barriers::mip_written_to_transfer_src(image, levels - 1)],
         &[],
-    );
-}
-
-/// Records: every level into the readback buffer, then the image to the
-/// fragment shader's layout and the buffer to the host.
-fn record_readback(
-    d: &ash::Device,
-    cmd: vk::CommandBuffer,
-    image: vk::Image,
-    readback: &Buffer,
-    layout: &LevelLayout,
-) {
-    let levels = layout.levels();
-    let regions: Vec<_> = (0..levels)
-        .map(|l| level_copy(layout.sizes[l as usize], l, layout.offsets[l as usize]))
-        .collect();
-    // SAFETY: the command buffer is recording; every level is in TRANSFER_SRC.
-    unsafe {
-        d.cmd_copy_image_to_buffer(
-            cmd,
-            image,
-            vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-            readback.buffer,
-            &regions,
-        );
-    }
-    barriers::record(
-        d,
-        cmd,
-        "texture ready",
-        &[barriers::transfer_src_to_shader_read(image, levels)],
-        &[barriers::transfer_write_to_host_read(readback.buffer)],
     );
 }
 

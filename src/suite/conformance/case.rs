@@ -157,7 +157,7 @@ fn render_and_check(path: &Path, options: &Options, outcome: &mut CaseOutcome) -
         _ => render_twice(&mut renderer, outcome)?,
     };
     outcome.codes = color_codes(&first)?.to_vec();
-    let textures = renderer.draw_textures();
+    let textures = renderer.draw_textures()?;
     let raster = check_raster(
         &scene,
         renderer.prepared(),

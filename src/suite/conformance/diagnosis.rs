@@ -53,7 +53,7 @@ pub fn name_failing_operations(
         .collect();
     named.extend(tap_verdict::diagnose(
         taps_renderer.prepared(),
-        &taps_renderer.draw_textures(),
+        &taps_renderer.draw_textures()?,
         taps_renderer.precision(),
         taps,
         &diag,

@@ -81,10 +81,10 @@ fn permuted(scene: &ModelScene) -> ModelScene {
         m.specular = rotate(m.specular);
         m.emission = rotate(m.emission);
     }
+    // The texels' channels rotate as they are written for upload.
     for texture in &mut permuted.textures {
-        for t in &mut texture.texels {
-            *t = [t[1], t[2], t[0], t[3]];
-        }
+        let c = texture.channels;
+        texture.channels = [c[1], c[2], c[0], c[3]];
     }
     permuted
 }

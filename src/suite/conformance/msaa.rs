@@ -37,7 +37,7 @@ pub fn check(
     let raster = check_raster(
         scene,
         renderer.prepared(),
-        &renderer.draw_textures(),
+        &renderer.draw_textures()?,
         renderer.raster_setup(samples),
         codes,
         relaxed,

@@ -126,7 +126,7 @@ fn catches(path: &Path, options: &Options) -> Result<Catches> {
         let report = check_model(
             &scene,
             renderer.prepared(),
-            &renderer.draw_textures(),
+            &renderer.draw_textures()?,
             renderer.precision(),
             &frame,
         );
@@ -146,7 +146,7 @@ fn catches(path: &Path, options: &Options) -> Result<Catches> {
         let raster = check_raster(
             &scene,
             renderer.prepared(),
-            &renderer.draw_textures(),
+            &renderer.draw_textures()?,
             renderer.raster_setup(1),
             color_codes(&frame)?,
             Stages::default(),

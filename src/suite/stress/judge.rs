@@ -59,7 +59,7 @@ fn render_and_judge(
     let report = check_raster(
         scene,
         renderer.prepared(),
-        &renderer.draw_textures(),
+        &renderer.draw_textures()?,
         renderer.raster_setup(1),
         codes,
         relaxed,
