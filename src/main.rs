@@ -113,6 +113,11 @@ fn parse() -> Cli {
                     .exit();
             }
         }
+        if let Err(message) = cli::render::check_flags(args) {
+            Cli::command()
+                .error(clap::error::ErrorKind::ArgumentConflict, message)
+                .exit();
+        }
     }
     cli
 }

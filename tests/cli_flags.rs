@@ -152,6 +152,7 @@ fn a_flag_beside_a_scene_overrides_its_value_or_is_refused() {
         ("--shading", "flat"),
         ("--transfer", "srgb"),
         ("--gamma", "1.8"),
+        ("--alpha", "coverage"),
     ] {
         let out = phongvk(&dir, &["render", file, flag, value, "--output", "o.png"]);
         assert!(out.status.success(), "{flag}: {}", text(&out));

@@ -180,6 +180,7 @@ fn many_lights_scene() -> ModelScene {
         transfer: Transfer::Gamma(2.2),
         textures: Vec::new(),
         msaa: 1,
+        alpha: phongvk::model::alpha::Alpha::Opaque,
     };
     scene.objects[0].mode = Mode::Phong;
     scene.objects[1].material = Material {

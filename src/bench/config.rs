@@ -177,6 +177,7 @@ pub fn scene(config: &Config) -> Result<ModelScene> {
         transfer: config.transfer,
         textures: Vec::new(),
         msaa: config.msaa,
+        alpha: crate::model::alpha::Alpha::Opaque,
     })
 }
 

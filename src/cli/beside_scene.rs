@@ -9,10 +9,17 @@
 //! build the file-less scene (the mesh, its transform, the lecture's light,
 //! material and gamma) have no value to override and are refused, naming
 //! where the scene keeps that value.
+//!
+//! One override sets another value aside: `--alpha coverage` makes the
+//! background transparent, so a scene's background colour is not drawn;
+//! [`apply`] says so (a warning, an error with `--strict`), never silently.
+//! `--background` beside a scene whose alpha is coverage would be dropped
+//! the same way, and is refused.
 
 use glam::DVec3;
 
 use phongvk::lecture::lighting::Mode;
+use phongvk::model::alpha::Alpha;
 use phongvk::model::params::{Shading, Transfer};
 use phongvk::model::scene::ModelScene;
 
@@ -35,6 +42,7 @@ pub const OVERRIDES: &[(&str, &str)] = &[
     ("msaa", "[output] msaa"),
     ("transfer", "[output] transfer"),
     ("gamma", "[output] gamma, with the gamma transfer"),
+    ("alpha", "[output] alpha"),
 ];
 
 /// The flags that build the scene of a render without a file, refused
@@ -73,10 +81,26 @@ pub fn check(given: &[String]) -> Result<(), String> {
 }
 
 /// The overriding flags of `args` that were given, applied to `scene`; the
-/// scene is validated after, as a file's values are. `Err`: `--gamma`
-/// beside a scene whose transfer (after `--transfer`) is not a gamma.
-pub fn apply(scene: &mut ModelScene, args: &RenderArgs) -> Result<(), String> {
+/// scene is validated after, as a file's values are. Returns what an
+/// override set aside, one warning each: the scene's background under
+/// `--alpha coverage`. `Err`: `--gamma` beside a scene whose transfer
+/// (after `--transfer`) is not a gamma; `--background` beside a scene whose
+/// alpha (after `--alpha`) is coverage.
+pub fn apply(scene: &mut ModelScene, args: &RenderArgs) -> Result<Vec<String>, String> {
     let given = |id: &str| args.given.iter().any(|g| g == id);
+    let mut set_aside = Vec::new();
+    // Before the background: whether it can be drawn depends on the alpha.
+    if let Some(alpha) = args.alpha {
+        scene.alpha = alpha.alpha();
+        let [r, g, b] = scene.background.to_array();
+        if scene.alpha == Alpha::Coverage && [r, g, b] != [0.0; 3] && !given("background") {
+            set_aside.push(format!(
+                "the scene's background [{r}, {g}, {b}] is not drawn: --alpha coverage makes \
+                 the background transparent (0, 0, 0, 0)"
+            ));
+            scene.background = DVec3::ZERO;
+        }
+    }
     if given("width") {
         scene.width = args.width;
     }
@@ -104,6 +128,13 @@ pub fn apply(scene: &mut ModelScene, args: &RenderArgs) -> Result<(), String> {
         camera.far = args.far;
     }
     if given("background") {
+        if scene.alpha == Alpha::Coverage {
+            return Err(format!(
+                "--background {},{},{} would not be drawn: the scene's alpha is \"coverage\", \
+                 whose background is transparent (add --alpha opaque to draw it)",
+                args.background.x, args.background.y, args.background.z
+            ));
+        }
         scene.background = args.background;
     }
     if let Some(shading) = args.shading {
@@ -148,7 +179,7 @@ pub fn apply(scene: &mut ModelScene, args: &RenderArgs) -> Result<(), String> {
             }
         }
     }
-    Ok(())
+    Ok(set_aside)
 }
 
 #[cfg(test)]
@@ -163,5 +194,6 @@ mod tests {
         assert!(message.contains("--light-pos (the scene sets each [[light]]'s position)"));
         assert!(!message.contains("--width ("), "{message}");
         assert!(message.contains("--fov-y"));
+        assert!(message.contains("--alpha"), "{message}");
     }
 }

@@ -13,6 +13,7 @@ use phongvk::lecture::lighting::{Lighting, Mode};
 use phongvk::lecture::render::Renderer;
 use phongvk::lecture::scene::Scene;
 use phongvk::mesh::{read_obj, Materials, Mesh, ObjFile};
+use phongvk::model::alpha::Alpha;
 use phongvk::model::coverage;
 use phongvk::model::framing;
 use phongvk::model::mtl_material::from_mtl;
@@ -52,6 +53,26 @@ pub enum ModeArg {
     Phong,
 }
 
+/// `--alpha`: what the alpha channel holds.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AlphaArg {
+    /// 1 everywhere, the background drawn (the default).
+    Opaque,
+    /// A transparent background; alpha the fraction of each pixel covered.
+    Coverage,
+}
+
+impl AlphaArg {
+    /// The scene's value it sets.
+    #[must_use]
+    pub fn alpha(self) -> Alpha {
+        match self {
+            AlphaArg::Opaque => Alpha::Opaque,
+            AlphaArg::Coverage => Alpha::Coverage,
+        }
+    }
+}
+
 /// `--transfer`: how the linear colour becomes the stored value.
 #[derive(Clone, Copy, ValueEnum)]
 pub enum TransferArg {
@@ -69,8 +90,8 @@ pub enum TransferArg {
 #[command(
     after_help = "Beside a scene file, these flags override the scene's value: --width, \
 --height, --eye, --target, --up, --fov-y, --near, --far, --background, --shading, --mode, --msaa, \
---transfer, --gamma (the gamma of the gamma transfer). The flags that build a render without a \
-scene (--obj, --sphere, --cube and their --scale, --rotate-y, --translate, --shininess, \
+--transfer, --gamma (the gamma of the gamma transfer), --alpha. The flags that build a render \
+without a scene (--obj, --sphere, --cube and their --scale, --rotate-y, --translate, --shininess, \
 --light-pos, --light-power) are refused beside one."
 )]
 pub struct RenderArgs {
@@ -159,7 +180,8 @@ pub struct RenderArgs {
     /// The lecture's `screenGamma`.
     #[arg(long, allow_hyphen_values = true, default_value_t = 2.2, value_parser = parse_finite)]
     pub gamma: f64,
-    /// Clear colour, as stored (0..1 per channel).
+    /// Clear colour, as stored (0..1 per channel); refused beside
+    /// `--alpha coverage`, whose background is transparent.
     #[arg(long, allow_hyphen_values = true, value_name = "R,G,B", default_value = "0,0,0", value_parser = parse_vec3)]
     pub background: DVec3,
     /// Output file: .png (8-bit) or .exr (32-bit float of the shader's output).
@@ -197,6 +219,13 @@ pub struct RenderArgs {
     /// Beside a scene file: the output transfer (`[output] transfer`).
     #[arg(long, value_enum, requires = "scene")]
     pub transfer: Option<TransferArg>,
+    /// What the alpha channel holds (`[output] alpha`): `opaque`, alpha 1
+    /// and the background drawn (the default), or `coverage`, a transparent
+    /// background and alpha the fraction of each pixel covered (of its
+    /// samples, with --msaa 4). A PNG stores it straight (an edge keeps its
+    /// own colour), an EXR premultiplied, as OpenEXR does. A batch's frames too.
+    #[arg(long, value_enum)]
+    pub alpha: Option<AlphaArg>,
     /// The ids of the flags given on the command line (filled by `main`
     /// from clap's matches): what overrides a scene's value, since a flag
     /// left at its default must not.
@@ -249,11 +278,14 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
         &path,
         // The lecture's shader ends in `pow(c, 1/screenGamma)`: 2.2 in
         // every panel of the default job.
-        output::PngColour::Gamma(
-            scene
-                .panels
-                .first()
-                .map_or(2.2, |p| p.lighting.screen_gamma),
+        (
+            output::PngColour::Gamma(
+                scene
+                    .panels
+                    .first()
+                    .map_or(2.2, |p| p.lighting.screen_gamma),
+            ),
+            Alpha::Opaque,
         ),
         None::<&dyn Fn() -> ModelScene>,
         device,
@@ -320,10 +352,13 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
             let device = scope.spawn(|| Device::new(choice, validate));
             (scene_file::load_with_warnings(path), joined(device))
         });
-        let (mut scene, warnings) = loaded?;
+        let (mut scene, mut warnings) = loaded?;
         let device = device?;
-        super::beside_scene::apply(&mut scene, args)
+        let set_aside = super::beside_scene::apply(&mut scene, args)
             .map_err(|reason| Error::InvalidParameter(format!("{}: {reason}", path.display())))?;
+        for what in set_aside {
+            warnings.push(path, None, what);
+        }
         trace::step(started, "read the scene file", path.display());
         report(&warnings, args.strict)?;
         report(&camera_warnings(&scene, path), args.strict)?;
@@ -347,8 +382,11 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
     // An EXR holds scene-linear values, which the lecture's shader (its
     // gamma is in the shader) cannot write: the full model draws it, with
     // no transfer (`render_model`).
-    let program = match (args.frames, shading, FileFormat::from_path(&output)?) {
-        (None, None, FileFormat::Png) => Some(Outputs::Color(COLOR_FORMAT)),
+    // Coverage alpha is the full model's too: the lecture program clears
+    // to its background, opaque.
+    let alpha = args.alpha.map_or(Alpha::Opaque, AlphaArg::alpha);
+    let program = match (args.frames, shading, FileFormat::from_path(&output)?, alpha) {
+        (None, None, FileFormat::Png, Alpha::Opaque) => Some(Outputs::Color(COLOR_FORMAT)),
         _ => None,
     };
     // Reading and preparing an OBJ is most of a one-image run, and none of
@@ -390,7 +428,8 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
             render_scene(&scene, &job, &about, program)?
         }
         (model, _) => {
-            let as_model = model.unwrap_or_else(|| lecture_as_model(&scene, shading));
+            let mut as_model = model.unwrap_or_else(|| lecture_as_model(&scene, shading));
+            as_model.alpha = alpha;
             drop(scene);
             report(&camera_warnings(&as_model, &about), args.strict)?;
             if let Some(frames) = args.frames {
@@ -408,6 +447,22 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         started.elapsed().as_secs_f64() * 1e3
     );
     Ok(messages)
+}
+
+/// Refuses `render` flags that contradict each other by value (clap's
+/// `conflicts_with` sees only whether a flag is there): `--background`
+/// beside `--alpha coverage`, whose background is transparent. `given` must
+/// hold the ids of the flags on the command line.
+pub fn check_flags(args: &RenderArgs) -> std::result::Result<(), String> {
+    let background = args.given.iter().any(|g| g == "background");
+    if background && args.alpha == Some(AlphaArg::Coverage) {
+        return Err(
+            "--background cannot be used with --alpha coverage: coverage alpha's background is \
+             transparent (0, 0, 0, 0), so it has no colour; composite the image over one instead"
+                .into(),
+        );
+    }
+    Ok(())
 }
 
 /// The device, and with `program` the lecture program for one image of the
@@ -740,7 +795,9 @@ fn render_scene(scene: &Scene, job: &Job, about: &Path, mut program: Renderer) -
         .first()
         .map_or(2.2, |p| p.lighting.screen_gamma);
     let colour = output::PngColour::Gamma(gamma);
-    render_to_file(job, about, colour, Some(&drawn), device, move |_| {
+    // The lecture program draws opaque (`run` sends coverage alpha to the full model).
+    let png = (colour, Alpha::Opaque);
+    render_to_file(job, about, png, Some(&drawn), device, move |_| {
         program.upload(scene)?;
         let frame = program.render(scene)?;
         Ok((frame, Box::new(program)))
@@ -749,18 +806,19 @@ fn render_scene(scene: &Scene, job: &Job, about: &Path, mut program: Renderer) -
 
 /// Creates the device, lets `render` make a frame (and the objects it used),
 /// tears everything down (traced), says if the frame shows nothing of
-/// `drawn` (and why), then writes the file: the one path every render takes
+/// `drawn` (and why), then writes the file, a PNG's codes straightened for
+/// coverage `alpha` ([`Alpha::png_codes`]): the one path every render takes
 /// from device to disk.
 fn render_to_file(
     job: &Job,
     about: &Path,
-    colour: output::PngColour,
+    (colour, alpha): (output::PngColour, Alpha),
     drawn: Option<&dyn Fn() -> ModelScene>,
     device: Arc<Device>,
     render: impl FnOnce(&Arc<Device>) -> Result<(Frame, Box<dyn std::any::Any + Send>)>,
 ) -> Result<Messages> {
     let messages = device.instance.messages();
-    let (frame, renderer) = render(&device)?;
+    let (mut frame, renderer) = render(&device)?;
     let uniform = matches!(frame.attachments.first(), Some(Pixels::Unorm8(codes)) if coverage::is_uniform(codes));
     if let (true, Some(drawn)) = (uniform, drawn) {
         let mut warnings = Warnings::new();
@@ -782,6 +840,9 @@ fn render_to_file(
                 "every object destroyed in reverse creation order",
             );
         });
+        if let Some(Pixels::Unorm8(codes)) = frame.attachments.first_mut() {
+            alpha.png_codes(codes);
+        }
         write(&frame, job.output, job.compression, colour)
     })?;
     Ok(messages)
@@ -845,6 +906,8 @@ fn lecture_as_model(scene: &Scene, shading: Shading) -> ModelScene {
         transfer: Transfer::Gamma(l.screen_gamma),
         textures: Vec::new(),
         msaa: 1,
+        // The lecture program draws opaque; `run` sets `--alpha`.
+        alpha: Alpha::Opaque,
     }
 }
 
@@ -868,19 +931,12 @@ fn render_model(
         }
     };
     scene.validate()?;
-    let colour = scene.transfer.png_colour();
-    render_to_file(
-        job,
-        about,
-        colour,
-        Some(&|| scene.clone()),
-        device,
-        |device| {
-            let mut renderer = ModelRenderer::new(device, scene, target)?;
-            let frame = renderer.render()?;
-            Ok((frame, Box::new(renderer)))
-        },
-    )
+    let png = (scene.transfer.png_colour(), scene.alpha);
+    render_to_file(job, about, png, Some(&|| scene.clone()), device, |device| {
+        let mut renderer = ModelRenderer::new(device, scene, target)?;
+        let frame = renderer.render()?;
+        Ok((frame, Box::new(renderer)))
+    })
 }
 
 /// `render SCENE --shaders DIR`: the scene drawn with a user's port, as the
@@ -901,45 +957,44 @@ fn render_port(
             job.output.display()
         )));
     }
+    // Coverage alpha rests on every fragment writing alpha 1, which a
+    // port's own fragment shader need not do.
+    if scene.alpha != Alpha::Opaque {
+        return Err(Error::InvalidParameter(format!(
+            "{}: --shaders renders a port opaque, as the suite judges it: coverage alpha \
+             needs alpha 1 from every fragment, which is the port's own to write",
+            about.display()
+        )));
+    }
     let port = phongvk::suite::user_shaders::UserShaders::compile(dir)?;
     scene.validate()?;
     let shaders = (port.vertex.as_slice(), port.fragment.as_slice());
-    let colour = scene.transfer.png_colour();
-    render_to_file(
-        job,
-        about,
-        colour,
-        Some(&|| scene.clone()),
-        device,
-        |device| {
-            match port.contract {
-                Contract::Model => {
-                    let mut renderer =
-                        ModelRenderer::with_shaders(device, scene, Target::Codes, Some(shaders))?;
-                    let frame = renderer.render()?;
-                    Ok((frame, Box::new(renderer) as Box<dyn std::any::Any + Send>))
-                }
-                Contract::Lecture => {
-                    lecture_port::lecture_can_draw(scene, Expectation::Shading).map_err(
-                        |reason| {
-                            Error::InvalidParameter(format!(
-                                "{}: the lecture program cannot draw this scene: {reason}",
-                                about.display()
-                            ))
-                        },
-                    )?;
-                    // The model's renderer prepares the blocks the port draws from.
-                    let model = ModelRenderer::new(device, scene, Target::Codes)?;
-                    let mut frames =
-                        lecture_port::render(device, scene, model.prepared(), shaders, 1)?;
-                    let frame = frames.pop().ok_or_else(|| {
-                        Error::InvalidParameter("the lecture port rendered no frame".into())
-                    })?;
-                    Ok((frame, Box::new(model) as Box<dyn std::any::Any + Send>))
-                }
+    let png = (scene.transfer.png_colour(), Alpha::Opaque);
+    render_to_file(job, about, png, Some(&|| scene.clone()), device, |device| {
+        match port.contract {
+            Contract::Model => {
+                let mut renderer =
+                    ModelRenderer::with_shaders(device, scene, Target::Codes, Some(shaders))?;
+                let frame = renderer.render()?;
+                Ok((frame, Box::new(renderer) as Box<dyn std::any::Any + Send>))
             }
-        },
-    )
+            Contract::Lecture => {
+                lecture_port::lecture_can_draw(scene, Expectation::Shading).map_err(|reason| {
+                    Error::InvalidParameter(format!(
+                        "{}: the lecture program cannot draw this scene: {reason}",
+                        about.display()
+                    ))
+                })?;
+                // The model's renderer prepares the blocks the port draws from.
+                let model = ModelRenderer::new(device, scene, Target::Codes)?;
+                let mut frames = lecture_port::render(device, scene, model.prepared(), shaders, 1)?;
+                let frame = frames.pop().ok_or_else(|| {
+                    Error::InvalidParameter("the lecture port rendered no frame".into())
+                })?;
+                Ok((frame, Box::new(model) as Box<dyn std::any::Any + Send>))
+            }
+        }
+    })
 }
 
 /// Writes the frame's colour: a PNG tagged with what its codes hold

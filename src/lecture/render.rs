@@ -220,7 +220,7 @@ impl Renderer {
             },
             culling: Some((vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE)),
         };
-        frame.submit(0, [0.0; 3], |d, cmd| {
+        frame.submit(0, [0.0, 0.0, 0.0, 1.0], |d, cmd| {
             record_draws(d, cmd, std::slice::from_ref(&call));
             Ok(())
         })?;
@@ -256,12 +256,15 @@ impl Renderer {
                 is_closed
             })
         });
-        let background = scene.background.as_vec3().to_array();
-        self.render_draws(&scene.draws(), &culling, background)
+        // The lecture program draws opaque: `render --alpha coverage` is the
+        // full model's.
+        let [r, g, b] = scene.background.as_vec3().to_array();
+        self.render_draws(&scene.draws(), &culling, [r, g, b, 1.0])
     }
 
     /// Renders `draws` (mesh, `Lecture` block, viewport), each with its
-    /// `culling`, over `background` (as stored): [`render`](Renderer::render)
+    /// `culling`, over `clear` (RGBA, the colour as stored, as
+    /// [`Offscreen::render`] takes it): [`render`](Renderer::render)
     /// once the scene is turned into blocks, and the way in for blocks made
     /// elsewhere — the conformance suite's lecture ports get the very f32
     /// values the model's blocks hold, which its verdict reads.
@@ -269,7 +272,7 @@ impl Renderer {
         &mut self,
         draws: &[(usize, LectureBlock, Rect)],
         culling: &[(vk::CullModeFlags, vk::FrontFace)],
-        background: [f32; 3],
+        clear: [f32; 4],
     ) -> Result<Frame> {
         let mut offsets = Vec::new();
         let mut meshes = Vec::new();
@@ -298,7 +301,7 @@ impl Renderer {
                 culling: culling.get(i).copied(),
             })
             .collect();
-        self.offscreen.render(background, |d, cmd| {
+        self.offscreen.render(clear, |d, cmd| {
             record_draws(d, cmd, &calls);
             Ok(())
         })

@@ -9,6 +9,9 @@
 //! own ([`WRITERS`]). Frame k is a pure function of (scene, k, frames),
 //! so any slice ([`BatchOptions::range`]) renders the same bytes as the
 //! whole batch: a job array can split a long render over many machines.
+//! The scene's alpha applies to every frame: with coverage alpha each PNG
+//! frame is straightened on its encoder thread ([`crate::model::alpha`]),
+//! and each EXR frame is written premultiplied, as resolved.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU32, Ordering};
@@ -19,6 +22,7 @@ use std::time::Instant;
 use glam::{DQuat, DVec3};
 
 use crate::error::{Error, Result};
+use crate::model::alpha::Alpha;
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
 use crate::output::{encode_png_tagged, write_bytes, PngColour, PngCompression};
@@ -174,7 +178,11 @@ pub fn render_batch(
         .map(|k| frame_path(&options.output, k, options.frames))
         .collect();
     let mut uniform = Vec::new();
-    let colour = scene.transfer.png_colour();
+    let settings = FileSettings {
+        compression: options.compression,
+        colour: scene.transfer.png_colour(),
+        alpha: scene.alpha,
+    };
     match options.pipelining {
         Pipelining::Plain => {
             for (i, k) in options.range.clone().enumerate() {
@@ -184,15 +192,12 @@ pub fn render_batch(
                 if is_uniform_frame(&frame) {
                     uniform.push(k);
                 }
-                write_bytes(
-                    &files[i],
-                    &encode(&files[i], &frame, options.compression, colour)?,
-                )?;
+                write_bytes(&files[i], &encode(&files[i], frame, settings)?)?;
                 progress(i as u32 + 1);
             }
         }
         Pipelining::Overlapped => {
-            uniform = overlapped(&mut renderer, scene, options, &files, colour, progress)?;
+            uniform = overlapped(&mut renderer, scene, options, &files, settings, progress)?;
         }
     }
     Ok(BatchReport {
@@ -201,6 +206,17 @@ pub fn render_batch(
         files,
         uniform,
     })
+}
+
+/// How each frame becomes a file.
+#[derive(Clone, Copy)]
+struct FileSettings {
+    /// The PNG encoder's setting.
+    compression: PngCompression,
+    /// What a PNG's codes hold (its colour chunks).
+    colour: PngColour,
+    /// What the alpha channel holds: coverage alpha straightens a PNG's codes.
+    alpha: Alpha,
 }
 
 /// Whether a frame's colour codes are all one value (it returns at the
@@ -242,7 +258,7 @@ fn overlapped(
     scene: &ModelScene,
     options: &BatchOptions,
     files: &[PathBuf],
-    colour: PngColour,
+    settings: FileSettings,
     progress: &(dyn Fn(u32) + Sync),
 ) -> Result<Vec<u32>> {
     let encoders = options.encoders.max(1);
@@ -263,13 +279,7 @@ fn overlapped(
                 if let Err(e) = yield_to_the_renderer() {
                     eprintln!("warning: a PNG encoder keeps its priority: {e}");
                 }
-                encode_jobs(
-                    jobs,
-                    files,
-                    (options.compression, colour),
-                    &to_writers,
-                    failures,
-                );
+                encode_jobs(jobs, files, settings, &to_writers, failures);
             });
         }
         // The writers end when the last encoder drops its sender.
@@ -373,7 +383,7 @@ pub fn render_in_flight(
 fn encode_jobs(
     jobs: &Mutex<Receiver<(usize, Frame)>>,
     files: &[PathBuf],
-    (compression, colour): (PngCompression, PngColour),
+    settings: FileSettings,
     to_writers: &SyncSender<(usize, Vec<u8>)>,
     failures: &Mutex<Failures>,
 ) {
@@ -383,7 +393,7 @@ fn encode_jobs(
             Err(_) => break,
         };
         let Ok((i, frame)) = job else { break };
-        match encode(&files[i], &frame, compression, colour) {
+        match encode(&files[i], frame, settings) {
             Ok(bytes) => {
                 if to_writers.send((i, bytes)).is_err() {
                     break;
@@ -445,16 +455,13 @@ fn yield_to_the_renderer() -> std::result::Result<(), String> {
     }
 }
 
-/// A frame's file, in memory: a PNG tagged with what its codes hold, or an
-/// EXR of its linear values.
-fn encode(
-    path: &Path,
-    frame: &Frame,
-    compression: PngCompression,
-    colour: PngColour,
-) -> Result<Vec<u8>> {
-    match frame.attachments.first() {
+/// A frame's file, in memory: a PNG tagged with what its codes hold (with
+/// coverage alpha, straight: [`Alpha::png_codes`]), or an EXR of its linear
+/// values (premultiplied by coverage as resolved, as OpenEXR stores them).
+fn encode(path: &Path, mut frame: Frame, settings: FileSettings) -> Result<Vec<u8>> {
+    match frame.attachments.first_mut() {
         Some(Pixels::Unorm8(codes)) => {
+            settings.alpha.png_codes(codes);
             // A 512² frame of a lit sphere encodes to a few hundred KB.
             let mut bytes = Vec::with_capacity(codes.len() / 4);
             encode_png_tagged(
@@ -462,8 +469,8 @@ fn encode(
                 frame.width,
                 frame.height,
                 codes,
-                compression.encoding(),
-                colour,
+                settings.compression.encoding(),
+                settings.colour,
             )
             .map_err(|reason| Error::Encode {
                 path: path.to_path_buf(),

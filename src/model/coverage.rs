@@ -385,6 +385,7 @@ mod tests {
             transfer: Transfer::Gamma(2.2),
             textures: Vec::new(),
             msaa: 1,
+            alpha: crate::model::alpha::Alpha::Opaque,
         }
     }
 

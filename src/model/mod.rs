@@ -7,6 +7,8 @@
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
 //!   [`scene_file`] reads a scene from TOML, [`texture`] its textures,
 //!   [`mtl_material`] an OBJ's MTL materials as the model's;
+//! - [`alpha`]: coverage alpha, a transparent background, and the PNG's
+//!   straight colour recovered from the resolve;
 //! - [`render`]: one pipeline per variant the draws use, the draws, the frame;
 //!   [`variant`]: what each pipeline is specialized on; `uniforms.rs`: the
 //!   blocks of each frame in flight;
@@ -14,6 +16,7 @@
 //! - [`framing`]: bounding spheres and a camera fitted to them (`auto_frame`);
 //!   [`coverage`]: why an image came out empty, triangle by triangle, on the CPU.
 
+pub mod alpha;
 pub mod batch;
 pub mod blocks;
 pub mod coverage;

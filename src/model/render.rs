@@ -12,6 +12,7 @@ use std::time::Instant;
 use ash::vk;
 
 use crate::error::{Error, Result};
+use crate::model::alpha::Alpha;
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
 use crate::model::texture::Texture;
@@ -454,6 +455,11 @@ fn attachments(
     if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
         return Err(Error::InvalidParameter(
             "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
+        ));
+    }
+    if matches!(target, Target::Taps | Target::Diagnostics) && scene.alpha != Alpha::Opaque {
+        return Err(Error::InvalidParameter(
+            "the cross-check's taps judge an opaque frame: its uncovered pixels must be the background, alpha 1".into(),
         ));
     }
     Ok((outputs, samples))

@@ -8,6 +8,7 @@ use ash::vk;
 use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
+use crate::model::alpha::Alpha;
 use crate::model::blocks::{FrameBlock, ObjectBlock};
 use crate::model::params::{Light, LightKind, Material, Shading, Transfer};
 use crate::model::texture::Texture;
@@ -59,6 +60,10 @@ pub struct ModelScene {
     pub textures: Vec<Texture>,
     /// Samples per pixel: 1, or 4 (multisampling resolved on the GPU).
     pub msaa: u32,
+    /// Opaque (the background drawn), or coverage alpha over a transparent
+    /// background ([`crate::model::alpha`]), beside which `background`
+    /// must be left black ([`Alpha::validate`]).
+    pub alpha: Alpha,
 }
 
 /// One draw as the GPU records it.
@@ -105,9 +110,11 @@ pub struct Prepared {
     pub draws: Vec<PreparedDraw>,
     /// The `Frame` block.
     pub frame: FrameBlock,
-    /// The clear colour given to the colour attachments (for an `_SRGB`
-    /// target, the linear value that encodes to [`ModelScene::background`]).
-    pub clear: [f32; 3],
+    /// The clear value given to the colour attachments, RGBA: the
+    /// background with alpha 1 (for an `_SRGB` target, the linear value
+    /// that encodes to [`ModelScene::background`]), or transparent black
+    /// for coverage alpha ([`Alpha::clear`]).
+    pub clear: [f32; 4],
     /// Per scene mesh, whether its back faces may be culled where it is seen
     /// from outside: it is closed ([`Mesh::is_closed`]), and culling was asked
     /// for. A batch re-decides the culling each frame from this.
@@ -129,6 +136,8 @@ impl ModelScene {
     /// Checks every parameter before anything is sent to the GPU.
     pub fn validate(&self) -> Result<()> {
         crate::lecture::scene::validate_background(self.background)?;
+        self.alpha
+            .validate(self.background.to_array(), self.transfer, self.msaa)?;
         self.camera.validate()?;
         if self.msaa != 1 && self.msaa != 4 {
             return Err(Error::InvalidParameter(format!(
@@ -262,7 +271,9 @@ impl ModelScene {
             meshes,
             draws,
             frame,
-            clear: DVec3::from_array(clear).as_vec3().to_array(),
+            clear: self
+                .alpha
+                .clear(DVec3::from_array(clear).as_vec3().to_array()),
             closed,
         })
     }
@@ -449,6 +460,7 @@ pub fn lecture_sphere(width: u32, height: u32, shading: Shading) -> Result<Model
         transfer: Transfer::Gamma(2.2),
         textures: Vec::new(),
         msaa: 1,
+        alpha: Alpha::Opaque,
     })
 }
 

@@ -192,16 +192,17 @@ impl Offscreen {
 
     /// Records, submits and waits for one frame, then reads it back.
     ///
-    /// `record` records the draws, inside the rendering scope. `background`
-    /// is the clear colour of the colour outputs (alpha 1); the taps' position
-    /// and normal attachments clear to 0, whose w = 0 marks a pixel no
-    /// triangle covered.
+    /// `record` records the draws, inside the rendering scope. `clear` is
+    /// the clear value of the colour outputs, RGBA: the background with
+    /// alpha 1, or transparent black for coverage alpha
+    /// ([`crate::model::alpha`]); the taps' position and normal attachments
+    /// clear to 0, whose w = 0 marks a pixel no triangle covered.
     pub fn render(
         &mut self,
-        background: [f32; 3],
+        clear: [f32; 4],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<Frame> {
-        self.submit(0, background, record)?;
+        self.submit(0, clear, record)?;
         self.collect(0)
     }
 
@@ -213,10 +214,11 @@ impl Offscreen {
 
     /// Records and submits one frame in `slot`, which the host must have
     /// [collected](Offscreen::collect) since its last submit; returns at once.
+    /// `clear` as for [`Offscreen::render`].
     pub fn submit(
         &mut self,
         slot: usize,
-        background: [f32; 3],
+        clear: [f32; 4],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<()> {
         let started = Instant::now();
@@ -233,7 +235,6 @@ impl Offscreen {
         to_attachment.push(barriers::undefined_to_depth_attachment(self.depth.image));
         barriers::record(d, cmd, "before rendering", &to_attachment, &[]);
 
-        let [r, g, b] = background;
         let color_attachments: Vec<_> = self
             .colors
             .iter()
@@ -242,7 +243,7 @@ impl Offscreen {
                 let clear = match (self.outputs, location) {
                     // Past the float colour, the taps clear to 0: w = 0 marks "not covered".
                     (Outputs::Taps(..), 2..) => [0.0; 4],
-                    _ => [r, g, b, 1.0],
+                    _ => clear,
                 };
                 let info = vk::RenderingAttachmentInfo::default()
                     .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)

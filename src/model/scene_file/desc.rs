@@ -52,6 +52,15 @@ pub struct OutputDesc {
     pub transfer: Option<TransferDesc>,
     pub gamma: Option<f64>,
     pub msaa: Option<u32>,
+    pub alpha: Option<AlphaDesc>,
+}
+
+/// `output.alpha`.
+#[derive(Deserialize, Clone, Copy, PartialEq)]
+#[serde(rename_all = "kebab-case")]
+pub enum AlphaDesc {
+    Opaque,
+    Coverage,
 }
 
 /// `output.transfer`.

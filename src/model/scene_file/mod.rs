@@ -19,6 +19,9 @@
 //!                              # "srgb-target" (an _SRGB image encodes), "linear"
 //! gamma = 2.2
 //! msaa = 1                     # 1, or 4: multisampled, resolved (averaged) on the GPU
+//! alpha = "opaque"             # or "coverage": a transparent background, alpha the fraction
+//!                              # of each pixel covered (straight in a PNG, premultiplied in
+//!                              # an EXR; src/model/alpha.rs); refused beside a background
 //!
 //! [camera]
 //! eye = [0, 0, 3]              # right-handed; looks from eye to target
@@ -79,6 +82,7 @@ use glam::{DVec3, DVec4};
 use toml::Spanned;
 
 use crate::error::{Error, Result};
+use crate::model::alpha::Alpha;
 use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
 use crate::model::scene::ModelScene;
 use crate::model::texture::{Filter, Texture, Wrap};
@@ -90,8 +94,8 @@ mod objects;
 
 pub use desc::CaseDesc;
 use desc::{
-    CameraDesc, FilterDesc, FrameDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc, SpaceDesc,
-    TransferDesc, WrapDesc,
+    AlphaDesc, CameraDesc, FilterDesc, FrameDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc,
+    SpaceDesc, TransferDesc, WrapDesc,
 };
 use objects::objects;
 
@@ -108,6 +112,18 @@ pub fn load_case(path: &Path) -> Result<(CaseDesc, ModelScene)> {
         line: None,
         reason: "a conformance case needs a [case] table (topic, description)".into(),
     })?;
+    // The verdicts judge every uncovered pixel against the background,
+    // alpha 255, and the taps' clear against the background too.
+    if scene.alpha != Alpha::Opaque {
+        return Err(Error::SceneFile {
+            path: path.to_path_buf(),
+            line: desc.output.as_ref().map(|o| line_of(&text, o.span().start)),
+            reason: "alpha = \"coverage\" in a conformance case: the verdicts judge an opaque \
+                     frame (the background drawn, alpha 1); coverage alpha is an output of \
+                     `phongvk render`"
+                .into(),
+        });
+    }
     Ok((case, scene))
 }
 
@@ -174,6 +190,7 @@ pub fn parse_with_warnings(text: &str, path: &Path) -> Result<(ModelScene, Warni
         transfer: output.transfer,
         textures: textures.items,
         msaa: output.msaa,
+        alpha: output.alpha,
     };
     let mut scene = scene;
     if let Some(c) = desc
@@ -279,6 +296,7 @@ struct Output {
     background: DVec3,
     transfer: Transfer,
     msaa: u32,
+    alpha: Alpha,
 }
 
 /// `[output]`: the samples first, then the size and the transfer.
@@ -298,6 +316,7 @@ fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output>
             background: DVec3::ZERO,
             transfer: Transfer::Gamma(2.2),
             msaa,
+            alpha: Alpha::Opaque,
         });
     };
     let line = source.line(o);
@@ -313,6 +332,18 @@ fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output>
     if o.gamma.is_some() && o.transfer.is_some_and(|t| t != TransferDesc::Gamma) {
         return Err(source.error(line, "gamma is given but transfer is not \"gamma\"".into()));
     }
+    let alpha = match o.alpha.unwrap_or(AlphaDesc::Opaque) {
+        AlphaDesc::Opaque => Alpha::Opaque,
+        AlphaDesc::Coverage => Alpha::Coverage,
+    };
+    // As gamma beside another transfer: a background the file gives would
+    // not be drawn, so the file contradicts itself.
+    if alpha == Alpha::Coverage && o.background.is_some() {
+        return Err(source.error(
+            line,
+            "background is given but alpha is \"coverage\": the background is transparent".into(),
+        ));
+    }
     let transfer = match o.transfer.unwrap_or(TransferDesc::Gamma) {
         TransferDesc::Gamma => Transfer::Gamma(gamma),
         TransferDesc::Srgb => Transfer::Srgb,
@@ -325,6 +356,7 @@ fn output(source: &Source, desc: Option<&Spanned<OutputDesc>>) -> Result<Output>
         background: DVec3::from(o.background.unwrap_or([0.0; 3])),
         transfer,
         msaa,
+        alpha,
     })
 }
 
@@ -572,7 +604,48 @@ fn line_of(text: &str, offset: usize) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::key_line;
+    use super::{key_line, load_case, parse, Alpha};
+    use std::path::Path;
+
+    /// A sphere under the lecture's light, with `output` as its `[output]` table.
+    fn scene(output: &str) -> String {
+        format!("[output]\n{output}\n\n[[light]]\n\n[[object]]\nmesh = \"sphere\"\n")
+    }
+
+    #[test]
+    fn alpha_is_read_and_a_background_beside_coverage_is_refused() {
+        let path = Path::new("a.toml");
+        let read = |output: &str| parse(&scene(output), path).map(|s| s.alpha);
+        assert_eq!(read("").ok(), Some(Alpha::Opaque));
+        assert_eq!(read("alpha = \"opaque\"").ok(), Some(Alpha::Opaque));
+        assert_eq!(read("alpha = \"coverage\"").ok(), Some(Alpha::Coverage));
+        let refused = read("alpha = \"coverage\"\nbackground = [0, 0, 0]").unwrap_err();
+        assert_eq!(
+            refused.to_string(),
+            "a.toml:1: background is given but alpha is \"coverage\": the background is transparent"
+        );
+        assert!(read("alpha = \"clear\"").is_err());
+    }
+
+    #[test]
+    fn a_conformance_case_is_opaque() {
+        let dir = std::env::temp_dir().join(format!("phongvk-case-alpha-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("create");
+        let case = "[case]\ntopic = \"alpha\"\ndescription = \"a transparent case\"\n\n";
+        let path = dir.join("case.toml");
+        std::fs::write(&path, format!("{case}{}", scene("alpha = \"coverage\""))).expect("write");
+        let refused = load_case(&path)
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(
+            refused.contains("case.toml:5: alpha = \"coverage\" in a conformance case"),
+            "{refused}"
+        );
+        std::fs::write(&path, format!("{case}{}", scene(""))).expect("write");
+        assert!(load_case(&path).is_ok());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn a_keys_line_is_found_in_its_own_table_only() {

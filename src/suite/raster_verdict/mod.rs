@@ -54,7 +54,7 @@ pub mod pass_rule;
 mod report;
 mod triangles;
 
-use glam::{DVec2, DVec3};
+use glam::{DVec2, DVec4};
 
 use crate::codes::{expected_code, pixel_codes};
 use crate::model::params::Transfer;
@@ -146,7 +146,8 @@ pub fn check_raster(
 /// The codes of the clear colour; the hardware encodes it too on an `_SRGB`
 /// target (±1 code).
 fn background_codes(prepared: &Prepared, srgb_target: bool) -> Codes {
-    let clear = DVec3::from_array(prepared.clear.map(f64::from));
+    // The colour: alpha is 1, a case being opaque (`scene_file::load_case`).
+    let clear = DVec4::from_array(prepared.clear.map(f64::from)).truncate();
     std::array::from_fn(|k| {
         if srgb_target {
             // The hardware encodes the clear value too.

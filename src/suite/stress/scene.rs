@@ -253,5 +253,6 @@ fn assemble(case: &StressCase, setup: Setup) -> ModelScene {
         transfer,
         textures: Vec::new(),
         msaa: 1,
+        alpha: crate::model::alpha::Alpha::Opaque,
     }
 }

@@ -51,7 +51,7 @@ mod gouraud;
 mod interpolation;
 mod report;
 
-use glam::DVec3;
+use glam::{DVec3, DVec4};
 
 use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::cross_check::{RELATIVE, RELATIVE_PER_EXPONENT};
@@ -210,7 +210,9 @@ struct FrameCheck<'a> {
 impl<'a> FrameCheck<'a> {
     fn new(scene: &'a ModelScene, drawn: DrawnFrame<'a>) -> Self {
         let srgb_target = scene.transfer == Transfer::SrgbTarget;
-        let clear = DVec3::from_array(drawn.prepared.clear.map(f64::from));
+        // Alpha is 1: a case is opaque (`scene_file::load_case`), and the
+        // taps need an opaque frame (`ModelRenderer`'s targets).
+        let clear = DVec4::from_array(drawn.prepared.clear.map(f64::from)).truncate();
         let mut check = FrameCheck {
             scene,
             drawn,
