@@ -135,7 +135,7 @@ fn one_sample_coverage_is_exactly_a_pixel_aligned_quads_rectangle() {
     }
 }
 
-/// A scene's one triangle or quad as the reference rasterizer sets it up
+/// A scene's one triangle as the reference rasterizer sets it up
 /// (from the scene file as the library reads it, with the device's
 /// sub-pixel precision), and each pixel's range of covered samples: how
 /// many are covered whatever the rounding, and how many may be.
@@ -304,8 +304,9 @@ fn a_coverage_png_composites_over_its_background_into_the_opaque_render() {
                 //             A = 255·k/n + e_A,              |e_A| < 1
                 //   opaque    O = P + (1 − k/n)·q_b + e_O,    |e_O| < 1 + 10⁻³
                 // The file's straight code S = round(255·R/A), clamped to 255:
-                //   A·S/255 = R + e_S, |e_S| ≤ A/510 unrounded-to-a-code (≤ ½),
-                //   or ≤ 1 where S = 255 (the clamp: R ≤ A + 1, alpha.rs).
+                //   A·S/255 = R + e_S, |e_S| ≤ (A/255)·½ = A/510 ≤ ½ from the
+                //   rounding of S, or ≤ 1 where S = 255 (the clamp: R ≤ A + 1,
+                //   src/model/alpha.rs).
                 // The composite C = A·S/255 + (1 − A/255)·q_b, so
                 //   C − O = e_R + e_S − (e_A/255)·q_b − e_O,
                 //   |C − O| < 2 + 2·10⁻³ + |e_S| + q_b/255.
