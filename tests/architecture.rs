@@ -26,8 +26,8 @@ fn library_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
         if path.is_dir() {
-            // The binary's own modules (`src/cli/`) are not the library's.
-            if path.file_name().is_some_and(|n| n != "cli") {
+            // The binaries' own files (`src/cli/`, `src/bin/`) are not the library's.
+            if path.file_name().is_some_and(|n| n != "cli" && n != "bin") {
                 library_files(&path, out);
             }
         } else if path.extension().is_some_and(|e| e == "rs")
