@@ -7,6 +7,53 @@ use ash::vk;
 use super::image::{subresource_levels, subresource_range};
 use crate::trace;
 
+/// Before the first frame: a colour attachment from "never used" to
+/// COLOR_ATTACHMENT_OPTIMAL.
+///
+/// Why: rendering requires the attachment layout. Nothing has touched the
+/// new image, so there is nothing to wait for (source stage and access
+/// NONE); a frame after the first waits for the previous copy instead
+/// ([`undefined_to_color_attachment`]).
+pub fn first_use_to_color_attachment(image: vk::Image) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(
+        image,
+        vk::ImageAspectFlags::COLOR,
+        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        ),
+        (
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        ),
+    )
+}
+
+/// Before the first frame: the depth attachment from "never used" to
+/// DEPTH_STENCIL_ATTACHMENT_OPTIMAL.
+///
+/// Why: the depth clear and test need the attachment layout; no earlier
+/// frame wrote it, so there is nothing to wait for (source NONE). Later
+/// frames: [`undefined_to_depth_attachment`].
+pub fn first_use_to_depth_attachment(image: vk::Image) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(
+        image,
+        vk::ImageAspectFlags::DEPTH,
+        (vk::PipelineStageFlags2::NONE, vk::AccessFlags2::NONE),
+        (
+            vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+            vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
+                | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
+        ),
+        (
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::DEPTH_STENCIL_ATTACHMENT_OPTIMAL,
+        ),
+    )
+}
+
 /// Before rendering: a colour attachment from "whatever it held" to
 /// COLOR_ATTACHMENT_OPTIMAL.
 ///
@@ -20,6 +67,34 @@ pub fn undefined_to_color_attachment(image: vk::Image) -> vk::ImageMemoryBarrier
         image,
         vk::ImageAspectFlags::COLOR,
         (vk::PipelineStageFlags2::COPY, vk::AccessFlags2::NONE),
+        (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        ),
+        (
+            vk::ImageLayout::UNDEFINED,
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+        ),
+    )
+}
+
+/// Before a later frame: a multisampled colour attachment back to
+/// COLOR_ATTACHMENT_OPTIMAL.
+///
+/// Why: its samples are never copied (the resolve image is), so the last
+/// access was the previous frame's attachment write, its store at the end of
+/// rendering. This frame's clear writes it again: write-after-write, which
+/// needs the source access (not the copy's execution dependency of
+/// [`undefined_to_color_attachment`]; found by the synchronization
+/// validation of Vulkan-ValidationLayers 1.4 on a batch with MSAA).
+pub fn samples_to_color_attachment(image: vk::Image) -> vk::ImageMemoryBarrier2<'static> {
+    image_barrier(
+        image,
+        vk::ImageAspectFlags::COLOR,
+        (
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        ),
         (
             vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
             vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,

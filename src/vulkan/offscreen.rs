@@ -63,6 +63,8 @@ pub struct Offscreen {
     colors: Vec<Image>,
     outputs: Outputs,
     extent: vk::Extent2D,
+    /// Whether a frame was recorded: the first one's barriers wait on nothing.
+    rendered: bool,
     device: Arc<Device>,
 }
 
@@ -169,6 +171,7 @@ impl Offscreen {
             colors,
             outputs,
             extent,
+            rendered: false,
             device: Arc::clone(device),
         })
     }
@@ -226,14 +229,33 @@ impl Offscreen {
         let cmd = self.commands.begin_slot(slot)?;
 
         // With MSAA the resolve images are written in the attachment stage too.
-        let mut to_attachment: Vec<_> = self
-            .colors
-            .iter()
-            .chain(&self.multisampled)
-            .map(|c| barriers::undefined_to_color_attachment(c.image))
-            .collect();
-        to_attachment.push(barriers::undefined_to_depth_attachment(self.depth.image));
-        barriers::record(d, cmd, "before rendering", &to_attachment, &[]);
+        // The first frame has nothing to wait for; a later one waits for the
+        // previous frame's copy and depth writes.
+        let first = !self.rendered;
+        type Barrier = fn(vk::Image) -> vk::ImageMemoryBarrier2<'static>;
+        let (color, samples, depth): (Barrier, Barrier, Barrier) = if first {
+            (
+                barriers::first_use_to_color_attachment,
+                barriers::first_use_to_color_attachment,
+                barriers::first_use_to_depth_attachment,
+            )
+        } else {
+            (
+                barriers::undefined_to_color_attachment,
+                barriers::samples_to_color_attachment,
+                barriers::undefined_to_depth_attachment,
+            )
+        };
+        let mut to_attachment: Vec<_> = self.colors.iter().map(|c| color(c.image)).collect();
+        to_attachment.extend(self.multisampled.iter().map(|m| samples(m.image)));
+        to_attachment.push(depth(self.depth.image));
+        let name = if first {
+            "before the first frame"
+        } else {
+            "before rendering"
+        };
+        barriers::record(d, cmd, name, &to_attachment, &[]);
+        self.rendered = true;
 
         let color_attachments: Vec<_> = self
             .colors
