@@ -438,10 +438,10 @@ fn attachments(
         Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
         Target::Codes | Target::Float => Outputs::Color(color),
     };
-    if matches!(target, Target::Taps | Target::Diagnostics) && !device.physical.has_geometry_shader
-    {
+    if matches!(target, Target::Taps | Target::Diagnostics) && !device.geometry_shader {
         return Err(Error::Unsupported(format!(
-            "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader",
+            "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader \
+             (the device lacks it, or was made by Device::for_rendering without it)",
             device.physical.name
         )));
     }

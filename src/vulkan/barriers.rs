@@ -358,13 +358,13 @@ pub fn record(
             trace::note(
                 "vkCmdPipelineBarrier2",
                 format_args!(
-                    "{name}: {:?} -> {:?}, {:?}/{:?} -> {:?}/{:?}",
+                    "{name}: {:?} -> {:?}, {}/{} -> {}/{}",
                     b.old_layout,
                     b.new_layout,
-                    b.src_stage_mask,
-                    b.src_access_mask,
-                    b.dst_stage_mask,
-                    b.dst_access_mask
+                    named(b.src_stage_mask),
+                    named(b.src_access_mask),
+                    named(b.dst_stage_mask),
+                    named(b.dst_access_mask)
                 ),
             );
         }
@@ -372,8 +372,11 @@ pub fn record(
             trace::note(
                 "vkCmdPipelineBarrier2",
                 format_args!(
-                    "{name}: buffer {:?}/{:?} -> {:?}/{:?}",
-                    b.src_stage_mask, b.src_access_mask, b.dst_stage_mask, b.dst_access_mask
+                    "{name}: buffer {}/{} -> {}/{}",
+                    named(b.src_stage_mask),
+                    named(b.src_access_mask),
+                    named(b.dst_stage_mask),
+                    named(b.dst_access_mask)
                 ),
             );
         }
@@ -383,4 +386,14 @@ pub fn record(
         .buffer_memory_barriers(buffers);
     // SAFETY: the command buffer is recording; the barriers name live objects.
     unsafe { device.cmd_pipeline_barrier2(command_buffer, &dependency) };
+}
+
+/// A stage or access mask as the trace prints it: its flags, or NONE (ash
+/// prints an empty mask as nothing).
+fn named<T: std::fmt::Debug + PartialEq + Default>(mask: T) -> String {
+    if mask == T::default() {
+        "NONE".into()
+    } else {
+        format!("{mask:?}")
+    }
 }

@@ -24,6 +24,9 @@ pub struct Device {
     pub queue_family: u32,
     /// The memory types and heaps, for [`super::memory`].
     pub memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// Whether `geometryShader` was enabled: the cross-check's taps read
+    /// `gl_PrimitiveID` in a fragment shader, which needs it; a render does not.
+    pub geometry_shader: bool,
     /// Kept last: the instance must outlive the device.
     pub instance: Arc<Instance>,
 }
@@ -31,16 +34,38 @@ pub struct Device {
 impl Device {
     /// Creates the instance (with `validate`), picks the device `choice`
     /// names and creates the logical device.
+    /// `geometryShader` is enabled where the device has it, for the taps of
+    /// the checks and the suite.
     pub fn new(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
         let instance = Instance::new(validate)?;
         let physical = physical_device::choose(&instance, choice)?;
-        Self::on(instance, physical)
+        let taps = physical.has_geometry_shader;
+        Self::with_features(instance, physical, taps)
+    }
+
+    /// [`Device::new`] for a render, which needs no optional feature: only
+    /// `dynamicRendering` and `synchronization2` (core 1.3) are enabled.
+    pub fn for_rendering(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
+        let instance = Instance::new(validate)?;
+        let physical = physical_device::choose(&instance, choice)?;
+        Self::with_features(instance, physical, false)
+    }
+
+    /// [`Device::with_features`] with `geometryShader` where the device has it.
+    pub fn on(instance: Arc<Instance>, physical: PhysicalDevice) -> Result<Arc<Self>> {
+        let taps = physical.has_geometry_shader;
+        Self::with_features(instance, physical, taps)
     }
 
     /// `vkCreateDevice` with one graphics queue, `dynamicRendering` (no
     /// render pass or framebuffer objects) and `synchronization2` (barriers
-    /// that name stage and access together).
-    pub fn on(instance: Arc<Instance>, physical: PhysicalDevice) -> Result<Arc<Self>> {
+    /// that name stage and access together), and `geometryShader` when
+    /// `geometry_shader` (the caller checked the device has it).
+    pub fn with_features(
+        instance: Arc<Instance>,
+        physical: PhysicalDevice,
+        geometry_shader: bool,
+    ) -> Result<Arc<Self>> {
         let started = Instant::now();
         let queue_family = physical
             .graphics_queue_family
@@ -58,9 +83,8 @@ impl Device {
             .dynamic_rendering(true)
             .synchronization2(true);
         // Only the cross-check's taps need it (gl_PrimitiveID in a fragment
-        // shader); enabled where it exists, checked where it is used.
-        let features =
-            vk::PhysicalDeviceFeatures::default().geometry_shader(physical.has_geometry_shader);
+        // shader); checked where it is used.
+        let features = vk::PhysicalDeviceFeatures::default().geometry_shader(geometry_shader);
         let create_info = vk::DeviceCreateInfo::default()
             .queue_create_infos(std::slice::from_ref(&queue_info))
             .enabled_features(&features)
@@ -89,8 +113,13 @@ impl Device {
             started,
             "vkCreateDevice",
             format_args!(
-                "{}, queue family {queue_family}, dynamicRendering + synchronization2",
-                physical.name
+                "{}, queue family {queue_family}, dynamicRendering + synchronization2{}",
+                physical.name,
+                if geometry_shader {
+                    " + geometryShader (the taps' gl_PrimitiveID)"
+                } else {
+                    ""
+                }
             ),
         );
         Ok(Arc::new(Device {
@@ -99,6 +128,7 @@ impl Device {
             queue,
             queue_family,
             memory_properties,
+            geometry_shader,
             instance,
         }))
     }
