@@ -4,8 +4,8 @@
 //! offscreen on lavapipe, Mesa's CPU Vulkan driver, and checks every pixel
 //! against a Rust twin of the same shaders ([`reference`](mod@reference)). The code is meant
 //! to be read: each module below is one step of the Vulkan flow, in the order
-//! the renderer runs them, and `phongvk --trace` prints the same steps as they
-//! happen, with their times.
+//! the renderer runs them, and `phongvk --trace` prints the same steps in the
+//! same order as they happen, with their times.
 //!
 //! ## The flow
 //!
@@ -17,37 +17,53 @@
 //!    validation layer, synchronization validation and a debug messenger
 //!    ([`vulkan::validation`]) when asked for. For the default device the
 //!    loader opens lavapipe's driver alone ([`vulkan::driver_filter`]).
+//!    Trace: `vkCreateInstance`.
 //! 2. **Physical device.** [`vulkan::physical_device`]: list the devices and
 //!    choose one explicitly (lavapipe by default).
+//!    Trace: `vkEnumeratePhysicalDevices`.
 //! 3. **Logical device and queue.** [`vulkan::device`]: one graphics queue;
-//!    `dynamicRendering` and `synchronization2` checked, then enabled.
-//! 4. **Attachments.** [`vulkan::image`]: colour (R8G8B8A8_UNORM, or
+//!    `dynamicRendering` and `synchronization2` checked, then enabled
+//!    (`geometryShader` only for the checks' taps). Trace: `vkCreateDevice`.
+//! 4. **The frame: attachments, command buffer, readback.**
+//!    [`vulkan::offscreen`] creates the colour (R8G8B8A8_UNORM, or
 //!    R32G32B32A32_SFLOAT for float output and the taps) and depth
-//!    (D32_SFLOAT) images in device-local memory, found by
-//!    [`vulkan::memory`] with "contains the flags".
-//! 5. **Vertex and index buffers.** [`vulkan::mesh_buffers`] over
+//!    (D32_SFLOAT) images of [`vulkan::image`] in device-local memory, found
+//!    by [`vulkan::memory`] with "contains the flags"; then the command pool
+//!    and buffer of [`vulkan::commands`] with its fence, and a host-visible
+//!    readback buffer per colour attachment ([`vulkan::buffer`]).
+//!    Trace: `vkCreateImage + view`, `vkCreateCommandPool`, `readback buffer`.
+//! 5. **Pipeline.** [`vulkan::pipeline`]: the descriptor set layout of the
+//!    `Lecture` uniform block, the pipeline layout, the shader modules and the
+//!    graphics pipeline. Trace: `vkCreateShaderModule`, `vkCreateGraphicsPipelines`.
+//! 6. **Uniform blocks.** [`vulkan::descriptors`]: one `Lecture` block per
+//!    draw in one buffer, behind a dynamic offset, and the descriptor set.
+//!    Trace: `uniform buffer`.
+//! 7. **Vertex and index buffers.** [`vulkan::mesh_buffers`] over
 //!    [`vulkan::buffer`]: the [`mesh`] copied into mapped host-visible memory.
-//! 6. **Pipeline.** [`vulkan::pipeline`]: shader modules, the descriptor set
-//!    layout of the `Lecture` uniform block, the pipeline layout and the
-//!    graphics pipeline. [`vulkan::descriptors`] holds one uniform block per
-//!    draw behind a dynamic offset.
-//! 7. **Record.** [`vulkan::draw`] records the draws of a program (bind
+//!    Trace: `vertex buffer`, `index buffer`.
+//! 8. **Record.** [`vulkan::draw`] records the draws of a program (bind
 //!    pipeline, viewport, descriptor set with the draw's offset, buffers,
 //!    `vkCmdDrawIndexed`) inside the rendering scope that
-//!    [`vulkan::offscreen`] records into the command buffer of
-//!    [`vulkan::commands`]: barrier to attachment layouts, begin rendering
-//!    (clear), one draw per object, end rendering, barrier to
-//!    TRANSFER_SRC, copy every attachment to its readback buffer, buffer
-//!    barrier TRANSFER_WRITE → HOST_READ. Every barrier is a named function in
+//!    [`vulkan::offscreen`] records into the command buffer: barrier to
+//!    attachment layouts (the first frame waits on nothing), begin rendering
+//!    (clear), one draw per object, end rendering, barrier to TRANSFER_SRC,
+//!    copy every attachment to its readback buffer, buffer barrier
+//!    TRANSFER_WRITE → HOST_READ. Every barrier is a named function in
 //!    [`vulkan::barriers`] that says why it is needed.
-//! 8. **Submit and wait** on a fence.
-//! 9. **Read back.** Map, invalidate if the memory is not coherent, and copy
-//!    the packed rows out; row 0 is the top of the picture. [`output`] writes
-//!    the PNG or EXR atomically.
-//! 10. **Tear down.** Every Vulkan object is owned by the Rust type that created
+//!    Trace: `vkCmdPipelineBarrier2`, `record frame`.
+//! 9. **Submit and wait** on the fence. Trace: `vkQueueSubmit2 + wait`.
+//! 10. **Read back.** Map, invalidate if the memory is not coherent, and copy
+//!     the packed rows out; row 0 is the top of the picture. [`output`] writes
+//!     the PNG or EXR atomically. Trace: `read back`.
+//! 11. **Tear down.** Every Vulkan object is owned by the Rust type that created
 //!     it and destroyed by its `Drop`, in reverse creation order; children hold
 //!     an `Arc` of the device, which holds the instance, so nothing outlives
-//!     its parent.
+//!     its parent. Trace: `teardown`.
+//!
+//! `tests/trace_order.rs` runs the default job with `--trace` and checks that
+//! the first line of each step's trace marks comes in this order. The same
+//! flow with every call in one file, for reading first:
+//! `src/bin/lecture_in_one_file.rs`.
 //!
 //! **Dynamic rendering, not a render pass.** A one-pass offscreen render
 //! gains nothing from `VkRenderPass`/`VkFramebuffer` objects; without them
