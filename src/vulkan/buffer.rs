@@ -104,28 +104,10 @@ impl Buffer {
     /// Copies `bytes` to `offset` and, for non-coherent memory, flushes the
     /// whole mapping so the device sees the write at the next submit.
     pub fn write(&mut self, offset: vk::DeviceSize, bytes: &[u8]) -> Result<()> {
-        assert!(
-            offset + bytes.len() as u64 <= self.size,
-            "write past the end of the buffer"
-        );
-        // SAFETY: the range was checked against the mapped size, and no
-        // submitted work reads this buffer while the host writes (every
-        // submit is waited for before the next frame is prepared).
-        unsafe {
-            std::ptr::copy_nonoverlapping(
-                bytes.as_ptr(),
-                self.mapped.add(offset as usize),
-                bytes.len(),
-            );
-        }
-        if !self.coherent {
-            let range = vk::MappedMemoryRange::default()
-                .memory(self.memory)
-                .size(vk::WHOLE_SIZE);
-            unsafe { self.device.device.flush_mapped_memory_ranges(&[range]) }
-                .vk("vkFlushMappedMemoryRanges")?;
-        }
-        Ok(())
+        self.write_with(offset, bytes.len(), |mapped| {
+            mapped.copy_from_slice(bytes);
+            Ok(())
+        })
     }
 
     /// Lets `fill` write `len` bytes at `offset` straight into the mapping
