@@ -17,52 +17,75 @@
 //!    validation layer, synchronization validation and a debug messenger
 //!    ([`vulkan::validation`]) when asked for. For the default device the
 //!    loader opens lavapipe's driver alone ([`vulkan::driver_filter`]).
-//!    Trace: `vkCreateInstance`.
-//! 2. **Physical device.** [`vulkan::physical_device`]: list the devices and
-//!    choose one explicitly (lavapipe by default).
-//!    Trace: `vkEnumeratePhysicalDevices`.
+//!    Trace: `load libvulkan.so.1`, `vkEnumerateInstanceVersion`,
+//!    `vkEnumerateInstanceExtensionProperties`, `vkEnumerateInstanceLayerProperties`,
+//!    `vkCreateInstance`, `vkCreateDebugUtilsMessengerEXT`.
+//! 2. **Physical device.** [`vulkan::physical_device`]: list the devices,
+//!    read each one's properties, features and queue families, and choose
+//!    one explicitly (lavapipe by default). Trace: `vkEnumeratePhysicalDevices`,
+//!    `vkGetPhysicalDeviceProperties2`, `vkGetPhysicalDeviceFeatures2`,
+//!    `vkGetPhysicalDeviceQueueFamilyProperties`.
 //! 3. **Logical device and queue.** [`vulkan::device`]: one graphics queue;
 //!    `dynamicRendering` and `synchronization2` checked, then enabled
-//!    (`geometryShader` only for the checks' taps). Trace: `vkCreateDevice`.
+//!    (`geometryShader` only for the checks' taps); the memory types.
+//!    Trace: `vkCreateDevice`, `vkGetDeviceQueue`, `vkGetPhysicalDeviceMemoryProperties`.
 //! 4. **The frame: attachments, command buffer, readback.**
 //!    [`vulkan::offscreen`] creates the colour (R8G8B8A8_UNORM, or
 //!    R32G32B32A32_SFLOAT for float output and the taps) and depth
 //!    (D32_SFLOAT) images of [`vulkan::image`] in device-local memory, found
-//!    by [`vulkan::memory`] with "contains the flags"; then the command pool
-//!    and buffer of [`vulkan::commands`] with its fence, and a host-visible
-//!    readback buffer per colour attachment ([`vulkan::buffer`]).
-//!    Trace: `vkCreateImage + view`, `vkCreateCommandPool`, `readback buffer`.
+//!    by [`vulkan::memory`] with "contains the flags"; then the command pool,
+//!    command buffer and fence of [`vulkan::commands`], and a host-visible
+//!    readback buffer per colour attachment ([`vulkan::buffer`]), mapped once.
+//!    A single render has one of each; only `render --frames N` adds a second
+//!    command buffer and readback set. Trace: `colour attachment`,
+//!    `depth attachment`, `vkCreateCommandPool`, `vkAllocateCommandBuffers`,
+//!    `vkCreateFence`, `readback buffer`.
 //! 5. **Pipeline.** [`vulkan::pipeline`]: the descriptor set layout of the
-//!    `Lecture` uniform block, the pipeline layout, the shader modules and the
-//!    graphics pipeline. Trace: `vkCreateShaderModule`, `vkCreateGraphicsPipelines`.
+//!    `Lecture` uniform block, the pipeline layout, the formats checked, the
+//!    shader modules ([`vulkan::shaders`]) and the graphics pipeline; the
+//!    modules are destroyed as soon as the pipeline exists.
+//!    Trace: `vkCreateDescriptorSetLayout`, `vkCreatePipelineLayout`,
+//!    `vkGetPhysicalDeviceFormatProperties`, `vkCreateShaderModule`,
+//!    `vkCreateGraphicsPipelines`, `vkDestroyShaderModule`.
 //! 6. **Uniform blocks.** [`vulkan::descriptors`]: one `Lecture` block per
-//!    draw in one buffer, behind a dynamic offset, and the descriptor set.
-//!    Trace: `uniform buffer`.
+//!    draw in one buffer, behind a dynamic offset, and the descriptor pool
+//!    and set that point at it. Trace: `Lecture block`, `vkCreateDescriptorPool`,
+//!    `vkAllocateDescriptorSets`, `vkUpdateDescriptorSets`.
 //! 7. **Vertex and index buffers.** [`vulkan::mesh_buffers`] over
 //!    [`vulkan::buffer`]: the [`mesh`] copied into mapped host-visible memory.
 //!    Trace: `vertex buffer`, `index buffer`.
-//! 8. **Record.** [`vulkan::draw`] records the draws of a program (bind
-//!    pipeline, viewport, descriptor set with the draw's offset, buffers,
-//!    `vkCmdDrawIndexed`) inside the rendering scope that
-//!    [`vulkan::offscreen`] records into the command buffer: barrier to
-//!    attachment layouts (the first frame waits on nothing), begin rendering
-//!    (clear), one draw per object, end rendering, barrier to TRANSFER_SRC,
-//!    copy every attachment to its readback buffer, buffer barrier
-//!    TRANSFER_WRITE → HOST_READ. Every barrier is a named function in
-//!    [`vulkan::barriers`] that says why it is needed.
-//!    Trace: `vkCmdPipelineBarrier2`, `record frame`.
-//! 9. **Submit and wait** on the fence. Trace: `vkQueueSubmit2 + wait`.
-//! 10. **Read back.** Map, invalidate if the memory is not coherent, and copy
-//!     the packed rows out; row 0 is the top of the picture. [`output`] writes
-//!     the PNG or EXR atomically. Trace: `read back`.
+//! 8. **Record.** [`vulkan::offscreen`] records the frame into the command
+//!    buffer, and [`vulkan::draw`] the draws inside it: begin the command
+//!    buffer, barrier to attachment layouts (the first frame waits on
+//!    nothing, and says so), begin rendering (clear), per object bind the
+//!    pipeline, set viewport, scissor and culling, bind the descriptor set
+//!    at the draw's offset and the buffers, `vkCmdDrawIndexed`; end
+//!    rendering, barrier to TRANSFER_SRC, copy every attachment to its
+//!    readback buffer, buffer barrier TRANSFER_WRITE → HOST_READ. Every
+//!    barrier is a named function in [`vulkan::barriers`] that says why it
+//!    is needed. Trace: `vkBeginCommandBuffer`, `vkCmd`, `record frame`.
+//! 9. **Submit and wait**: end the command buffer, submit it, wait on the
+//!    fence and reset it. Trace: `vkEndCommandBuffer`, `vkQueueSubmit2`,
+//!    `vkWaitForFences`, `vkResetFences`.
+//! 10. **Read back.** The readback buffers stay mapped: invalidate if the
+//!     memory is not coherent, and copy the packed rows out; row 0 is the top
+//!     of the picture. [`output`] writes the PNG or EXR atomically.
+//!     Trace: `read back`, `vkInvalidateMappedMemoryRanges`.
 //! 11. **Tear down.** Every Vulkan object is owned by the Rust type that created
 //!     it and destroyed by its `Drop`, in reverse creation order; children hold
 //!     an `Arc` of the device, which holds the instance, so nothing outlives
-//!     its parent. Trace: `teardown`.
+//!     its parent. Trace: `vkUnmapMemory`, `vkFreeMemory`, `vkDestroyBuffer`,
+//!     `vkDestroyDescriptorPool`, `vkDestroyPipeline`, `vkDestroyDescriptorSetLayout`,
+//!     `vkDestroyImage`, `vkDestroyFence`, `vkDestroyCommandPool`,
+//!     `vkDeviceWaitIdle`, `vkDestroyDevice`, `vkDestroyDebugUtilsMessengerEXT`,
+//!     `vkDestroyInstance`, `teardown`.
 //!
-//! `tests/trace_order.rs` runs the default job with `--trace` and checks that
-//! the first line of each step's trace marks comes in this order. The same
-//! flow with every call in one file, for reading first:
+//! `phongvk --trace` prints every Vulkan call the run makes, one line each
+//! with the source line that made it. `tests/trace_order.rs` runs the
+//! default job with `--trace` and checks that every call in it carries a
+//! mark of some step above, that the first line of each step's marks comes
+//! in this order, and that everything created is destroyed. The same flow
+//! with every call in one file, for reading first:
 //! `src/bin/lecture_in_one_file.rs`.
 //!
 //! **Dynamic rendering, not a render pass.** A one-pass offscreen render

@@ -1,10 +1,20 @@
-//! `--trace`: one line per Vulkan step, as it runs.
+//! `--trace`: one line per Vulkan call, and per phase, as it runs.
 //!
-//! Each line gives the time since the process started, the time the step
-//! took, the step (the Vulkan call or the phase), and the choices it made
-//! (device, formats, memory type, the layouts and masks of each barrier). Read
-//! top to bottom, the lines are the flow of the code in `src/vulkan/`, and
-//! their times are the time-to-first-pixel breakdown.
+//! Every Vulkan call the run makes is a line — creation, queries, recording
+//! (begin, barriers, begin/end rendering, binds, draws, copies, end),
+//! submission, waits, mapping and every destroy — as are the CPU phases
+//! around them (building a mesh, encoding the PNG). Each line gives the time
+//! since the process started, the time the call took, the call, the source
+//! line that made it (`src/vulkan/offscreen.rs:212`, from
+//! [`std::panic::Location::caller`]: each function here is
+//! `#[track_caller]`), and its parameters' essentials (formats, sizes, memory
+//! type, the layouts and masks of each barrier). Read top to bottom, the
+//! lines are the flow of the code in `src/vulkan/`, and their times are the
+//! time-to-first-pixel breakdown.
+//!
+//! A call is traced where it is made, in the code a reader reads:
+//! `trace::call("vkCreateFence", detail, || unsafe { d.create_fence(..) })`
+//! times the call and prints its line; with tracing off it costs one branch.
 //!
 //! Each line also gives the process's resident memory when the step ended
 //! and its peak so far (`VmRSS` and `VmHWM` of `/proc/self/status`, in MiB):
@@ -36,7 +46,9 @@ pub fn process_start() -> Instant {
 }
 
 /// Prints one step that began at `started`: `what` is the call or phase,
-/// `detail` the choices made. Costs nothing but a branch when tracing is off.
+/// `detail` the choices made; the line names the caller's source line.
+/// Costs nothing but a branch when tracing is off.
+#[track_caller]
 pub fn step(started: Instant, what: &str, detail: impl Display) {
     if !enabled() {
         return;
@@ -46,7 +58,25 @@ pub fn step(started: Instant, what: &str, detail: impl Display) {
     let took = now.duration_since(started).as_secs_f64() * 1e3;
     let (rss, peak) = memory_kib();
     let (rss, peak) = (rss as f64 / 1024.0, peak as f64 / 1024.0);
-    eprintln!("[trace] {since_start:9.2} ms  {took:8.3} ms  {rss:6.1} {peak:6.1} MiB  {what:<28} {detail}");
+    let at = std::panic::Location::caller();
+    let at = format!("{}:{}", at.file(), at.line());
+    eprintln!(
+        "[trace] {since_start:9.2} ms  {took:8.3} ms  {rss:6.1} {peak:6.1} MiB  {what:<32} {at:<34} {detail}"
+    );
+}
+
+/// Makes the Vulkan call `f` (named `what`, e.g. `vkCreateImage`) and
+/// prints its line with the time it took and `detail`, its parameters'
+/// essentials. The caller's source line is the one printed.
+#[track_caller]
+pub fn call<T>(what: &str, detail: impl Display, f: impl FnOnce() -> T) -> T {
+    if !enabled() {
+        return f();
+    }
+    let started = Instant::now();
+    let result = f();
+    step(started, what, detail);
+    result
 }
 
 /// The process's resident set and its peak so far, in KiB (Linux; zeros
@@ -67,6 +97,7 @@ pub fn memory_kib() -> (u64, u64) {
 }
 
 /// Prints a choice or a barrier that takes no measurable time of its own.
+#[track_caller]
 pub fn note(what: &str, detail: impl Display) {
     step(Instant::now(), what, detail);
 }

@@ -92,8 +92,8 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
 fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
     use phongvk::lecture::lighting::Mode;
     use phongvk::model::params::Shading;
+    use phongvk::suite::planted::UNGUARDED;
     use phongvk::suite::stress::{check_case, Hazard, StressCase};
-    use phongvk::vulkan::shaders::UNGUARDED;
     let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
         .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
     let messages = device.instance.messages();

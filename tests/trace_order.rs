@@ -1,7 +1,8 @@
-//! `src/lib.rs`'s numbered tour of the flow is in the order the default job
-//! runs it: each step names the marks its lines carry in `phongvk --trace`
-//! ("Trace: `…`"), and the first trace line of each step must come after the
-//! first line of the step before it.
+//! `src/lib.rs`'s numbered tour of the flow is the default job's trace: each
+//! step names the marks its lines carry in `phongvk --trace` ("Trace: `…`");
+//! every Vulkan call the trace prints must carry a mark of some step, the
+//! first trace line of each step must come after the first line of the step
+//! before it, and every object the trace shows created it shows destroyed.
 
 mod common;
 
@@ -58,21 +59,37 @@ fn tour() -> Vec<(String, Vec<String>)> {
         .collect()
 }
 
+/// The default job's `--trace` lines.
+fn default_job_trace(name: &str) -> Vec<String> {
+    let dir = scratch(name);
+    let out = phongvk(&dir, &["--trace"]);
+    assert!(out.status.success(), "{}", text(&out));
+    text(&out)
+        .lines()
+        .filter(|l| l.starts_with("[trace]"))
+        .map(str::to_string)
+        .collect()
+}
+
+/// A trace line's call or phase: the words after the memory columns, up to
+/// the source location (`src/…:line`).
+fn what(line: &str) -> &str {
+    let after = line
+        .split_once(" MiB ")
+        .map_or("", |(_, rest)| rest)
+        .trim_start();
+    let end = after.find(" src/").unwrap_or(after.len());
+    after[..end].trim_end()
+}
+
 #[test]
 fn the_tour_in_lib_rs_is_in_the_order_the_trace_prints() {
     let steps = tour();
     assert!(
-        steps.len() >= 10,
+        steps.len() >= 11,
         "the tour's steps with trace marks: {steps:?}"
     );
-    let dir = scratch("trace-order");
-    let out = phongvk(&dir, &["--trace"]);
-    assert!(out.status.success(), "{}", text(&out));
-    let trace: Vec<String> = text(&out)
-        .lines()
-        .filter(|l| l.starts_with("[trace]"))
-        .map(str::to_string)
-        .collect();
+    let trace = default_job_trace("trace-order");
     let mut previous: Option<(usize, &str)> = None;
     for (name, marks) in &steps {
         let first = marks
@@ -81,15 +98,15 @@ fn the_tour_in_lib_rs_is_in_the_order_the_trace_prints() {
                 trace
                     .iter()
                     .position(|l| l.contains(mark.as_str()))
-                    .unwrap_or_else(|| {
-                        panic!(
-                            "step {name}: no trace line carries `{mark}`:\n{}",
-                            trace.join("\n")
-                        )
-                    })
+                    .unwrap_or(usize::MAX)
             })
             .min()
             .expect("a mark");
+        assert!(
+            first != usize::MAX,
+            "step {name}: no trace line carries any of {marks:?}:\n{}",
+            trace.join("\n")
+        );
         if let Some((at, before)) = previous {
             assert!(
                 first > at,
@@ -99,4 +116,121 @@ fn the_tour_in_lib_rs_is_in_the_order_the_trace_prints() {
         }
         previous = Some((first, name));
     }
+    // The tour leaves no call out: each `vk…` line carries some step's mark.
+    let marks: Vec<&String> = steps.iter().flat_map(|(_, m)| m).collect();
+    let unmarked: Vec<&String> = trace
+        .iter()
+        .filter(|l| what(l).starts_with("vk"))
+        .filter(|l| !marks.iter().any(|m| l.contains(m.as_str())))
+        .collect();
+    assert!(
+        unmarked.is_empty(),
+        "Vulkan calls the tour does not name:\n{}",
+        unmarked
+            .iter()
+            .map(|l| l.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
+
+#[test]
+fn the_trace_shows_every_call_with_its_source_line_and_everything_destroyed() {
+    let trace = default_job_trace("trace-complete");
+    // Each line names the source line that made it.
+    for line in &trace {
+        let at = line
+            .split_whitespace()
+            .find(|w| w.starts_with("src/"))
+            .unwrap_or_else(|| panic!("no source location in {line:?}"));
+        let (file, number) = at.rsplit_once(':').expect("file:line");
+        assert!(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join(file)
+                .is_file()
+                && number.parse::<u32>().is_ok_and(|n| n > 0),
+            "{at} in {line:?} is not a line of a source file"
+        );
+    }
+    let count = |name: &str| trace.iter().filter(|l| what(l) == name).count();
+    // Recording is in the trace, call by call: one frame, three draws.
+    for (call, at_least) in [
+        ("vkBeginCommandBuffer", 1),
+        ("vkCmdPipelineBarrier2", 3),
+        ("vkCmdBeginRendering", 1),
+        ("vkCmdBindPipeline", 1),
+        ("vkCmdSetViewport", 3),
+        ("vkCmdBindDescriptorSets", 3),
+        ("vkCmdBindVertexBuffers", 3),
+        ("vkCmdBindIndexBuffer", 3),
+        ("vkCmdDrawIndexed", 3),
+        ("vkCmdEndRendering", 1),
+        ("vkCmdCopyImageToBuffer", 1),
+        ("vkEndCommandBuffer", 1),
+        ("vkQueueSubmit2", 1),
+        ("vkWaitForFences", 1),
+    ] {
+        assert!(
+            count(call) >= at_least,
+            "{call}: {} lines, expected at least {at_least}:\n{}",
+            count(call),
+            trace.join("\n")
+        );
+    }
+    // A single render is a single frame: one command buffer, one fence.
+    assert_eq!(count("vkAllocateCommandBuffers"), 1, "{}", trace.join("\n"));
+    assert_eq!(count("vkCreateFence"), 1, "{}", trace.join("\n"));
+    // The first barrier waits on nothing, and says so.
+    let first_barrier = trace
+        .iter()
+        .find(|l| what(l) == "vkCmdPipelineBarrier2")
+        .expect("a barrier");
+    assert!(
+        first_barrier.contains("UNDEFINED -> ") && first_barrier.contains("NONE/NONE ->"),
+        "{first_barrier}"
+    );
+    // Everything created is destroyed: instance, device and every child.
+    for (create, destroy) in [
+        ("vkCreateInstance", "vkDestroyInstance"),
+        (
+            "vkCreateDebugUtilsMessengerEXT",
+            "vkDestroyDebugUtilsMessengerEXT",
+        ),
+        ("vkCreateDevice", "vkDestroyDevice"),
+        ("vkCreateImage", "vkDestroyImage"),
+        ("vkCreateImageView", "vkDestroyImageView"),
+        ("vkAllocateMemory", "vkFreeMemory"),
+        ("vkMapMemory", "vkUnmapMemory"),
+        ("vkCreateBuffer", "vkDestroyBuffer"),
+        ("vkCreateCommandPool", "vkDestroyCommandPool"),
+        ("vkCreateFence", "vkDestroyFence"),
+        (
+            "vkCreateDescriptorSetLayout",
+            "vkDestroyDescriptorSetLayout",
+        ),
+        ("vkCreatePipelineLayout", "vkDestroyPipelineLayout"),
+        ("vkCreateShaderModule", "vkDestroyShaderModule"),
+        ("vkCreateGraphicsPipelines", "vkDestroyPipeline"),
+        ("vkCreateDescriptorPool", "vkDestroyDescriptorPool"),
+    ] {
+        assert!(count(create) > 0, "no {create}:\n{}", trace.join("\n"));
+        assert_eq!(
+            count(create),
+            count(destroy),
+            "{create} and {destroy}:\n{}",
+            trace.join("\n")
+        );
+    }
+    // The device goes after its last child, the instance after the device.
+    let last = |name: &str| trace.iter().rposition(|l| what(l) == name).unwrap();
+    let device = last("vkDestroyDevice");
+    for child in [
+        "vkDestroyImage",
+        "vkDestroyBuffer",
+        "vkFreeMemory",
+        "vkDestroyCommandPool",
+    ] {
+        assert!(last(child) < device, "{child} after vkDestroyDevice");
+    }
+    assert!(device < last("vkDestroyInstance"));
 }

@@ -220,11 +220,11 @@ impl Renderer {
             },
             culling: Some((vk::CullModeFlags::NONE, vk::FrontFace::COUNTER_CLOCKWISE)),
         };
-        frame.submit(0, [0.0, 0.0, 0.0, 1.0], |d, cmd| {
+        // The 1×1 frame read back is of no use: only the compile counts.
+        frame.render([0.0, 0.0, 0.0, 1.0], |d, cmd| {
             record_draws(d, cmd, std::slice::from_ref(&call));
             Ok(())
         })?;
-        frame.wait(0)?;
         trace::step(
             started,
             "prime the pipeline",

@@ -209,14 +209,10 @@ impl ModelRenderer {
     ) -> Result<Self> {
         let prepared = scene.prepare_with(skips.lights, skips.closed_back_faces)?;
         let (outputs, samples) = attachments(device, scene, target)?;
-        let offscreen = Offscreen::with_frames_in_flight(
-            device,
-            scene.width,
-            scene.height,
-            outputs,
-            samples,
-            frames,
-        )?;
+        let mut offscreen = Offscreen::new(device, scene.width, scene.height, outputs, samples)?;
+        if frames > 1 {
+            offscreen.add_second_frame()?;
+        }
         let layout = model_layout(device)?;
         let default_fragment = match target {
             Target::Taps => shaders::MODEL_TAPS_FRAG,
@@ -310,10 +306,14 @@ impl ModelRenderer {
             .collect()
     }
 
-    /// Renders the scene.
+    /// Renders the scene: records, submits, waits and reads back one frame.
     pub fn render(&mut self) -> Result<Frame> {
-        self.submit(0)?;
-        self.offscreen.collect(0)
+        self.with_draws(0, |offscreen, clear, calls| {
+            offscreen.render(clear, |d, cmd| {
+                record_draws(d, cmd, calls);
+                Ok(())
+            })
+        })
     }
 
     /// Rewrites frame slot `slot`'s uniform blocks for `scene`, which must be
@@ -368,9 +368,24 @@ impl ModelRenderer {
         self.offscreen.collect(slot)
     }
 
-    /// Records and submits a frame in `slot` with its uniform blocks; returns
-    /// without waiting.
+    /// Records and submits a batch's frame `slot` with its uniform blocks;
+    /// returns without waiting.
     pub fn submit(&mut self, slot: usize) -> Result<()> {
+        self.with_draws(slot, |offscreen, clear, calls| {
+            offscreen.submit(slot, clear, |d, cmd| {
+                record_draws(d, cmd, calls);
+                Ok(())
+            })
+        })
+    }
+
+    /// Gives `frame` the offscreen frame, the clear colour and the draws of
+    /// the visible objects with frame `slot`'s uniform blocks.
+    fn with_draws<T>(
+        &mut self,
+        slot: usize,
+        frame: impl FnOnce(&mut Offscreen, [f32; 4], &[DrawCall<'_>]) -> Result<T>,
+    ) -> Result<T> {
         let extent = self.offscreen.extent();
         let viewport = Rect {
             x: 0,
@@ -414,10 +429,7 @@ impl ModelRenderer {
                 culling: Some(culling),
             });
         }
-        self.offscreen.submit(slot, self.prepared.clear, |d, cmd| {
-            record_draws(d, cmd, &calls);
-            Ok(())
-        })
+        frame(&mut self.offscreen, self.prepared.clear, &calls)
     }
 }
 

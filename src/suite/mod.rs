@@ -9,11 +9,13 @@
 //! - [`user_shaders`]: a user's own port, compiled at run time;
 //! - [`interface`]: a port's interface against phongvk's, before anything runs;
 //! - [`spirv_words`]: a SPIR-V module read into words and instructions, for both;
-//! - [`stress`]: randomized scenes at the hazards of the formulas.
+//! - [`stress`]: randomized scenes at the hazards of the formulas;
+//! - [`planted`]: the shader variants with a bug planted that the self-tests run.
 
 pub mod conformance;
 pub mod interface;
 pub mod mutation;
+pub mod planted;
 pub mod raster_verdict;
 pub mod relaxed_precision;
 pub mod spirv_words;

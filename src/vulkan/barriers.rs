@@ -345,7 +345,9 @@ fn image_barrier(
         .subresource_range(subresource_range(aspect))
 }
 
-/// `vkCmdPipelineBarrier2` with these barriers, each traced by `name`.
+/// `vkCmdPipelineBarrier2` with these barriers, each traced by `name` at
+/// the caller's line.
+#[track_caller]
 pub fn record(
     device: &ash::Device,
     command_buffer: vk::CommandBuffer,

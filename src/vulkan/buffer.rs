@@ -7,7 +7,6 @@
 //! slower; `--trace` shows the type chosen.
 
 use std::sync::Arc;
-use std::time::Instant;
 
 use ash::vk;
 
@@ -25,6 +24,8 @@ pub struct Buffer {
     memory: vk::DeviceMemory,
     mapped: *mut u8,
     coherent: bool,
+    /// What it is for, as the trace and the errors name it.
+    name: String,
     device: Arc<Device>,
 }
 
@@ -46,7 +47,6 @@ impl Buffer {
         preferred: vk::MemoryPropertyFlags,
         what: &str,
     ) -> Result<Self> {
-        let started = Instant::now();
         // Refused before anything is allocated, with the limit named: a
         // huge mesh must not end in an out-of-memory error of some later call.
         let largest = device.largest_heap();
@@ -64,9 +64,16 @@ impl Buffer {
             .usage(usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info.
-        let buffer = unsafe { d.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
-        let requirements = unsafe { d.get_buffer_memory_requirements(buffer) };
-        let (memory, index, flags) = match memory::allocate(
+        let buffer = trace::call(
+            "vkCreateBuffer",
+            format_args!("{what}: {size} B, {usage:?}"),
+            || unsafe { d.create_buffer(&info, None) },
+        )
+        .vk("vkCreateBuffer")?;
+        let requirements = trace::call("vkGetBufferMemoryRequirements", what, || unsafe {
+            d.get_buffer_memory_requirements(buffer)
+        });
+        let (memory, _, flags) = match memory::allocate(
             device,
             requirements,
             vk::MemoryPropertyFlags::HOST_VISIBLE,
@@ -75,7 +82,9 @@ impl Buffer {
         ) {
             Ok(m) => m,
             Err(e) => {
-                unsafe { d.destroy_buffer(buffer, None) };
+                trace::call("vkDestroyBuffer", what, || unsafe {
+                    d.destroy_buffer(buffer, None)
+                });
                 return Err(e);
             }
         };
@@ -86,18 +95,21 @@ impl Buffer {
             memory,
             mapped: std::ptr::null_mut(),
             coherent: flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT),
+            name: what.to_owned(),
             device: Arc::clone(device),
         };
-        unsafe { d.bind_buffer_memory(buffer, memory, 0) }.vk("vkBindBufferMemory")?;
-        this.mapped =
-            unsafe { d.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) }
-                .vk("vkMapMemory")?
-                .cast::<u8>();
-        trace::step(
-            started,
-            "vkCreateBuffer",
-            format_args!("{what}: {size} B, {usage:?}, memory type {index} {flags:?}"),
-        );
+        trace::call("vkBindBufferMemory", what, || unsafe {
+            d.bind_buffer_memory(buffer, memory, 0)
+        })
+        .vk("vkBindBufferMemory")?;
+        // Mapped once, for the buffer's whole life.
+        this.mapped = trace::call(
+            "vkMapMemory",
+            format_args!("{what}: the whole buffer, kept mapped"),
+            || unsafe { d.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()) },
+        )
+        .vk("vkMapMemory")?
+        .cast::<u8>();
         Ok(this)
     }
 
@@ -133,8 +145,10 @@ impl Buffer {
             let range = vk::MappedMemoryRange::default()
                 .memory(self.memory)
                 .size(vk::WHOLE_SIZE);
-            unsafe { self.device.device.flush_mapped_memory_ranges(&[range]) }
-                .vk("vkFlushMappedMemoryRanges")?;
+            trace::call("vkFlushMappedMemoryRanges", &self.name, || unsafe {
+                self.device.device.flush_mapped_memory_ranges(&[range])
+            })
+            .vk("vkFlushMappedMemoryRanges")?;
         }
         Ok(())
     }
@@ -148,8 +162,10 @@ impl Buffer {
             let range = vk::MappedMemoryRange::default()
                 .memory(self.memory)
                 .size(vk::WHOLE_SIZE);
-            unsafe { self.device.device.invalidate_mapped_memory_ranges(&[range]) }
-                .vk("vkInvalidateMappedMemoryRanges")?;
+            trace::call("vkInvalidateMappedMemoryRanges", &self.name, || unsafe {
+                self.device.device.invalidate_mapped_memory_ranges(&[range])
+            })
+            .vk("vkInvalidateMappedMemoryRanges")?;
         }
         // SAFETY: the mapping covers `size` bytes and lives as long as `self`.
         Ok(unsafe { std::slice::from_raw_parts(self.mapped, self.size as usize) })
@@ -159,12 +175,17 @@ impl Buffer {
 impl Drop for Buffer {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used this buffer.
-        unsafe {
-            if !self.mapped.is_null() {
-                self.device.device.unmap_memory(self.memory);
-            }
-            self.device.device.free_memory(self.memory, None);
-            self.device.device.destroy_buffer(self.buffer, None);
+        let d = &self.device.device;
+        if !self.mapped.is_null() {
+            trace::call("vkUnmapMemory", &self.name, || unsafe {
+                d.unmap_memory(self.memory)
+            });
         }
+        trace::call("vkFreeMemory", &self.name, || unsafe {
+            d.free_memory(self.memory, None)
+        });
+        trace::call("vkDestroyBuffer", &self.name, || unsafe {
+            d.destroy_buffer(self.buffer, None)
+        });
     }
 }

@@ -13,6 +13,7 @@ use ash::vk;
 use super::buffer::Buffer;
 use super::device::Device;
 use crate::error::{Error, Result, VkResultExt};
+use crate::trace;
 
 /// A host-visible buffer of `capacity` slots of one uniform block each.
 pub struct UniformSlots {
@@ -117,8 +118,12 @@ impl DescriptorSet {
             .max_sets(1)
             .pool_sizes(&sizes);
         // SAFETY: valid device and create infos.
-        let pool =
-            unsafe { d.create_descriptor_pool(&pool_info, None) }.vk("vkCreateDescriptorPool")?;
+        let pool = trace::call(
+            "vkCreateDescriptorPool",
+            format_args!("1 set of {types:?}"),
+            || unsafe { d.create_descriptor_pool(&pool_info, None) },
+        )
+        .vk("vkCreateDescriptorPool")?;
         let mut this = DescriptorSet {
             set: vk::DescriptorSet::null(),
             pool,
@@ -127,8 +132,10 @@ impl DescriptorSet {
         let alloc_info = vk::DescriptorSetAllocateInfo::default()
             .descriptor_pool(pool)
             .set_layouts(std::slice::from_ref(&layout));
-        this.set =
-            unsafe { d.allocate_descriptor_sets(&alloc_info) }.vk("vkAllocateDescriptorSets")?[0];
+        this.set = trace::call("vkAllocateDescriptorSets", "1 set", || unsafe {
+            d.allocate_descriptor_sets(&alloc_info)
+        })
+        .vk("vkAllocateDescriptorSets")?[0];
         Ok(this)
     }
 
@@ -160,7 +167,21 @@ impl DescriptorSet {
             })
             .collect();
         // SAFETY: the set and every buffer are alive; no submit uses the set yet.
-        unsafe { device.device.update_descriptor_sets(&writes, &[]) };
+        trace::call(
+            "vkUpdateDescriptorSets",
+            format_args!(
+                "{}",
+                bindings
+                    .iter()
+                    .map(|b| format!(
+                        "binding {}: {:?}, {} B of the buffer",
+                        b.binding, b.descriptor_type, b.range
+                    ))
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
+            || unsafe { device.device.update_descriptor_sets(&writes, &[]) },
+        );
         Ok(this)
     }
 
@@ -188,11 +209,15 @@ impl DescriptorSet {
             .descriptor_type(vk::DescriptorType::COMBINED_IMAGE_SAMPLER)
             .image_info(std::slice::from_ref(&image_info));
         // SAFETY: the set, view and sampler are alive; no submit uses the set yet.
-        unsafe {
-            device
-                .device
-                .update_descriptor_sets(std::slice::from_ref(&write), &[])
-        };
+        trace::call(
+            "vkUpdateDescriptorSets",
+            "binding 0: COMBINED_IMAGE_SAMPLER, SHADER_READ_ONLY_OPTIMAL",
+            || unsafe {
+                device
+                    .device
+                    .update_descriptor_sets(std::slice::from_ref(&write), &[])
+            },
+        );
         Ok(this)
     }
 }
@@ -201,6 +226,8 @@ impl Drop for DescriptorSet {
     fn drop(&mut self) {
         // SAFETY: every submit that used the set was waited for; destroying
         // the pool frees the set.
-        unsafe { self.device.device.destroy_descriptor_pool(self.pool, None) };
+        trace::call("vkDestroyDescriptorPool", "and its set", || unsafe {
+            self.device.device.destroy_descriptor_pool(self.pool, None)
+        });
     }
 }

@@ -66,7 +66,6 @@ impl Device {
         physical: PhysicalDevice,
         geometry_shader: bool,
     ) -> Result<Arc<Self>> {
-        let started = Instant::now();
         let queue_family = physical
             .graphics_queue_family
             .ok_or_else(|| Error::Unsupported(format!("{physical}: no graphics queue")))?;
@@ -94,6 +93,7 @@ impl Device {
         // `create_device`, each a `vkGetDeviceProcAddr`, so the lock covers
         // those too.
         let loader = loader_state();
+        let started = Instant::now();
         // SAFETY: the physical device belongs to `instance`; the create info borrows locals.
         let device = unsafe {
             instance
@@ -102,13 +102,6 @@ impl Device {
         }
         .vk("vkCreateDevice")?;
         drop(loader);
-        // SAFETY: family and index 0 were requested above.
-        let queue = unsafe { device.get_device_queue(queue_family, 0) };
-        let memory_properties = unsafe {
-            instance
-                .instance
-                .get_physical_device_memory_properties(physical.handle)
-        };
         trace::step(
             started,
             "vkCreateDevice",
@@ -121,6 +114,21 @@ impl Device {
                     ""
                 }
             ),
+        );
+        // SAFETY: family and index 0 were requested above.
+        let queue = trace::call(
+            "vkGetDeviceQueue",
+            format_args!("family {queue_family}, index 0"),
+            || unsafe { device.get_device_queue(queue_family, 0) },
+        );
+        let memory_properties = trace::call(
+            "vkGetPhysicalDeviceMemoryProperties",
+            "the memory types vulkan::memory chooses from",
+            || unsafe {
+                instance
+                    .instance
+                    .get_physical_device_memory_properties(physical.handle)
+            },
         );
         Ok(Arc::new(Device {
             physical,
@@ -152,11 +160,15 @@ impl Device {
         features: vk::FormatFeatureFlags,
     ) -> Result<()> {
         // SAFETY: plain query on a valid physical device.
-        let props = unsafe {
-            self.instance
-                .instance
-                .get_physical_device_format_properties(self.physical.handle, format)
-        };
+        let props = trace::call(
+            "vkGetPhysicalDeviceFormatProperties",
+            format_args!("{format:?}, needs {features:?}"),
+            || unsafe {
+                self.instance
+                    .instance
+                    .get_physical_device_format_properties(self.physical.handle, format)
+            },
+        );
         if props.optimal_tiling_features.contains(features) {
             Ok(())
         } else {
@@ -172,10 +184,12 @@ impl Drop for Device {
     fn drop(&mut self) {
         // SAFETY: all child objects hold an `Arc<Device>` and are gone; waiting
         // idle first makes sure no submitted work still uses them.
-        unsafe {
-            let _ = self.device.device_wait_idle();
-            let _loader = loader_state();
-            self.device.destroy_device(None);
-        }
+        let _ = trace::call("vkDeviceWaitIdle", "", || unsafe {
+            self.device.device_wait_idle()
+        });
+        let _loader = loader_state();
+        trace::call("vkDestroyDevice", "", || unsafe {
+            self.device.destroy_device(None)
+        });
     }
 }

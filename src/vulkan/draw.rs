@@ -4,6 +4,7 @@ use ash::vk;
 
 use super::mesh_buffers::MeshBuffers;
 use super::offscreen::Rect;
+use crate::trace;
 
 /// Everything one draw binds.
 pub struct DrawCall<'a> {
@@ -50,26 +51,48 @@ pub fn record_draws(d: &ash::Device, cmd: vk::CommandBuffer, draws: &[DrawCall<'
         };
         // SAFETY: called inside a rendering scope of a recording command
         // buffer; every handle outlives the submit.
-        unsafe {
-            if draw.pipeline != bound {
-                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, draw.pipeline);
-                bound = draw.pipeline;
-            }
-            d.cmd_set_viewport(cmd, 0, &[viewport]);
-            d.cmd_set_scissor(cmd, 0, &[scissor]);
-            if let Some((cull_mode, front_face)) = draw.culling {
-                d.cmd_set_cull_mode(cmd, cull_mode);
-                d.cmd_set_front_face(cmd, front_face);
-            }
-            d.cmd_bind_descriptor_sets(
-                cmd,
-                vk::PipelineBindPoint::GRAPHICS,
-                draw.layout,
-                0,
-                &[draw.set],
-                draw.dynamic_offsets,
+        if draw.pipeline != bound {
+            trace::call("vkCmdBindPipeline", "GRAPHICS", || unsafe {
+                d.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, draw.pipeline)
+            });
+            bound = draw.pipeline;
+        }
+        trace::call(
+            "vkCmdSetViewport",
+            format_args!("{}x{} at ({}, {}), depth 0..1", v.width, v.height, v.x, v.y),
+            || unsafe { d.cmd_set_viewport(cmd, 0, &[viewport]) },
+        );
+        trace::call("vkCmdSetScissor", "the viewport's rectangle", || unsafe {
+            d.cmd_set_scissor(cmd, 0, &[scissor])
+        });
+        if let Some((cull_mode, front_face)) = draw.culling {
+            trace::call(
+                "vkCmdSetCullMode",
+                format_args!("{cull_mode:?}"),
+                || unsafe { d.cmd_set_cull_mode(cmd, cull_mode) },
             );
-            if let Some(texture_set) = draw.texture_set {
+            trace::call(
+                "vkCmdSetFrontFace",
+                format_args!("{front_face:?}"),
+                || unsafe { d.cmd_set_front_face(cmd, front_face) },
+            );
+        }
+        trace::call(
+            "vkCmdBindDescriptorSets",
+            format_args!("set 0, dynamic offsets {:?}", draw.dynamic_offsets),
+            || unsafe {
+                d.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    draw.layout,
+                    0,
+                    &[draw.set],
+                    draw.dynamic_offsets,
+                )
+            },
+        );
+        if let Some(texture_set) = draw.texture_set {
+            trace::call("vkCmdBindDescriptorSets", "set 1, the texture", || unsafe {
                 d.cmd_bind_descriptor_sets(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
@@ -77,11 +100,19 @@ pub fn record_draws(d: &ash::Device, cmd: vk::CommandBuffer, draws: &[DrawCall<'
                     1,
                     &[texture_set],
                     &[],
-                );
-            }
-            d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
-            d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32);
-            d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);
+                )
+            });
         }
+        trace::call("vkCmdBindVertexBuffers", "binding 0, offset 0", || unsafe {
+            d.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0])
+        });
+        trace::call("vkCmdBindIndexBuffer", "UINT32, offset 0", || unsafe {
+            d.cmd_bind_index_buffer(cmd, draw.mesh.indices.buffer, 0, vk::IndexType::UINT32)
+        });
+        trace::call(
+            "vkCmdDrawIndexed",
+            format_args!("{} indices, 1 instance", draw.mesh.index_count),
+            || unsafe { d.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0) },
+        );
     }
 }

@@ -1,7 +1,6 @@
 //! Step 4: the offscreen attachments: an image in device-local memory and its view.
 
 use std::sync::Arc;
-use std::time::Instant;
 
 use ash::vk;
 
@@ -23,6 +22,8 @@ pub struct Image {
     /// COLOR or DEPTH.
     pub aspect: vk::ImageAspectFlags,
     memory: vk::DeviceMemory,
+    /// What it is for, as the trace and the errors name it.
+    name: String,
     device: Arc<Device>,
 }
 
@@ -84,7 +85,6 @@ impl Image {
         (levels, samples): (u32, vk::SampleCountFlags),
         what: &str,
     ) -> Result<Self> {
-        let started = Instant::now();
         let d = &device.device;
         let info = vk::ImageCreateInfo::default()
             .image_type(vk::ImageType::TYPE_2D)
@@ -104,9 +104,19 @@ impl Image {
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
         // SAFETY: valid device and create info.
-        let image = unsafe { d.create_image(&info, None) }.vk("vkCreateImage")?;
-        let requirements = unsafe { d.get_image_memory_requirements(image) };
-        let (memory, index, flags) = match memory::allocate(
+        let image = trace::call(
+            "vkCreateImage",
+            format_args!(
+                "{what}: {}x{} {format:?}, {levels} level(s), {samples:?} sample(s), {usage:?}",
+                extent.width, extent.height
+            ),
+            || unsafe { d.create_image(&info, None) },
+        )
+        .vk("vkCreateImage")?;
+        let requirements = trace::call("vkGetImageMemoryRequirements", what, || unsafe {
+            d.get_image_memory_requirements(image)
+        });
+        let (memory, _, _) = match memory::allocate(
             device,
             requirements,
             vk::MemoryPropertyFlags::DEVICE_LOCAL,
@@ -115,7 +125,9 @@ impl Image {
         ) {
             Ok(m) => m,
             Err(e) => {
-                unsafe { d.destroy_image(image, None) };
+                trace::call("vkDestroyImage", what, || unsafe {
+                    d.destroy_image(image, None)
+                });
                 return Err(e);
             }
         };
@@ -126,23 +138,22 @@ impl Image {
             extent,
             aspect,
             memory,
+            name: what.to_owned(),
             device: Arc::clone(device),
         };
-        unsafe { d.bind_image_memory(image, memory, 0) }.vk("vkBindImageMemory")?;
+        trace::call("vkBindImageMemory", what, || unsafe {
+            d.bind_image_memory(image, memory, 0)
+        })
+        .vk("vkBindImageMemory")?;
         let view_info = vk::ImageViewCreateInfo::default()
             .image(image)
             .view_type(vk::ImageViewType::TYPE_2D)
             .format(format)
             .subresource_range(subresource_levels(aspect, 0, levels.max(1)));
-        this.view = unsafe { d.create_image_view(&view_info, None) }.vk("vkCreateImageView")?;
-        trace::step(
-            started,
-            "vkCreateImage + view",
-            format_args!(
-                "{what}: {}x{} {format:?}, {samples:?} sample(s), {usage:?}, memory type {index} {flags:?}",
-                extent.width, extent.height
-            ),
-        );
+        this.view = trace::call("vkCreateImageView", what, || unsafe {
+            d.create_image_view(&view_info, None)
+        })
+        .vk("vkCreateImageView")?;
         Ok(this)
     }
 }
@@ -193,12 +204,17 @@ pub fn whole_image_to_packed_rows(extent: vk::Extent2D) -> vk::BufferImageCopy {
 impl Drop for Image {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used this image.
-        unsafe {
-            if self.view != vk::ImageView::null() {
-                self.device.device.destroy_image_view(self.view, None);
-            }
-            self.device.device.free_memory(self.memory, None);
-            self.device.device.destroy_image(self.image, None);
+        let d = &self.device.device;
+        if self.view != vk::ImageView::null() {
+            trace::call("vkDestroyImageView", &self.name, || unsafe {
+                d.destroy_image_view(self.view, None)
+            });
         }
+        trace::call("vkFreeMemory", &self.name, || unsafe {
+            d.free_memory(self.memory, None)
+        });
+        trace::call("vkDestroyImage", &self.name, || unsafe {
+            d.destroy_image(self.image, None)
+        });
     }
 }

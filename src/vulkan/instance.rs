@@ -61,11 +61,12 @@ impl Instance {
         trace::step(started, "load libvulkan.so.1", "ash::Entry::load");
         let _loader = loader_state();
 
-        let started = Instant::now();
         // SAFETY: plain queries with no handles.
-        let version = unsafe { entry.try_enumerate_instance_version() }
-            .vk("vkEnumerateInstanceVersion")?
-            .unwrap_or(vk::API_VERSION_1_0);
+        let version = trace::call("vkEnumerateInstanceVersion", "", || unsafe {
+            entry.try_enumerate_instance_version()
+        })
+        .vk("vkEnumerateInstanceVersion")?
+        .unwrap_or(vk::API_VERSION_1_0);
         if version < vk::API_VERSION_1_3 {
             return Err(Error::NoLoader(format!(
                 "the loader supports Vulkan {}.{}, phongvk needs 1.3",
@@ -73,8 +74,12 @@ impl Instance {
                 vk::api_version_minor(version)
             )));
         }
-        let available = unsafe { entry.enumerate_instance_extension_properties(None) }
-            .vk("vkEnumerateInstanceExtensionProperties")?;
+        let available = trace::call(
+            "vkEnumerateInstanceExtensionProperties",
+            "the loader's and the drivers'",
+            || unsafe { entry.enumerate_instance_extension_properties(None) },
+        )
+        .vk("vkEnumerateInstanceExtensionProperties")?;
         let has_extension = |name: &CStr| {
             available
                 .iter()
@@ -93,8 +98,10 @@ impl Instance {
         let messages = Arc::new(Messages::default());
         let mut sync_validation = false;
         if validate {
-            let installed = unsafe { entry.enumerate_instance_layer_properties() }
-                .vk("vkEnumerateInstanceLayerProperties")?;
+            let installed = trace::call("vkEnumerateInstanceLayerProperties", "", || unsafe {
+                entry.enumerate_instance_layer_properties()
+            })
+            .vk("vkEnumerateInstanceLayerProperties")?;
             if !installed
                 .iter()
                 .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER))
@@ -103,9 +110,12 @@ impl Instance {
             }
             layers.push(VALIDATION_LAYER.as_ptr());
             extensions.push(ash::ext::debug_utils::NAME.as_ptr());
-            let layer_extensions =
-                unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
-                    .vk("vkEnumerateInstanceExtensionProperties")?;
+            let layer_extensions = trace::call(
+                "vkEnumerateInstanceExtensionProperties",
+                "VK_LAYER_KHRONOS_validation's",
+                || unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) },
+            )
+            .vk("vkEnumerateInstanceExtensionProperties")?;
             sync_validation = layer_extensions
                 .iter()
                 .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::validation_features::NAME));
@@ -134,6 +144,7 @@ impl Instance {
                 create_info = create_info.push_next(&mut validation_features);
             }
         }
+        let started = Instant::now();
         // SAFETY: every pointer in `create_info` borrows a local that outlives the call.
         let instance = match unsafe { entry.create_instance(&create_info, None) } {
             Ok(instance) => instance,
@@ -216,11 +227,13 @@ impl Drop for Instance {
     fn drop(&mut self) {
         let _loader = loader_state();
         // SAFETY: every child object holds an `Arc<Instance>`, so none is left.
-        unsafe {
-            if let Some((debug_utils, messenger)) = self.messenger.take() {
-                debug_utils.destroy_debug_utils_messenger(messenger, None);
-            }
-            self.instance.destroy_instance(None);
+        if let Some((debug_utils, messenger)) = self.messenger.take() {
+            trace::call("vkDestroyDebugUtilsMessengerEXT", "", || unsafe {
+                debug_utils.destroy_debug_utils_messenger(messenger, None)
+            });
         }
+        trace::call("vkDestroyInstance", "", || unsafe {
+            self.instance.destroy_instance(None)
+        });
     }
 }

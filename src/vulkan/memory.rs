@@ -56,10 +56,17 @@ pub fn allocate(
         .allocation_size(requirements.size)
         .memory_type_index(index);
     // SAFETY: valid device; the index was checked against the requirements.
-    let memory =
-        unsafe { device.device.allocate_memory(&info, None) }.map_err(|result| Error::Vulkan {
-            call: "vkAllocateMemory",
-            result,
-        })?;
+    let memory = crate::trace::call(
+        "vkAllocateMemory",
+        format_args!(
+            "{what}: {} bytes, memory type {index} {flags:?}",
+            requirements.size
+        ),
+        || unsafe { device.device.allocate_memory(&info, None) },
+    )
+    .map_err(|result| Error::Vulkan {
+        call: "vkAllocateMemory",
+        result,
+    })?;
     Ok((memory, index, flags))
 }

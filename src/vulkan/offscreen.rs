@@ -1,4 +1,4 @@
-//! Steps 4 and 7–9: the offscreen frame. Owns the attachments, the command
+//! Steps 4 and 8–10: the offscreen frame. Owns the attachments, the command
 //! buffer and the readback buffers for one image size, and wraps whatever
 //! draws a program records in the barriers, the rendering scope, the copies
 //! and the readback that every frame needs.
@@ -50,12 +50,29 @@ pub struct Frame {
     pub attachments: Vec<Pixels>,
 }
 
-/// Everything needed to render frames of one size and one set of outputs.
+/// Everything needed to render frames of one size and one set of outputs:
+/// the attachments, and one frame's command buffer and readback buffers.
 /// Fields are declared in reverse creation order, so they drop in it.
 pub struct Offscreen {
-    /// Per frame in flight, one readback buffer per colour attachment.
-    readbacks: Vec<Vec<Buffer>>,
+    /// A batch's second frame in flight ([`Offscreen::add_second_frame`]);
+    /// a single render has none.
+    second: Option<InFlight>,
+    frame: InFlight,
+    attachments: Attachments,
+}
+
+/// What a frame needs of its own while it is in flight: the command buffer
+/// and fence it is submitted with, and one readback buffer per colour
+/// attachment for its copy. A second one lets the next frame render while
+/// the host still reads this one.
+struct InFlight {
+    readbacks: Vec<Buffer>,
     commands: Commands,
+}
+
+/// The images rendering writes, shared by every frame: a frame's barriers
+/// before rendering order it after the previous frame's copy and depth writes.
+struct Attachments {
     depth: Image,
     /// With MSAA, the multisampled colour attachments rendering writes; the
     /// single-sample `colors` then receive their resolve.
@@ -70,10 +87,11 @@ pub struct Offscreen {
 
 impl Offscreen {
     /// Creates the attachments (checked against the device limits before
-    /// anything is allocated), the command buffer and one readback buffer per
-    /// colour attachment. With `samples` = 4, the colour and depth
-    /// attachments are multisampled and each colour one is resolved (averaged)
-    /// on the GPU into a single-sample image at the end of rendering.
+    /// anything is allocated), then the command buffer and one readback
+    /// buffer per colour attachment. With `samples` = 4, the colour and depth
+    /// attachments are multisampled and each colour one is resolved
+    /// (averaged) on the GPU into a single-sample image at the end of
+    /// rendering.
     pub fn new(
         device: &Arc<Device>,
         width: u32,
@@ -81,116 +99,50 @@ impl Offscreen {
         outputs: Outputs,
         samples: vk::SampleCountFlags,
     ) -> Result<Self> {
-        Self::with_frames_in_flight(device, width, height, outputs, samples, 1)
+        check_size(device, width, height, &outputs.formats(), 1)?;
+        let attachments =
+            Attachments::new(device, vk::Extent2D { width, height }, outputs, samples)?;
+        let frame = InFlight::new(&attachments, "")?;
+        Ok(Offscreen {
+            second: None,
+            frame,
+            attachments,
+        })
     }
 
-    /// As [`Offscreen::new`], with `frames` (1 or 2) command buffers and
-    /// readback sets, so frame k + 1 renders while the host reads frame k
-    /// ([`Offscreen::submit`], [`Offscreen::collect`]). The attachments are
-    /// shared: the barriers before rendering already order a frame after the
-    /// previous one's copy and depth writes.
-    pub fn with_frames_in_flight(
-        device: &Arc<Device>,
-        width: u32,
-        height: u32,
-        outputs: Outputs,
-        samples: vk::SampleCountFlags,
-        frames: u32,
-    ) -> Result<Self> {
-        let formats = outputs.formats();
-        check_size(device, width, height, &formats, frames)?;
-        let limits = &device.physical.limits;
-        if !(limits.framebuffer_color_sample_counts.contains(samples)
-            && limits.framebuffer_depth_sample_counts.contains(samples))
-        {
-            return Err(Error::Unsupported(format!(
-                "{}: {samples:?} samples are not supported (colour {:?}, depth {:?})",
-                device.physical.name,
-                limits.framebuffer_color_sample_counts,
-                limits.framebuffer_depth_sample_counts
-            )));
-        }
-        let msaa = samples != vk::SampleCountFlags::TYPE_1;
-        let extent = vk::Extent2D { width, height };
-        let mut colors = Vec::with_capacity(formats.len());
-        for (location, &format) in formats.iter().enumerate() {
-            colors.push(Image::new(
-                device,
-                extent,
-                format,
-                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                vk::ImageAspectFlags::COLOR,
-                &format!("colour attachment {location}"),
-            )?);
-        }
-        let mut multisampled = Vec::new();
-        if msaa {
-            for (location, &format) in formats.iter().enumerate() {
-                multisampled.push(Image::multisampled(
-                    device,
-                    extent,
-                    format,
-                    vk::ImageUsageFlags::COLOR_ATTACHMENT,
-                    vk::ImageAspectFlags::COLOR,
-                    samples,
-                    &format!("multisampled colour attachment {location}"),
-                )?);
-            }
-        }
-        let depth = Image::multisampled(
-            device,
-            extent,
-            DEPTH_FORMAT,
-            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
-            vk::ImageAspectFlags::DEPTH,
-            samples,
-            "depth attachment",
+    /// Adds a second command buffer and readback set, so frame k + 1 renders
+    /// while the host reads frame k ([`Offscreen::submit`],
+    /// [`Offscreen::collect`]): `render --frames N`.
+    pub fn add_second_frame(&mut self) -> Result<()> {
+        let a = &self.attachments;
+        check_size(
+            &a.device,
+            a.extent.width,
+            a.extent.height,
+            &a.outputs.formats(),
+            2,
         )?;
-        let frames = frames.clamp(1, 2);
-        let commands = Commands::with_slots(device, frames)?;
-        let mut readbacks = Vec::with_capacity(frames as usize);
-        for slot in 0..frames {
-            let mut set = Vec::with_capacity(formats.len());
-            for (location, &format) in formats.iter().enumerate() {
-                set.push(Buffer::new(
-                    device,
-                    u64::from(width) * u64::from(height) * bytes_per_pixel(format),
-                    vk::BufferUsageFlags::TRANSFER_DST,
-                    // Cached memory makes the host's reads of the result fast.
-                    vk::MemoryPropertyFlags::HOST_CACHED,
-                    &format!("readback buffer {location} (frame slot {slot})"),
-                )?);
-            }
-            readbacks.push(set);
+        if self.second.is_none() {
+            self.second = Some(InFlight::new(a, " (second frame in flight)")?);
         }
-        Ok(Offscreen {
-            readbacks,
-            commands,
-            depth,
-            multisampled,
-            colors,
-            outputs,
-            extent,
-            rendered: false,
-            device: Arc::clone(device),
-        })
+        Ok(())
     }
 
     /// The device this renders on.
     #[must_use]
     pub fn device(&self) -> &Arc<Device> {
-        &self.device
+        &self.attachments.device
     }
 
     /// The attachments' formats.
     #[must_use]
     pub fn outputs(&self) -> Outputs {
-        self.outputs
+        self.attachments.outputs
     }
 
     /// The image size.
     pub fn extent(&self) -> vk::Extent2D {
-        self.extent
+        self.attachments.extent
     }
 
     /// Records, submits and waits for one frame, then reads it back.
@@ -205,28 +157,145 @@ impl Offscreen {
         clear: [f32; 4],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<Frame> {
-        self.submit(0, clear, record)?;
-        self.collect(0)
+        self.attachments.record(&mut self.frame, clear, record)?;
+        self.frame.commands.submit()?;
+        self.frame.commands.wait()?;
+        self.attachments.read_back(&self.frame)
     }
 
-    /// How many frames may be in flight.
+    /// How many frames may be in flight: 1, or 2 after
+    /// [`add_second_frame`](Offscreen::add_second_frame).
     #[must_use]
     pub fn frames_in_flight(&self) -> usize {
-        self.readbacks.len()
+        1 + usize::from(self.second.is_some())
     }
 
-    /// Records and submits one frame in `slot`, which the host must have
+    /// A batch's frame `index` (0, or 1 with a second frame) and the
+    /// attachments, borrowed apart.
+    fn in_flight(&mut self, index: usize) -> (&mut Attachments, &mut InFlight) {
+        let frame = match (index, self.second.as_mut()) {
+            (1, Some(second)) => second,
+            _ => &mut self.frame,
+        };
+        (&mut self.attachments, frame)
+    }
+
+    /// Records and submits frame `index` of a batch, which the host must have
     /// [collected](Offscreen::collect) since its last submit; returns at once.
     /// `clear` as for [`Offscreen::render`].
     pub fn submit(
         &mut self,
-        slot: usize,
+        index: usize,
+        clear: [f32; 4],
+        record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
+    ) -> Result<()> {
+        let (attachments, frame) = self.in_flight(index);
+        attachments.record(frame, clear, record)?;
+        frame.commands.submit()
+    }
+
+    /// Waits for a batch's frame `index` and reads it back.
+    pub fn collect(&mut self, index: usize) -> Result<Frame> {
+        let (attachments, frame) = self.in_flight(index);
+        frame.commands.wait()?;
+        attachments.read_back(frame)
+    }
+}
+
+impl InFlight {
+    /// The command buffer with its fence, and a host-visible readback buffer
+    /// per colour attachment of `attachments`.
+    fn new(attachments: &Attachments, which: &str) -> Result<Self> {
+        let device = &attachments.device;
+        let commands = Commands::new(device)?;
+        let extent = attachments.extent;
+        let mut readbacks = Vec::with_capacity(attachments.colors.len());
+        for (location, image) in attachments.colors.iter().enumerate() {
+            readbacks.push(Buffer::new(
+                device,
+                u64::from(extent.width) * u64::from(extent.height) * bytes_per_pixel(image.format),
+                vk::BufferUsageFlags::TRANSFER_DST,
+                // Cached memory makes the host's reads of the result fast.
+                vk::MemoryPropertyFlags::HOST_CACHED,
+                &format!("readback buffer {location}{which}"),
+            )?);
+        }
+        Ok(InFlight {
+            readbacks,
+            commands,
+        })
+    }
+}
+
+impl Attachments {
+    /// The colour and depth images, each with its memory and view.
+    fn new(
+        device: &Arc<Device>,
+        extent: vk::Extent2D,
+        outputs: Outputs,
+        samples: vk::SampleCountFlags,
+    ) -> Result<Self> {
+        let limits = &device.physical.limits;
+        if !(limits.framebuffer_color_sample_counts.contains(samples)
+            && limits.framebuffer_depth_sample_counts.contains(samples))
+        {
+            return Err(Error::Unsupported(format!(
+                "{}: {samples:?} samples are not supported (colour {:?}, depth {:?})",
+                device.physical.name,
+                limits.framebuffer_color_sample_counts,
+                limits.framebuffer_depth_sample_counts
+            )));
+        }
+        let formats = outputs.formats();
+        let mut colors = Vec::with_capacity(formats.len());
+        for (location, &format) in formats.iter().enumerate() {
+            colors.push(Image::new(
+                device,
+                extent,
+                format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                vk::ImageAspectFlags::COLOR,
+                &format!("colour attachment {location}"),
+            )?);
+        }
+        let multisampled = if samples == vk::SampleCountFlags::TYPE_1 {
+            Vec::new()
+        } else {
+            multisampled_colors(device, extent, &formats, samples)?
+        };
+        let depth = Image::multisampled(
+            device,
+            extent,
+            DEPTH_FORMAT,
+            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageAspectFlags::DEPTH,
+            samples,
+            "depth attachment",
+        )?;
+        Ok(Attachments {
+            depth,
+            multisampled,
+            colors,
+            outputs,
+            extent,
+            rendered: false,
+            device: Arc::clone(device),
+        })
+    }
+
+    /// Records a frame into `frame`'s command buffer: the barriers to the
+    /// attachment layouts, the rendering scope around `record`'s draws, the
+    /// copies to the readback buffers and the barrier that lets the host
+    /// read them. Submitting is the caller's.
+    fn record(
+        &mut self,
+        frame: &mut InFlight,
         clear: [f32; 4],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<()> {
         let started = Instant::now();
         let d = &self.device.device;
-        let cmd = self.commands.begin_slot(slot)?;
+        let cmd = frame.commands.begin()?;
 
         // With MSAA the resolve images are written in the attachment stage too.
         // The first frame has nothing to wait for; a later one waits for the
@@ -310,12 +379,23 @@ impl Offscreen {
             .depth_attachment(&depth_attachment);
         // SAFETY: the command buffer is recording; every handle is alive and
         // in the layout the barriers above put it in.
-        unsafe { d.cmd_begin_rendering(cmd, &rendering) };
+        trace::call(
+            "vkCmdBeginRendering",
+            format_args!(
+                "{}x{}, {} colour attachment(s){} cleared to {clear:?} and stored, depth cleared to 1.0, not stored",
+                self.extent.width,
+                self.extent.height,
+                color_attachments.len(),
+                if self.multisampled.is_empty() { "" } else { " resolved (AVERAGE)" },
+            ),
+            || unsafe { d.cmd_begin_rendering(cmd, &rendering) },
+        );
         let recorded = record(d, cmd);
-        unsafe { d.cmd_end_rendering(cmd) };
+        trace::call("vkCmdEndRendering", "", || unsafe {
+            d.cmd_end_rendering(cmd)
+        });
         if let Err(e) = recorded {
-            // The buffer must still be ended before it can be begun again.
-            let _ = unsafe { d.end_command_buffer(cmd) };
+            frame.commands.abandon();
             return Err(e);
         }
 
@@ -325,39 +405,41 @@ impl Offscreen {
             .map(|c| barriers::color_attachment_to_transfer_src(c.image))
             .collect();
         barriers::record(d, cmd, "before the copy", &to_transfer, &[]);
-        for (image, readback) in self.colors.iter().zip(&self.readbacks[slot]) {
+        for (image, readback) in self.colors.iter().zip(&frame.readbacks) {
             let region = whole_image_to_packed_rows(image.extent);
-            unsafe {
-                d.cmd_copy_image_to_buffer(
-                    cmd,
-                    image.image,
-                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                    readback.buffer,
-                    &[region],
-                );
-            }
+            trace::call(
+                "vkCmdCopyImageToBuffer",
+                format_args!(
+                    "{}x{} {:?} to packed rows",
+                    image.extent.width, image.extent.height, image.format
+                ),
+                || unsafe {
+                    d.cmd_copy_image_to_buffer(
+                        cmd,
+                        image.image,
+                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        readback.buffer,
+                        &[region],
+                    )
+                },
+            );
         }
-        let to_host: Vec<_> = self.readbacks[slot]
+        let to_host: Vec<_> = frame
+            .readbacks
             .iter()
             .map(|b| barriers::transfer_write_to_host_read(b.buffer))
             .collect();
         barriers::record(d, cmd, "before the host reads", &[], &to_host);
-        trace::step(started, "record frame", "barriers, rendering, copies");
-        self.commands.submit(slot)
+        trace::step(started, "record frame", "from vkBeginCommandBuffer to here");
+        Ok(())
     }
 
-    /// Waits for the frame in `slot` without reading it back (a frame drawn
-    /// for its side effects, such as priming the driver's shader compiler).
-    pub fn wait(&mut self, slot: usize) -> Result<()> {
-        self.commands.wait(slot)
-    }
-
-    /// Waits for the frame in `slot` and reads it back.
-    pub fn collect(&mut self, slot: usize) -> Result<Frame> {
-        self.commands.wait(slot)?;
+    /// The frame `frame` copied, read from its readback buffers; its fence
+    /// must have been waited for.
+    fn read_back(&self, frame: &InFlight) -> Result<Frame> {
         let started = Instant::now();
-        let mut attachments = Vec::with_capacity(self.readbacks[slot].len());
-        for (image, readback) in self.colors.iter().zip(&self.readbacks[slot]) {
+        let mut attachments = Vec::with_capacity(frame.readbacks.len());
+        for (image, readback) in self.colors.iter().zip(&frame.readbacks) {
             let bytes = readback.read()?;
             attachments.push(if image.format == FLOAT_FORMAT {
                 Pixels::Float(
@@ -381,6 +463,32 @@ impl Offscreen {
             attachments,
         })
     }
+}
+
+/// With MSAA, one multisampled image per colour attachment: rendering
+/// writes its samples, and the resolve averages them into the
+/// single-sample attachment.
+fn multisampled_colors(
+    device: &Arc<Device>,
+    extent: vk::Extent2D,
+    formats: &[vk::Format],
+    samples: vk::SampleCountFlags,
+) -> Result<Vec<Image>> {
+    formats
+        .iter()
+        .enumerate()
+        .map(|(location, &format)| {
+            Image::multisampled(
+                device,
+                extent,
+                format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT,
+                vk::ImageAspectFlags::COLOR,
+                samples,
+                &format!("multisampled colour attachment {location}"),
+            )
+        })
+        .collect()
 }
 
 fn bytes_per_pixel(format: vk::Format) -> u64 {
@@ -413,7 +521,7 @@ fn check_size(
     // Each colour attachment has a readback buffer of the same size per
     // frame in flight; depth is 4 B.
     let pixels = u64::from(width) * u64::from(height);
-    let copies = 1 + u64::from(frames.clamp(1, 2));
+    let copies = 1 + u64::from(frames);
     let needed: u64 = pixels
         * (4 + formats
             .iter()

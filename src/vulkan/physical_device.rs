@@ -132,7 +132,10 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
     // SAFETY: valid instance; the returned handles live as long as it does.
     let handles = {
         let _loader = super::instance::loader_state();
-        unsafe { vk_instance.enumerate_physical_devices() }.vk("vkEnumeratePhysicalDevices")?
+        trace::call("vkEnumeratePhysicalDevices", "", || unsafe {
+            vk_instance.enumerate_physical_devices()
+        })
+        .vk("vkEnumeratePhysicalDevices")?
     };
     let mut devices = Vec::with_capacity(handles.len());
     for (index, handle) in handles.into_iter().enumerate() {
@@ -141,13 +144,22 @@ pub fn enumerate(instance: &Instance) -> Result<Vec<PhysicalDevice>> {
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default();
         let mut features = vk::PhysicalDeviceFeatures2::default().push_next(&mut features13);
         // SAFETY: `handle` came from this instance; the chains borrow locals.
-        unsafe {
-            vk_instance.get_physical_device_properties2(handle, &mut properties);
-            vk_instance.get_physical_device_features2(handle, &mut features);
-        }
+        trace::call(
+            "vkGetPhysicalDeviceProperties2",
+            format_args!("device {index}, with the driver's properties"),
+            || unsafe { vk_instance.get_physical_device_properties2(handle, &mut properties) },
+        );
+        trace::call(
+            "vkGetPhysicalDeviceFeatures2",
+            format_args!("device {index}, with the Vulkan 1.3 features"),
+            || unsafe { vk_instance.get_physical_device_features2(handle, &mut features) },
+        );
         let has_geometry_shader = features.features.geometry_shader == vk::TRUE;
-        let queue_families =
-            unsafe { vk_instance.get_physical_device_queue_family_properties(handle) };
+        let queue_families = trace::call(
+            "vkGetPhysicalDeviceQueueFamilyProperties",
+            format_args!("device {index}"),
+            || unsafe { vk_instance.get_physical_device_queue_family_properties(handle) },
+        );
         let p = properties.properties;
         devices.push(PhysicalDevice {
             handle,
@@ -223,8 +235,8 @@ pub fn choose(instance: &Instance, choice: &DeviceChoice) -> Result<PhysicalDevi
     }
     trace::step(
         started,
-        "vkEnumeratePhysicalDevices",
-        format_args!("chose {chosen} ({choice:?})"),
+        "choose the physical device",
+        format_args!("{chosen} ({choice:?})"),
     );
     Ok(chosen.clone())
 }

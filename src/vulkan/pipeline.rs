@@ -91,14 +91,36 @@ impl PipelineLayout {
         for bindings in sets {
             let set_layout_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(bindings);
             // SAFETY: valid device and create infos.
-            let set_layout = unsafe { d.create_descriptor_set_layout(&set_layout_info, None) }
-                .vk("vkCreateDescriptorSetLayout")?;
+            let set_layout = trace::call(
+                "vkCreateDescriptorSetLayout",
+                format_args!(
+                    "set {}: {}",
+                    this.set_layouts.len(),
+                    bindings
+                        .iter()
+                        .map(|b| format!(
+                            "binding {} {:?} for {:?}",
+                            b.binding, b.descriptor_type, b.stage_flags
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                || unsafe { d.create_descriptor_set_layout(&set_layout_info, None) },
+            )
+            .vk("vkCreateDescriptorSetLayout")?;
             this.set_layouts.push(set_layout);
         }
         this.set_layout = this.set_layouts.first().copied().unwrap_or_default();
         let layout_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&this.set_layouts);
-        this.layout =
-            unsafe { d.create_pipeline_layout(&layout_info, None) }.vk("vkCreatePipelineLayout")?;
+        this.layout = trace::call(
+            "vkCreatePipelineLayout",
+            format_args!(
+                "{} set layout(s), no push constants",
+                this.set_layouts.len()
+            ),
+            || unsafe { d.create_pipeline_layout(&layout_info, None) },
+        )
+        .vk("vkCreatePipelineLayout")?;
         Ok(this)
     }
 }
@@ -106,12 +128,18 @@ impl PipelineLayout {
 impl Drop for PipelineLayout {
     fn drop(&mut self) {
         // SAFETY: the pipelines using this layout were destroyed first.
-        unsafe {
-            let d = &self.device.device;
-            d.destroy_pipeline_layout(self.layout, None);
-            for &set_layout in self.set_layouts.iter().rev() {
-                d.destroy_descriptor_set_layout(set_layout, None);
-            }
+        let d = &self.device.device;
+        if self.layout != vk::PipelineLayout::null() {
+            trace::call("vkDestroyPipelineLayout", "", || unsafe {
+                d.destroy_pipeline_layout(self.layout, None)
+            });
+        }
+        for (set, &set_layout) in self.set_layouts.iter().enumerate().rev() {
+            trace::call(
+                "vkDestroyDescriptorSetLayout",
+                format_args!("set {set}"),
+                || unsafe { d.destroy_descriptor_set_layout(set_layout, None) },
+            );
         }
     }
 }
@@ -149,7 +177,6 @@ impl Pipeline {
         layout: &PipelineLayout,
         desc: &PipelineDesc<'_>,
     ) -> Result<Self> {
-        let started = Instant::now();
         let d = &device.device;
         for &format in desc.color_formats {
             device.require_format(format, vk::FormatFeatureFlags::COLOR_ATTACHMENT)?;
@@ -273,6 +300,7 @@ impl Pipeline {
             .dynamic_state(&dynamic)
             .layout(layout.layout)
             .push_next(&mut rendering);
+        let started = Instant::now();
         let pipelines = unsafe {
             d.create_graphics_pipelines(
                 vk::PipelineCache::null(),
@@ -288,12 +316,21 @@ impl Pipeline {
             started,
             "vkCreateGraphicsPipelines",
             format_args!(
-                "{}: attachments {:?} + depth {DEPTH_FORMAT:?}, specialization {:?}, dynamic rendering, \
-                 triangle list, culling {}, depth test LESS",
+                "{}: attachments {:?} + depth {DEPTH_FORMAT:?}, {:?}, dynamic rendering, \
+                 triangle list, culling {}, depth test LESS{}",
                 desc.name,
                 desc.color_formats,
-                desc.specialization,
-                if desc.dynamic_culling { "per draw" } else { "none" },
+                desc.samples,
+                if desc.dynamic_culling {
+                    "per draw"
+                } else {
+                    "none"
+                },
+                if desc.specialization.is_empty() {
+                    String::new()
+                } else {
+                    format!(", specialization constants {:?}", desc.specialization)
+                },
             ),
         );
         Ok(Pipeline {
@@ -306,6 +343,8 @@ impl Pipeline {
 impl Drop for Pipeline {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used the pipeline.
-        unsafe { self.device.device.destroy_pipeline(self.pipeline, None) };
+        trace::call("vkDestroyPipeline", "", || unsafe {
+            self.device.device.destroy_pipeline(self.pipeline, None)
+        });
     }
 }

@@ -145,15 +145,19 @@ impl TextureImage {
             .map(|l| level_copy(self.sizes[l as usize], l, offsets[l as usize]))
             .collect();
         // SAFETY: the command buffer is recording; every level is in TRANSFER_SRC.
-        unsafe {
-            d.cmd_copy_image_to_buffer(
-                cmd,
-                image,
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                readback.buffer,
-                &regions,
-            );
-        }
+        trace::call(
+            "vkCmdCopyImageToBuffer",
+            format_args!("{levels} levels to packed rows"),
+            || unsafe {
+                d.cmd_copy_image_to_buffer(
+                    cmd,
+                    image,
+                    vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                    readback.buffer,
+                    &regions,
+                )
+            },
+        );
         barriers::record(
             d,
             cmd,
@@ -265,29 +269,32 @@ fn upload_base_level(device: &Arc<Device>, image: &Image, texture: &Texture) -> 
     let row_bytes = rows.row_bytes();
     let band_rows = (BAND_BYTES / row_bytes).clamp(1, texture.height as usize) as u32;
     let bands = texture.height.div_ceil(band_rows);
-    let slots = bands.min(2);
-    let mut commands = Commands::with_slots(device, slots)?;
-    let mut staging = (0..slots)
+    // One command buffer and staging buffer per band in flight.
+    let mut in_flight = (0..bands.min(2))
         .map(|slot| {
-            Buffer::new(
-                device,
-                u64::from(band_rows) * row_bytes as u64,
-                vk::BufferUsageFlags::TRANSFER_SRC,
-                vk::MemoryPropertyFlags::empty(),
-                &format!("texture staging band {slot}"),
-            )
+            Ok((
+                Commands::new(device)?,
+                Buffer::new(
+                    device,
+                    u64::from(band_rows) * row_bytes as u64,
+                    vk::BufferUsageFlags::TRANSFER_SRC,
+                    vk::MemoryPropertyFlags::empty(),
+                    &format!("texture staging band {slot}"),
+                )?,
+            ))
         })
         .collect::<Result<Vec<_>>>()?;
     let d = &device.device;
     let levels = texture.mip_levels();
     for band in 0..bands {
-        let slot = (band % slots) as usize;
+        let slots = in_flight.len();
+        let (commands, staging) = &mut in_flight[band as usize % slots];
         let top = band * band_rows;
         let count = band_rows.min(texture.height - top);
         // The copy that last read this buffer is done before the host overwrites it.
-        commands.wait(slot)?;
-        staging[slot].write_with(0, count as usize * row_bytes, |out| rows.read(out))?;
-        let cmd = commands.begin_slot(slot)?;
+        commands.wait()?;
+        staging.write_with(0, count as usize * row_bytes, |out| rows.read(out))?;
+        let cmd = commands.begin()?;
         let barrier = if band == 0 {
             barriers::undefined_to_transfer_dst(image.image, levels)
         } else {
@@ -308,19 +315,23 @@ fn upload_base_level(device: &Arc<Device>, image: &Image, texture: &Texture) -> 
                 depth: 1,
             });
         // SAFETY: the command buffer is recording; level 0 is in TRANSFER_DST.
-        unsafe {
-            d.cmd_copy_buffer_to_image(
-                cmd,
-                staging[slot].buffer,
-                image.image,
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[copy],
-            );
-        }
-        commands.submit(slot)?;
+        trace::call(
+            "vkCmdCopyBufferToImage",
+            format_args!("band {band}: rows {top}..{} of level 0", top + count),
+            || unsafe {
+                d.cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.buffer,
+                    image.image,
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &[copy],
+                )
+            },
+        );
+        commands.submit()?;
     }
-    for slot in 0..slots as usize {
-        commands.wait(slot)?;
+    for (commands, _) in &mut in_flight {
+        commands.wait()?;
     }
     Ok(bands)
 }
@@ -385,7 +396,16 @@ fn record_mip_chain(
             .filter(vk::Filter::LINEAR);
         // SAFETY: the command buffer is recording; the source level is in
         // TRANSFER_SRC and the destination level in TRANSFER_DST.
-        unsafe { d.cmd_blit_image2(cmd, &info) };
+        trace::call(
+            "vkCmdBlitImage2",
+            format_args!(
+                "level {} {:?} to level {level} {:?}, LINEAR",
+                level - 1,
+                sizes[level as usize - 1],
+                sizes[level as usize]
+            ),
+            || unsafe { d.cmd_blit_image2(cmd, &info) },
+        );
     }
     barriers::record(
         d,
@@ -422,13 +442,23 @@ fn create_sampler(d: &ash::Device, texture: &Texture, levels: u32) -> Result<vk:
         .anisotropy_enable(false)
         .unnormalized_coordinates(false);
     // SAFETY: valid device and create info.
-    unsafe { d.create_sampler(&info, None) }.vk("vkCreateSampler")
+    trace::call(
+        "vkCreateSampler",
+        format_args!(
+            "{filter:?}, mipmaps {mipmap_mode:?}, {address:?}, LOD 0..={}",
+            levels - 1
+        ),
+        || unsafe { d.create_sampler(&info, None) },
+    )
+    .vk("vkCreateSampler")
 }
 
 impl Drop for TextureImage {
     fn drop(&mut self) {
         // SAFETY: every submit that sampled this texture was waited for; the
         // image field drops after the sampler, which was created last.
-        unsafe { self.device.device.destroy_sampler(self.sampler, None) };
+        trace::call("vkDestroySampler", "", || unsafe {
+            self.device.device.destroy_sampler(self.sampler, None)
+        });
     }
 }

@@ -1,5 +1,5 @@
 //! The suite's self-test: the catalog run against every deliberately wrong
-//! variant of the shaders ([`crate::vulkan::shaders::MUTANTS`]). A suite
+//! variant of the shaders ([`crate::suite::planted::MUTANTS`]). A suite
 //! that lets a mutant through has no teeth for that bug; a diagnosis that
 //! names another operation than the mutant's points the reader the wrong way.
 
@@ -11,11 +11,11 @@ use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene_file;
+use crate::suite::planted::{Mutant, MUTANTS};
 use crate::suite::raster_verdict::{check_raster, Widths};
 use crate::suite::relaxed_precision::Stages;
 use crate::suite::tap_verdict::check_model;
 use crate::vulkan::device::Device;
-use crate::vulkan::shaders::{Mutant, MUTANTS};
 
 use super::diagnosis;
 use super::pool;
@@ -40,7 +40,7 @@ pub struct MutantOutcome {
 }
 
 /// Runs the catalog (shading cases) against every mutant of
-/// [`crate::vulkan::shaders::MUTANTS`] and reports which cases catch each.
+/// [`crate::suite::planted::MUTANTS`] and reports which cases catch each.
 pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
     let files = catalog(options)?;
     let per_case = pool::in_parallel(

@@ -21,7 +21,7 @@ use super::{StressCase, SIZE};
 
 /// Renders and judges one case on `device` (its scene and the perturbed
 /// twin) with phongvk's shaders (`None`) or an unguarded variant (a name
-/// from [`shaders::UNGUARDED`]): the figures, or the failed checks named.
+/// from [`crate::suite::planted::UNGUARDED`]): the figures, or the failed checks named.
 /// The regression tests replay the scenes a run found this way.
 pub fn check_case(
     device: &Arc<Device>,

@@ -155,7 +155,7 @@ pub struct Options {
     /// Only these hazards (empty: all).
     pub hazards: Vec<Hazard>,
     /// Judge a variant with one guard taken out instead of the real shaders
-    /// (a name from [`shaders::UNGUARDED`]): the suite's self-test.
+    /// (a name from [`crate::suite::planted::UNGUARDED`]): the suite's self-test.
     pub unguarded: Option<String>,
     /// Where the scenes are drawn.
     pub processes: Processes,
