@@ -4,8 +4,9 @@
 //! offscreen on lavapipe, Mesa's CPU Vulkan driver, and checks every pixel
 //! against a Rust twin of the same shaders ([`reference`](mod@reference)). The code is meant
 //! to be read: each module below is one step of the Vulkan flow, in the order
-//! the renderer runs them, and `phongvk --trace` prints the same steps in the
-//! same order as they happen, with their times.
+//! the default job runs them, and `phongvk --trace` prints every Vulkan call
+//! of those steps in the same order as they happen, each with its time, its
+//! parameters' essentials and the source line that made it.
 //!
 //! ## The flow
 //!

@@ -3,6 +3,7 @@
 //! every Vulkan call the trace prints must carry a mark of some step, the
 //! first trace line of each step must come after the first line of the step
 //! before it, and every object the trace shows created it shows destroyed.
+//! The README's excerpt of the trace must still be what the run prints.
 
 mod common;
 
@@ -233,4 +234,47 @@ fn the_trace_shows_every_call_with_its_source_line_and_everything_destroyed() {
         assert!(last(child) < device, "{child} after vkDestroyDevice");
     }
     assert!(device < last("vkDestroyInstance"));
+}
+
+/// A trace line's call and source location: what a README excerpt must
+/// still match once times and memory are left aside.
+fn call_and_location(line: &str) -> (String, String) {
+    let at = line
+        .split_whitespace()
+        .find(|w| w.starts_with("src/"))
+        .unwrap_or("")
+        .to_string();
+    (what(line).to_string(), at)
+}
+
+#[test]
+fn the_readme_trace_excerpt_is_what_the_default_job_prints() {
+    let readme = include_str!("../README.md");
+    let excerpt: Vec<&str> = readme
+        .lines()
+        .map(str::trim_start)
+        .filter(|l| l.starts_with("[trace]"))
+        .collect();
+    assert!(
+        excerpt.len() >= 10,
+        "the README's trace excerpt: {excerpt:?}"
+    );
+    let trace = default_job_trace("trace-readme");
+    let printed: Vec<(String, String)> = trace.iter().map(|l| call_and_location(l)).collect();
+    // In order: each excerpt line is found after the one before it.
+    let mut from = 0;
+    for line in excerpt {
+        let wanted = call_and_location(line);
+        let found = printed[from..]
+            .iter()
+            .position(|p| *p == wanted)
+            .unwrap_or_else(|| {
+                panic!(
+                    "README's {wanted:?} is not in the default job's trace after line {from} \
+                     (a source line moved? rerun `phongvk --trace`):\n{}",
+                    trace.join("\n")
+                )
+            });
+        from += found + 1;
+    }
 }

@@ -86,8 +86,7 @@ impl Renderer {
         draws: usize,
         (vertex, fragment): (&[u8], &[u8]),
     ) -> Result<Self> {
-        let offscreen =
-            Offscreen::new(device, width, height, outputs, vk::SampleCountFlags::TYPE_1)?;
+        let offscreen = Offscreen::new(device, width, height, outputs)?;
         // Set 0, binding 0: the `Lecture` block, one slot per draw.
         let binding = vk::DescriptorSetLayoutBinding::default()
             .binding(0)
@@ -197,13 +196,7 @@ impl Renderer {
             spec_color: [0.0; 4],
         };
         let offsets = [self.uniforms.write(0, block.as_bytes())?];
-        let mut frame = Offscreen::new(
-            &device,
-            1,
-            1,
-            self.offscreen.outputs(),
-            vk::SampleCountFlags::TYPE_1,
-        )?;
+        let mut frame = Offscreen::new(&device, 1, 1, self.offscreen.outputs())?;
         let extent = frame.extent();
         let call = DrawCall {
             pipeline: self.pipeline.pipeline,

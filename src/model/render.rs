@@ -209,7 +209,8 @@ impl ModelRenderer {
     ) -> Result<Self> {
         let prepared = scene.prepare_with(skips.lights, skips.closed_back_faces)?;
         let (outputs, samples) = attachments(device, scene, target)?;
-        let mut offscreen = Offscreen::new(device, scene.width, scene.height, outputs, samples)?;
+        let mut offscreen =
+            Offscreen::multisampled(device, scene.width, scene.height, outputs, samples)?;
         if frames > 1 {
             offscreen.add_second_frame()?;
         }

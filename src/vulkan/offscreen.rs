@@ -86,13 +86,18 @@ struct Attachments {
 }
 
 impl Offscreen {
-    /// Creates the attachments (checked against the device limits before
-    /// anything is allocated), then the command buffer and one readback
-    /// buffer per colour attachment. With `samples` = 4, the colour and depth
-    /// attachments are multisampled and each colour one is resolved
-    /// (averaged) on the GPU into a single-sample image at the end of
-    /// rendering.
-    pub fn new(
+    /// Creates the single-sample attachments (checked against the device
+    /// limits before anything is allocated), then the command buffer and one
+    /// readback buffer per colour attachment.
+    pub fn new(device: &Arc<Device>, width: u32, height: u32, outputs: Outputs) -> Result<Self> {
+        Self::multisampled(device, width, height, outputs, vk::SampleCountFlags::TYPE_1)
+    }
+
+    /// As [`Offscreen::new`], with `samples` per pixel: with 4, the colour
+    /// and depth attachments are multisampled and each colour one is
+    /// resolved (averaged) on the GPU into a single-sample image at the end
+    /// of rendering (the full model's `msaa = 4`).
+    pub fn multisampled(
         device: &Arc<Device>,
         width: u32,
         height: u32,
