@@ -278,3 +278,95 @@ fn the_readme_trace_excerpt_is_what_the_default_job_prints() {
         from += found + 1;
     }
 }
+
+/// The run above shows the default job's calls; this reads the source for
+/// the rest (MSAA, textures, batches, error paths): every Vulkan call made
+/// in `src/vulkan/` is inside a `trace::call(…)`, or followed within its
+/// statement by the `trace::step(…)` that times it. The barriers are the
+/// one exception: `barriers::record` prints a line per barrier just before
+/// its one `vkCmdPipelineBarrier2`.
+#[test]
+fn every_vulkan_call_in_the_source_is_traced() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/vulkan");
+    let prefixes = [
+        "create_",
+        "destroy_",
+        "allocate_",
+        "free_",
+        "bind_",
+        "get_",
+        "cmd_",
+        "begin_",
+        "end_",
+        "queue_",
+        "wait_",
+        "reset_",
+        "map_",
+        "unmap_",
+        "flush_",
+        "invalidate_",
+        "update_",
+        "enumerate_",
+        "try_enumerate_",
+        "device_wait_",
+    ];
+    let handles = [
+        "d.",
+        "device.",
+        "instance.",
+        "entry.",
+        "vk_instance.",
+        "debug_utils.",
+    ];
+    let mut untraced = Vec::new();
+    let mut calls = 0;
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    for file in files {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            let is_call = handles.iter().any(|h| {
+                code.match_indices(h).any(|(at, _)| {
+                    let before = code[..at].chars().last();
+                    let rest = &code[at + h.len()..];
+                    !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                        && prefixes.iter().any(|p| rest.starts_with(p))
+                        && rest.split('(').next().is_some_and(|name| {
+                            name.chars()
+                                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+                        })
+                        && rest.contains('(')
+                })
+            });
+            if !is_call || file.ends_with("barriers.rs") && code.contains("cmd_pipeline_barrier2") {
+                continue;
+            }
+            calls += 1;
+            let before = lines[i.saturating_sub(15)..=i].join("\n");
+            let after = lines[i..(i + 30).min(lines.len())].join("\n");
+            let wrapped = before
+                .rfind("trace::call(")
+                .is_some_and(|at| !before[at..].contains(";\n"));
+            let timed = after
+                .find("trace::step(")
+                .is_some_and(|at| after[..at].matches(";\n").count() <= 3);
+            if !(wrapped || timed) {
+                untraced.push(format!("{}:{}: {}", file.display(), i + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        calls >= 60,
+        "only {calls} Vulkan calls found in src/vulkan/"
+    );
+    assert!(
+        untraced.is_empty(),
+        "untraced Vulkan calls:\n{}",
+        untraced.join("\n")
+    );
+}

@@ -115,7 +115,11 @@ impl Commands {
     /// a buffer must be ended before it can be begun again.
     pub fn abandon(&mut self) {
         // SAFETY: the buffer is recording; it is not submitted.
-        let _ = unsafe { self.device.device.end_command_buffer(self.command_buffer) };
+        let _ = trace::call(
+            "vkEndCommandBuffer",
+            "recording failed: not submitted",
+            || unsafe { self.device.device.end_command_buffer(self.command_buffer) },
+        );
     }
 
     /// `vkWaitForFences` + `vkResetFences`: the submitted work is done (what

@@ -191,7 +191,9 @@ impl Instance {
                     Some((debug_utils, m))
                 }
                 Err(result) => {
-                    unsafe { instance.destroy_instance(None) };
+                    trace::call("vkDestroyInstance", "the messenger failed", || unsafe {
+                        instance.destroy_instance(None)
+                    });
                     return Err(Error::Vulkan {
                         call: "vkCreateDebugUtilsMessengerEXT",
                         result,
