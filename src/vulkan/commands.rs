@@ -157,7 +157,7 @@ impl Drop for Commands {
         }
         // SAFETY: nothing is pending; the pool frees its buffer.
         if self.fence != vk::Fence::null() {
-            trace::call("vkDestroyFence", "", || unsafe {
+            trace::call("vkDestroyFence", "the submit fence", || unsafe {
                 d.destroy_fence(self.fence, None)
             });
         }

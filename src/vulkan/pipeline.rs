@@ -130,9 +130,11 @@ impl Drop for PipelineLayout {
         // SAFETY: the pipelines using this layout were destroyed first.
         let d = &self.device.device;
         if self.layout != vk::PipelineLayout::null() {
-            trace::call("vkDestroyPipelineLayout", "", || unsafe {
-                d.destroy_pipeline_layout(self.layout, None)
-            });
+            trace::call(
+                "vkDestroyPipelineLayout",
+                "its sets' layouts follow",
+                || unsafe { d.destroy_pipeline_layout(self.layout, None) },
+            );
         }
         for (set, &set_layout) in self.set_layouts.iter().enumerate().rev() {
             trace::call(
@@ -167,6 +169,8 @@ pub struct PipelineDesc<'a> {
 pub struct Pipeline {
     /// The pipeline.
     pub pipeline: vk::Pipeline,
+    /// The program it runs, as the trace names it.
+    name: String,
     device: Arc<Device>,
 }
 
@@ -335,6 +339,7 @@ impl Pipeline {
         );
         Ok(Pipeline {
             pipeline: pipelines[0],
+            name: desc.name.to_owned(),
             device: Arc::clone(device),
         })
     }
@@ -343,7 +348,7 @@ impl Pipeline {
 impl Drop for Pipeline {
     fn drop(&mut self) {
         // SAFETY: the caller waited for every submit that used the pipeline.
-        trace::call("vkDestroyPipeline", "", || unsafe {
+        trace::call("vkDestroyPipeline", &self.name, || unsafe {
             self.device.device.destroy_pipeline(self.pipeline, None)
         });
     }

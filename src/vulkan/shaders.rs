@@ -21,6 +21,8 @@ pub const LECTURE_TAPS_FRAG: &[u8] =
 pub struct ShaderModule {
     /// The module handle.
     pub module: vk::ShaderModule,
+    /// Which stage of which program, as the trace names it.
+    name: String,
     device: Arc<Device>,
 }
 
@@ -43,6 +45,7 @@ impl ShaderModule {
         .vk("vkCreateShaderModule")?;
         Ok(ShaderModule {
             module,
+            name: name.to_owned(),
             device: Arc::clone(device),
         })
     }
@@ -51,7 +54,7 @@ impl ShaderModule {
 impl Drop for ShaderModule {
     fn drop(&mut self) {
         // SAFETY: a module may be destroyed once the pipelines using it exist.
-        trace::call("vkDestroyShaderModule", "", || unsafe {
+        trace::call("vkDestroyShaderModule", &self.name, || unsafe {
             self.device.device.destroy_shader_module(self.module, None)
         });
     }

@@ -457,7 +457,7 @@ impl Drop for TextureImage {
     fn drop(&mut self) {
         // SAFETY: every submit that sampled this texture was waited for; the
         // image field drops after the sampler, which was created last.
-        trace::call("vkDestroySampler", "", || unsafe {
+        trace::call("vkDestroySampler", "the texture's", || unsafe {
             self.device.device.destroy_sampler(self.sampler, None)
         });
     }
