@@ -370,3 +370,52 @@ fn every_vulkan_call_in_the_source_is_traced() {
         untraced.join("\n")
     );
 }
+
+/// The numbers a module's opening line gives as its steps: `//! Steps 4
+/// and 8–10: …` is 4, 8, 9 and 10; a module without "Step" gives none.
+fn header_steps(file: &str) -> Option<Vec<u32>> {
+    let head = file.lines().next()?.strip_prefix("//! Step")?;
+    let numbers = head.split(':').next()?;
+    let mut steps = Vec::new();
+    for part in numbers.split(|c: char| c == ',' || c.is_whitespace()) {
+        let part = part.trim_start_matches('s');
+        if let Some((a, b)) = part.split_once('–') {
+            let (a, b): (u32, u32) = (a.parse().ok()?, b.parse().ok()?);
+            steps.extend(a..=b);
+        } else if let Ok(n) = part.parse() {
+            steps.push(n);
+        }
+    }
+    Some(steps)
+}
+
+#[test]
+fn each_vulkan_module_s_opening_line_names_the_tour_steps_that_link_it() {
+    let lib = include_str!("../src/lib.rs");
+    let flow = &lib[lib.find("## The flow").unwrap()..lib.find("## The house").unwrap()];
+    // Step number → the text of the step, as the tour numbers them.
+    let mut step: Option<u32> = None;
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    for line in flow.lines().map(|l| l.trim_start_matches("//!").trim()) {
+        if let Some((n, _)) = line.split_once(". **") {
+            step = n.parse().ok();
+        }
+        let Some(n) = step else { continue };
+        for link in line.split("[`vulkan::").skip(1) {
+            let module = link.split('`').next().unwrap_or("");
+            let path = format!("{}/src/vulkan/{module}.rs", env!("CARGO_MANIFEST_DIR"));
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("{path}"));
+            if let Some(steps) = header_steps(&text) {
+                checked += 1;
+                if !steps.contains(&n) {
+                    wrong.push(format!(
+                        "src/vulkan/{module}.rs says steps {steps:?}; the tour links it in step {n}"
+                    ));
+                }
+            }
+        }
+    }
+    assert!(checked >= 10, "only {checked} links checked");
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
+}

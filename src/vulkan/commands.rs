@@ -1,5 +1,5 @@
-//! Steps 7–9: a command pool with one primary command buffer, recorded once
-//! per frame, and the fence the host waits on after submitting it.
+//! Steps 4, 8 and 9: a command pool with one primary command buffer,
+//! recorded once per frame, and the fence the host waits on after submitting it.
 
 use std::sync::Arc;
 

@@ -1,4 +1,4 @@
-//! Step 6c: uniform buffers and the descriptor set that points at them.
+//! Step 6: uniform buffers and the descriptor set that points at them.
 //!
 //! Per-draw data lives in [`UniformSlots`]: one buffer of equal slots, bound
 //! as a *dynamic* uniform buffer, so the set is written once and each draw

@@ -1,4 +1,4 @@
-//! Step 7, inside the rendering scope: one indexed draw of a mesh.
+//! Step 8, inside the rendering scope: one indexed draw of a mesh.
 
 use ash::vk;
 

@@ -1,4 +1,4 @@
-//! Step 5: a mesh's vertex and index buffers.
+//! Step 7: a mesh's vertex and index buffers.
 
 use std::sync::Arc;
 

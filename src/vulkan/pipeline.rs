@@ -1,4 +1,4 @@
-//! Step 6b: the graphics pipeline, built for dynamic rendering.
+//! Step 5: the graphics pipeline, built for dynamic rendering.
 //!
 //! Vulkan 1.3 dynamic rendering is used instead of a `VkRenderPass` and
 //! `VkFramebuffer`: a single-pass offscreen render gains nothing from a

@@ -1,4 +1,4 @@
-//! Step 6a: the SPIR-V that build.rs compiled from `glsl/`, embedded in the
+//! Steps 0 and 5: the SPIR-V that build.rs compiled from `glsl/`, embedded in the
 //! binary, and the shader modules made from it.
 
 use std::sync::Arc;
