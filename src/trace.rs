@@ -96,6 +96,20 @@ pub fn memory_kib() -> (u64, u64) {
     (field("VmRSS:"), field("VmHWM:"))
 }
 
+/// A detail formatted only when its line is printed: for a detail built
+/// from a list, which `format_args!` would build before the call even with
+/// tracing off. (std's `fmt::from_fn` does this from Rust 1.93, above the
+/// crate's `rust-version`.)
+pub fn lazy<F: Fn(&mut std::fmt::Formatter<'_>) -> std::fmt::Result>(write: F) -> impl Display {
+    struct Lazy<F>(F);
+    impl<F: Fn(&mut std::fmt::Formatter<'_>) -> std::fmt::Result> Display for Lazy<F> {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            (self.0)(f)
+        }
+    }
+    Lazy(write)
+}
+
 /// Prints a choice or a barrier that takes no measurable time of its own.
 #[track_caller]
 pub fn note(what: &str, detail: impl Display) {

@@ -140,11 +140,10 @@ fn the_trace_shows_every_call_with_its_source_line_and_everything_destroyed() {
     let trace = default_job_trace("trace-complete");
     // Each line names the source line that made it.
     for line in &trace {
-        let at = line
-            .split_whitespace()
-            .find(|w| w.starts_with("src/"))
+        let (_, at) = call_and_location(line);
+        let (file, number) = at
+            .rsplit_once(':')
             .unwrap_or_else(|| panic!("no source location in {line:?}"));
-        let (file, number) = at.rsplit_once(':').expect("file:line");
         assert!(
             std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join(file)
@@ -330,28 +329,53 @@ fn every_vulkan_call_in_the_source_is_traced() {
         let lines: Vec<&str> = text.lines().collect();
         for (i, line) in lines.iter().enumerate() {
             let code = line.split("//").next().unwrap_or("");
-            let is_call = handles.iter().any(|h| {
-                code.match_indices(h).any(|(at, _)| {
-                    let before = code[..at].chars().last();
-                    let rest = &code[at + h.len()..];
-                    !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
-                        && prefixes.iter().any(|p| rest.starts_with(p))
-                        && rest.split('(').next().is_some_and(|name| {
-                            name.chars()
-                                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
-                        })
-                        && rest.contains('(')
+            // Where on the line a Vulkan call starts, if one does.
+            let call_at = handles
+                .iter()
+                .flat_map(|h| {
+                    code.match_indices(h).filter_map(move |(at, _)| {
+                        let before = code[..at].chars().last();
+                        let rest = &code[at + h.len()..];
+                        let is_call = !before.is_some_and(|c| c.is_alphanumeric() || c == '_')
+                            && prefixes.iter().any(|p| rest.starts_with(p))
+                            && rest.split('(').next().is_some_and(|name| {
+                                name.chars().all(|c| {
+                                    c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_'
+                                })
+                            })
+                            && rest.contains('(');
+                        is_call.then_some(at)
+                    })
                 })
-            });
-            if !is_call || file.ends_with("barriers.rs") && code.contains("cmd_pipeline_barrier2") {
+                .min();
+            let Some(call_at) = call_at else { continue };
+            if file.ends_with("barriers.rs") && code.contains("cmd_pipeline_barrier2") {
                 continue;
             }
             calls += 1;
-            let before = lines[i.saturating_sub(15)..=i].join("\n");
+            // The source up to where the call starts.
+            let before = format!(
+                "{}\n{}",
+                lines[i.saturating_sub(15)..i].join("\n"),
+                &code[..call_at]
+            );
             let after = lines[i..(i + 30).min(lines.len())].join("\n");
-            let wrapped = before
-                .rfind("trace::call(")
-                .is_some_and(|at| !before[at..].contains(";\n"));
+            // Inside a `trace::call(`: its parenthesis is still open here
+            // (a detail closure may hold statements of its own).
+            let wrapped = before.match_indices("trace::call(").any(|(at, open)| {
+                let mut depth = 0i32;
+                for c in before[at + open.len() - 1..].chars() {
+                    match c {
+                        '(' => depth += 1,
+                        ')' => depth -= 1,
+                        _ => {}
+                    }
+                    if depth == 0 {
+                        return false;
+                    }
+                }
+                depth > 0
+            });
             let timed = after
                 .find("trace::step(")
                 .is_some_and(|at| after[..at].matches(";\n").count() <= 3);

@@ -169,17 +169,16 @@ impl DescriptorSet {
         // SAFETY: the set and every buffer are alive; no submit uses the set yet.
         trace::call(
             "vkUpdateDescriptorSets",
-            format_args!(
-                "{}",
-                bindings
-                    .iter()
-                    .map(|b| format!(
-                        "binding {}: {:?}, {} B of the buffer",
+            trace::lazy(|f| {
+                for b in bindings {
+                    write!(
+                        f,
+                        "binding {}: {:?}, {} B of the buffer; ",
                         b.binding, b.descriptor_type, b.range
-                    ))
-                    .collect::<Vec<_>>()
-                    .join("; ")
-            ),
+                    )?;
+                }
+                Ok(())
+            }),
             || unsafe { device.device.update_descriptor_sets(&writes, &[]) },
         );
         Ok(this)

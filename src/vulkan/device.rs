@@ -39,8 +39,7 @@ impl Device {
     pub fn new(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
         let instance = Instance::new(validate)?;
         let physical = physical_device::choose(&instance, choice)?;
-        let taps = physical.has_geometry_shader;
-        Self::with_features(instance, physical, taps)
+        Self::on(instance, physical)
     }
 
     /// [`Device::new`] for a render, which needs no optional feature: only

@@ -177,12 +177,18 @@ impl Offscreen {
 
     /// A batch's frame `index` (0, or 1 with a second frame) and the
     /// attachments, borrowed apart.
-    fn in_flight(&mut self, index: usize) -> (&mut Attachments, &mut InFlight) {
+    fn in_flight(&mut self, index: usize) -> Result<(&mut Attachments, &mut InFlight)> {
+        let count = self.frames_in_flight();
         let frame = match (index, self.second.as_mut()) {
+            (0, _) => &mut self.frame,
             (1, Some(second)) => second,
-            _ => &mut self.frame,
+            _ => {
+                return Err(Error::InvalidParameter(format!(
+                    "frame in flight {index}: there are {count}"
+                )))
+            }
         };
-        (&mut self.attachments, frame)
+        Ok((&mut self.attachments, frame))
     }
 
     /// Records and submits frame `index` of a batch, which the host must have
@@ -194,14 +200,14 @@ impl Offscreen {
         clear: [f32; 4],
         record: impl FnOnce(&ash::Device, vk::CommandBuffer) -> Result<()>,
     ) -> Result<()> {
-        let (attachments, frame) = self.in_flight(index);
+        let (attachments, frame) = self.in_flight(index)?;
         attachments.record(frame, clear, record)?;
         frame.commands.submit()
     }
 
     /// Waits for a batch's frame `index` and reads it back.
     pub fn collect(&mut self, index: usize) -> Result<Frame> {
-        let (attachments, frame) = self.in_flight(index);
+        let (attachments, frame) = self.in_flight(index)?;
         frame.commands.wait()?;
         attachments.read_back(frame)
     }

@@ -93,18 +93,17 @@ impl PipelineLayout {
             // SAFETY: valid device and create infos.
             let set_layout = trace::call(
                 "vkCreateDescriptorSetLayout",
-                format_args!(
-                    "set {}: {}",
-                    this.set_layouts.len(),
-                    bindings
-                        .iter()
-                        .map(|b| format!(
-                            "binding {} {:?} for {:?}",
+                trace::lazy(|f| {
+                    write!(f, "set {}:", this.set_layouts.len())?;
+                    for b in *bindings {
+                        write!(
+                            f,
+                            " binding {} {:?} for {:?};",
                             b.binding, b.descriptor_type, b.stage_flags
-                        ))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
+                        )?;
+                    }
+                    Ok(())
+                }),
                 || unsafe { d.create_descriptor_set_layout(&set_layout_info, None) },
             )
             .vk("vkCreateDescriptorSetLayout")?;
@@ -330,11 +329,11 @@ impl Pipeline {
                 } else {
                     "none"
                 },
-                if desc.specialization.is_empty() {
-                    String::new()
+                trace::lazy(|f| if desc.specialization.is_empty() {
+                    Ok(())
                 } else {
-                    format!(", specialization constants {:?}", desc.specialization)
-                },
+                    write!(f, ", specialization constants {:?}", desc.specialization)
+                }),
             ),
         );
         Ok(Pipeline {

@@ -286,8 +286,8 @@ fn upload_base_level(device: &Arc<Device>, image: &Image, texture: &Texture) -> 
         .collect::<Result<Vec<_>>>()?;
     let d = &device.device;
     let levels = texture.mip_levels();
+    let slots = in_flight.len();
     for band in 0..bands {
-        let slots = in_flight.len();
         let (commands, staging) = &mut in_flight[band as usize % slots];
         let top = band * band_rows;
         let count = band_rows.min(texture.height - top);
