@@ -99,88 +99,94 @@
 //!
 //! phongvk has three uses — the offscreen render binary, the conformance
 //! suite, the teaching reference — over one Vulkan flow and one Rust
-//! reference. Each part is a folder. The parts lean on each other (the twins
-//! read the programs' blocks, the programs borrow the twins' sRGB curves and
-//! sampler levels), but no module imports another in a cycle:
-//! `tests/architecture.rs` checks the graph of the files.
+//! reference. Each part is a folder, and the parts stand in layers: each
+//! takes only from the layers below it, never from one beside or above it,
+//! and inside each folder no two files or folders take from each other
+//! (`tests/architecture.rs` holds the code to it). From the bottom up:
 //!
-//! **Shared leaves.** [`error`]: one error type that names what failed;
-//! [`warning`]: what a reader or a render had to guess or drop (one line
-//! each on stderr, an error under `--strict`).
-//! [`trace`]: `--trace`. [`transform`]: the conventions (right-handed, camera
-//! looks down −Z, Vulkan Y-down clip space, pixel centres at +0.5) and the
-//! camera, model and normal matrices, all in f64. [`output`]: PNG and EXR,
-//! written atomically. [`codes`]: Vulkan's UNORM rule and the pixel readers
-//! every check shares; [`pixel_failure`] what a check reports of a pixel.
-//! [`visibility`]: the frustum and back-face skips.
-//! [`glsl_compiler`]: shaderc, for `build.rs` and for `--shaders`.
+//! 1. **What every part reports through.** [`trace`]: `--trace`;
+//!    [`warning`]: what a reader or a render had to guess or drop (one line
+//!    each on stderr, an error under `--strict`).
+//! 2. **[`mesh`]**: the UV sphere, the cube and the grid, normals,
+//!    closedness, and the OBJ/MTL reader with its error locator; then
+//!    [`error`], one error type that names what failed.
+//! 3. **Conventions, files and the shader interface.** [`transform`]: the
+//!    conventions (right-handed, camera looks down −Z, Vulkan Y-down clip
+//!    space, pixel centres at +0.5), the camera, model and normal matrices,
+//!    all in f64, and the frustum and back-face skips they allow
+//!    ([`transform::visibility`]). [`output`]: PNG and EXR, written
+//!    atomically. [`glsl_compiler`]: shaderc, for `build.rs` and for
+//!    `--shaders`. **[`shader_interface`]**: what the GLSL, the twins, the
+//!    flow and the programs share — the uniform blocks
+//!    ([`shader_interface::lecture_block`], [`shader_interface::model_blocks`]),
+//!    the light kinds ([`shader_interface::light_kind`]), the `SHADING`
+//!    constant, a texture's description, its rows and mip levels
+//!    ([`shader_interface::texture`], [`shader_interface::texel_rows`],
+//!    [`shader_interface::mip_levels`]) and the sRGB curves.
+//! 4. **[`vulkan`]**: the flow above, one module per step — the teaching
+//!    reference's spine, shared by both programs; it records what it is
+//!    given and knows neither program. Beside it, **[`reference`](mod@reference):
+//!    the Rust twins**, which know the GLSL and not the programs: the shaders
+//!    line by line in f64 ([`reference::fragment`], [`reference::vertex`],
+//!    [`reference::model`]), the sampler ([`reference::texture`]) and the
+//!    level of detail the spec lets it use ([`reference::lod`]), the interval
+//!    twin that bounds what a conformant driver may compute
+//!    ([`reference::interval`]), and a reference rasterizer
+//!    ([`reference::raster`]: coverage within the rounding of the snapped
+//!    vertices, the top-left rule, 4× sample positions, depth, interpolants
+//!    with their bounds).
+//! 5. **[`pixels`]**: a frame's pixels as the checks read them
+//!    ([`pixels::codes`], Vulkan's UNORM rule) and what a check reports of
+//!    one that failed ([`pixels::failure`]).
+//! 6. **[`lecture`]: the lecture program.** The lecture's own shaders, one
+//!    light: [`lecture::lighting`] its constants (and the block made from
+//!    them), [`lecture::scene`] what to draw (the comparison panels
+//!    included), [`lecture::render`] the scene on the flow,
+//!    [`lecture::cross_check`] every pixel against the twin,
+//!    [`lecture::caption`] the panels' captions.
+//! 7. **[`model`]: the full model.** The lecture's complete reflection model
+//!    (many lights, materials, flat / Gouraud / Phong shading, transfers,
+//!    textures); `glsl/model_lighting.glsl` is its one GLSL implementation,
+//!    included by `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag`
+//!    (Phong). [`model::params`] its parameters, [`model::blocks`] the std140
+//!    blocks made from them, [`model::scene`] lights, materials and objects,
+//!    [`model::scene_file`] the TOML reader, [`model::render`] one pipeline
+//!    per variant the draws use ([`model::variant`]), [`model::batch`]
+//!    `render --frames N` with two frames in flight, [`model::blank_image`]
+//!    why an image came out empty.
+//! 8. **[`suite`]: the conformance suite.** Two verdicts on a frame —
+//!    [`suite::raster_verdict`] (every pixel against the reference's coverage
+//!    and the interval twin, no taps) and [`suite::tap_verdict`] (the GPU's own
+//!    fragment inputs) — the catalog that runs them ([`suite::conformance`],
+//!    built into the binary, held to a driver's baseline of expected failures:
+//!    [`suite::conformance::baseline`]),
+//!    RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
+//!    user's own port ([`suite::user_shaders`]), mutants of either that measure
+//!    the suite's teeth ([`suite::mutation`]), and randomized scenes at the
+//!    hazards of the formulas ([`suite::stress`]). Where a pixel passes the raster
+//!    verdict is one named rule: [`suite::raster_verdict::pass_rule`].
+//!    Beside it, **[`bench`](mod@bench)**: run time against error, with an f64
+//!    ray-cast ground truth, the constant-colour floor, the Pareto frontier
+//!    and its plot.
 //!
-//! **[`mesh`]**: the UV sphere, the cube and the grid, normals, closedness,
-//! and the OBJ/MTL reader with its error locator.
-//!
-//! **[`vulkan`]**: the flow above, one module per step — the teaching
-//! reference's spine, shared by both programs.
-//!
-//! **[`lecture`]: the lecture program.** The lecture's own shaders, one
-//! light: [`lecture::lighting`] its constants and std140 block,
-//! [`lecture::scene`] what to draw (the comparison panels included),
-//! [`lecture::render`] the scene on the flow, [`lecture::cross_check`] every
-//! pixel against the twin, [`lecture::caption`] the panels' captions.
-//!
-//! **[`model`]: the full model.** The lecture's complete reflection model
-//! (many lights, materials, flat / Gouraud / Phong shading, transfers,
-//! textures); `glsl/model_lighting.glsl` is its one GLSL implementation,
-//! included by `glsl/model.vert` (flat, Gouraud) and `glsl/model.frag`
-//! (Phong). [`model::params`] its parameters and [`model::params::LightKind`],
-//! [`model::blocks`] the std140 blocks, [`model::scene`]
-//! lights, materials and objects, [`model::scene_file`] the TOML reader,
-//! [`model::texture`] diffuse textures (read a band of rows at a time by
-//! [`model::texel_rows`], uploaded with mipmaps by
-//! [`vulkan::texture_image`]), [`model::render`] one pipeline per variant the
-//! draws use ([`model::variant`]), [`model::batch`] `render --frames N` with two frames in flight.
-//!
-//! **[`reference`](mod@reference): the Rust twins.** The shaders line by
-//! line in f64 ([`reference::fragment`], [`reference::vertex`],
-//! [`reference::model`]), the sampler ([`reference::texture`]) and the
-//! level of detail the spec lets it use ([`reference::lod`]), the interval
-//! twin that bounds what a conformant driver may compute
-//! ([`reference::interval`]), and a reference rasterizer
-//! ([`reference::raster`]: coverage within the rounding of the snapped
-//! vertices, the top-left rule, 4× sample positions, depth, interpolants with
-//! their bounds).
-//!
-//! **[`suite`]: the conformance suite.** Two verdicts on a frame —
-//! [`suite::raster_verdict`] (every pixel against the reference's coverage
-//! and the interval twin, no taps) and [`suite::tap_verdict`] (the GPU's own
-//! fragment inputs) — the catalog that runs them ([`suite::conformance`],
-//! built into the binary, held to a driver's baseline of expected failures:
-//! [`suite::conformance::baseline`]),
-//! RelaxedPrecision read from SPIR-V ([`suite::relaxed_precision`]), a
-//! user's own port ([`suite::user_shaders`]), mutants of either that measure
-//! the suite's teeth ([`suite::mutation`]), and randomized scenes at the
-//! hazards of the formulas ([`suite::stress`]). Where a pixel passes the raster
-//! verdict is one named rule: [`suite::raster_verdict::pass_rule`].
-//!
-//! **[`bench`](mod@bench)**: run time against error, with an f64 ray-cast
-//! ground truth, the constant-colour floor, the Pareto frontier and its plot.
-//!
-//! The command line (`src/main.rs` and `src/cli/`, one file per subcommand)
-//! is the binary's, not the library's.
+//! The command line (`src/main.rs` and `src/cli/`, one file per concern:
+//! `src/cli/render/` holds `render`'s arguments, the flags beside a scene
+//! file, the scene the flags build, and the render itself) is the binary's,
+//! not the library's, and stands on all of it.
 
 pub mod bench;
-pub mod codes;
 pub mod error;
 pub mod glsl_compiler;
 pub mod lecture;
 pub mod mesh;
 pub mod model;
 pub mod output;
-pub mod pixel_failure;
+pub mod pixels;
 pub mod reference;
+pub mod shader_interface;
 pub mod suite;
 pub mod trace;
 pub mod transform;
-pub mod visibility;
 pub mod vulkan;
 pub mod warning;
 

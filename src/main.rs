@@ -46,7 +46,7 @@ struct Global {
 #[derive(Subcommand)]
 enum Command {
     /// Render one mesh (the default job renders the lecture panels to lecture.png).
-    Render(Box<cli::render::RenderArgs>),
+    Render(Box<cli::render::args::RenderArgs>),
     /// List the Vulkan devices, with the index `--device` takes.
     Devices,
     /// What the OBJ reader makes of a file: parts, materials, textures,
@@ -107,7 +107,7 @@ fn parse() -> Cli {
             .map(|id| id.as_str().to_owned())
             .collect();
         if args.scene.is_some() {
-            if let Err(message) = cli::beside_scene::check(&args.given) {
+            if let Err(message) = cli::render::beside_scene::check(&args.given) {
                 Cli::command()
                     .error(clap::error::ErrorKind::ArgumentConflict, message)
                     .exit();

@@ -230,8 +230,8 @@ fn scene_garbage_gives_a_scene_or_an_error() {
 
 #[test]
 fn texture_garbage_gives_an_image_or_an_error() {
-    use phongvk::model::texel_rows::TexelRows;
-    use phongvk::model::texture::{Filter, Texture, Wrap};
+    use phongvk::shader_interface::texel_rows::TexelRows;
+    use phongvk::shader_interface::texture::{Filter, Texture, Wrap};
     let dir = scratch("png");
     // A valid PNG, then cut and flipped bytes of it, and random bytes.
     let good = dir.join("good.png");

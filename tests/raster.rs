@@ -6,9 +6,9 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::codes::rgba;
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene_file::load_case;
+use phongvk::pixels::codes::rgba;
 use phongvk::suite::raster_verdict::{check_raster, RasterReport};
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 

@@ -235,9 +235,9 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
             .expect("object");
         let mut wrong = honest.clone();
         match change {
-            "wrap clamp" => wrong[index].wrap = phongvk::model::texture::Wrap::Clamp,
-            "wrap mirror" => wrong[index].wrap = phongvk::model::texture::Wrap::Mirror,
-            _ => wrong[index].filter = phongvk::model::texture::Filter::Linear,
+            "wrap clamp" => wrong[index].wrap = phongvk::shader_interface::texture::Wrap::Clamp,
+            "wrap mirror" => wrong[index].wrap = phongvk::shader_interface::texture::Wrap::Mirror,
+            _ => wrong[index].filter = phongvk::shader_interface::texture::Filter::Linear,
         }
         let report = check_model(&scene, renderer.prepared(), &wrong, precision, &frame);
         assert!(
@@ -265,9 +265,9 @@ fn texture_check_fails_with_the_wrong_wrap_or_filter() {
 /// codes, with the same 0.6 + 0.5.
 #[test]
 fn gpu_mipmaps_are_the_srgb_box_filter_of_the_level_above() {
-    use phongvk::model::texture::{Filter, TexelFormat, Texture, Wrap};
     use phongvk::reference::model::srgb_encode;
     use phongvk::reference::texture::{srgb8_texel, LevelTexels};
+    use phongvk::shader_interface::texture::{Filter, TexelFormat, Texture, Wrap};
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/textures/test-card.png");
     let texture = Texture::load(&path, Filter::Trilinear, Wrap::Repeat).expect("texture");
     assert_eq!(

@@ -15,9 +15,9 @@ mod common;
 
 use std::path::Path;
 
-use phongvk::codes::rgba;
 use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene_file::load_case;
+use phongvk::pixels::codes::rgba;
 use phongvk::vulkan::offscreen::{Frame, Pixels};
 
 /// Whether pixel `i` of every attachment of `a` and `b` has the same bits.

@@ -6,8 +6,8 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
-use crate::codes::color_codes;
 use crate::error::Result;
+use crate::pixels::codes::color_codes;
 use crate::vulkan::device::Device;
 
 use super::config::Config;

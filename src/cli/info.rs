@@ -30,13 +30,13 @@ pub fn run(args: &InfoArgs) -> Result<()> {
 
 /// `render --obj FILE --list`: the report of the file `--material` would
 /// draw (its MTL files read unless `--material lecture`).
-pub fn list(args: &super::render::RenderArgs) -> Result<()> {
+pub fn list(args: &super::render::args::RenderArgs) -> Result<()> {
     let Some(path) = &args.obj else {
         return Ok(());
     };
     let materials = match args.material {
-        super::render::MaterialArg::File => Materials::Read,
-        super::render::MaterialArg::Lecture => Materials::Ignore,
+        super::render::args::MaterialArg::File => Materials::Read,
+        super::render::args::MaterialArg::Lecture => Materials::Ignore,
     };
     let file = read_obj(path, materials)?;
     print!("{}", describe(&file));

@@ -2,7 +2,6 @@
 //! them to the library. `src/main.rs` parses and dispatches.
 
 pub mod bench;
-pub mod beside_scene;
 pub mod conformance;
 pub mod devices;
 pub mod info;

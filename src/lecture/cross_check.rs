@@ -12,10 +12,10 @@ use std::fmt;
 
 use glam::{DVec3, DVec4};
 
-use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::lighting::LectureBlock;
 use crate::lecture::scene::Scene;
-use crate::pixel_failure::PixelFailure;
+use crate::pixels::codes::{expected_code, pixel_codes, rgba};
+use crate::pixels::failure::PixelFailure;
 use crate::reference::fragment::{lecture_frag, FragmentOut};
 use crate::reference::Uniforms;
 use crate::vulkan::offscreen::{Frame, Pixels};
@@ -230,96 +230,15 @@ pub fn check(scene: &Scene, frame: &Frame) -> Report {
                     fail("a covered pixel outside every panel".into());
                     continue;
                 };
-                let vert_pos = tap_pos.truncate();
-                let normal_interp = px(normal).truncate();
-                let n = u.blinn_exponent();
-                let primary = lecture_frag(normal_interp, vert_pos, &u, None);
-                let mut candidates: Vec<FragmentOut> = vec![primary];
-                if primary.light_dot_normal.abs() < BRANCH_AMBIGUITY {
-                    report.ambiguous_branch += 1;
-                    candidates.push(lecture_frag(
-                        normal_interp,
-                        vert_pos,
-                        &u,
-                        Some(primary.lambertian <= 0.0),
-                    ));
-                }
-                let margin_of = |c: &FragmentOut| {
-                    (0..3)
-                        .map(|k| {
-                            (gpu[k] - c.color_gamma_corrected[k]).abs()
-                                / tolerance(c.color_gamma_corrected[k], n)
-                        })
-                        .fold(0.0, f64::max)
-                };
-                let (best, margin) = candidates
-                    .iter()
-                    .map(|c| (c, margin_of(c)))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-                    .expect("at least the primary candidate");
-                let reference = best.color_gamma_corrected;
-                let expected = [
-                    expected_code(reference.x),
-                    expected_code(reference.y),
-                    expected_code(reference.z),
-                    255,
-                ];
-                let code_diff = (0..4)
-                    .map(|k| code[k].abs_diff(expected[k]))
-                    .max()
-                    .unwrap_or(0);
-                // `margin` is NaN when the GPU value is: NaN must fail, so test for the pass.
-                let within = margin <= 1.0;
-                if !gpu.is_finite() || !within || gpu.w != 1.0 {
-                    fail(format!(
-                        "float colour {:?} vs reference {:?}: {margin:.3} of the tolerance (n = {n}); \
-                         vertPos {:?}, normalInterp {:?}",
-                        gpu.to_array(),
-                        reference.to_array(),
-                        vert_pos.to_array(),
-                        normal_interp.to_array()
-                    ));
-                }
-                if code_diff > 1 {
-                    fail(format!(
-                        "8-bit codes {code:?} vs expected {expected:?}: {code_diff} codes apart"
-                    ));
-                }
-                // The interval verdict: the float colour inside what every
-                // conforming fp32 implementation may compute, and each code
-                // one the UNORM rule allows for some value in it.
-                let allowed = crate::reference::interval::lecture_frag(normal_interp, vert_pos, &u);
-                for k in 0..3 {
-                    let (lo, hi) = crate::reference::interval::allowed_codes(allowed[k]);
-                    if hi - lo > report.widest_codes.0 {
-                        report.widest_codes = (
-                            hi - lo,
-                            format!(
-                                "({x}, {y}) channel {k}: codes {lo}..={hi} for [{}, {}]",
-                                allowed[k].lo, allowed[k].hi
-                            ),
-                        );
-                    }
-                    if !allowed[k].contains(gpu[k]) || code[k] < lo || code[k] > hi {
-                        fail(format!(
-                            "interval verdict, channel {k}: float {} code {} outside [{}, {}] (codes {lo}..={hi})",
-                            gpu[k], code[k], allowed[k].lo, allowed[k].hi
-                        ));
-                    }
-                }
-                report.max_code_difference = report.max_code_difference.max(code_diff);
-                if report.worst.as_ref().is_none_or(|w| margin > w.margin) {
-                    report.worst = Some(Worst {
-                        x,
-                        y,
-                        margin,
-                        vert_pos,
-                        normal_interp,
-                        gpu,
-                        reference,
-                    });
-                }
-                expected
+                check_covered(
+                    &mut report,
+                    &u,
+                    (x, y),
+                    gpu,
+                    code,
+                    tap_pos.truncate(),
+                    px(normal).truncate(),
+                )
             };
             for k in 0..4 {
                 report.expected[4 * i + k] = expected[k];
@@ -332,4 +251,108 @@ pub fn check(scene: &Scene, frame: &Frame) -> Report {
         }
     }
     report
+}
+
+/// One covered pixel against the twin: the float colour within the
+/// [`tolerance`] of the reference (or of the other side of an ambiguous
+/// branch), alpha exactly 1, the code within 1 of [`expected_code`], and both
+/// inside the interval verdict. Returns the expected codes.
+fn check_covered(
+    report: &mut Report,
+    u: &Uniforms,
+    (x, y): (u32, u32),
+    gpu: DVec4,
+    code: [u8; 4],
+    vert_pos: DVec3,
+    normal_interp: DVec3,
+) -> [u8; 4] {
+    let mut fail = |reason: String| report.failures.push(PixelFailure { x, y, reason });
+    let n = u.blinn_exponent();
+    let primary = lecture_frag(normal_interp, vert_pos, u, None);
+    let mut candidates: Vec<FragmentOut> = vec![primary];
+    if primary.light_dot_normal.abs() < BRANCH_AMBIGUITY {
+        report.ambiguous_branch += 1;
+        candidates.push(lecture_frag(
+            normal_interp,
+            vert_pos,
+            u,
+            Some(primary.lambertian <= 0.0),
+        ));
+    }
+    let margin_of = |c: &FragmentOut| {
+        (0..3)
+            .map(|k| {
+                (gpu[k] - c.color_gamma_corrected[k]).abs()
+                    / tolerance(c.color_gamma_corrected[k], n)
+            })
+            .fold(0.0, f64::max)
+    };
+    let (best, margin) = candidates
+        .iter()
+        .map(|c| (c, margin_of(c)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("at least the primary candidate");
+    let reference = best.color_gamma_corrected;
+    let expected = [
+        expected_code(reference.x),
+        expected_code(reference.y),
+        expected_code(reference.z),
+        255,
+    ];
+    let code_diff = (0..4)
+        .map(|k| code[k].abs_diff(expected[k]))
+        .max()
+        .unwrap_or(0);
+    // `margin` is NaN when the GPU value is: NaN must fail, so test for the pass.
+    let within = margin <= 1.0;
+    if !gpu.is_finite() || !within || gpu.w != 1.0 {
+        fail(format!(
+            "float colour {:?} vs reference {:?}: {margin:.3} of the tolerance (n = {n}); \
+             vertPos {:?}, normalInterp {:?}",
+            gpu.to_array(),
+            reference.to_array(),
+            vert_pos.to_array(),
+            normal_interp.to_array()
+        ));
+    }
+    if code_diff > 1 {
+        fail(format!(
+            "8-bit codes {code:?} vs expected {expected:?}: {code_diff} codes apart"
+        ));
+    }
+    // The interval verdict: the float colour inside what every
+    // conforming fp32 implementation may compute, and each code
+    // one the UNORM rule allows for some value in it.
+    let allowed = crate::reference::interval::lecture_frag(normal_interp, vert_pos, u);
+    for k in 0..3 {
+        let (lo, hi) = crate::reference::interval::allowed_codes(allowed[k]);
+        if hi - lo > report.widest_codes.0 {
+            report.widest_codes = (
+                hi - lo,
+                format!(
+                    "({x}, {y}) channel {k}: codes {lo}..={hi} for [{}, {}]",
+                    allowed[k].lo, allowed[k].hi
+                ),
+            );
+        }
+        if !allowed[k].contains(gpu[k]) || code[k] < lo || code[k] > hi {
+            fail(format!(
+                "interval verdict, channel {k}: float {} code {} outside [{}, {}] (codes {lo}..={hi})",
+                gpu[k], code[k], allowed[k].lo, allowed[k].hi
+            ));
+        }
+    }
+    report.max_code_difference = report.max_code_difference.max(code_diff);
+    if report.worst.as_ref().is_none_or(|w| margin > w.margin) {
+        report.worst = Some(Worst {
+            x,
+            y,
+            margin,
+            vert_pos,
+            normal_interp,
+            gpu,
+            reference,
+        });
+    }
+    expected
 }

@@ -9,35 +9,7 @@
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
-
-/// Which specular term the fragment shader uses (the lecture's `mode`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-pub enum Mode {
-    /// `mode = 1`: `pow(max(dot(halfDir, normal), 0), shininess)`.
-    BlinnPhong,
-    /// `mode = 2`: `pow(max(dot(reflectDir, viewDir), 0), shininess / 4)`.
-    Phong,
-}
-
-impl Mode {
-    /// The integer the shader compares against.
-    #[must_use]
-    pub fn shader_value(self) -> i32 {
-        match self {
-            Mode::BlinnPhong => 1,
-            Mode::Phong => 2,
-        }
-    }
-
-    /// The exponent applied to `specAngle` (the lecture's `shininess` or `shininess/4`).
-    #[must_use]
-    pub fn exponent(self, shininess: f64) -> f64 {
-        match self {
-            Mode::BlinnPhong => shininess,
-            Mode::Phong => shininess / 4.0,
-        }
-    }
-}
+pub use crate::shader_interface::lecture_block::{LectureBlock, Mode};
 
 /// The lecture's constants, as parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -141,40 +113,6 @@ pub struct LectureUniforms {
     pub lighting: Lighting,
 }
 
-/// The `Lecture` uniform block exactly as std140 lays it out in
-/// `glsl/lecture.{vert,frag}`: each `vec3` starts on 16 bytes and the scalar
-/// after it fills its fourth slot. 272 bytes.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LectureBlock {
-    /// `mat4 projection`.
-    pub projection: [f32; 16],
-    /// `mat4 modelview`.
-    pub modelview: [f32; 16],
-    /// `mat4 normalMat`.
-    pub normal_mat: [f32; 16],
-    /// `vec3 lightPos`.
-    pub light_pos: [f32; 3],
-    /// `float lightPower`.
-    pub light_power: f32,
-    /// `vec3 lightColor`.
-    pub light_color: [f32; 3],
-    /// `float shininess`.
-    pub shininess: f32,
-    /// `vec3 ambientColor`.
-    pub ambient_color: [f32; 3],
-    /// `float screenGamma`.
-    pub screen_gamma: f32,
-    /// `vec3 diffuseColor`.
-    pub diffuse_color: [f32; 3],
-    /// `int mode`.
-    pub mode: i32,
-    /// `vec3 specColor`, padded to the block's 16-byte size.
-    pub spec_color: [f32; 4],
-}
-
-const _: () = assert!(std::mem::size_of::<LectureBlock>() == 272);
-
 impl LectureBlock {
     /// Rounds the f64 uniforms to the f32 the shader reads.
     #[must_use]
@@ -193,19 +131,6 @@ impl LectureBlock {
             diffuse_color: l.diffuse_color.as_vec3().to_array(),
             mode: l.mode.shader_value(),
             spec_color: l.spec_color.as_vec3().extend(0.0).to_array(),
-        }
-    }
-
-    /// The block's bytes, as copied into the uniform buffer.
-    #[must_use]
-    pub fn as_bytes(&self) -> &[u8] {
-        // SAFETY: `LectureBlock` is `repr(C)`, made only of f32/i32 with no
-        // padding (checked by the size assertion above), so every byte is initialised.
-        unsafe {
-            std::slice::from_raw_parts(
-                (self as *const Self).cast::<u8>(),
-                std::mem::size_of::<Self>(),
-            )
         }
     }
 }

@@ -219,7 +219,7 @@ impl Scene {
 
     /// Each draw's cull mode and front face, in [`Scene::draws`]' order:
     /// the back faces of a closed mesh seen from outside are culled
-    /// ([`crate::visibility::culling`]). `closed[mesh]`: whether that mesh
+    /// ([`crate::transform::visibility::culling`]). `closed[mesh]`: whether that mesh
     /// is closed ([`Mesh::is_closed`]).
     #[must_use]
     pub fn culling(&self, closed: &[bool]) -> Vec<(vk::CullModeFlags, vk::FrontFace)> {
@@ -228,7 +228,7 @@ impl Scene {
 
     /// [`Scene::culling`], asking `is_closed(mesh)` only for a mesh some draw
     /// sees wholly from in front of the near plane
-    /// ([`crate::visibility::seen_from_outside`]): elsewhere the answer
+    /// ([`crate::transform::visibility::seen_from_outside`]): elsewhere the answer
     /// changes nothing, and finding it welds the whole mesh.
     pub fn culling_where(
         &self,
@@ -239,10 +239,12 @@ impl Scene {
             for object in &panel.objects {
                 let modelview = panel.camera.view() * object.transform.matrix();
                 // A pass over the vertices; the weld of closedness costs more.
-                let bounds = crate::visibility::view_bounds(&self.meshes[object.mesh], modelview);
-                let outside = crate::visibility::seen_from_outside(bounds, panel.camera.near);
+                let bounds =
+                    crate::transform::visibility::view_bounds(&self.meshes[object.mesh], modelview);
+                let outside =
+                    crate::transform::visibility::seen_from_outside(bounds, panel.camera.near);
                 let closed_bounds = (outside && is_closed(object.mesh)).then_some(bounds);
-                out.push(crate::visibility::culling(
+                out.push(crate::transform::visibility::culling(
                     false,
                     closed_bounds,
                     modelview,

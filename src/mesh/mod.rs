@@ -47,6 +47,7 @@ mod mtl;
 mod normals;
 mod obj;
 mod obj_fault;
+mod obj_merge;
 mod obj_statements;
 mod shapes;
 mod text;
@@ -54,7 +55,7 @@ mod topology;
 
 use std::fmt;
 use std::io;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub use mtl::{At, MtlMaterial, MtlTexture};
 pub use obj::{read_obj, strict, Materials, ObjFile, ObjPart};
@@ -170,6 +171,17 @@ impl fmt::Display for MeshError {
                 line: None,
                 reason,
             } => write!(f, "{}: {reason}", path.display()),
+        }
+    }
+}
+
+impl MeshError {
+    /// An OBJ file's fault: the file, its line where known, and why.
+    pub(crate) fn obj(path: &Path, line: Option<usize>, reason: String) -> Self {
+        MeshError::Obj {
+            path: path.to_path_buf(),
+            line,
+            reason,
         }
     }
 }

@@ -17,9 +17,10 @@ use std::path::{Path, PathBuf};
 use glam::DVec3;
 
 use super::mtl::{parse_mtl, MtlMaterial};
-use super::obj_fault::{first_fault, locate_tobj_error, non_finite_line, tobj_reason};
+use super::obj_fault::{first_fault, locate_tobj_error, tobj_reason};
+use super::obj_merge::merge_models;
 use super::obj_statements::{read_statements, Counts, Statements};
-use super::{Mesh, MeshError, Vertex, FALLBACK_NORMAL, MAX_VERTICES, TINY_LENGTH};
+use super::{Mesh, MeshError, MAX_VERTICES};
 use crate::warning::Warnings;
 
 impl Mesh {
@@ -154,7 +155,7 @@ impl ObjFile {
 ///   normal is computed from the faces: the sum of the un-normalised cross
 ///   products `e1 × e2` of the triangles around it (so each face weighs by
 ///   its area, and zero-area faces add nothing), normalised; a vertex whose
-///   sum is zero gets [`FALLBACK_NORMAL`].
+///   sum is zero gets [`FALLBACK_NORMAL`](super::FALLBACK_NORMAL).
 /// - A missing MTL file or texture, an unknown statement, a `usemtl` no MTL
 ///   file defines: a warning, and the file is read on without it.
 ///
@@ -195,7 +196,7 @@ pub(super) fn parse_obj_file(
         warnings.push(path, line, message);
     }
     let statements = read_statements(path, &decoded.text, &mut warnings)
-        .map_err(|(line, reason)| obj_error(path, Some(line), reason))?;
+        .map_err(|(line, reason)| MeshError::obj(path, Some(line), reason))?;
     crate::trace::step(
         started,
         "decode + statements",
@@ -311,7 +312,7 @@ fn read_libraries(
                 warnings.push(&found.path, line, message);
             }
             let read = parse_mtl(&found.path, &decoded.text, warnings)
-                .map_err(|(line, reason)| obj_error(&found.path, Some(line), reason))?;
+                .map_err(|(line, reason)| MeshError::obj(&found.path, Some(line), reason))?;
             materials.extend(read);
             files.push(found.path);
         }
@@ -386,7 +387,7 @@ fn run_and_locate(path: &Path, statements: &Statements) -> Result<Vec<tobj::Mode
     let text = || statements.joined().into_bytes();
     match outcome {
         Ok(Ok(models)) => Ok(models),
-        Ok(Err(error)) => Err(obj_error(
+        Ok(Err(error)) => Err(MeshError::obj(
             path,
             locate_tobj_error(&text(), error),
             tobj_reason(error).to_owned(),
@@ -396,12 +397,12 @@ fn run_and_locate(path: &Path, statements: &Statements) -> Result<Vec<tobj::Mode
         Err(message) => {
             let panicked = format!("the OBJ parser (tobj) panicked on this file ({message})");
             Err(match first_fault(&text()) {
-                Some((line, error)) => obj_error(
+                Some((line, error)) => MeshError::obj(
                     path,
                     Some(line),
                     format!("{panicked}; this line has a fault: {}", tobj_reason(error)),
                 ),
-                None => obj_error(path, None, panicked),
+                None => MeshError::obj(path, None, panicked),
             })
         }
     }
@@ -419,7 +420,7 @@ fn split_by_material(
 ) -> Result<Vec<ObjPart>, MeshError> {
     let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
     if total > MAX_VERTICES as usize {
-        return Err(obj_error(
+        return Err(MeshError::obj(
             path,
             None,
             format!("{total} vertices, more than the cap of {MAX_VERTICES} vertices"),
@@ -472,7 +473,7 @@ fn split_by_material(
         } else {
             String::new()
         };
-        return Err(obj_error(
+        return Err(MeshError::obj(
             path,
             None,
             format!("no triangles: the file has no face (`f` line) with three or more vertices{dropped}"),
@@ -526,187 +527,4 @@ pub(super) fn parse_obj(path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
     let file = parse_obj_file(path, bytes, Materials::Ignore)?;
     strict(&file.warnings)?;
     Ok(file.merged())
-}
-
-fn obj_error(path: &Path, line: Option<usize>, reason: String) -> MeshError {
-    MeshError::Obj {
-        path: path.to_path_buf(),
-        line,
-        reason,
-    }
-}
-
-/// tobj's float type is f32 or f64 depending on its `use_f64` feature, which
-/// another crate in the build may switch on; this reads either.
-fn to_f32<F: Into<f64>>(value: F) -> f32 {
-    value.into() as f32
-}
-
-/// `N` finite f32s from a slice of tobj's data, or `None` if any is not finite
-/// once it is an f32 (or the slice is short, which tobj never produces).
-fn finite_array<F: Into<f64> + Copy, const N: usize>(values: &[F]) -> Option<[f32; N]> {
-    let mut out = [0.0; N];
-    for (slot, &value) in out.iter_mut().zip(values) {
-        *slot = to_f32(value);
-    }
-    (values.len() >= N && out.iter().all(|x| x.is_finite())).then_some(out)
-}
-
-/// Joins tobj's models into one mesh (`label` names it in warnings),
-/// checking everything the renderer relies on.
-fn merge_models(
-    path: &Path,
-    statements: &Statements,
-    models: &[&tobj::Model],
-    label: &str,
-    warnings: &mut Warnings,
-) -> Result<Mesh, MeshError> {
-    let total: usize = models.iter().map(|m| m.mesh.positions.len() / 3).sum();
-    let mut vertices = Vec::with_capacity(total);
-    let mut indices = Vec::new();
-    let mut needs_normal = Vec::with_capacity(total);
-    for model in models {
-        let base = vertices.len();
-        let dropped = append_vertices(
-            path,
-            statements,
-            &model.mesh,
-            &mut vertices,
-            &mut needs_normal,
-        )?;
-        if dropped {
-            warnings.push(
-                path,
-                None,
-                format!(
-                    "in {label}, some face corners name a `vt` and others do not; \
-                     their texture coordinates are dropped (all 0, 0)"
-                ),
-            );
-        }
-        append_indices(path, model, base, &mut indices)?;
-    }
-    let mut mesh = Mesh { vertices, indices };
-    if needs_normal.contains(&true) {
-        mesh.fill_smooth_normals(&needs_normal);
-    }
-    Ok(mesh)
-}
-
-/// Appends one model's vertices, each with its texture coordinate flipped to
-/// `v = 0` at the top and its file normal normalised, and says for each
-/// whether it still needs a normal from the faces (none usable in the file).
-/// Returns whether it had texture coordinates on some corners only (and so
-/// dropped them).
-fn append_vertices(
-    path: &Path,
-    statements: &Statements,
-    mesh: &tobj::Mesh,
-    vertices: &mut Vec<Vertex>,
-    needs_normal: &mut Vec<bool>,
-) -> Result<bool, MeshError> {
-    let base = vertices.len();
-    let count = mesh.positions.len() / 3;
-    // In single-index mode tobj appends a normal or texture coordinate only
-    // for corners that name one, so a partial list cannot be matched to
-    // vertices and is treated as absent.
-    let has_normals = mesh.normals.len() == 3 * count;
-    let has_tex_coords = mesh.texcoords.len() == 2 * count;
-    let non_finite = |what: &str, keyword: &str, vertex: usize| {
-        non_finite_error(path, statements, what, keyword, vertex)
-    };
-    for (i, position) in mesh.positions.chunks_exact(3).enumerate() {
-        let vertex = base + i;
-        let position =
-            finite_array::<_, 3>(position).ok_or_else(|| non_finite("position", "v", vertex))?;
-        let tex_coord = if has_tex_coords {
-            let [u, v] = mesh
-                .texcoords
-                .get(2 * i..2 * i + 2)
-                .and_then(finite_array::<_, 2>)
-                .ok_or_else(|| non_finite("texture coordinate", "vt", vertex))?;
-            [u, 1.0 - v]
-        } else {
-            [0.0, 0.0]
-        };
-        let file_normal = if has_normals {
-            let normal = mesh
-                .normals
-                .get(3 * i..3 * i + 3)
-                .and_then(finite_array::<_, 3>)
-                .ok_or_else(|| non_finite("normal", "vn", vertex))?;
-            let normal = DVec3::from(glam::Vec3::from(normal));
-            let length = normal.length();
-            (length > TINY_LENGTH).then(|| (normal / length).as_vec3().to_array())
-        } else {
-            None
-        };
-        needs_normal.push(file_normal.is_none());
-        vertices.push(Vertex {
-            position,
-            tex_coord,
-            normal: file_normal.unwrap_or(FALLBACK_NORMAL),
-        });
-    }
-    Ok(!has_tex_coords && !mesh.texcoords.is_empty())
-}
-
-/// Vertex `vertex` (of the merged mesh) has a non-finite `what`; the message
-/// names the first `keyword` line with one, since tobj renumbers vertices.
-fn non_finite_error(
-    path: &Path,
-    statements: &Statements,
-    what: &str,
-    keyword: &str,
-    vertex: usize,
-) -> MeshError {
-    let hint = match non_finite_line(statements.joined().as_bytes(), keyword) {
-        Some(line) => format!(" (the first `{keyword}` line with one is line {line})"),
-        None => String::new(),
-    };
-    obj_error(
-        path,
-        None,
-        format!("vertex {vertex} has a non-finite {what} (NaN or infinite){hint}"),
-    )
-}
-
-/// Appends one model's triangles, its indices moved past the `base` vertices
-/// of the models before it.
-fn append_indices(
-    path: &Path,
-    model: &tobj::Model,
-    base: usize,
-    indices: &mut Vec<u32>,
-) -> Result<(), MeshError> {
-    let mesh = &model.mesh;
-    let count = mesh.positions.len() / 3;
-    // tobj builds these indices itself, so a failure here is a tobj bug;
-    // checked anyway because an index past the buffer is a GPU fault.
-    if mesh.indices.len() % 3 != 0 {
-        return Err(obj_error(
-            path,
-            None,
-            format!(
-                "model \"{}\" has {} indices, not a whole number of triangles",
-                model.name,
-                mesh.indices.len()
-            ),
-        ));
-    }
-    for &index in &mesh.indices {
-        if index as usize >= count {
-            return Err(obj_error(
-                path,
-                None,
-                format!(
-                    "model \"{}\" has index {index} but only {count} vertices",
-                    model.name
-                ),
-            ));
-        }
-        // base + index < total <= MAX_VERTICES, so this fits.
-        indices.push((base + index as usize) as u32);
-    }
-    Ok(())
 }

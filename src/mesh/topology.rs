@@ -1,5 +1,5 @@
 //! Whether a mesh is closed: welded by position, every edge shared by two
-//! triangles, once each way. `crate::visibility::culling` culls the back faces
+//! triangles, once each way. `crate::transform::visibility::culling` culls the back faces
 //! of a closed mesh seen from outside.
 
 use super::Mesh;

@@ -66,7 +66,7 @@ pub struct BatchReport {
     /// The files, in frame order.
     pub files: Vec<PathBuf>,
     /// The turntable numbers of the frames whose every pixel is the same
-    /// ([`crate::model::coverage::is_uniform`]): the frames to explain.
+    /// ([`crate::model::blank_image::is_uniform`]): the frames to explain.
     pub uniform: Vec<u32>,
 }
 
@@ -223,7 +223,7 @@ struct FileSettings {
 /// first pixel that differs, so an ordinary frame costs a few bytes' look).
 fn is_uniform_frame(frame: &Frame) -> bool {
     match frame.attachments.first() {
-        Some(Pixels::Unorm8(codes)) => crate::model::coverage::is_uniform(codes),
+        Some(Pixels::Unorm8(codes)) => crate::model::blank_image::is_uniform(codes),
         // Every pixel's four floats the first pixel's, bit for bit.
         Some(Pixels::Float(values)) => values.chunks_exact(4).all(|p| {
             p.iter()

@@ -5,7 +5,8 @@
 //! - [`params`]: lights, materials, shadings, transfers and their limits;
 //!   [`blocks`]: the std140 blocks the shaders read, made from them;
 //! - [`scene`]: lights, materials and objects, prepared into per-draw blocks;
-//!   [`scene_file`] reads a scene from TOML, [`texture`] its textures,
+//!   [`scene_file`] reads a scene from TOML, and its textures
+//!   ([`crate::shader_interface::texture`]);
 //!   [`mtl_material`] an OBJ's MTL materials as the model's;
 //! - [`alpha`]: coverage alpha, a transparent background, and the PNG's
 //!   straight colour recovered from the resolve;
@@ -14,19 +15,18 @@
 //!   blocks of each frame in flight;
 //! - [`batch`]: `render --frames N`, two frames in flight;
 //! - [`framing`]: bounding spheres and a camera fitted to them (`auto_frame`);
-//!   [`coverage`]: why an image came out empty, triangle by triangle, on the CPU.
+//!   [`blank_image`]: why an image came out empty, triangle by triangle, on the CPU.
 
 pub mod alpha;
 pub mod batch;
+pub mod blank_image;
 pub mod blocks;
-pub mod coverage;
 pub mod framing;
 pub mod mtl_material;
 pub mod params;
 pub mod render;
 pub mod scene;
 pub mod scene_file;
-pub mod texel_rows;
-pub mod texture;
 mod uniforms;
+mod uploads;
 pub mod variant;

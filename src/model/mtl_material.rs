@@ -6,7 +6,7 @@ use glam::DVec3;
 
 use crate::mesh::{At, MtlMaterial};
 use crate::model::params::{Material, INTENSITY_MAX, SHININESS_MAX};
-use crate::model::texture::{Filter, Texture, Wrap};
+use crate::shader_interface::texture::{Filter, Texture, Wrap};
 use crate::warning::Warnings;
 
 /// A material from an MTL file; what the file leaves out is the lecture's.

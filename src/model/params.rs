@@ -33,9 +33,9 @@
 use glam::{DVec3, DVec4};
 
 use crate::error::{Error, Result};
-
-/// How many lights one scene may have (the `lights` array in `glsl/model_lighting.glsl`).
-pub const MAX_LIGHTS: usize = 32;
+pub use crate::shader_interface::light_kind::LightKind;
+pub use crate::shader_interface::model_blocks::MAX_LIGHTS;
+pub use crate::shader_interface::shading::Shading;
 
 /// The largest intensity, power, attenuation factor or material colour a
 /// scene may give. With the attenuation divisor at least 10⁻⁴
@@ -64,29 +64,6 @@ fn bounded(what: &str, name: &str, value: f64, max: f64) -> Result<()> {
     }
 }
 
-/// Where lighting is evaluated, as the lecture's "Normals interpolation" slide defines it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
-pub enum Shading {
-    /// Once per triangle, with the face normal.
-    Flat,
-    /// Once per vertex; colours interpolated.
-    Gouraud,
-    /// Once per fragment; normals interpolated.
-    Phong,
-}
-
-impl Shading {
-    /// The `SHADING` specialization constant.
-    #[must_use]
-    pub fn constant(self) -> i32 {
-        match self {
-            Shading::Flat => 0,
-            Shading::Gouraud => 1,
-            Shading::Phong => 2,
-        }
-    }
-}
-
 /// Which coordinate frame a light's position is given in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LightSpace {
@@ -94,55 +71,6 @@ pub enum LightSpace {
     View,
     /// Fixed in the world.
     World,
-}
-
-/// What kind of light a [`Light`] is: which terms of the model it has.
-///
-/// The kind is derived from the light's values ([`Light::kind`]) and read
-/// back from its block the same way ([`crate::model::blocks::LightBlock::kind`]),
-/// never stored beside them, so it cannot disagree with what the shader
-/// reads. Each place that treats the kinds differently matches on it, so a
-/// new kind is a compile error there.
-///
-/// Attenuation with distance is a property of the positional kinds, not a
-/// kind of its own: only a light at a position has a distance, whether the
-/// divisor `c + l·d + q·d²` depends on it is the same question for a point
-/// and a spot light (the `ATTENUATED` mask: the shader skips `length()`
-/// where it does not), and as a kind it would double the positional kinds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightKind {
-    /// w = 0: parallel rays shining from direction xyz; no distance, so
-    /// `att = power`.
-    Directional,
-    /// w = 0 with a cone, as OpenGL allows: the cone is tested against the
-    /// one direction the light shines from, so its spot factor is one
-    /// constant over the whole scene (0 outside the cone).
-    DirectionalSpot,
-    /// w = 1 with no cone (cutoff 180°).
-    Point {
-        /// The linear or quadratic factor is non-zero: `att` varies with distance.
-        attenuated: bool,
-    },
-    /// w = 1 with a cone of half-angle `spot_cutoff_degrees` about `spot_direction`.
-    Spot {
-        /// The linear or quadratic factor is non-zero: `att` varies with distance.
-        attenuated: bool,
-    },
-}
-
-impl LightKind {
-    /// The kind of a light that is `directional` (or positional), has a
-    /// `cone` or not, and is `attenuated` by distance or not (which a
-    /// directional light, without a distance, never is).
-    #[must_use]
-    pub fn new(directional: bool, cone: bool, attenuated: bool) -> Self {
-        match (directional, cone) {
-            (true, false) => LightKind::Directional,
-            (true, true) => LightKind::DirectionalSpot,
-            (false, false) => LightKind::Point { attenuated },
-            (false, true) => LightKind::Spot { attenuated },
-        }
-    }
 }
 
 /// One light, as OpenGL's `GL_LIGHTi`.
@@ -215,13 +143,8 @@ impl Light {
             ));
         }
         let kind = self.kind();
-        match kind {
-            LightKind::Directional | LightKind::DirectionalSpot => {
-                if self.position.truncate().length_squared() == 0.0 {
-                    return bad("a directional light needs a non-zero direction".into());
-                }
-            }
-            LightKind::Point { .. } | LightKind::Spot { .. } => {}
+        if !kind.positional() && self.position.truncate().length_squared() == 0.0 {
+            return bad("a directional light needs a non-zero direction".into());
         }
         for (name, c) in [
             ("ambient", self.ambient),
@@ -253,13 +176,8 @@ impl Light {
                 "spot cutoff {cutoff} must be within 0..=90 degrees, or 180 for no spot"
             ));
         }
-        match kind {
-            LightKind::Spot { .. } | LightKind::DirectionalSpot => {
-                if self.spot_direction.length_squared() == 0.0 {
-                    return bad("a spot light needs a non-zero spot direction".into());
-                }
-            }
-            LightKind::Directional | LightKind::Point { .. } => {}
+        if kind.cone() && self.spot_direction.length_squared() == 0.0 {
+            return bad("a spot light needs a non-zero spot direction".into());
         }
         bounded(what, "spot exponent", self.spot_exponent, SHININESS_MAX)?;
         Ok(())

@@ -6,9 +6,7 @@
 //! the scene's draws use ([`crate::model::variant`]: only those are built),
 //! and the scene's meshes, recorded into an [`Offscreen`] frame.
 
-use std::cell::OnceCell;
 use std::sync::Arc;
-use std::time::Instant;
 
 use ash::vk;
 
@@ -16,11 +14,10 @@ use crate::error::{Error, Result};
 use crate::model::alpha::Alpha;
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
-use crate::model::texture::{Filter, Texture, Wrap};
 use crate::model::uniforms::Uniforms;
+use crate::model::uploads::{upload_meshes, upload_textures, DeviceTexture};
 use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
-use crate::trace;
 use crate::vulkan::descriptors::DescriptorSet;
 use crate::vulkan::device::Device;
 use crate::vulkan::draw::{record_draws, DrawCall};
@@ -31,7 +28,6 @@ use crate::vulkan::pipeline::{
     MODEL_TAPS,
 };
 use crate::vulkan::shaders;
-use crate::vulkan::texture_image::TextureImage;
 
 /// The 8-bit target that encodes sRGB on store.
 pub const SRGB_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -74,7 +70,7 @@ struct Skips {
     /// ([`ModelScene::object_lights`]); the pipelines are specialized on it.
     lights: bool,
     /// Cull the back faces of closed meshes seen from outside
-    /// ([`crate::visibility::culling`]): dynamic state, decided each frame.
+    /// ([`crate::transform::visibility::culling`]): dynamic state, decided each frame.
     closed_back_faces: bool,
 }
 
@@ -535,77 +531,4 @@ fn variant_pipelines(
         pipelines.push((variant, Pipeline::new(device, layout, &desc)?));
     }
     Ok(pipelines)
-}
-
-/// A texture on the device, and its levels as the GPU holds them, read
-/// back the first time a check asks ([`ModelRenderer::draw_textures`]).
-struct DeviceTexture {
-    image: TextureImage,
-    filter: Filter,
-    wrap: Wrap,
-    sampled: OnceCell<SampledTexture>,
-}
-
-impl DeviceTexture {
-    /// The levels, read back on first use.
-    fn sampled(&self) -> Result<&SampledTexture> {
-        if let Some(sampled) = self.sampled.get() {
-            return Ok(sampled);
-        }
-        let levels = self.image.read_levels()?;
-        Ok(self.sampled.get_or_init(|| SampledTexture {
-            levels,
-            filter: self.filter,
-            wrap: self.wrap,
-        }))
-    }
-}
-
-/// The scene's textures on the device, each with the descriptor set that
-/// binds it: slot 0 is the white texture of untextured materials, slot
-/// i + 1 the scene's texture i.
-fn upload_textures(
-    device: &Arc<Device>,
-    layout: &PipelineLayout,
-    scene_textures: &[Texture],
-) -> Result<(Vec<DeviceTexture>, Vec<DescriptorSet>)> {
-    let mut textures = Vec::with_capacity(scene_textures.len() + 1);
-    for texture in std::iter::once(&Texture::white()).chain(scene_textures) {
-        let image = TextureImage::new(device, texture)?;
-        textures.push(DeviceTexture {
-            image,
-            filter: texture.filter,
-            wrap: texture.wrap,
-            sampled: OnceCell::new(),
-        });
-    }
-    let texture_sets = textures
-        .iter()
-        .map(|DeviceTexture { image, .. }| {
-            DescriptorSet::with_texture(
-                device,
-                layout.set_layouts[1],
-                image.image.view,
-                image.sampler,
-            )
-        })
-        .collect::<Result<Vec<_>>>()?;
-    Ok((textures, texture_sets))
-}
-
-/// The prepared meshes in vertex and index buffers.
-fn upload_meshes(device: &Arc<Device>, prepared: &Prepared) -> Result<Vec<MeshBuffers>> {
-    let started = Instant::now();
-    let meshes = prepared
-        .meshes
-        .iter()
-        .map(|m| MeshBuffers::new(device, m))
-        .collect::<Result<Vec<_>>>()?;
-    let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
-    trace::step(
-        started,
-        "upload meshes",
-        format_args!("{} meshes, {triangles} triangles", meshes.len()),
-    );
-    Ok(meshes)
 }

@@ -10,11 +10,11 @@ use crate::lecture::lighting::Mode;
 use crate::mesh::Mesh;
 use crate::model::alpha::Alpha;
 use crate::model::blocks::{FrameBlock, ObjectBlock};
-use crate::model::params::{Light, LightKind, Material, Shading, Transfer};
-use crate::model::texture::Texture;
+use crate::model::params::{Light, Material, Shading, Transfer};
 use crate::reference::model::srgb_decode;
+use crate::shader_interface::texture::Texture;
+use crate::transform::visibility::{in_frustum, view_bounds};
 use crate::transform::{normal_matrix, Camera, ModelTransform};
-use crate::visibility::{in_frustum, view_bounds};
 
 /// One mesh placed in the world, with how it is lit.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,7 +81,7 @@ pub struct PreparedDraw {
     /// `None` for the 1×1 white texture.
     pub texture: Option<usize>,
     /// Whether its bounding sphere reaches into the view frustum; a draw
-    /// that cannot make a fragment is not recorded ([`crate::visibility::in_frustum`]).
+    /// that cannot make a fragment is not recorded ([`crate::transform::visibility::in_frustum`]).
     pub visible: bool,
 }
 
@@ -93,7 +93,7 @@ pub struct FrameBlocks {
     /// Whether each object's bounding sphere reaches into the view frustum.
     pub visible: Vec<bool>,
     /// Each object's cull mode and front face in this frame
-    /// ([`crate::visibility::culling`]).
+    /// ([`crate::transform::visibility::culling`]).
     pub culling: Vec<(vk::CullModeFlags, vk::FrontFace)>,
     /// The `Frame` block.
     pub frame: FrameBlock,
@@ -202,14 +202,14 @@ impl ModelScene {
     /// both false, the scene exactly as written. With `cull_lights`, objects
     /// are lit only by the lights that can move their codes; with
     /// `cull_closed`, the back faces of closed meshes seen from outside are
-    /// culled ([`crate::visibility::culling`]).
+    /// culled ([`crate::transform::visibility::culling`]).
     pub fn prepare_with(&self, cull_lights: bool, cull_closed: bool) -> Result<Prepared> {
         self.validate()?;
         // Closedness is a property of the mesh, found once (it welds the
         // vertices): a batch keeps it and re-decides the culling each frame.
         // It is found only where it can change a decision: for an object
         // that does not cull its back faces anyway and is seen from outside
-        // ([`crate::visibility::seen_from_outside`]). `false` elsewhere is
+        // ([`crate::transform::visibility::seen_from_outside`]). `false` elsewhere is
         // always safe: not culling never changes a pixel, only the time.
         let mut closed = vec![false; self.meshes.len()];
         if cull_closed {
@@ -219,7 +219,7 @@ impl ModelScene {
                 let bounds =
                     view_bounds(&self.meshes[object.mesh], view * object.transform.matrix());
                 let decides = !object.cull_back_faces
-                    && crate::visibility::seen_from_outside(bounds, self.camera.near);
+                    && crate::transform::visibility::seen_from_outside(bounds, self.camera.near);
                 if decides && !found[object.mesh] {
                     found[object.mesh] = true;
                     closed[object.mesh] = self.meshes[object.mesh].is_closed();
@@ -315,7 +315,7 @@ impl ModelScene {
                 }
                 visible.push(in_frustum(projection, centre, radius));
                 let is_closed = closed.get(object.mesh).copied().unwrap_or(false);
-                culling.push(crate::visibility::culling(
+                culling.push(crate::transform::visibility::culling(
                     object.cull_back_faces,
                     is_closed.then_some((centre, radius)),
                     modelview,
@@ -374,7 +374,7 @@ impl ModelScene {
     /// The lights that light one object, ascending (its `lightList`): every
     /// light whose contribution, summed with the others dropped, cannot
     /// exceed [`ModelScene::code_slack`] anywhere on the object (its bounding
-    /// sphere `centre`, `radius` in view space, [`crate::visibility::view_bounds`]) is dropped,
+    /// sphere `centre`, `radius` in view space, [`crate::transform::visibility::view_bounds`]) is dropped,
     /// the weakest first.
     ///
     /// A light adds `k_a·I_a + att·spot·(k_s·spec·I_s + λ·k_d·texel·I_d)`
@@ -404,17 +404,16 @@ impl ModelScene {
             .enumerate()
             .map(|(j, light)| {
                 let k = light.attenuation.map(f64::from);
-                let att = match light.kind() {
-                    LightKind::Directional | LightKind::DirectionalSpot => k[3],
-                    LightKind::Point { .. } | LightKind::Spot { .. } => {
-                        let d = ((d3(light.position) - centre).length() - radius).max(0.0);
-                        let denominator = k[0] + k[1] * d + k[2] * d * d;
-                        if denominator > 0.0 {
-                            k[3] / denominator
-                        } else {
-                            f64::INFINITY
-                        }
+                let att = if light.kind().positional() {
+                    let d = ((d3(light.position) - centre).length() - radius).max(0.0);
+                    let denominator = k[0] + k[1] * d + k[2] * d * d;
+                    if denominator > 0.0 {
+                        k[3] / denominator
+                    } else {
+                        f64::INFINITY
                     }
+                } else {
+                    k[3]
                 };
                 let bound = ka * d3(light.ambient)
                     + att.abs() * (spec_max * ks * d3(light.specular) + kd * d3(light.diffuse));

@@ -11,9 +11,10 @@
 //! (`tests/specialization.rs`).
 
 use crate::model::blocks::FrameBlock;
-use crate::model::params::{LightKind, Shading, MAX_LIGHTS};
+use crate::model::params::{Shading, MAX_LIGHTS};
 use crate::model::scene::PreparedDraw;
 use crate::reference::model::ObjectU;
+use crate::shader_interface::light_kind::MASKS;
 
 /// What one draw's pipeline is specialized on, beside the frame's
 /// [`FrameConstants`]: only the variants the scene's objects use are built.
@@ -31,7 +32,7 @@ pub struct Variant {
     pub textured: bool,
     /// `POSITIONAL`, `SPOT`, `ATTENUATED` (constants 8–10): bit n describes
     /// the n-th light the object is lit by.
-    pub kinds: [u32; 3],
+    pub kinds: [u32; MASKS.len()],
     /// `LIST_IS_PREFIX` (constant 11): the object's lights are 0, 1, …, so
     /// the shader need not look them up in `lightList`.
     pub prefix: bool,
@@ -49,24 +50,19 @@ impl Variant {
                 mode: -1,
                 specular: true,
                 textured: true,
-                kinds: [0; 3],
+                kinds: [0; MASKS.len()],
                 prefix: false,
             };
         }
         let o = ObjectU::from_block(&draw.block);
         let count = (frame.counts[0].max(0) as usize).min(MAX_LIGHTS);
         let lit = o.lights(count);
-        let mut kinds = [0u32; 3];
+        let mut kinds = [0u32; MASKS.len()];
         for (n, &j) in lit.iter().enumerate() {
-            let (positional, spot, attenuated) = match frame.lights[j].kind() {
-                LightKind::Directional => (false, false, false),
-                LightKind::DirectionalSpot => (false, true, false),
-                LightKind::Point { attenuated } => (true, false, attenuated),
-                LightKind::Spot { attenuated } => (true, true, attenuated),
-            };
-            for (mask, set) in kinds.iter_mut().zip([positional, spot, attenuated]) {
-                if set {
-                    *mask |= 1u32 << n;
+            let kind = frame.lights[j].kind();
+            for (bits, mask) in kinds.iter_mut().zip(&MASKS) {
+                if (mask.of)(kind) {
+                    *bits |= 1u32 << n;
                 }
             }
         }
@@ -114,11 +110,12 @@ impl FrameConstants {
         }
     }
 
-    /// Constants 0–12 for `variant`, in `constant_id` order (the masks are
-    /// GLSL ints: the bit patterns travel unchanged).
+    /// Constants 0–12 for `variant`, in `constant_id` order; the light-kind
+    /// masks go where [`MASKS`] declares them (they are GLSL ints: the bit
+    /// patterns travel unchanged).
     #[must_use]
     pub fn constants(&self, variant: &Variant) -> [i32; 13] {
-        [
+        let mut constants = [
             variant.shading.constant(),
             variant.lights,
             self.transfer,
@@ -127,11 +124,15 @@ impl FrameConstants {
             i32::from(variant.specular),
             i32::from(variant.textured),
             self.kinds_known,
-            variant.kinds[0] as i32,
-            variant.kinds[1] as i32,
-            variant.kinds[2] as i32,
+            0,
+            0,
+            0,
             i32::from(variant.prefix),
             self.infinite_viewer,
-        ]
+        ];
+        for (mask, bits) in MASKS.iter().zip(variant.kinds) {
+            constants[mask.constant_id as usize] = bits as i32;
+        }
+        constants
     }
 }

@@ -24,7 +24,7 @@ pub mod vertex;
 
 use glam::{DMat4, DVec3};
 
-use crate::lecture::lighting::{LectureBlock, Mode};
+use crate::shader_interface::lecture_block::{LectureBlock, Mode};
 
 /// The `Lecture` block as f64, exactly the f32 values the GPU reads.
 #[derive(Clone, Copy, Debug, PartialEq)]

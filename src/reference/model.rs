@@ -5,8 +5,10 @@
 use glam::{DMat4, DVec3, DVec4};
 
 use super::fragment::reflect;
-use crate::model::blocks::{FrameBlock, ObjectBlock};
-use crate::model::params::{LightKind, Shading};
+use crate::shader_interface::light_kind::LightKind;
+use crate::shader_interface::model_blocks::{FrameBlock, ObjectBlock};
+use crate::shader_interface::shading::Shading;
+pub use crate::shader_interface::srgb::{srgb_decode, srgb_encode};
 
 /// One light of the `Frame` block, widened.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,7 +77,7 @@ pub struct ObjectU {
     /// `flags`.
     pub flags: [i32; 4],
     /// `lightList`.
-    pub light_list: [[i32; 4]; crate::model::params::MAX_LIGHTS / 4],
+    pub light_list: [[i32; 4]; crate::shader_interface::model_blocks::MAX_LIGHTS / 4],
 }
 
 fn d4(a: [f32; 4]) -> DVec4 {
@@ -328,12 +330,8 @@ fn light_terms(
     let light = &f.lights[j];
     // The generic pipeline's tests; `attenuated` only lets the shader
     // skip `length()` where the divisor is k.x exactly.
-    let (positional, spot) = match light.kind() {
-        LightKind::Directional => (false, false),
-        LightKind::DirectionalSpot => (false, true),
-        LightKind::Point { .. } => (true, false),
-        LightKind::Spot { .. } => (true, true),
-    };
+    let kind = light.kind();
+    let (positional, spot) = (kind.positional(), kind.cone());
     let mut light_dir;
     let mut attenuation;
     if !positional {
@@ -424,16 +422,6 @@ pub fn encode(color_linear: DVec3, f: &FrameU) -> DVec3 {
     }
 }
 
-/// The exact sRGB OETF (IEC 61966-2-1), as `encode()` writes it.
-#[must_use]
-pub fn srgb_encode(c: f64) -> f64 {
-    if c >= 0.0031308 {
-        1.055 * c.powf(1.0 / 2.4) - 0.055
-    } else {
-        12.92 * c
-    }
-}
-
 /// What `model.vert` hands on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ModelVertexOut {
@@ -486,15 +474,5 @@ pub fn model_vert(
         tex_coord: input_tex_coord,
         front,
         back,
-    }
-}
-
-/// The exact sRGB EOTF, the inverse of [`srgb_encode`].
-#[must_use]
-pub fn srgb_decode(v: f64) -> f64 {
-    if v >= 0.04045 {
-        ((v + 0.055) / 1.055).powf(2.4)
-    } else {
-        v / 12.92
     }
 }

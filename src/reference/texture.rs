@@ -21,28 +21,9 @@ use std::sync::OnceLock;
 
 use glam::DVec4;
 
-use crate::model::texture::{Filter, Wrap};
 use crate::reference::model::{srgb_decode, srgb_encode};
-
-/// One mip level: width, height, texels (row 0 at the top).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Level {
-    /// Width in texels.
-    pub width: u32,
-    /// Height in texels.
-    pub height: u32,
-    /// The texels, as the level holds them.
-    pub texels: LevelTexels,
-}
-
-/// A level's texels in the image's format.
-#[derive(Clone, Debug, PartialEq)]
-pub enum LevelTexels {
-    /// `R32G32B32A32_SFLOAT`: linear RGBA, read as they are.
-    Float(Vec<[f32; 4]>),
-    /// `R8G8B8A8_SRGB`: sRGB codes, decoded by the sampler.
-    Srgb8(Vec<[u8; 4]>),
-}
+pub use crate::shader_interface::mip_levels::{Level, LevelTexels};
+use crate::shader_interface::texture::{Filter, Wrap};
 
 impl Level {
     /// Texel `index` (row-major from the top): its linear value and how far a
@@ -65,21 +46,6 @@ impl Level {
                 (DVec4::new(r, g, b, a), DVec4::new(sr, sg, sb, a * U))
             }
         }
-    }
-
-    /// How many texels the level holds.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        match &self.texels {
-            LevelTexels::Float(t) => t.len(),
-            LevelTexels::Srgb8(t) => t.len(),
-        }
-    }
-
-    /// Whether it holds none.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 

@@ -1,6 +1,6 @@
 //! Textures on the device: a sampled image in the texture's format
 //! (`R8G8B8A8_SRGB` for an 8-bit file, `R32G32B32A32_SFLOAT` otherwise, see
-//! [`crate::model::texture`]), its mip chain built on the GPU by
+//! [`crate::shader_interface::texture`]), its mip chain built on the GPU by
 //! `vkCmdBlitImage`, and its sampler.
 //!
 //! [`TextureImage::new`], in order:
@@ -8,7 +8,7 @@
 //! 1. check the format's features, and the size against `maxImageDimension2D`;
 //! 2. create the image, all levels;
 //! 3. level 0, a band of rows at a time: decode the band straight into the
-//!    staging buffer ([`crate::model::texel_rows`]), copy it into the image,
+//!    staging buffer ([`crate::shader_interface::texel_rows`]), copy it into the image,
 //!    submit and wait (the one staging buffer is reused, so a 8192² texture
 //!    needs 8 MiB of it, not 256);
 //! 4. one submission: blit each level from the one above (the blit decodes
@@ -30,9 +30,9 @@ use super::commands::Commands;
 use super::device::Device;
 use super::image::Image;
 use crate::error::{Error, Result, VkResultExt};
-use crate::model::texel_rows::TexelRows;
-use crate::model::texture::{Filter, TexelFormat, Texture, Wrap};
-use crate::reference::texture::{Level, LevelTexels};
+use crate::shader_interface::mip_levels::{Level, LevelTexels};
+use crate::shader_interface::texel_rows::TexelRows;
+use crate::shader_interface::texture::{Filter, TexelFormat, Texture, Wrap};
 use crate::trace;
 
 /// The most bytes of level 0 one band of the upload carries.

@@ -11,7 +11,7 @@ use toml::Spanned;
 
 use crate::lecture::lighting::Mode;
 use crate::model::params::{LightSpace, Shading};
-use crate::model::texture::{Filter, Wrap};
+use crate::shader_interface::texture::{Filter, Wrap};
 
 /// A whole scene file: its tables, as written.
 #[derive(Deserialize)]

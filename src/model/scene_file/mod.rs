@@ -78,25 +78,27 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use glam::{DVec3, DVec4};
+use glam::DVec3;
 use toml::Spanned;
 
 use crate::error::{Error, Result};
 use crate::model::alpha::Alpha;
-use crate::model::params::{Light, Material, Transfer, MAX_LIGHTS};
+use crate::model::params::{Material, Transfer};
 use crate::model::scene::ModelScene;
-use crate::model::texture::{Filter, Texture, Wrap};
+use crate::shader_interface::texture::{Filter, Texture, Wrap};
 use crate::transform::Camera;
 use crate::warning::Warnings;
 
 mod desc;
+mod lights;
 mod objects;
 
 pub use desc::CaseDesc;
 use desc::{
-    AlphaDesc, CameraDesc, FilterDesc, FrameDesc, LightDesc, MaterialDesc, OutputDesc, SceneDesc,
-    SpaceDesc, TransferDesc, WrapDesc,
+    AlphaDesc, CameraDesc, FilterDesc, FrameDesc, MaterialDesc, OutputDesc, SceneDesc,
+    TransferDesc, WrapDesc,
 };
+use lights::lights;
 use objects::objects;
 
 /// The largest image side a scene may ask for before any device is asked.
@@ -388,98 +390,10 @@ fn camera(source: &Source, desc: Option<&Spanned<CameraDesc>>) -> Result<Camera>
     Ok(camera)
 }
 
-/// The `[[light]]`s, each checked, then their number; keys that change
-/// nothing, and a scene without a light, go into `warnings`.
-fn lights(
-    source: &Source,
-    descs: &[Spanned<LightDesc>],
-    warnings: &mut Warnings,
-) -> Result<Vec<Light>> {
-    if descs.is_empty() {
-        // Ambient, diffuse and specular are all per light (as OpenGL's
-        // GL_LIGHTi), so the image holds the background and emission only.
-        warnings.push(
-            source.path,
-            None,
-            "no [[light]]: only emission is drawn (ambient, diffuse and specular come from lights)",
-        );
-    }
-    let mut lights = Vec::with_capacity(descs.len());
-    for (i, l) in descs.iter().enumerate() {
-        let line = source.line(l);
-        let light = light(l.get_ref())
-            .map_err(|reason| source.error(line, format!("light {}: {reason}", i + 1)))?;
-        light
-            .validate(&format!("light {}", i + 1))
-            .map_err(source.at_line(line))?;
-        unused_light_keys(source, i, l, &light, warnings);
-        lights.push(light);
-    }
-    if lights.len() > MAX_LIGHTS {
-        let line = descs.get(MAX_LIGHTS).and_then(|l| source.line(l));
-        return Err(source.error(
-            line,
-            format!(
-                "{} lights; at most {} are supported",
-                lights.len(),
-                MAX_LIGHTS
-            ),
-        ));
-    }
-    Ok(lights)
-}
-
-/// Warns of the keys of light `i` (read as `light`) that its kind ignores,
-/// each at its own line where the table is written out: `attenuation` on a
-/// directional light (no distance: `att = power`), `spot_direction` and
-/// `spot_exponent` without a cone (`spot_cutoff` 180), and a cone on a
-/// directional light, which OpenGL allows but which is one constant factor
-/// over the whole scene, since the light comes from one direction.
-fn unused_light_keys(
-    source: &Source,
-    i: usize,
-    desc: &Spanned<LightDesc>,
-    light: &Light,
-    warnings: &mut Warnings,
-) {
-    let table = source.line(desc);
-    let d = desc.get_ref();
-    let directional = light.position.w == 0.0;
-    let cone = light.spot_cutoff_degrees != 180.0;
-    let mut warn = |key: &str, why: String| {
-        let line = table.and_then(|t| key_line(source.text, t, key)).or(table);
-        warnings.push(source.path, line, format!("light {}: `{key}` {why}", i + 1));
-    };
-    if directional && d.attenuation.is_some() {
-        warn(
-            "attenuation",
-            "is ignored: a directional light (position w = 0) has no distance, its attenuation is `power` alone".into(),
-        );
-    }
-    if !cone {
-        for (key, given) in [
-            ("spot_direction", d.spot_direction.is_some()),
-            ("spot_exponent", d.spot_exponent.is_some()),
-        ] {
-            if given {
-                warn(
-                    key,
-                    "is ignored: the light has no cone (spot_cutoff is 180)".into(),
-                );
-            }
-        }
-    } else if directional {
-        warn(
-            "spot_cutoff",
-            "on a directional light (position w = 0): the cone is tested against the one direction the light comes from, so the whole scene is lit with one spot factor (or not at all), not a cone".into(),
-        );
-    }
-}
-
 /// The line of `key = …` in the table whose header or first key is on
 /// `table` (1-based): the first line from there, before the next header,
 /// that starts with the key. `None` for a table written inline.
-fn key_line(text: &str, table: usize, key: &str) -> Option<usize> {
+pub(super) fn key_line(text: &str, table: usize, key: &str) -> Option<usize> {
     for (k, line) in text.lines().enumerate().skip(table - 1) {
         let line = line.trim_start();
         if line.starts_with('[') && k + 1 > table {
@@ -493,38 +407,6 @@ fn key_line(text: &str, table: usize, key: &str) -> Option<usize> {
         }
     }
     None
-}
-
-/// One `[[light]]`; what it leaves out is [`Light::lecture`]'s. Its kind
-/// ([`Light::kind`]) follows from the values, checked by [`Light::validate`].
-fn light(d: &LightDesc) -> std::result::Result<Light, String> {
-    let lecture = Light::lecture();
-    let position = match d.position.as_deref() {
-        None => lecture.position,
-        Some(&[x, y, z]) => DVec4::new(x, y, z, 1.0),
-        Some(&[x, y, z, w]) => DVec4::new(x, y, z, w),
-        Some(other) => {
-            return Err(format!(
-                "position needs 3 or 4 numbers, got {}",
-                other.len()
-            ))
-        }
-    };
-    let color = d.color.map(DVec3::from);
-    let pick =
-        |own: Option<[f64; 3]>, default: DVec3| own.map(DVec3::from).or(color).unwrap_or(default);
-    Ok(Light {
-        position,
-        space: d.space.unwrap_or(SpaceDesc::View).into(),
-        ambient: pick(d.ambient, lecture.ambient),
-        diffuse: pick(d.diffuse, lecture.diffuse),
-        specular: pick(d.specular, lecture.specular),
-        power: d.power.unwrap_or(lecture.power),
-        attenuation: d.attenuation.map_or(lecture.attenuation, DVec3::from),
-        spot_direction: d.spot_direction.map_or(lecture.spot_direction, DVec3::from),
-        spot_cutoff_degrees: d.spot_cutoff.unwrap_or(lecture.spot_cutoff_degrees),
-        spot_exponent: d.spot_exponent.unwrap_or(lecture.spot_exponent),
-    })
 }
 
 /// The `[material.NAME]`s, in name order, each checked; their textures
@@ -603,60 +485,4 @@ fn line_of(text: &str, offset: usize) -> usize {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::{key_line, load_case, parse, Alpha};
-    use std::path::Path;
-
-    /// A sphere under the lecture's light, with `output` as its `[output]` table.
-    fn scene(output: &str) -> String {
-        format!("[output]\n{output}\n\n[[light]]\n\n[[object]]\nmesh = \"sphere\"\n")
-    }
-
-    #[test]
-    fn alpha_is_read_and_a_background_beside_coverage_is_refused() {
-        let path = Path::new("a.toml");
-        let read = |output: &str| parse(&scene(output), path).map(|s| s.alpha);
-        assert_eq!(read("").ok(), Some(Alpha::Opaque));
-        assert_eq!(read("alpha = \"opaque\"").ok(), Some(Alpha::Opaque));
-        assert_eq!(read("alpha = \"coverage\"").ok(), Some(Alpha::Coverage));
-        let refused = read("alpha = \"coverage\"\nbackground = [0, 0, 0]").unwrap_err();
-        assert_eq!(
-            refused.to_string(),
-            "a.toml:1: background is given but alpha is \"coverage\": the background is transparent"
-        );
-        assert!(read("alpha = \"clear\"").is_err());
-    }
-
-    #[test]
-    fn a_conformance_case_is_opaque() {
-        let dir = std::env::temp_dir().join(format!("phongvk-case-alpha-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("create");
-        let case = "[case]\ntopic = \"alpha\"\ndescription = \"a transparent case\"\n\n";
-        let path = dir.join("case.toml");
-        std::fs::write(&path, format!("{case}{}", scene("alpha = \"coverage\""))).expect("write");
-        let refused = load_case(&path)
-            .err()
-            .map(|e| e.to_string())
-            .unwrap_or_default();
-        assert!(
-            refused.contains("case.toml:5: alpha = \"coverage\" in a conformance case"),
-            "{refused}"
-        );
-        std::fs::write(&path, format!("{case}{}", scene(""))).expect("write");
-        assert!(load_case(&path).is_ok());
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-
-    #[test]
-    fn a_keys_line_is_found_in_its_own_table_only() {
-        let text = "[[light]]\nposition = [1, 1, 1, 0]\nattenuation = [1, 0, 1]\n\n[[light]]\nspot_exponent = 2\n";
-        assert_eq!(key_line(text, 1, "attenuation"), Some(3));
-        assert_eq!(key_line(text, 1, "spot_exponent"), None);
-        assert_eq!(key_line(text, 5, "spot_exponent"), Some(6));
-        // A key that only starts with another's name is not it.
-        assert_eq!(
-            key_line("[[light]]\nspot_exponent2 = 1\n", 1, "spot_exponent"),
-            None
-        );
-    }
-}
+mod tests;

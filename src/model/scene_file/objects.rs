@@ -15,7 +15,7 @@ use crate::mesh::{read_obj, Materials, Mesh, MtlMaterial};
 use crate::model::mtl_material::from_mtl;
 use crate::model::params::Material;
 use crate::model::scene::ModelObject;
-use crate::model::texture::Texture;
+use crate::shader_interface::texture::Texture;
 use crate::transform::ModelTransform;
 use crate::warning::Warnings;
 

@@ -9,7 +9,6 @@ use glam::DVec3;
 use super::conditioning::{self, Cause};
 use super::iv::Iv;
 use super::vector::{add3, dot, length, mat_vec, neg3, point3, reflect, safe_normalize, sub3, Iv3};
-use crate::model::params::LightKind;
 use crate::reference::model::{FrameU, ObjectU, ATTENUATION_DIVISOR_MIN, TERMINATOR_RAMP};
 
 /// The interval twin of `shade()` in `glsl/model_lighting.glsl`
@@ -88,12 +87,8 @@ fn shade_recording(
     for j in o.lights(f.lights.len()) {
         let light = &f.lights[j];
         // The twin of `shade()`'s kind tests, as the f64 twin matches them.
-        let (positional, spot) = match light.kind() {
-            LightKind::Directional => (false, false),
-            LightKind::DirectionalSpot => (false, true),
-            LightKind::Point { .. } => (true, false),
-            LightKind::Spot { .. } => (true, true),
-        };
+        let kind = light.kind();
+        let (positional, spot) = (kind.positional(), kind.cone());
         let (mut light_dir, mut attenuation);
         if !positional {
             light_dir = safe_normalize(&p(light.position.truncate()));

@@ -5,9 +5,9 @@
 
 use std::path::Path;
 
-use crate::codes::color_codes;
 use crate::error::Result;
 use crate::output;
+use crate::pixels::codes::color_codes;
 use crate::suite::raster_verdict::RasterReport;
 use crate::suite::tap_verdict::ModelReport;
 use crate::vulkan::offscreen::Frame;

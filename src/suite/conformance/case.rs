@@ -8,11 +8,11 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
 use crate::model::scene_file::{self, CaseDesc};
+use crate::pixels::codes::color_codes;
 use crate::reference::interval::with_relaxed;
 use crate::reference::texture::SampledTexture;
 use crate::suite::interface::Contract;

@@ -51,7 +51,12 @@ pub fn lecture_can_draw(
     };
     match light.kind() {
         LightKind::Point { .. } => {}
-        kind => return Err(format!("a {kind:?} light; the lecture's is a point light")),
+        kind => {
+            return Err(format!(
+                "a {} light; the lecture's is a point light",
+                kind.name()
+            ))
+        }
     }
     if light.attenuation.to_array() != [0.0, 0.0, 1.0] {
         return Err(format!(

@@ -5,10 +5,10 @@
 
 use std::sync::Arc;
 
-use crate::codes::color_codes;
 use crate::error::Result;
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene::ModelScene;
+use crate::pixels::codes::color_codes;
 use crate::suite::raster_verdict::{check_raster, RasterReport};
 use crate::suite::relaxed_precision::Stages;
 use crate::vulkan::device::Device;

@@ -7,10 +7,10 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use crate::codes::color_codes;
 use crate::error::{Error, Result};
 use crate::model::render::{ModelRenderer, Target};
 use crate::model::scene_file;
+use crate::pixels::codes::color_codes;
 use crate::suite::planted::{Mutant, MUTANTS};
 use crate::suite::raster_verdict::{check_raster, Widths};
 use crate::suite::relaxed_precision::Stages;

@@ -56,9 +56,9 @@ mod triangles;
 
 use glam::{DVec2, DVec4};
 
-use crate::codes::{expected_code, pixel_codes};
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared};
+use crate::pixels::codes::{expected_code, pixel_codes};
 use crate::reference::interval::with_relaxed;
 use crate::reference::model::{srgb_encode, FrameU};
 use crate::reference::raster::Setup;
@@ -128,7 +128,7 @@ pub fn check_raster(
     let mut report = RasterReport::new(pixels, codes.len());
     for y in 0..setup.height {
         for x in 0..setup.width {
-            judge_pixel(
+            record_pixel(
                 &mut report,
                 &stage,
                 &coverage,
@@ -162,7 +162,7 @@ fn background_codes(prepared: &Prepared, srgb_target: bool) -> Codes {
 
 /// One pixel: its samples' classes and options, the pass rule, and what the
 /// report keeps of it.
-fn judge_pixel(
+fn record_pixel(
     report: &mut RasterReport,
     stage: &FragmentStage,
     coverage: &Coverage,

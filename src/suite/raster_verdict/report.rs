@@ -8,7 +8,7 @@ use super::class::PixelClass;
 use super::explain::{explain_case, FailingPixel};
 use super::pass_rule::Codes;
 use super::triangles::Corners;
-use crate::pixel_failure::PixelFailure;
+use crate::pixels::failure::PixelFailure;
 use crate::reference::interval::conditioning::Cause;
 use crate::reference::raster::ScreenTriangle;
 

@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::model::params::{Light, LightKind, LightSpace, Material, Transfer};
+use crate::model::params::{Light, LightSpace, Material, Transfer};
 use crate::model::scene::{ModelObject, ModelScene};
 use crate::transform::{Camera, ModelTransform};
 
@@ -210,13 +210,10 @@ fn assemble(case: &StressCase, setup: Setup) -> ModelScene {
     } = setup;
     let size = scale.abs().max_element();
     let translate = offset;
-    match light.kind() {
-        // A light at a position is placed relative to the object: it moves
-        // with it and keeps its distance in units of the object's size.
-        LightKind::Point { .. } | LightKind::Spot { .. } => {
-            light.position = (light.position.truncate() * size + translate).extend(1.0);
-        }
-        LightKind::Directional | LightKind::DirectionalSpot => {}
+    // A light at a position is placed relative to the object: it moves
+    // with it and keeps its distance in units of the object's size.
+    if light.kind().positional() {
+        light.position = (light.position.truncate() * size + translate).extend(1.0);
     }
     let transfer = match case.transfer {
         0 => Transfer::Gamma(2.2),

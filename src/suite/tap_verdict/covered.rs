@@ -15,12 +15,12 @@ use super::interpolation::{barycentrics, interpolation_margin, normal_interpolat
 use crate::mesh::Mesh;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
-use crate::model::texture::Filter;
 use crate::reference::interval::{self, Iv, Iv3};
 use crate::reference::lod::{sampled_range, scale_factor_range};
 use crate::reference::model::{model_vert, safe_normalize, FrameU, Lit, ModelVertexOut, ObjectU};
 use crate::reference::raster::{clip_position, PlaneRounding, ScreenTriangle, Setup};
 use crate::reference::texture::{sample, Precision, SampledTexture};
+use crate::shader_interface::texture::Filter;
 
 /// The frame's draws as the reference sees them, for every pixel.
 pub(super) struct DrawnFrame<'a> {

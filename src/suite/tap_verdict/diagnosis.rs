@@ -5,9 +5,9 @@
 use glam::{DVec3, DVec4};
 
 use super::covered::{sampled_lod, screen_triangle, taps_setup, triangle};
-use crate::codes::rgba;
 use crate::model::params::Shading;
 use crate::model::scene::Prepared;
+use crate::pixels::codes::rgba;
 use crate::reference::interval::{self, Iv};
 use crate::reference::model::{FrameU, ObjectU};
 use crate::reference::texture::{sample, Precision, SampledTexture};

@@ -7,7 +7,6 @@ use glam::DVec3;
 
 use super::{linear_tolerance, SPOT_EDGE_AMBIGUITY};
 use crate::lecture::cross_check::BRANCH_AMBIGUITY;
-use crate::model::params::LightKind;
 use crate::reference::model::{safe_normalize, shade, Flip, FrameU, LightU, Lit, ObjectU};
 
 /// Reference colour candidates at a point: the primary, plus each ambiguous
@@ -25,13 +24,10 @@ pub(super) fn candidates(
 
     for j in o.lights(f.lights.len()) {
         let light = &f.lights[j];
-        let light_dir = match light.kind() {
-            LightKind::Directional | LightKind::DirectionalSpot => {
-                safe_normalize(light.position.truncate())
-            }
-            LightKind::Point { .. } | LightKind::Spot { .. } => {
-                safe_normalize(light.position.truncate() - vert_pos)
-            }
+        let light_dir = if light.kind().positional() {
+            safe_normalize(light.position.truncate() - vert_pos)
+        } else {
+            safe_normalize(light.position.truncate())
         };
         if light_dir.dot(normal).abs() < BRANCH_AMBIGUITY {
             ambiguous = true;
@@ -69,11 +65,7 @@ fn spot_edge_terms(light: &LightU, light_dir: DVec3) -> SpotTerms {
         near_edge: false,
         sensitivity: 0.0,
     };
-    let cone = match light.kind() {
-        LightKind::Spot { .. } | LightKind::DirectionalSpot => true,
-        LightKind::Point { .. } | LightKind::Directional => false,
-    };
-    if cone {
+    if light.kind().cone() {
         let spot_cos = (-light_dir).dot(light.spot_direction.truncate());
         terms.near_edge = (spot_cos - light.spot_direction.w).abs() < SPOT_EDGE_AMBIGUITY;
         // pow(spotCos, e): an error δ ≈ 2e-7 in spotCos is a relative

@@ -53,11 +53,11 @@ mod report;
 
 use glam::{DVec3, DVec4};
 
-use crate::codes::{expected_code, pixel_codes, rgba};
 use crate::lecture::cross_check::{RELATIVE, RELATIVE_PER_EXPONENT};
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared};
-use crate::pixel_failure::PixelFailure;
+use crate::pixels::codes::{expected_code, pixel_codes, rgba};
+use crate::pixels::failure::PixelFailure;
 use crate::reference::interval::{self, Iv3};
 use crate::reference::model::{encode, srgb_encode, FrameU};
 use crate::reference::texture::{Precision, SampledTexture};

@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::covered::Verdict;
-use crate::pixel_failure::PixelFailure;
+use crate::pixels::failure::PixelFailure;
 
 /// The outcome of one model cross-check.
 #[derive(Clone, Debug, Default)]

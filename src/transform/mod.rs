@@ -19,6 +19,8 @@
 //!   gets a small, accurate modelview: precision follows the distance to the
 //!   camera, not to the origin (`tests/guards.rs` shows an f32 `V · M` losing it).
 
+pub mod visibility;
+
 use glam::{DMat3, DMat4, DVec3};
 
 use crate::error::{Error, Result};

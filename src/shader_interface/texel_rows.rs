@@ -14,8 +14,8 @@ use std::sync::{Arc, OnceLock};
 use image::GenericImageView;
 
 use crate::error::{Error, Result};
-use crate::model::texture::{FileKind, Source, TexelFormat, Texture, SAME_CHANNELS};
-use crate::reference::model::srgb_decode;
+use crate::shader_interface::srgb::srgb_decode;
+use crate::shader_interface::texture::{FileKind, Source, TexelFormat, Texture, SAME_CHANNELS};
 
 /// The texels of one texture, handed out a band of rows at a time, top row first.
 pub struct TexelRows {

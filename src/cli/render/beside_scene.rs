@@ -23,7 +23,7 @@ use phongvk::model::alpha::Alpha;
 use phongvk::model::params::{Shading, Transfer};
 use phongvk::model::scene::ModelScene;
 
-use super::render::{ModeArg, RenderArgs, ShadingArg, TransferArg};
+use super::args::{ModeArg, RenderArgs, ShadingArg, TransferArg};
 
 /// The flags that override a scene file's value, by their clap ids, with
 /// what they set (for `--help` and the messages).

@@ -101,7 +101,7 @@ const EDGE_ON: f64 = 1e-9;
 /// **Front faces.** Vulkan's area of a triangle in framebuffer coordinates
 /// is a = −½ Σ (x_i·y_{i+1} − x_{i+1}·y_i) = −½ (p1 − p0) × (p2 − p0), and
 /// with `FrontFace::COUNTER_CLOCKWISE` a triangle with a > 0 is front-facing;
-/// [`crate::visibility::culling`] switches to `CLOCKWISE` where the
+/// [`crate::transform::visibility::culling`] switches to `CLOCKWISE` where the
 /// modelview's determinant is negative (a mirror). So a triangle faces the
 /// camera when (p1 − p0) × (p2 − p0) is negative in framebuffer pixels
 /// (y down), or positive under a mirror. That is the counter-clockwise

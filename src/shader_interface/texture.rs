@@ -18,7 +18,7 @@
 //! - Loading a file reads its header only (size, channels, bit depth), so a
 //!   scene's mistakes are found before any Vulkan object exists; the texels
 //!   are decoded once, at upload, a band of rows at a time straight into the
-//!   staging memory ([`crate::model::texel_rows`]): the host never holds the
+//!   staging memory ([`crate::shader_interface::texel_rows`]): the host never holds the
 //!   whole image of a PNG.
 
 use std::io::BufReader;
@@ -291,8 +291,8 @@ fn read_header(path: &Path) -> Result<(u32, u32, FileKind, bool)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::texel_rows::TexelRows;
-    use crate::reference::model::srgb_decode;
+    use crate::shader_interface::srgb::srgb_decode;
+    use crate::shader_interface::texel_rows::TexelRows;
     use image::ImageEncoder;
 
     fn temp(name: &str) -> std::path::PathBuf {
