@@ -2,8 +2,8 @@
 // (flat and Gouraud shading) and model.frag (Phong shading), so the three
 // interpolations evaluate the very same function.
 // Twin: src/reference/model.rs (`shade`, `encode`), same names, same clamps,
-// same order. The model is written out in src/model/params.rs; the blocks
-// below are src/model/blocks.rs (`ObjectBlock`, `FrameBlock`, `LightBlock`).
+// same order. The model is written out in src/model/params.rs; the blocks below
+// are src/shader_interface/model_blocks.rs (`ObjectBlock`, `FrameBlock`, `LightBlock`).
 //
 // MUTANT_* macros are the conformance self-test's deliberately wrong
 // variants (src/suite/conformance/mod.rs): each breaks one line the way a
@@ -27,7 +27,7 @@ layout(constant_id = 5) const int SPECULAR = 1;       // 0: k_s = 0 for every ob
 layout(constant_id = 6) const int TEXTURED = 1;       // 0: untextured, texel = 1 exactly
 layout(constant_id = 7) const int KINDS_KNOWN = 0;    // 1: the three masks hold
 // Bit n describes the n-th light the object is lit by (its lightList entry),
-// from its kind (src/model/params.rs, `LightKind`; `Variant::of`).
+// from its kind (src/shader_interface/light_kind.rs, `MASKS`; `Variant::of`).
 layout(constant_id = 8) const int POSITIONAL = 0;     // a point or spot light
 layout(constant_id = 9) const int SPOT = 0;           // a light with a cone (spot or directional spot)
 layout(constant_id = 10) const int ATTENUATED = 0;    // its attenuation varies with distance

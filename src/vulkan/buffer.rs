@@ -33,7 +33,7 @@ pub struct Buffer {
 // valid until it is dropped, and reached only through `&self`/`&mut self`;
 // Vulkan handles are not tied to the thread that made them. So a buffer may
 // move to another thread with its owner (a renderer made on a second thread
-// while the mesh is read, `cli/render.rs`). It is not `Sync`: two threads
+// while the mesh is read, `cli/render/mod.rs`). It is not `Sync`: two threads
 // writing one mapping at once would race.
 unsafe impl Send for Buffer {}
 

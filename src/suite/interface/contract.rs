@@ -1,7 +1,7 @@
 //! What phongvk provides to a port's shaders and what it expects of them,
 //! derived from the host's side: the descriptor set layouts of
 //! `src/model/render.rs` (`model_layout`) and `src/lecture/render.rs`, the
-//! std140 blocks of `src/model/blocks.rs` and `src/lecture/lighting.rs`
+//! std140 blocks of `src/shader_interface/{model_blocks,lecture_block}.rs`
 //! (offsets by `offset_of!`, array lengths and strides by the host's own
 //! constants and sizes), the vertex attributes of `src/vulkan/pipeline.rs`
 //! (over [`crate::mesh::Vertex`]) and the specialization constants of
