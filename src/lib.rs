@@ -172,6 +172,8 @@ pub mod codes;
 pub mod error;
 pub mod glsl_compiler;
 pub mod lecture;
+/// The manual: a table of contents, then one documentation module a chapter.
+pub mod manual;
 pub mod mesh;
 pub mod model;
 pub mod output;

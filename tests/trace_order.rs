@@ -3,7 +3,7 @@
 //! every Vulkan call the trace prints must carry a mark of some step, the
 //! first trace line of each step must come after the first line of the step
 //! before it, and every object the trace shows created it shows destroyed.
-//! The README's excerpt of the trace must still be what the run prints.
+//! The manual's excerpt of the trace must still be what the run prints.
 
 mod common;
 
@@ -235,8 +235,8 @@ fn the_trace_shows_every_call_with_its_source_line_and_everything_destroyed() {
     assert!(device < last("vkDestroyInstance"));
 }
 
-/// A trace line's call and source location: what a README excerpt must
-/// still match once times and memory are left aside.
+/// A trace line's call and source location: what an excerpt of the trace
+/// must still match once times and memory are left aside.
 fn call_and_location(line: &str) -> (String, String) {
     let at = line
         .split_whitespace()
@@ -246,36 +246,125 @@ fn call_and_location(line: &str) -> (String, String) {
     (what(line).to_string(), at)
 }
 
+/// A trace line's call, source location and parameters: everything but
+/// the times and the memory, which differ from run to run.
+fn shown(line: &str) -> (String, String, String) {
+    let (call, at) = call_and_location(line);
+    let details = line
+        .split_once(&format!(" {at} "))
+        .map_or("", |(_, rest)| rest)
+        .trim()
+        .to_string();
+    (call, at, details)
+}
+
+/// One line of the manual's excerpt: a trace line, or `…` for lines left out.
+enum Excerpt<'a> {
+    Line(&'a str),
+    LeftOut,
+}
+
+/// Where the excerpt (from `e` on) fails to be the trace (from `p` on), the
+/// furthest it got: `Ok` when it is the trace there. A `…` stands for one or
+/// more lines, each a call from a source line the excerpt shows above it.
+fn excerpt_matches(
+    excerpt: &[Excerpt],
+    e: usize,
+    trace: &[(String, String, String)],
+    p: usize,
+) -> Result<(), (usize, usize)> {
+    let Some(line) = excerpt.get(e) else {
+        return Ok(());
+    };
+    match line {
+        Excerpt::Line(l) => {
+            if trace.get(p) == Some(&shown(l)) {
+                excerpt_matches(excerpt, e + 1, trace, p + 1)
+            } else {
+                Err((e, p))
+            }
+        }
+        Excerpt::LeftOut => {
+            let before: Vec<(String, String)> = excerpt[..e]
+                .iter()
+                .filter_map(|x| match x {
+                    Excerpt::Line(l) => Some(call_and_location(l)),
+                    Excerpt::LeftOut => None,
+                })
+                .collect();
+            let mut furthest = (e, p);
+            let mut end = p;
+            while end < trace.len()
+                && before.contains(&(trace[end].0.clone(), trace[end].1.clone()))
+            {
+                end += 1;
+                match excerpt_matches(excerpt, e + 1, trace, end) {
+                    Ok(()) => return Ok(()),
+                    Err(f) => furthest = furthest.max(f),
+                }
+            }
+            Err(furthest)
+        }
+    }
+}
+
+/// The manual's excerpt of the default job's trace (the teaching chapter,
+/// `src/manual/reading_the_code.md`) is a stretch of what the run prints,
+/// line for line: every call, its source line and its parameters, in the
+/// run's order, with nothing between left out but where a `…` line stands
+/// for calls the excerpt already shows (the other objects' draws).
 #[test]
-fn the_readme_trace_excerpt_is_what_the_default_job_prints() {
-    let readme = include_str!("../README.md");
-    let excerpt: Vec<&str> = readme
+fn the_manual_s_trace_excerpt_is_what_the_default_job_prints() {
+    let chapter = include_str!("../src/manual/reading_the_code.md");
+    let excerpt: Vec<Excerpt> = chapter
         .lines()
-        .map(str::trim_start)
-        .filter(|l| l.starts_with("[trace]"))
+        .map(str::trim)
+        .filter_map(|l| {
+            if l.starts_with("[trace]") {
+                Some(Excerpt::Line(l))
+            } else if l == "…" {
+                Some(Excerpt::LeftOut)
+            } else {
+                None
+            }
+        })
         .collect();
     assert!(
-        excerpt.len() >= 10,
-        "the README's trace excerpt: {excerpt:?}"
+        excerpt.len() >= 10 && matches!(excerpt.first(), Some(Excerpt::Line(_))),
+        "src/manual/reading_the_code.md: no trace excerpt of 10 lines or more starting with a [trace] line"
     );
-    let trace = default_job_trace("trace-readme");
-    let printed: Vec<(String, String)> = trace.iter().map(|l| call_and_location(l)).collect();
-    // In order: each excerpt line is found after the one before it.
-    let mut from = 0;
-    for line in excerpt {
-        let wanted = call_and_location(line);
-        let found = printed[from..]
-            .iter()
-            .position(|p| *p == wanted)
-            .unwrap_or_else(|| {
-                panic!(
-                    "README's {wanted:?} is not in the default job's trace after line {from} \
-                     (a source line moved? rerun `phongvk --trace`):\n{}",
-                    trace.join("\n")
-                )
-            });
-        from += found + 1;
+    let trace = default_job_trace("trace-manual");
+    let printed: Vec<(String, String, String)> = trace.iter().map(|l| shown(l)).collect();
+    // The excerpt starts at some line of the trace; keep the start that
+    // matched furthest, for the message.
+    let mut furthest = (0, 0);
+    for start in 0..printed.len() {
+        match excerpt_matches(&excerpt, 0, &printed, start) {
+            Ok(()) => return,
+            Err(f) => furthest = furthest.max(f),
+        }
     }
+    let (e, p) = furthest;
+    let wanted = match &excerpt[e] {
+        Excerpt::Line(l) => format!("{:?}", shown(l)),
+        Excerpt::LeftOut => "… (only calls from source lines shown above it)".to_string(),
+    };
+    let got = printed
+        .get(p)
+        .map_or("the trace's end".to_string(), |l| format!("{l:?}"));
+    panic!(
+        "src/manual/reading_the_code.md's trace excerpt is not what the default job prints: \
+         its line {} of {} is {wanted}, where the run printed {got} (trace line {}).\n\
+         If the code moved, regenerate the excerpt: `cargo build --release`, then in an empty \
+         folder `PHONGVK_VALIDATION=1 $CARGO_TARGET_DIR/release/phongvk --trace`, and copy its lines \
+         from vkBeginCommandBuffer to vkWaitForFences into the chapter (the first object's draw \
+         in full, a `…` line for the other objects'), and update the commit its provenance names.\n\
+         The run's trace:\n{}",
+        e + 1,
+        excerpt.len(),
+        p + 1,
+        trace.join("\n")
+    );
 }
 
 /// The run above shows the default job's calls; this reads the source for
