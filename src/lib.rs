@@ -178,6 +178,8 @@ pub mod bench;
 pub mod error;
 pub mod glsl_compiler;
 pub mod lecture;
+/// The manual: a table of contents, then one documentation module a chapter.
+pub mod manual;
 pub mod mesh;
 pub mod model;
 pub mod output;
