@@ -66,7 +66,7 @@ impl PngCompression {
     /// whose file is within 10 % of fdeflate-with-adaptive-filtering's (the
     /// size class of `crate::bench::png_choice`), measured by
     /// `phongvk bench --png` on a 1024² render of the 65 280-triangle
-    /// sphere (the README's table): fdeflate with Paeth alone, instead of
+    /// sphere (the manual's table, `phongvk::manual::benchmark`): fdeflate with Paeth alone, instead of
     /// trying all five filters on every row, encodes it in 0.68–0.72 of the
     /// time (medians of 15 and 7 rounds), the file 2.5 % larger. `Default` and `Best` keep adaptive
     /// filtering, the `image` crate's choice for them.

@@ -1,7 +1,7 @@
 //! The ports in `tests/ports/`, judged by `phongvk conformance --shaders`
-//! as a user runs it: the README's minimal complete port of the model and a
+//! as a user runs it: the manual's minimal complete port of the model and a
 //! student's port of the lecture's two shaders pass, so the contract the
-//! README writes down cannot drift from the interface phongvk provides; and
+//! manual writes down cannot drift from the interface phongvk provides; and
 //! a one-line modelling difference in a lecture port fails.
 
 mod common;

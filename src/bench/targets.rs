@@ -67,8 +67,8 @@ pub fn targets(
 /// it: its lecture time less its own floor. A shader whose cost were its
 /// arithmetic per covered pixel would take exactly the ceiling; what the
 /// fine sphere takes beyond it is the shader run on pixels no triangle
-/// covers (lavapipe shades whole 4×4 blocks per triangle: the README's
-/// profile).
+/// covers (lavapipe shades whole 4×4 blocks per triangle: the manual's
+/// profile, [`crate::manual::benchmark`]).
 fn lecture_target(measurements: &[Measurement]) -> Option<TargetCheck> {
     let row = |tessellation: (u32, u32)| {
         measurements.iter().find(|m| {

@@ -47,8 +47,8 @@ pub struct ConformanceArgs {
     /// and DIR/model.frag (the model's interface), or DIR/lecture.vert and
     /// DIR/lecture.frag (the lecture's), compiled at run time; the interface
     /// is checked before anything runs. Only the raster verdict applies (no
-    /// taps). The contract: README, "Testing your own shaders: the port's
-    /// contract"; two complete ports are in tests/ports/.
+    /// taps). The contract: the manual,
+    /// `phongvk::manual::port_contract`; two complete ports are in tests/ports/.
     #[arg(long, value_name = "DIR")]
     pub shaders: Option<PathBuf>,
     /// Render the cases with the generic pipelines, which read the light

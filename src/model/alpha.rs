@@ -4,7 +4,7 @@
 //! ## How the renderer makes it
 //!
 //! Every fragment the model draws writes alpha 1 (`glsl/model.frag`; the
-//! port's contract, README "The model's interface"), and nothing blends, so
+//! port's contract, [`crate::manual::port_contract`]), and nothing blends, so
 //! a sample some triangle covers stores alpha 1. With [`Alpha::Coverage`]
 //! the colour attachment is cleared to transparent black, (0, 0, 0, 0),
 //! instead of the background with alpha 1 ([`Alpha::clear`]), so a sample

@@ -30,8 +30,8 @@
 //! Before Mesa 25 was tried (issue 13), the tap verdict took the queried λ as
 //! exact. Mesa 25.0.7's lavapipe computes the query with an accurate log₂ and
 //! the sample with `lp_build_fast_log2` (`gallivm/lp_bld_sample.c`,
-//! `lp_build_lod_selector`), up to 0.043 lower; the README's "Known
-//! deviations" gives what this bound makes of it.
+//! `lp_build_lod_selector`), up to 0.043 lower; the manual's "Known
+//! deviations" ([`crate::manual::two_implementations`]) gives what this bound makes of it.
 
 use glam::DVec2;
 

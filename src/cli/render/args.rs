@@ -72,7 +72,7 @@ without a scene (--obj, --sphere, --cube and their --scale, --rotate-y, --transl
 --light-pos, --light-power) are refused beside one."
 )]
 pub struct RenderArgs {
-    /// A scene file (TOML, see the README): lights, materials, objects, camera.
+    /// A scene file (TOML, see the manual: `phongvk::manual::scene_files`): lights, materials, objects, camera.
     /// The mesh, camera, model and lighting flags below are for rendering
     /// without one.
     #[arg(value_name = "SCENE", conflicts_with_all = ["obj", "sphere", "cube"])]
@@ -182,7 +182,7 @@ pub struct RenderArgs {
     /// Render SCENE (a scene file or a conformance case) with your own port
     /// of the shaders instead of phongvk's, as `phongvk conformance
     /// --shaders DIR` judges it: DIR/model.{vert,frag} or
-    /// DIR/lecture.{vert,frag} (README, "Testing your own shaders"). One PNG.
+    /// DIR/lecture.{vert,frag} (the manual: `phongvk::manual::port_contract`). One PNG.
     #[arg(
         long,
         value_name = "DIR",

@@ -3,8 +3,8 @@
 //! Every table and key is optional except `object.mesh`; unknown keys are
 //! rejected with the key and its line, and every semantic error (a missing
 //! mesh or material, a negative shininess, NaN, too many lights) names the
-//! file, the line of the table it is in, and the value. The README shows a
-//! complete example; `tests/scenes/` holds more.
+//! file, the line of the table it is in, and the value. The manual shows a
+//! complete example ([`crate::manual::scene_files`]); `tests/scenes/` holds more.
 //!
 //! [`parse`] reads the tables in order, one step each; the serde
 //! description of the format is in `desc.rs`, the objects and their meshes

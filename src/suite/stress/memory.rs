@@ -13,7 +13,7 @@
 //! leaves behind. Over the nine tenths left, 1.1 allows 10 % of the warm
 //! process: on a warm size of about 150 MiB, 15 MiB, under 2 KiB a scene over
 //! 9 000 scenes, where the leaks this rule was made for measured 5 to
-//! 21 KiB a scene (README, the stress section).
+//! 21 KiB a scene ([`crate::manual::guards_and_stress`]).
 //!
 //! Where a worker draws fewer than [`MIN_SCENES`] its tenth falls inside the
 //! warm-up (after 100 of 1 000 scenes the process is still 9 to 12 % below

@@ -166,7 +166,7 @@ pub struct Options {
 pub enum Processes {
     /// Every worker a thread of this process: its resident memory holds
     /// whatever the driver and the validation layer keep of each scene,
-    /// which on Mesa 22.3 grows with the run (README, the stress section).
+    /// which on Mesa 22.3 grows with the run ([`crate::manual::guards_and_stress`]).
     One,
     /// Each worker draws its share as consecutive child processes of
     /// `program` (a `phongvk` binary, its hidden `stress --child-json`),

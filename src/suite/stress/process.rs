@@ -1,8 +1,7 @@
 //! A worker's share drawn as a sequence of child processes, the way
 //! deqp-runner keeps long runs bounded: on Debian 12's lavapipe (Mesa 22.3)
 //! under the validation layer a process keeps about 20 KiB of every scene it
-//! draws, freed by nothing short of the process's end (README, the stress
-//! section), so no process draws more than `scenes_per_process`.
+//! draws, freed by nothing short of the process's end ([`crate::manual::guards_and_stress`]), so no process draws more than `scenes_per_process`.
 //!
 //! The parent keeps one thread per worker; each starts `phongvk stress
 //! --child-json PATH` (hidden from `--help`) for one chunk of its scenes after

@@ -1,6 +1,6 @@
 #version 450
 // A student's port of the lecture's vertex shader to Vulkan GLSL, as the
-// README's "Testing your own shaders" describes: `attribute` became
+// manual's "Testing your own shaders" describes: `attribute` became
 // `layout(location = N) in`, `varying` became `out`, and the loose uniforms
 // moved into the `Lecture` block at set 0, binding 0.
 

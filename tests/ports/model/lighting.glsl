@@ -1,4 +1,4 @@
-// A minimal complete port of phongvk's model (README, "Testing your own
+// A minimal complete port of phongvk's model (the manual, "Testing your own
 // shaders"): the interface exactly as phongvk provides it, the model's rules
 // in textbook form, and of phongvk's guards only the three the catalog holds
 // every port to (marked RULE). Included by model.vert and model.frag from
