@@ -42,6 +42,7 @@ pub mod spirv;
 pub mod tokens;
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use serde::Serialize;
 
@@ -317,19 +318,7 @@ pub fn run(
     let started = std::time::Instant::now();
     let files = shader_set(dir)?;
     let work = options.out.join("mutants");
-    let original_dir = work.join("original");
-    write_set(&original_dir, &files, None)?;
-    let original = UserShaders::compile(&original_dir)?;
-    let original_spirv = (
-        spirv::without_debug(&original.vertex),
-        spirv::without_debug(&original.fragment),
-    );
-    let cases = conformance::catalog(options)?;
-    let widths: Vec<usize> = cases
-        .iter()
-        .map(|c| scene_file::load_case(c).map(|(_, scene)| scene.width as usize))
-        .collect::<Result<_>>()?;
-    let original_codes = original_renders(options, &original, &cases)?;
+    let original = Original::run(options, &files, &work.join("original"))?;
     // Every edit of every file, with the file's index.
     let mut all = Vec::new();
     for (f, (_, text)) in files.iter().enumerate() {
@@ -337,104 +326,17 @@ pub fn run(
             all.push((f, e));
         }
     }
-    let chosen: Vec<usize> = match choice {
-        Choice::Sample { n, seed } => sample(all.len(), n, seed),
-        Choice::These(mut ids) => {
-            ids.retain(|&i| i < all.len());
-            ids.sort_unstable();
-            ids.dedup();
-            ids
-        }
-        Choice::All => (0..all.len()).collect(),
-    };
-    let dirs: Vec<PathBuf> = chosen
-        .iter()
-        .map(|i| work.join(format!("{i:05}")))
-        .collect();
-    for (&i, d) in chosen.iter().zip(&dirs) {
-        let (f, e) = &all[i];
-        let (name, text) = &files[*f];
-        let mut mutated = text.clone();
-        mutated.replace_range(e.start..e.end, &e.replacement);
-        write_set(d, &files, Some((name, &mutated)))?;
-    }
+    let chosen = chosen(choice, all.len());
+    let dirs = write_mutants(&work, &files, &all, &chosen)?;
     // Kills so far per pass and case: each mutant tries the cases that
     // killed most first (ties in catalog order).
-    let kills = std::sync::Mutex::new(vec![vec![0usize; cases.len()]; PASSES.len()]);
-    let one = |d: &Path| -> Fate {
-        let shaders = match UserShaders::compile(d) {
-            Ok(shaders) => shaders,
-            // Refused before any case, with its mismatch named: caught, as
-            // a user's port with that change would be.
-            Err(Error::ShaderPort { lines, .. }) => {
-                return Fate::Killed {
-                    case: "the interface check".into(),
-                    pipelines: Pipelines::Specialized,
-                    detail: lines.first().cloned().unwrap_or_default(),
-                }
-            }
-            Err(_) => return Fate::NotCompiled,
-        };
-        let spirv = (
-            spirv::without_debug(&shaders.vertex),
-            spirv::without_debug(&shaders.fragment),
-        );
-        if spirv == original_spirv {
-            return Fate::Identical;
-        }
-        let mut largest: Option<(u8, String)> = None;
-        let options_of = |pipelines| Options {
-            shaders: Some(shaders.clone()),
-            out: d.join("report"),
-            pipelines,
-            ..options.clone()
-        };
-        let passes = PASSES.map(options_of);
-        // Every (pass, case), the specialized pass first; those that killed
-        // most so far move to the front, so a mutant only the generic
-        // pipelines catch does not wait for the whole specialized pass.
-        let mut order: Vec<(usize, usize)> = (0..PASSES.len())
-            .flat_map(|p| (0..cases.len()).map(move |c| (p, c)))
-            .collect();
-        if let Ok(k) = kills.lock() {
-            order.sort_by_key(|&(p, c)| std::cmp::Reverse(k[p][c]));
-        }
-        for (p, c) in order {
-            let pipelines = PASSES[p];
-            let outcome = case::run(&cases[c], &passes[p]);
-            if !outcome.passed {
-                if let Ok(mut k) = kills.lock() {
-                    k[p][c] += 1;
-                }
-                return Fate::Killed {
-                    case: outcome.name,
-                    pipelines,
-                    detail: outcome.details.first().cloned().unwrap_or_default(),
-                };
-            }
-            if let Some((diff, x, y, channel)) =
-                largest_difference(&outcome.codes, &original_codes[p][c], widths[c])
-            {
-                if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
-                    largest = Some((
-                        diff,
-                        format!(
-                            "{} ({x}, {y}) channel {channel}, {pipelines:?}",
-                            outcome.name
-                        ),
-                    ));
-                }
-            }
-        }
-        let (largest_difference, at) = largest.clone().unwrap_or_default();
-        Fate::Survived {
-            identical_renders: largest.is_none(),
-            largest_difference,
-            at,
-            note: None,
-        }
-    };
-    let fates = pool::in_parallel(&dirs, options.jobs, one, |_, _| {});
+    let kills = Mutex::new(vec![vec![0usize; original.cases.len()]; PASSES.len()]);
+    let fates = pool::in_parallel(
+        &dirs,
+        options.jobs,
+        |d| fate(d, options, &original, &kills),
+        |_, _| {},
+    );
     let mut mutants: Vec<Mutant> = chosen
         .iter()
         .zip(fates)
@@ -459,6 +361,157 @@ pub fn run(
     };
     write_reports(&options.out, &report)?;
     Ok(report)
+}
+
+/// The unmutated set, run: what every mutant is compared with.
+struct Original {
+    /// Its SPIR-V (vertex, fragment), debug instructions aside.
+    spirv: (Vec<u32>, Vec<u32>),
+    /// The catalog's cases.
+    cases: Vec<PathBuf>,
+    /// Each case's width in pixels.
+    widths: Vec<usize>,
+    /// Its codes, per pass and case.
+    codes: Renders,
+}
+
+impl Original {
+    /// Writes `files` into `dir`, compiles them and runs `options`' catalog
+    /// with them in both passes.
+    fn run(options: &Options, files: &[(String, String)], dir: &Path) -> Result<Self> {
+        write_set(dir, files, None)?;
+        let original = UserShaders::compile(dir)?;
+        let spirv = (
+            spirv::without_debug(&original.vertex),
+            spirv::without_debug(&original.fragment),
+        );
+        let cases = conformance::catalog(options)?;
+        let widths: Vec<usize> = cases
+            .iter()
+            .map(|c| scene_file::load_case(c).map(|(_, scene)| scene.width as usize))
+            .collect::<Result<_>>()?;
+        let codes = original_renders(options, &original, &cases)?;
+        Ok(Original {
+            spirv,
+            cases,
+            widths,
+            codes,
+        })
+    }
+}
+
+/// The numbers of the `total` generated mutants that `choice` runs,
+/// ascending.
+fn chosen(choice: Choice, total: usize) -> Vec<usize> {
+    match choice {
+        Choice::Sample { n, seed } => sample(total, n, seed),
+        Choice::These(mut ids) => {
+            ids.retain(|&i| i < total);
+            ids.sort_unstable();
+            ids.dedup();
+            ids
+        }
+        Choice::All => (0..total).collect(),
+    }
+}
+
+/// Writes each `chosen` mutant's set into `work/NNNNN`; its folders.
+fn write_mutants(
+    work: &Path,
+    files: &[(String, String)],
+    all: &[(usize, operators::Edit)],
+    chosen: &[usize],
+) -> Result<Vec<PathBuf>> {
+    let dirs: Vec<PathBuf> = chosen
+        .iter()
+        .map(|i| work.join(format!("{i:05}")))
+        .collect();
+    for (&i, d) in chosen.iter().zip(&dirs) {
+        let (f, e) = &all[i];
+        let (name, text) = &files[*f];
+        let mut mutated = text.clone();
+        mutated.replace_range(e.start..e.end, &e.replacement);
+        write_set(d, files, Some((name, &mutated)))?;
+    }
+    Ok(dirs)
+}
+
+/// What becomes of the mutant in `d`: compiled, compared with the
+/// `original`'s SPIR-V, then run case by case in the order of the `kills`
+/// so far (counted here too) until one fails.
+fn fate(d: &Path, options: &Options, original: &Original, kills: &Mutex<Vec<Vec<usize>>>) -> Fate {
+    let shaders = match UserShaders::compile(d) {
+        Ok(shaders) => shaders,
+        // Refused before any case, with its mismatch named: caught, as
+        // a user's port with that change would be.
+        Err(Error::ShaderPort { lines, .. }) => {
+            return Fate::Killed {
+                case: "the interface check".into(),
+                pipelines: Pipelines::Specialized,
+                detail: lines.first().cloned().unwrap_or_default(),
+            }
+        }
+        Err(_) => return Fate::NotCompiled,
+    };
+    let spirv = (
+        spirv::without_debug(&shaders.vertex),
+        spirv::without_debug(&shaders.fragment),
+    );
+    if spirv == original.spirv {
+        return Fate::Identical;
+    }
+    let cases = &original.cases;
+    let mut largest: Option<(u8, String)> = None;
+    let options_of = |pipelines| Options {
+        shaders: Some(shaders.clone()),
+        out: d.join("report"),
+        pipelines,
+        ..options.clone()
+    };
+    let passes = PASSES.map(options_of);
+    // Every (pass, case), the specialized pass first; those that killed
+    // most so far move to the front, so a mutant only the generic
+    // pipelines catch does not wait for the whole specialized pass.
+    let mut order: Vec<(usize, usize)> = (0..PASSES.len())
+        .flat_map(|p| (0..cases.len()).map(move |c| (p, c)))
+        .collect();
+    if let Ok(k) = kills.lock() {
+        order.sort_by_key(|&(p, c)| std::cmp::Reverse(k[p][c]));
+    }
+    for (p, c) in order {
+        let pipelines = PASSES[p];
+        let outcome = case::run(&cases[c], &passes[p]);
+        if !outcome.passed {
+            if let Ok(mut k) = kills.lock() {
+                k[p][c] += 1;
+            }
+            return Fate::Killed {
+                case: outcome.name,
+                pipelines,
+                detail: outcome.details.first().cloned().unwrap_or_default(),
+            };
+        }
+        if let Some((diff, x, y, channel)) =
+            largest_difference(&outcome.codes, &original.codes[p][c], original.widths[c])
+        {
+            if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
+                largest = Some((
+                    diff,
+                    format!(
+                        "{} ({x}, {y}) channel {channel}, {pipelines:?}",
+                        outcome.name
+                    ),
+                ));
+            }
+        }
+    }
+    let (largest_difference, at) = largest.clone().unwrap_or_default();
+    Fate::Survived {
+        identical_renders: largest.is_none(),
+        largest_difference,
+        at,
+        note: None,
+    }
 }
 
 /// The mutant `edit` of file `edit.0` of `files` makes, numbered `id`.
