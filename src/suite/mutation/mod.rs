@@ -30,12 +30,16 @@
 //! - **survived**: every case passed. Listed with its file:line:column, the
 //!   mutation and the largest code difference it made over the catalog; one
 //!   that rendered identically is a *candidate* equivalent, to review into
-//!   the list or to kill with a new case.
+//!   the list (by the key the run prints for it, [`key`]) or to kill with a
+//!   new case.
 //!
 //! The score is killed / (killed + survived). `--sample N --seed S` runs a
-//! reproducible subset; `--min-score P` fails the run below P %.
+//! reproducible subset; `--min-score P` fails the run below P %. Whatever
+//! the subset, the reviewed list is held to every generated mutant before
+//! anything compiles: an entry that names none is refused with its line.
 
 pub mod equivalents;
+pub mod key;
 pub mod operators;
 pub mod report;
 pub mod spirv;
@@ -77,15 +81,19 @@ pub struct Mutant {
     pub column: usize,
     /// The change, in words.
     pub mutation: String,
+    /// What the reviewed list of equivalent mutants calls it
+    /// ([`key`]): `file: mutation in context`.
+    pub key: String,
     /// What became of it.
     pub fate: Fate,
 }
 
 impl Mutant {
-    /// `file:line:column: mutation`, as the reviewed list of equivalent
-    /// mutants names it.
+    /// `file:line:column: mutation`, where a reader looks: the reports'
+    /// name for it (the reviewed list uses [`Mutant::key`], which an edit
+    /// elsewhere in the file leaves alone).
     #[must_use]
-    pub fn key(&self) -> String {
+    pub fn name(&self) -> String {
         format!(
             "{}:{}:{}: {}",
             self.file, self.line, self.column, self.mutation
@@ -305,10 +313,39 @@ fn largest_difference(
     Some((d, pixel % width.max(1), pixel / width.max(1), i % 4))
 }
 
+/// Every mutant the operators make of a shader set: each edit with its
+/// file's index, and each one's key in the reviewed list.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// The edits, numbered as `--mutant` numbers them.
+    pub edits: Vec<(usize, operators::Edit)>,
+    /// Their keys ([`key::keys`]), in the same order, each unique.
+    pub keys: Vec<String>,
+}
+
+/// Every mutant of `files` (`(name, text)`), in file then token order.
+///
+/// # Errors
+/// Two mutants that no key tells apart ([`key::keys`]).
+pub fn generate(files: &[(String, String)]) -> Result<Generated> {
+    let mut edits = Vec::new();
+    for (f, (_, text)) in files.iter().enumerate() {
+        for e in operators::edits(&tokens::active_tokens(text)) {
+            edits.push((f, e));
+        }
+    }
+    let keys = key::keys(files, &edits)?;
+    Ok(Generated { edits, keys })
+}
+
 /// Runs the mutants of `dir`'s shaders (the model's when `None`) that
 /// `choice` picks against `options`' catalog, honours the
 /// reviewed `equivalents`, and writes `OUT/mutation.json` and
 /// `OUT/mutation-junit.xml`.
+///
+/// # Errors
+/// Besides a mutant run's, an entry of `equivalents` that names none of
+/// the generated mutants, before any shader compiles.
 pub fn run(
     options: &Options,
     dir: Option<&Path>,
@@ -317,17 +354,14 @@ pub fn run(
 ) -> Result<MutationReport> {
     let started = std::time::Instant::now();
     let files = shader_set(dir)?;
+    // The list is held to every generated mutant, not only to those
+    // `choice` runs: a stale entry fails a sampled run too.
+    let all = generate(&files)?;
+    equivalents.check(&all.keys)?;
     let work = options.out.join("mutants");
     let original = Original::run(options, &files, &work.join("original"))?;
-    // Every edit of every file, with the file's index.
-    let mut all = Vec::new();
-    for (f, (_, text)) in files.iter().enumerate() {
-        for e in operators::edits(&tokens::active_tokens(text)) {
-            all.push((f, e));
-        }
-    }
-    let chosen = chosen(choice, all.len());
-    let dirs = write_mutants(&work, &files, &all, &chosen)?;
+    let chosen = chosen(choice, all.edits.len());
+    let dirs = write_mutants(&work, &files, &all.edits, &chosen)?;
     // Kills so far per pass and case: each mutant tries the cases that
     // killed most first (ties in catalog order).
     let kills = Mutex::new(vec![vec![0usize; original.cases.len()]; PASSES.len()]);
@@ -340,22 +374,12 @@ pub fn run(
     let mut mutants: Vec<Mutant> = chosen
         .iter()
         .zip(fates)
-        .map(|(&i, fate)| mutant(&files, &all[i], i, fate))
+        .map(|(&i, fate)| mutant(&files, &all, i, fate))
         .collect();
     let killed_equivalents = apply_equivalents(&mut mutants, equivalents);
-    let keys: std::collections::BTreeSet<String> = all
-        .iter()
-        .map(|edit| mutant(&files, edit, 0, Fate::Pending).key())
-        .collect();
     let report = MutationReport {
-        generated: all.len(),
+        generated: all.edits.len(),
         mutants,
-        stale_equivalents: equivalents
-            .reasons
-            .keys()
-            .filter(|k| !keys.contains(*k))
-            .cloned()
-            .collect(),
         killed_equivalents,
         seconds: started.elapsed().as_secs_f64(),
     };
@@ -514,14 +538,9 @@ fn fate(d: &Path, options: &Options, original: &Original, kills: &Mutex<Vec<Vec<
     }
 }
 
-/// The mutant `edit` of file `edit.0` of `files` makes, numbered `id`.
-fn mutant(
-    files: &[(String, String)],
-    edit: &(usize, operators::Edit),
-    id: usize,
-    fate: Fate,
-) -> Mutant {
-    let (f, e) = edit;
+/// Generated mutant number `id` of `files`, its fate `fate`.
+fn mutant(files: &[(String, String)], all: &Generated, id: usize, fate: Fate) -> Mutant {
+    let (f, e) = &all.edits[id];
     let (file, text) = &files[*f];
     Mutant {
         id,
@@ -529,6 +548,7 @@ fn mutant(
         line: e.line,
         column: e.start - text[..e.start].rfind('\n').map_or(0, |n| n + 1) + 1,
         mutation: e.description.clone(),
+        key: all.keys[id].clone(),
         fate,
     }
 }
@@ -539,8 +559,7 @@ fn mutant(
 fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) -> Vec<String> {
     let mut killed = Vec::new();
     for m in mutants.iter_mut() {
-        let key = m.key();
-        let Some(reason) = equivalents.reasons.get(&key) else {
+        let Some(entry) = equivalents.entries.get(&m.key) else {
             continue;
         };
         match &mut m.fate {
@@ -549,13 +568,13 @@ fn apply_equivalents(mutants: &mut [Mutant], equivalents: &Equivalents) -> Vec<S
                 ..
             } => {
                 m.fate = Fate::Equivalent {
-                    reason: reason.clone(),
+                    reason: entry.reason.clone(),
                 }
             }
             Fate::Survived { note, .. } => {
                 *note = Some("listed as equivalent, but it renders differently".into())
             }
-            Fate::Killed { case, .. } => killed.push(format!("{key} (killed by {case})")),
+            Fate::Killed { case, .. } => killed.push(format!("{} (killed by {case})", m.key)),
             _ => {}
         }
     }
@@ -588,12 +607,116 @@ mod tests {
         assert_eq!(sample(5, 20, 1), vec![0, 1, 2, 3, 4]);
     }
 
+    /// The model set with `edit` applied to the text of file `name`.
+    fn model_with(name: &str, edit: impl Fn(&str) -> String) -> Vec<(String, String)> {
+        let mut files = shader_set(None).expect("the model set");
+        let file = files.iter_mut().find(|(n, _)| n == name).expect(name);
+        let edited = edit(&file.1);
+        assert_ne!(edited, file.1, "the edit of {name} changed nothing");
+        file.1 = edited;
+        files
+    }
+
+    fn model_list() -> Equivalents {
+        Equivalents::parse(
+            equivalents::MODEL_EQUIVALENTS,
+            Path::new(equivalents::MODEL_EQUIVALENTS_PATH),
+        )
+        .expect("the shipped list parses")
+    }
+
     #[test]
-    fn the_model_shaders_give_hundreds_of_mutants() {
-        let n: usize = MODEL_FILES
+    fn every_model_mutant_has_a_key_of_its_own() {
+        let all = generate(&shader_set(None).expect("the model set")).expect("unique keys");
+        assert!(all.edits.len() > 200, "{} mutants", all.edits.len());
+        let distinct: std::collections::BTreeSet<&String> = all.keys.iter().collect();
+        assert_eq!(distinct.len(), all.edits.len());
+    }
+
+    #[test]
+    fn every_entry_of_the_model_list_names_a_generated_mutant() {
+        let all = generate(&shader_set(None).expect("the model set")).expect("keys");
+        let list = model_list();
+        assert!(!list.entries.is_empty());
+        list.check(&all.keys).expect("no stale entry");
+    }
+
+    #[test]
+    fn lines_added_above_the_mutants_leave_every_entry_on_its_mutant() {
+        let before = generate(&shader_set(None).expect("the model set")).expect("keys");
+        // A comment and a blank line at the top of the lighting code, as a
+        // port's author might add: every line below moves by two.
+        let files = model_with("model_lighting.glsl", |t| {
+            format!("// a note nobody reviewed\n\n{t}")
+        });
+        let after = generate(&files).expect("keys");
+        let list = model_list();
+        list.check(&after.keys)
+            .expect("every entry still names a mutant");
+        let mut moved = 0;
+        for key in list.entries.keys() {
+            let at = |g: &Generated| g.keys.iter().position(|k| k == key).expect("listed");
+            let (i, j) = (at(&before), at(&after));
+            // The same mutant: the same number, file and change.
+            assert_eq!(i, j, "{key}");
+            let ((f, old), (_, new)) = (&before.edits[i], &after.edits[j]);
+            assert_eq!(old.description, new.description);
+            if files[*f].0 == "model_lighting.glsl" {
+                assert_eq!(new.line, old.line + 2, "{key}");
+                moved += 1;
+            }
+        }
+        // Entries of the lighting code exist, so a `file:line:column` key
+        // would have lost them.
+        assert!(moved > 10, "{moved} entries moved");
+    }
+
+    #[test]
+    fn an_edit_of_a_mutated_line_unmatches_its_entries_naming_the_first() {
+        let before = generate(&shader_set(None).expect("the model set")).expect("keys");
+        let line = "if (SPECULAR != 0 && lambertian > 0.0) {";
+        let files = model_with("model_lighting.glsl", |t| {
+            t.replacen(line, "if (SPECULAR != 0 && 0.0 < lambertian) {", 1)
+        });
+        let after = generate(&files).expect("keys");
+        let list = model_list();
+        let e = list.check(&after.keys).unwrap_err().to_string();
+        // The entries whose mutants were on that line, and only they.
+        let model = shader_set(None).expect("the model set");
+        let lit = model
             .iter()
-            .map(|(_, s)| operators::edits(&tokens::active_tokens(s)).len())
-            .sum();
-        assert!(n > 200, "{n} mutants");
+            .position(|(n, _)| n == "model_lighting.glsl")
+            .expect("the lighting code");
+        let number = model[lit]
+            .1
+            .lines()
+            .position(|l| l.trim() == line)
+            .expect("the line")
+            + 1;
+        let on_line: Vec<(&String, usize)> = list
+            .entries
+            .iter()
+            .filter(|(k, _)| {
+                let i = before.keys.iter().position(|g| g == *k).expect("listed");
+                let (f, edit) = &before.edits[i];
+                *f == lit && edit.line == number
+            })
+            .map(|(k, entry)| (k, entry.line))
+            .collect();
+        assert_eq!(on_line.len(), 3, "{on_line:?}");
+        let (first, at) = on_line.iter().min_by_key(|(_, l)| *l).expect("one");
+        assert!(
+            e.starts_with(&format!(
+                "{}:{at}: `{first}`",
+                equivalents::MODEL_EQUIVALENTS_PATH
+            )) && e.contains("2 more entries"),
+            "{e}"
+        );
+        let stale = list
+            .entries
+            .keys()
+            .filter(|k| !after.keys.contains(k))
+            .count();
+        assert_eq!(stale, 3);
     }
 }

@@ -15,9 +15,6 @@ pub struct MutationReport {
     pub generated: usize,
     /// Those run (all, or the sample).
     pub mutants: Vec<Mutant>,
-    /// Entries of the reviewed list of equivalent mutants that name no
-    /// mutant of the set (the shaders changed under them): to review again.
-    pub stale_equivalents: Vec<String>,
     /// Entries of the list that a case killed: not equivalent after all.
     pub killed_equivalents: Vec<String>,
     /// Wall time, seconds.
@@ -81,7 +78,7 @@ impl MutationReport {
                 text.push_str(&format!(
                     "SURVIVED #{} {}: largest code difference {largest_difference} at {at}{}\n",
                     m.id,
-                    m.key(),
+                    m.name(),
                     note.as_deref()
                         .map(|n| format!(" ({n})"))
                         .unwrap_or_default()
@@ -90,19 +87,16 @@ impl MutationReport {
         }
         for m in self.mutants.iter().filter(|m| m.fate.is_candidate()) {
             text.push_str(&format!(
-                "CANDIDATE EQUIVALENT #{} {}: renders every case bit for bit like the original\n",
+                "CANDIDATE EQUIVALENT #{} {}: renders every case bit for bit like the original; \
+                 reviewed, it is listed as: {}\n",
                 m.id,
-                m.key()
+                m.name(),
+                m.key
             ));
         }
         for killed in &self.killed_equivalents {
             text.push_str(&format!(
                 "WRONG equivalent-list entry (a case tells it apart): {killed}\n"
-            ));
-        }
-        for stale in &self.stale_equivalents {
-            text.push_str(&format!(
-                "STALE equivalent-list entry (no such mutant): {stale}\n"
             ));
         }
         text
@@ -123,7 +117,7 @@ impl MutationReport {
             self.seconds
         );
         for m in scored {
-            let name = escape(&format!("#{} {}", m.id, m.key()), Place::Attribute);
+            let name = escape(&format!("#{} {}", m.id, m.name()), Place::Attribute);
             let file = escape(&m.file, Place::Attribute);
             match &m.fate {
                 Fate::Survived {
