@@ -490,3 +490,36 @@ fn mutation_testing_scores_a_reproducible_sample() {
     let (ok, text) = conformance_in(&dir, &floor);
     assert!(!ok && text.contains("below --min-score"), "{text}");
 }
+
+#[test]
+fn a_stale_equivalent_entry_refuses_the_mutation_run_before_any_mutant() {
+    // An entry whose line the shaders no longer have, in a sample of one
+    // that could never have tried it: the list is held to every generated
+    // mutant, so the run refuses, naming the entry's file and line.
+    let dir = fresh("stale-equivalent");
+    let entry = "model.vert: `+` → `-` in x = b«+»c;";
+    std::fs::write(
+        dir.join("list.txt"),
+        format!("# why it would be equivalent\n{entry}\n"),
+    )
+    .expect("write the list");
+    let (ok, text) = conformance_in(
+        &dir,
+        &[
+            "--mutate",
+            "--sample",
+            "1",
+            "--equivalents",
+            "list.txt",
+            "--out",
+            "m",
+        ],
+    );
+    assert!(!ok, "{text}");
+    assert!(
+        text.contains(&format!("list.txt:2: `{entry}` names no mutant")),
+        "{text}"
+    );
+    // Refused before the original compiled, let alone a mutant.
+    assert!(!dir.join("m/mutants").exists(), "{text}");
+}
