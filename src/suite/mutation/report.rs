@@ -153,3 +153,38 @@ impl MutationReport {
         xml
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_candidate_equivalent_is_printed_with_the_key_to_list_it_by() {
+        let report = MutationReport {
+            generated: 1,
+            mutants: vec![Mutant {
+                id: 7,
+                file: "a.frag".into(),
+                line: 3,
+                column: 6,
+                mutation: "`+` → `-`".into(),
+                key: "a.frag: `+` → `-` in x = b«+»c;".into(),
+                fate: Fate::Survived {
+                    identical_renders: true,
+                    largest_difference: 0,
+                    at: String::new(),
+                    note: None,
+                },
+            }],
+            ..MutationReport::default()
+        };
+        let text = report.text();
+        assert!(
+            text.contains(
+                "CANDIDATE EQUIVALENT #7 a.frag:3:6: `+` → `-`: renders every case bit for bit \
+                 like the original; reviewed, it is listed as: a.frag: `+` → `-` in x = b«+»c;\n"
+            ),
+            "{text}"
+        );
+    }
+}
