@@ -12,7 +12,10 @@
 //!   below every one of them.
 //! - **No two folders or files take from each other**, at every depth: in
 //!   each folder, the graph of its entries (a child folder counted as one)
-//!   is a DAG. The binary's `src/cli/` is held to it too.
+//!   is a DAG. The binary's `src/cli/` is held to it too. A folder's
+//!   `mod.rs` is the folder itself, not one of its entries: it declares its
+//!   children and may use them, and they may use what it holds (Rust's
+//!   module tree: a child is inside its parent).
 //! - **Sizes a reader can hold**: at most [`MAX_LOOSE_FILES`] loose files in
 //!   `src/`, at most [`MAX_LONG_FILES`] files over [`LONG_FILE`] lines
 //!   outside `src/bin/` (the one-file lecture is long by design), and no
@@ -216,6 +219,8 @@ const LAYERS: &[&[&str]] = &[
     &["model"],
     // What stands on the programs: the conformance suite and the benchmark.
     &["suite", "bench"],
+    // The manual: chapters only, which may name anything below.
+    &["manual"],
 ];
 
 /// The top-level part of `module`: its first segment.
@@ -244,7 +249,7 @@ fn layer_violations(edges: &Edges) -> Vec<String> {
             match layer_of(part(dep)) {
                 Some(to) if to < from => {}
                 Some(to) => wrong.push(format!(
-                    "{module} -> {dep}: layer {from} ({}) takes from layer {to} ({}),                      which is not below it",
+                    "{module} -> {dep}: layer {from} ({}) takes from layer {to} ({}), which is not below it",
                     part(module),
                     part(dep)
                 )),
