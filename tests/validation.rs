@@ -1,7 +1,13 @@
 //! The validation verdict means something only if mistakes are heard: these
-//! tests make two on purpose and check the messenger collected them.
+//! tests make two on purpose and check the messenger collected them. And it
+//! means something only if what is not a mistake is not counted: a run with
+//! validation exported the Vulkan SDK's way passes, in both binaries (the
+//! same with a real error: `tests/validation_env.rs`).
 
 mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
 
 use ash::vk;
 
@@ -10,6 +16,24 @@ use phongvk::vulkan::buffer::Buffer;
 use phongvk::vulkan::commands::Commands;
 use phongvk::vulkan::image::{subresource_range, whole_image_to_packed_rows, Image};
 use phongvk::vulkan::pipeline::COLOR_FORMAT;
+use phongvk::vulkan::validation::fails_the_run;
+
+/// The two ways to name the layer in the environment, as the loader reads
+/// them: the Vulkan SDK's usual setting and the loader's newer filter.
+const EXPORTS: [(&str, &str); 2] = [
+    ("VK_INSTANCE_LAYERS", "VK_LAYER_KHRONOS_validation"),
+    ("VK_LOADER_LAYERS_ENABLE", "*validation"),
+];
+
+fn empty_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!(
+        "phongvk-validation-env-{}-{name}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
 
 #[test]
 fn an_invalid_create_info_is_reported() {
@@ -116,4 +140,61 @@ fn synchronization_validation_hears_a_missing_barrier() {
             .any(|m| m.contains("SYNC-HAZARD-READ-AFTER-WRITE")),
         "expected SYNC-HAZARD-READ-AFTER-WRITE, got {all:?}"
     );
+}
+
+#[test]
+fn the_rule_counts_every_layer_message_and_the_loaders_errors_only() {
+    use vk::DebugUtilsMessageSeverityFlagsEXT as S;
+    use vk::DebugUtilsMessageTypeFlagsEXT as T;
+    assert!(!fails_the_run(S::WARNING, T::GENERAL, "Loader Message"));
+    assert!(fails_the_run(S::ERROR, T::GENERAL, "Loader Message"));
+    assert!(fails_the_run(S::WARNING, T::VALIDATION, "Loader Message"));
+    assert!(fails_the_run(
+        S::WARNING,
+        T::VALIDATION,
+        "VUID-VkBufferCreateInfo-size-00912"
+    ));
+    assert!(fails_the_run(S::WARNING, T::PERFORMANCE, "BestPractices-x"));
+    assert!(fails_the_run(
+        S::WARNING,
+        T::GENERAL,
+        "UNASSIGNED-khronos-validation-createinstance-status-message"
+    ));
+}
+
+#[test]
+fn both_binaries_pass_under_validation_exported_the_sdks_way() {
+    for binary in [
+        env!("CARGO_BIN_EXE_phongvk"),
+        env!("CARGO_BIN_EXE_lecture_in_one_file"),
+    ] {
+        for (variable, value) in EXPORTS {
+            let name = std::path::Path::new(binary)
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            let dir = empty_dir(&format!("{name}-{variable}"));
+            let out = Command::new(binary)
+                .current_dir(&dir)
+                .env("PHONGVK_VALIDATION", "1")
+                .env(variable, value)
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert!(
+                out.status.success(),
+                "{name} with PHONGVK_VALIDATION=1 {variable}={value}: {}\n{stderr}\n\
+                 (needs lavapipe and the validation layer: apt-get install {} {})",
+                out.status,
+                phongvk::error::RUNTIME_PACKAGES,
+                phongvk::error::VALIDATION_PACKAGE
+            );
+            assert!(
+                !stderr.contains("[validation]"),
+                "{name} printed a validation line: {stderr}"
+            );
+            let _ = std::fs::remove_dir_all(&dir);
+        }
+    }
 }

@@ -122,6 +122,11 @@ unsafe extern "system" fn on_message(
     let data = unsafe { &*data };
     let text = |s: Option<&CStr>| s.map_or(String::new(), |s| s.to_string_lossy().into_owned());
     let (id, message) = unsafe { (data.message_id_name_as_c_str(), data.message_as_c_str()) };
+    // A loader notice at WARNING (exporting VK_INSTANCE_LAYERS makes one) is
+    // the user's own setting, not a mistake: the library's one rule says so.
+    if !phongvk::vulkan::validation::fails_the_run(severity, kind, &text(id)) {
+        return vk::FALSE;
+    }
     let line = format!("{severity:?} {kind:?} [{}] {}", text(id), text(message));
     eprintln!("[validation] {line}");
     MESSAGES

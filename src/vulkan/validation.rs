@@ -26,6 +26,26 @@ impl Messages {
     }
 }
 
+/// Whether a message fails the run. Every message of the validation layer
+/// does (VALIDATION and PERFORMANCE types, warnings and errors alike). The
+/// loader's own notices are GENERAL messages named "Loader Message": they
+/// fail a run only at ERROR severity (a layer or driver that cannot be
+/// loaded), since at WARNING they report the user's own setting — exporting
+/// `VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation`, the Vulkan SDK's usual
+/// way to switch validation on, makes the loader warn "env var
+/// 'VK_INSTANCE_LAYERS' defined and adding layers" on every run. Any other
+/// GENERAL message (a layer's own) counts as today.
+#[must_use]
+pub fn fails_the_run(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    kind: vk::DebugUtilsMessageTypeFlagsEXT,
+    id: &str,
+) -> bool {
+    let loader_notice =
+        id == "Loader Message" && kind == vk::DebugUtilsMessageTypeFlagsEXT::GENERAL;
+    !loader_notice || severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
+}
+
 /// The create info for a messenger that records warnings and errors of every
 /// type (general, validation, performance) into `messages`.
 ///
@@ -66,6 +86,9 @@ unsafe extern "system" fn on_message(
         && text.contains("not selected by env var 'VK_LOADER_DRIVERS_SELECT'")
         && super::driver_filter::only_lavapipe().is_some()
     {
+        return vk::FALSE;
+    }
+    if !fails_the_run(severity, kind, &id) {
         return vk::FALSE;
     }
     let line = format!("{severity:?} {kind:?} [{id}] {text}");

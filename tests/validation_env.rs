@@ -1,0 +1,49 @@
+//! Validation switched on the way users switch it on, in this process: the
+//! Vulkan SDK's `VK_INSTANCE_LAYERS=VK_LAYER_KHRONOS_validation` exported
+//! beside phongvk's own request for the layer. The loader then warns of the
+//! variable ("env var 'VK_INSTANCE_LAYERS' defined and adding layers", a
+//! GENERAL "Loader Message" at WARNING): the user's own setting, which must
+//! not fail a run, while a real validation error still must
+//! ([`phongvk::vulkan::validation::fails_the_run`]). One test alone in its
+//! binary, since it sets the variable for the whole process; the binaries'
+//! own runs with it exported are in `tests/validation.rs`.
+
+mod common;
+
+use ash::vk;
+
+const LAYER_VARIABLE: (&str, &str) = ("VK_INSTANCE_LAYERS", "VK_LAYER_KHRONOS_validation");
+
+/// With `VK_INSTANCE_LAYERS` exported, creating the device records no
+/// message, and a real mistake is still heard.
+#[test]
+fn a_real_error_still_fails_with_the_layer_exported() {
+    // SAFETY: the only test of this binary, so no other thread reads the
+    // environment while it is written.
+    unsafe { std::env::set_var(LAYER_VARIABLE.0, LAYER_VARIABLE.1) };
+    let (device, messages) = common::validated_device();
+    assert!(
+        messages.all().is_empty(),
+        "the device's creation with {}={} recorded: {:?}",
+        LAYER_VARIABLE.0,
+        LAYER_VARIABLE.1,
+        messages.all()
+    );
+    let info = vk::BufferCreateInfo::default()
+        .size(0)
+        .usage(vk::BufferUsageFlags::VERTEX_BUFFER);
+    // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912);
+    // lavapipe accepts it, and the buffer is destroyed at once.
+    unsafe {
+        if let Ok(buffer) = device.device.create_buffer(&info, None) {
+            device.device.destroy_buffer(buffer, None);
+        }
+    }
+    drop(device);
+    let all = messages.all();
+    assert!(
+        all.iter()
+            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
+        "expected the size-0 error with the layer exported, got {all:?}"
+    );
+}
