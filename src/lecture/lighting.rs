@@ -9,6 +9,8 @@
 use glam::{DMat4, DVec3};
 
 use crate::error::{Error, Result};
+// The block is declared in the shader interface; the lecture makes it from
+// its parameters (`LectureBlock::new`, below).
 pub use crate::shader_interface::lecture_block::{LectureBlock, Mode};
 
 /// The lecture's constants, as parameters.

@@ -10,6 +10,8 @@ use glam::{DMat4, DVec3, DVec4};
 use crate::error::{Error, Result};
 use crate::lecture::lighting::Mode;
 use crate::model::params::{Light, LightSpace, Material, Transfer, MAX_LIGHTS, VIEW_DISTANCE_MAX};
+// Declared in the shader interface; the model makes them (below), and its
+// users name them here.
 pub use crate::shader_interface::model_blocks::{
     FrameBlock, LightBlock, ObjectBlock, UniformBlock, ALL_LIGHTS,
 };

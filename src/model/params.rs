@@ -33,6 +33,8 @@
 use glam::{DVec3, DVec4};
 
 use crate::error::{Error, Result};
+// Declared in the shader interface (the GLSL and the twins read them too);
+// the model's parameters are named with them here.
 pub use crate::shader_interface::light_kind::LightKind;
 pub use crate::shader_interface::model_blocks::MAX_LIGHTS;
 pub use crate::shader_interface::shading::Shading;

@@ -8,6 +8,8 @@ use super::fragment::reflect;
 use crate::shader_interface::light_kind::LightKind;
 use crate::shader_interface::model_blocks::{FrameBlock, ObjectBlock};
 use crate::shader_interface::shading::Shading;
+// The exact curves live in the shader interface (the texture upload decodes
+// with them too); `encode()`'s twin below names them here.
 pub use crate::shader_interface::srgb::{srgb_decode, srgb_encode};
 
 /// One light of the `Frame` block, widened.

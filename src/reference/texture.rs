@@ -22,6 +22,8 @@ use std::sync::OnceLock;
 use glam::DVec4;
 
 use crate::reference::model::{srgb_decode, srgb_encode};
+// The levels are the shader interface's; the sampler's twin decodes their
+// texels (`Level::decoded`, below).
 pub use crate::shader_interface::mip_levels::{Level, LevelTexels};
 use crate::shader_interface::texture::{Filter, Wrap};
 
