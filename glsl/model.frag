@@ -1,6 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // phongvk-variant: TAPS
+// phongvk-variant: TAPS PRIMITIVE_ID
 // phongvk-variant: DIAG
 // phongvk-variant: DIAG MUTANT_EXPONENT
 // phongvk-variant: DIAG MUTANT_NO_NORMALIZE
@@ -40,6 +41,17 @@ layout(location = 7) flat in vec3 flatOtherFront;
 layout(location = 8) flat in vec3 flatDiffuseFront;
 layout(location = 9) flat in vec3 flatOtherBack;
 layout(location = 10) flat in vec3 flatDiffuseBack;
+#if defined(PRIMITIVE_ID)
+// The taps as they were read before the flat integer below: gl_PrimitiveID,
+// which needs geometryShader. Kept only as the witness that both name the
+// same triangle (tests/taps_stream.rs), with the plain model.vert.
+#define TAP_PRIMITIVE uint(gl_PrimitiveID)
+#elif defined(TAPS) || defined(DIAG)
+// The fragment's triangle in the draw, from the taps' vertex stream
+// (model.vert says how).
+layout(location = 11) flat in uint tapPrimitive;
+#define TAP_PRIMITIVE tapPrimitive
+#endif
 
 layout(location = 0) out vec4 fragColor;
 #ifdef TAPS
@@ -88,7 +100,7 @@ void main() {
     // triangle and side: the draw index, primitive + 1 (0 = not covered,
     // the clear value) and gl_FrontFacing.
     tapColorLinear = vec4(colorLinear, float(flags.z));
-    tapVertPos = vec4(vertPos, float(gl_PrimitiveID + 1));
+    tapVertPos = vec4(vertPos, float(TAP_PRIMITIVE + 1u));
     tapNormalInterp = vec4(normalInterp, gl_FrontFacing ? 1.0 : 0.0);
     // The level of detail the sampler used (x: after clamping to the levels).
     tapTexCoord = vec4(texCoord, textureQueryLod(diffuseTexture, texCoord).x, 1.0);
@@ -97,6 +109,6 @@ void main() {
     diagL = vec4(diagLightDir, diagSpecular);
     diagV = vec4(diagViewDir, diagSpecAngle);
     diagH = vec4(diagHalfDir, diagAttenuation);
-    diagColor = vec4(colorLinear, float(gl_PrimitiveID + 1));
+    diagColor = vec4(colorLinear, float(TAP_PRIMITIVE + 1u));
 #endif
 }

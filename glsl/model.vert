@@ -1,15 +1,16 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// phongvk-variant: MUTANT_EXPONENT
-// phongvk-variant: MUTANT_NO_NORMALIZE
-// phongvk-variant: MUTANT_REFLECT_SIGN
-// phongvk-variant: MUTANT_MODELVIEW_NORMALS
-// phongvk-variant: MUTANT_NO_CLAMP
-// phongvk-variant: MUTANT_GAMMA_TWICE
-// phongvk-variant: MUTANT_ATTENUATION_DISTANCE
-// phongvk-variant: UNGUARDED_POW
-// phongvk-variant: UNGUARDED_ATTENUATION
-// phongvk-variant: UNGUARDED_NEGATIVE
+// phongvk-variant: TAPS
+// phongvk-variant: TAPS MUTANT_EXPONENT
+// phongvk-variant: TAPS MUTANT_NO_NORMALIZE
+// phongvk-variant: TAPS MUTANT_REFLECT_SIGN
+// phongvk-variant: TAPS MUTANT_MODELVIEW_NORMALS
+// phongvk-variant: TAPS MUTANT_NO_CLAMP
+// phongvk-variant: TAPS MUTANT_GAMMA_TWICE
+// phongvk-variant: TAPS MUTANT_ATTENUATION_DISTANCE
+// phongvk-variant: TAPS UNGUARDED_POW
+// phongvk-variant: TAPS UNGUARDED_ATTENUATION
+// phongvk-variant: TAPS UNGUARDED_NEGATIVE
 // The full model's vertex shader: the lecture's vertex shader, plus lighting
 // per vertex for flat and Gouraud shading (SHADING 0 and 1).
 // Twin: src/reference/model.rs (`model_vert`).
@@ -35,6 +36,17 @@ layout(location = 7) flat out vec3 flatOtherFront;
 layout(location = 8) flat out vec3 flatDiffuseFront;
 layout(location = 9) flat out vec3 flatOtherBack;
 layout(location = 10) flat out vec3 flatDiffuseBack;
+#ifdef TAPS
+// The taps (and the diagnosis beside them) name each fragment's triangle.
+// gl_PrimitiveID would, but a fragment shader may read it only where the
+// device has geometryShader (or tessellationShader), which SwiftShader,
+// MoltenVK and many mobile GPUs lack. A flat integer works on every Vulkan
+// device: the taps' vertex stream gives every triangle its own three
+// vertices, 3t, 3t + 1 and 3t + 2 (src/model/uploads.rs, `Stream::Unwelded`),
+// so the provoking (first) vertex's gl_VertexIndex / 3 is t, the triangle's
+// index in the draw -- what gl_PrimitiveID counts.
+layout(location = 11) flat out uint tapPrimitive;
+#endif
 
 void main(){
     gl_Position = projection * modelview * vec4(inputPosition, 1.0);
@@ -61,4 +73,7 @@ void main(){
     flatDiffuseFront = front.diffuse;
     flatOtherBack = back.other;
     flatDiffuseBack = back.diffuse;
+#ifdef TAPS
+    tapPrimitive = uint(gl_VertexIndex) / 3u;
+#endif
 }

@@ -28,7 +28,8 @@
 //!    `vkGetPhysicalDeviceQueueFamilyProperties`.
 //! 3. **Logical device and queue.** [`vulkan::device`]: one graphics queue;
 //!    `dynamicRendering` and `synchronization2` checked, then enabled
-//!    (`geometryShader` only for the checks' taps); the memory types.
+//!    (no optional feature: the taps name a fragment's triangle with a flat
+//!    integer, not `gl_PrimitiveID`); the memory types.
 //!    Trace: `vkCreateDevice`, `vkGetDeviceQueue`, `vkGetPhysicalDeviceMemoryProperties`.
 //! 4. **The frame: attachments, command buffer, readback.**
 //!    [`vulkan::offscreen`] creates the colour (R8G8B8A8_UNORM, or

@@ -32,7 +32,8 @@ struct Cli {
 
 #[derive(Args)]
 struct Global {
-    /// Vulkan device: an index from `phongvk devices`, or part of its name (default: lavapipe).
+    /// Vulkan device: an index from `phongvk devices`, or part of its name (default:
+    /// $PHONGVK_DEVICE where set, else lavapipe).
     #[arg(long, global = true, value_name = "NAME|INDEX", value_parser = clap::builder::NonEmptyStringValueParser::new())]
     device: Option<String>,
     /// Enable the Khronos validation layer (also: PHONGVK_VALIDATION=1); any message fails the run.
@@ -71,8 +72,12 @@ fn main() -> ExitCode {
     trace::process_start();
     let cli = parse();
     // A run on the default device needs lavapipe's driver alone; `devices`
-    // lists every one, and a named device may be any.
-    if cli.global.device.is_none() && !matches!(cli.command, Some(Command::Devices)) {
+    // lists every one, and a named device (`--device` or PHONGVK_DEVICE)
+    // may be any.
+    if cli.global.device.is_none()
+        && DeviceChoice::variable().is_none()
+        && !matches!(cli.command, Some(Command::Devices))
+    {
         // SAFETY: no other thread exists yet.
         unsafe { phongvk::vulkan::driver_filter::open_only_lavapipe() };
     }
@@ -125,12 +130,7 @@ fn parse() -> Cli {
 fn run(cli: Cli) -> Result<()> {
     let validate =
         cli.global.validate || std::env::var("PHONGVK_VALIDATION").is_ok_and(|v| v == "1");
-    let choice = cli
-        .global
-        .device
-        .as_deref()
-        .map(DeviceChoice::parse)
-        .unwrap_or_default();
+    let choice = DeviceChoice::given(cli.global.device.as_deref());
     let messages = match cli.command {
         None => cli::render::default_job(&choice, validate)?,
         Some(Command::Render(args)) if args.list => return cli::info::list(&args),

@@ -227,9 +227,12 @@ fn four_sample_coverage_is_the_reference_rasterizers_in_png_and_exr() {
         }
     }
     // The test has something to judge: every kind of pixel, and edge
-    // pixels whose fraction the reference decides alone.
+    // pixels whose fraction the reference decides alone. How many it
+    // decides depends on the device's subPixelPrecisionBits (the snapping
+    // the reference allows): lavapipe's 8 leave more than 20, SwiftShader's
+    // 4 leave 18; more than 10 is still a judged edge on every side.
     assert!(
-        full > 300 && empty > 300 && fractional > 20,
+        full > 300 && empty > 300 && fractional > 10,
         "full {full}, empty {empty}, decided fractions {fractional}"
     );
 }

@@ -246,7 +246,13 @@ fn no_driver_fails_with_one_line_naming_the_packages() {
 
 #[test]
 fn devices_lists_lavapipe_as_default() {
-    let out = phongvk(Path::new("."), &["devices"]);
+    if !common::needs_driver(
+        ash::vk::DriverId::MESA_LLVMPIPE,
+        "lavapipe is the default device",
+    ) {
+        return;
+    }
+    let out = common::on_the_default_device(Path::new("."), &["devices"]);
     assert!(out.status.success(), "{}", text(&out));
     assert!(
         text(&out).contains("MESA_LLVMPIPE") && text(&out).contains("(default)"),
@@ -262,6 +268,12 @@ fn devices_lists_lavapipe_as_default() {
 /// about the drivers it skipped must not count as faults.
 #[test]
 fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
+    if !common::needs_driver(
+        ash::vk::DriverId::MESA_LLVMPIPE,
+        "lavapipe is the default device",
+    ) {
+        return;
+    }
     let dir = common::scratch("cli-drivers");
     let render = [
         "--trace", "render", "--width", "16", "--height", "16", "--output", "d.png",
@@ -277,12 +289,12 @@ fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
         assert!(!log.contains("[validation]"), "{log}");
         line
     };
-    let default = drivers(&phongvk(&dir, &render));
+    let default = drivers(&common::on_the_default_device(&dir, &render));
     assert!(
         default.contains("drivers: lavapipe's only (VK_LOADER_DRIVERS_SELECT=*lvp*)"),
         "{default}"
     );
-    let named = drivers(&phongvk(
+    let named = drivers(&common::on_the_default_device(
         &dir,
         &[&["--device", "lavapipe"][..], &render[..]].concat(),
     ));
@@ -293,6 +305,7 @@ fn only_lavapipes_driver_is_opened_unless_a_device_or_the_drivers_are_named() {
     let users = Command::new(env!("CARGO_BIN_EXE_phongvk"))
         .args(render)
         .current_dir(&dir)
+        .env_remove("PHONGVK_DEVICE")
         .env("PHONGVK_VALIDATION", "1")
         .env("VK_LOADER_DRIVERS_SELECT", "*")
         .output()

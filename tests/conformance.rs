@@ -1,10 +1,12 @@
 //! `phongvk conformance` as `cargo test` runs it: the whole catalog on
-//! lavapipe under validation, and its reports readable.
+//! the tests' device (`PHONGVK_DEVICE`, else lavapipe) under validation, and
+//! its reports readable.
+
+mod common;
 
 use std::path::Path;
 
 use phongvk::suite::conformance::{run, Options};
-use phongvk::vulkan::physical_device::DeviceChoice;
 
 #[test]
 fn the_catalog_passes_under_validation_and_reports_are_written() {
@@ -15,7 +17,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         filter: None,
         out: out.clone(),
         jobs: 2,
-        device: DeviceChoice::Lavapipe,
+        device: common::device_choice(),
         validate: true,
         shaders: None,
         isolate: None,
@@ -24,11 +26,8 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         // The floor under any sound verdict, checked below.
         widths: phongvk::suite::raster_verdict::Widths::Explained,
     };
-    let run = run(&options, &|_, _, _| {}).unwrap_or_else(|e| {
-        panic!(
-            "{e}\ninstall: apt-get install libvulkan1 mesa-vulkan-drivers vulkan-validationlayers"
-        )
-    });
+    let run =
+        run(&options, &|_, _, _| {}).unwrap_or_else(|e| panic!("{}", common::needs_device(e)));
     let summary = phongvk::suite::conformance::summary(&run);
     let outcomes = &run.cases;
     println!("{summary}");
@@ -124,7 +123,7 @@ fn a_failing_case_writes_its_images_and_repro() {
         filter: None,
         out: dir.join("out"),
         jobs: 1,
-        device: DeviceChoice::Lavapipe,
+        device: common::device_choice(),
         validate: true,
         shaders: None,
         isolate: None,
@@ -172,7 +171,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         filter: None,
         out: Path::new(env!("CARGO_TARGET_TMPDIR")).join("self-test"),
         jobs: 2,
-        device: DeviceChoice::Lavapipe,
+        device: common::device_choice(),
         validate: true,
         shaders: None,
         isolate: None,
@@ -210,6 +209,12 @@ fn every_mutant_shader_is_caught_by_some_case() {
 
 #[test]
 fn single_threaded_lavapipe_renders_the_same_bits() {
+    if !common::needs_driver(
+        ash::vk::DriverId::MESA_LLVMPIPE,
+        "LP_NUM_THREADS is llvmpipe's thread count",
+    ) {
+        return;
+    }
     let out = Path::new(env!("CARGO_TARGET_TMPDIR"))
         .join(format!("conformance-threads-{}", std::process::id()));
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"))
@@ -421,6 +426,12 @@ fn the_shipped_baselines_parse_against_the_catalog() {
 
 #[test]
 fn llvmpipe_s_brilinear_shortcut_fails_the_trilinear_cases() {
+    if !common::needs_driver(
+        ash::vk::DriverId::MESA_LLVMPIPE,
+        "GALLIVM_PERF=brilinear is llvmpipe's shortcut",
+    ) {
+        return;
+    }
     // A driver bug the suite did not choose: GALLIVM_PERF=brilinear makes
     // llvmpipe snap most of the blend between two mip levels to one level
     // (lp_build_brilinear_lod), which no LOD accuracy allows. The LOD band
@@ -522,4 +533,46 @@ fn a_stale_equivalent_entry_refuses_the_mutation_run_before_any_mutant() {
     );
     // Refused before the original compiled, let alone a mutant.
     assert!(!dir.join("m/mutants").exists(), "{text}");
+}
+
+#[test]
+fn a_case_beyond_the_device_s_limits_is_not_supported_and_does_not_fail_the_run() {
+    // deqp's NotSupported: a case the device cannot run (here an image one
+    // texel wider than its maxImageDimension2D) is counted apart, with the
+    // limit named, and the run still passes; it is no verdict on the device.
+    let max = {
+        let (device, _) = common::validated_device();
+        let limits = &device.physical.limits;
+        limits
+            .max_image_dimension2_d
+            .min(limits.max_framebuffer_width)
+    };
+    if max >= 65_536 {
+        common::skip_for_driver(&format!(
+            "maxImageDimension2D {max}: no scene file size (at most 65536) exceeds it"
+        ));
+        return;
+    }
+    let dir = fresh("not-supported");
+    let case = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance/terms-ambient-phong.toml"),
+    )
+    .expect("read a catalog case")
+    .replace("width = 96", &format!("width = {}", max + 1))
+    .replace("height = 96", "height = 2");
+    std::fs::create_dir_all(dir.join("cat")).expect("dir");
+    std::fs::write(dir.join("cat/too-wide.toml"), case).expect("write the case");
+    let (ok, text) = conformance_in(&dir, &["--catalog", "cat", "--out", "r"]);
+    assert!(ok, "{text}");
+    assert!(
+        text.contains("0 passed, 0 failed, 1 not supported by the device")
+            && text.contains("NOT SUPPORTED too-wide")
+            && text.contains("maxImageDimension2D"),
+        "{text}"
+    );
+    let junit = std::fs::read_to_string(dir.join("r/junit.xml")).expect("junit.xml");
+    assert!(
+        junit.contains("skipped=\"1\"") && junit.contains("<skipped message="),
+        "{junit}"
+    );
 }

@@ -1,9 +1,10 @@
 //! The stress suite's short run (`phongvk stress --scenes 10000` is the full
-//! one): randomized scenes at every hazard, on lavapipe under validation.
+//! one): randomized scenes at every hazard, on the tests' device
+//! (`PHONGVK_DEVICE`, else lavapipe) under validation.
 
-use phongvk::error::{RUNTIME_PACKAGES, VALIDATION_PACKAGE};
+mod common;
+
 use phongvk::suite::stress::{run, Options, Processes, HAZARDS};
-use phongvk::vulkan::physical_device::DeviceChoice;
 
 #[test]
 fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
@@ -11,18 +12,14 @@ fn randomized_scenes_at_every_hazard_stay_finite_bounded_and_stable() {
         scenes: 210,
         seed: 3,
         jobs: 1,
-        device: DeviceChoice::Lavapipe,
+        device: common::device_choice(),
         validate: true,
         hazards: Vec::new(),
         unguarded: None,
         processes: Processes::One,
     };
-    let report = run(&options, &|_| {}).unwrap_or_else(|e| {
-        panic!(
-            "the stress suite needs lavapipe and the validation layer: {e}\n\
-             install: apt-get install {RUNTIME_PACKAGES} {VALIDATION_PACKAGE}"
-        )
-    });
+    let report = run(&options, &|_| {})
+        .unwrap_or_else(|e| panic!("the stress suite: {}", common::needs_device(e)));
     println!("{report}");
     assert!(
         report.passed(),
@@ -51,8 +48,8 @@ fn the_scenes_the_stress_suite_found_stay_fixed() {
     use phongvk::lecture::lighting::Mode;
     use phongvk::model::params::Shading;
     use phongvk::suite::stress::{check_case, Hazard, StressCase};
-    let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
-        .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
+    let device = phongvk::vulkan::device::Device::new(&common::device_choice(), true)
+        .unwrap_or_else(|e| panic!("{}", common::needs_device(e)));
     let messages = device.instance.messages();
     let found = [
         StressCase {
@@ -94,8 +91,8 @@ fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
     use phongvk::model::params::Shading;
     use phongvk::suite::planted::UNGUARDED;
     use phongvk::suite::stress::{check_case, Hazard, StressCase};
-    let device = phongvk::vulkan::device::Device::new(&DeviceChoice::Lavapipe, true)
-        .unwrap_or_else(|e| panic!("needs lavapipe and the validation layer: {e}"));
+    let device = phongvk::vulkan::device::Device::new(&common::device_choice(), true)
+        .unwrap_or_else(|e| panic!("{}", common::needs_device(e)));
     let messages = device.instance.messages();
     let case = |hazard, shading, knobs, exact| StressCase {
         hazard,
@@ -140,6 +137,27 @@ fn each_unguarded_variant_fails_on_its_hazard_where_the_guarded_shaders_pass() {
             .iter()
             .find(|(name, _)| *name == unguarded.name)
             .unwrap_or_else(|| panic!("{} has no hazard scene here", unguarded.name));
+        // Two of these hazards show only on the driver they were found on,
+        // though the guards are needed everywhere. pow(0, 0) is undefined
+        // (GLSL.std.450 Pow: "undefined if x = 0 and y <= 0"): llvmpipe's is 0,
+        // SwiftShader's 1, where the unguarded shader is right by chance. The
+        // Gouraud undershoot below 0 is where llvmpipe's interpolation put
+        // it in this scene; SwiftShader's (4 subpixel bits, its own plane
+        // arithmetic) stays at or above 0 there.
+        let llvmpipe_only = match unguarded.name {
+            "UNGUARDED_POW" => Some("pow(0, 0) = 0 is llvmpipe's"),
+            "UNGUARDED_NEGATIVE" => Some("the undershoot is where llvmpipe's interpolation put it"),
+            _ => None,
+        };
+        if let Some(why) = llvmpipe_only {
+            if device.physical.driver_id != ash::vk::DriverId::MESA_LLVMPIPE {
+                common::skip_for_driver(&format!(
+                    "{}: {why}; the device is {} ({:?})",
+                    unguarded.name, device.physical.name, device.physical.driver_id
+                ));
+                continue;
+            }
+        }
         check_case(&device, scene, None)
             .unwrap_or_else(|e| panic!("guarded, {scene:?} must pass: {e}"));
         let failure = check_case(&device, scene, Some(unguarded.name)).expect_err(&format!(

@@ -26,9 +26,13 @@ material = "m"
 fn a_texture_over_max_image_dimension_2d_is_refused_naming_the_limit() {
     let dir = scratch("texture-limits");
     std::fs::write(dir.join("t.toml"), SCENE).expect("write the scene");
-    // lavapipe's maxImageDimension2D is 16384 (Mesa 22 and 25): one row
-    // of 16385 texels is over it, and costs 48 KiB.
-    for (width, fits) in [(16_384u32, true), (16_385, false)] {
+    // The device's own limit (lavapipe's is 16384, Mesa 22 and 25): one row
+    // at it fits, one texel more does not (48 KiB a row at 16384).
+    let max = {
+        let (device, _) = common::validated_device();
+        device.physical.limits.max_image_dimension2_d
+    };
+    for (width, fits) in [(max, true), (max + 1, false)] {
         let row = vec![100u8; 3 * width as usize];
         image::save_buffer(
             dir.join("wide.png"),
@@ -46,8 +50,8 @@ fn a_texture_over_max_image_dimension_2d_is_refused_naming_the_limit() {
             assert_eq!(out.status.code(), Some(1), "{width}: {said}");
             assert!(
                 said.contains("wide.png")
-                    && said.contains("16385x1")
-                    && said.contains("maxImageDimension2D = 16384"),
+                    && said.contains(&format!("{}x1", max + 1))
+                    && said.contains(&format!("maxImageDimension2D = {max}")),
                 "{said}"
             );
         }

@@ -10,8 +10,16 @@ use phongvk::model::render::{ModelRenderer, Target};
 use phongvk::model::scene::lecture_sphere;
 use phongvk::suite::stress::resident_kib;
 
+/// The memory test reads the whole process's resident memory, so no other
+/// test of this binary may run beside it: the harness runs tests on
+/// threads, and the four-thread device test's allocations showed up as
+/// "growth" (Mesa 25 in CI: 216 928 -> 227 736 KiB, where alone it stays
+/// within 2 MiB). Each test holds this lock.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let (device, messages) = common::validated_device();
     let mut scene = lecture_sphere(64, 64, Shading::Phong).expect("scene");
     let mut renderer = ModelRenderer::for_batch(&device, &scene, Target::Codes).expect("renderer");
@@ -54,6 +62,7 @@ fn a_long_batch_keeps_memory_flat_and_leaves_no_vulkan_object() {
 /// validated device 12 times, must all finish, with no validation message.
 #[test]
 fn devices_created_and_destroyed_on_four_threads_at_once() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let threads: Vec<_> = (0..4)
         .map(|_| {
             std::thread::spawn(|| {

@@ -14,7 +14,8 @@
 //! 1. Load the Vulkan loader (`libvulkan.so.1`).
 //! 2. The instance, Vulkan 1.3; with `PHONGVK_VALIDATION=1` the Khronos
 //!    layer, synchronization validation and a debug messenger.
-//! 3. The physical device: lavapipe, checked for what this file uses.
+//! 3. The physical device: lavapipe (or the one `PHONGVK_DEVICE` names),
+//!    checked for what this file uses.
 //! 4. The logical device with those two features, and its queue.
 //! 5. The command pool, its command buffer, and the fence of the submit.
 //! 6. Four buffers and their memory: vertex, index, uniform, readback.
@@ -253,39 +254,56 @@ fn run(args: &Args) -> Result<(), String> {
     }
 
     // 3. The physical device: lavapipe (driverID MESA_LLVMPIPE), the main
-    // renderer's default, whose results the tests were derived for.
+    // renderer's default, whose results the tests were derived for; or, as
+    // for the main binary, the one PHONGVK_DEVICE names: an index of
+    // vkEnumeratePhysicalDevices, or part of the device's name.
     // SAFETY (this step): queries on handles this instance returned; the
     // `p_next` chains borrow locals.
+    let wanted = std::env::var("PHONGVK_DEVICE")
+        .ok()
+        .map(|v| v.trim().to_lowercase())
+        .filter(|v| !v.is_empty() && v != "lavapipe");
     let physical_devices = unsafe { instance.enumerate_physical_devices() }
         .map_err(failed("vkEnumeratePhysicalDevices"))?;
-    let mut lavapipe = None;
-    for &candidate in &physical_devices {
+    let mut chosen = None;
+    for (index, &candidate) in physical_devices.iter().enumerate() {
         let mut driver = vk::PhysicalDeviceDriverProperties::default();
         let mut properties2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
         unsafe { instance.get_physical_device_properties2(candidate, &mut properties2) };
         let properties = properties2.properties;
-        if driver.driver_id == vk::DriverId::MESA_LLVMPIPE && lavapipe.is_none() {
-            lavapipe = Some((candidate, properties));
+        let name = properties.device_name_as_c_str().unwrap_or_default();
+        let picked = match &wanted {
+            None => driver.driver_id == vk::DriverId::MESA_LLVMPIPE,
+            Some(w) => w.parse::<usize>().map_or_else(
+                |_| name.to_string_lossy().to_lowercase().contains(w.as_str()),
+                |i| i == index,
+            ),
+        };
+        if picked && chosen.is_none() {
+            chosen = Some((candidate, properties));
         }
     }
-    let (physical, properties) = lavapipe.ok_or(format!(
-        "lavapipe is not among the {} device(s); install: apt-get install {RUNTIME_PACKAGES}",
+    let (physical, properties) = chosen.ok_or(format!(
+        "{} is not among the {} device(s); install: apt-get install {RUNTIME_PACKAGES}",
+        wanted
+            .as_deref()
+            .map_or("lavapipe".to_string(), |w| format!("PHONGVK_DEVICE={w}")),
         physical_devices.len()
     ))?;
     if properties.api_version < vk::API_VERSION_1_3 {
-        return Err("lavapipe supports less than Vulkan 1.3".into());
+        return Err("the device supports less than Vulkan 1.3".into());
     }
     // The two 1.3 features this file uses, checked before they are enabled.
     let mut supported13 = vk::PhysicalDeviceVulkan13Features::default();
     let mut features2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut supported13);
     unsafe { instance.get_physical_device_features2(physical, &mut features2) };
     if supported13.dynamic_rendering != vk::TRUE || supported13.synchronization2 != vk::TRUE {
-        return Err("lavapipe lacks dynamicRendering or synchronization2".into());
+        return Err("the device lacks dynamicRendering or synchronization2".into());
     }
     let queue_family = unsafe { instance.get_physical_device_queue_family_properties(physical) }
         .iter()
         .position(|family| family.queue_flags.contains(vk::QueueFlags::GRAPHICS))
-        .ok_or("lavapipe has no graphics queue")? as u32;
+        .ok_or("the device has no graphics queue")? as u32;
     // D32_SFLOAT is not guaranteed (D16_UNORM is); the main renderer checks it too.
     #[rustfmt::skip]
     let formats = [

@@ -39,8 +39,8 @@
 //!   mutation testing, baselines and the self-test.
 //! - [`port_contract`](crate::manual::port_contract): testing your own
 //!   shaders: the interface and the rules a port is held to.
-//! - [`two_implementations`](crate::manual::two_implementations): Mesa 22
-//!   and Mesa 25, and what each found.
+//! - [`two_implementations`](crate::manual::two_implementations): Mesa 22,
+//!   Mesa 25 and SwiftShader, and what each found.
 //! - [`tight_verdicts`](crate::manual::tight_verdicts): the suite's teeth
 //!   (the mutation score) and the width of what it allows.
 //! - [`guards_and_stress`](crate::manual::guards_and_stress): where the

@@ -25,6 +25,8 @@
 //!   and the smooth normals an OBJ gets where its file has none;
 //! - `topology.rs`: [`Mesh::is_closed`] (welding by position, then counting
 //!   each edge's two directions);
+//! - `unwelded.rs`: [`Mesh::unwelded`], the taps' vertex stream (no vertex
+//!   shared, so a triangle is named by its first vertex);
 //! - `bounds.rs`: [`Mesh::bounding_sphere`], [`Mesh::fitted_to_unit_sphere`];
 //! - `obj.rs`: the OBJ reader on top of tobj, [`read_obj`] (as users have
 //!   files, with [`crate::warning::Warnings`]) and [`Mesh::load_obj`] (strict);
@@ -52,6 +54,7 @@ mod obj_statements;
 mod shapes;
 mod text;
 mod topology;
+mod unwelded;
 
 use std::fmt;
 use std::io;
@@ -126,6 +129,12 @@ pub enum MeshError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A mesh whose fields (they are public) break its rules, e.g. an index
+    /// outside its vertices.
+    InvalidMesh {
+        /// What is wrong, in words.
+        reason: String,
+    },
     /// The OBJ file could not be read at all.
     Io {
         /// The file that was asked for.
@@ -158,6 +167,7 @@ impl fmt::Display for MeshError {
             MeshError::InvalidGrid { cells, reason } => {
                 write!(f, "cannot build a grid of {cells}x{cells} cells: {reason}")
             }
+            MeshError::InvalidMesh { reason } => write!(f, "an invalid mesh: {reason}"),
             MeshError::Io { path, source } => {
                 write!(f, "{}: cannot read the file: {source}", path.display())
             }

@@ -15,7 +15,7 @@ use crate::model::alpha::Alpha;
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
 use crate::model::uniforms::Uniforms;
-use crate::model::uploads::{upload_meshes, upload_textures, DeviceTexture};
+use crate::model::uploads::{upload_meshes, upload_textures, DeviceTexture, Stream};
 use crate::model::variant::{FrameConstants, Variant};
 use crate::reference::texture::{Precision, SampledTexture};
 use crate::vulkan::descriptors::DescriptorSet;
@@ -39,11 +39,53 @@ pub enum Target {
     Codes,
     /// The shader's f32 output.
     Float,
-    /// 8-bit codes plus the cross-check's taps.
+    /// 8-bit codes plus the cross-check's taps, each fragment's triangle
+    /// from a flat integer on the unwelded vertex stream
+    /// ([`crate::mesh::Mesh::unwelded`]): every
+    /// Vulkan device can give it.
     Taps,
+    /// The same taps with the triangle from `gl_PrimitiveID`, on the indexed
+    /// stream, as they were read before: needs `geometryShader`. Kept only as
+    /// the witness that [`Target::Taps`] gives the same taps
+    /// (`tests/taps_stream.rs`).
+    TapsByPrimitiveId,
     /// 8-bit codes plus light 0's intermediates (the DIAG variant), to name
     /// the first operation of a failing pixel that left its interval.
     Diagnostics,
+}
+
+impl Target {
+    /// Whether the frame holds taps beside its codes (one fragment's inputs
+    /// per pixel, so only single-sampled and opaque).
+    #[must_use]
+    pub fn has_taps(self) -> bool {
+        matches!(
+            self,
+            Target::Taps | Target::TapsByPrimitiveId | Target::Diagnostics
+        )
+    }
+
+    /// phongvk's own shaders for this target: (vertex, fragment).
+    #[must_use]
+    pub fn shaders(self) -> (&'static [u8], &'static [u8]) {
+        match self {
+            Target::Codes | Target::Float => (shaders::MODEL_VERT, shaders::MODEL_FRAG),
+            Target::Taps => (shaders::MODEL_TAPS_VERT, shaders::MODEL_TAPS_FRAG),
+            Target::TapsByPrimitiveId => {
+                (shaders::MODEL_VERT, shaders::MODEL_TAPS_PRIMITIVE_ID_FRAG)
+            }
+            Target::Diagnostics => (shaders::MODEL_TAPS_VERT, shaders::MODEL_DIAG_FRAG),
+        }
+    }
+
+    /// The vertex stream the target's vertex shader reads.
+    #[must_use]
+    pub(crate) fn stream(self) -> Stream {
+        match self {
+            Target::Taps | Target::Diagnostics => Stream::Unwelded,
+            Target::Codes | Target::Float | Target::TapsByPrimitiveId => Stream::Indexed,
+        }
+    }
 }
 
 /// Which pipelines a build uses: the ones specialized on what the scene
@@ -211,12 +253,7 @@ impl ModelRenderer {
             offscreen.add_second_frame()?;
         }
         let layout = model_layout(device)?;
-        let default_fragment = match target {
-            Target::Taps => shaders::MODEL_TAPS_FRAG,
-            Target::Diagnostics => shaders::MODEL_DIAG_FRAG,
-            Target::Codes | Target::Float => shaders::MODEL_FRAG,
-        };
-        let shaders = replacement.unwrap_or((shaders::MODEL_VERT, default_fragment));
+        let shaders = replacement.unwrap_or(target.shaders());
         let frame_constants = FrameConstants::of(&prepared.frame, specialize);
         let variants: Vec<Variant> = prepared
             .draws
@@ -236,7 +273,7 @@ impl ModelRenderer {
             .map(|_| Uniforms::for_prepared(device, layout.set_layout, &prepared))
             .collect::<Result<Vec<_>>>()?;
         let (textures, texture_sets) = upload_textures(device, &layout, &scene.textures)?;
-        let meshes = upload_meshes(device, &prepared)?;
+        let meshes = upload_meshes(device, &prepared, target.stream())?;
         Ok(ModelRenderer {
             meshes,
             texture_sets,
@@ -443,14 +480,14 @@ fn attachments(
         _ => COLOR_FORMAT,
     };
     let outputs = match target {
-        Target::Taps => Outputs::Taps(color, MODEL_TAPS),
+        Target::Taps | Target::TapsByPrimitiveId => Outputs::Taps(color, MODEL_TAPS),
         Target::Diagnostics => Outputs::Taps(color, MODEL_DIAG),
         Target::Codes | Target::Float => Outputs::Color(color),
     };
-    if matches!(target, Target::Taps | Target::Diagnostics) && !device.geometry_shader {
+    if target == Target::TapsByPrimitiveId && !device.geometry_shader {
         return Err(Error::Unsupported(format!(
-            "{}: the taps read gl_PrimitiveID in the fragment shader, which needs geometryShader \
-             (the device lacks it, or was made by Device::for_rendering without it)",
+            "{}: geometryShader (the witness taps read gl_PrimitiveID in the fragment shader; \
+             the device lacks it, or was made without it)",
             device.physical.name
         )));
     }
@@ -463,12 +500,12 @@ fn attachments(
             )))
         }
     };
-    if matches!(target, Target::Taps | Target::Diagnostics) && scene.msaa != 1 {
+    if target.has_taps() && scene.msaa != 1 {
         return Err(Error::InvalidParameter(
             "the cross-check's taps need msaa = 1: a resolve would average positions and primitive IDs".into(),
         ));
     }
-    if matches!(target, Target::Taps | Target::Diagnostics) && scene.alpha != Alpha::Opaque {
+    if target.has_taps() && scene.alpha != Alpha::Opaque {
         return Err(Error::InvalidParameter(
             "the cross-check's taps judge an opaque frame: its uncovered pixels must be the background, alpha 1".into(),
         ));

@@ -6,7 +6,7 @@ use std::cell::OnceCell;
 use std::sync::Arc;
 use std::time::Instant;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::scene::Prepared;
 use crate::reference::texture::SampledTexture;
 use crate::shader_interface::texture::{Filter, Texture, Wrap};
@@ -73,19 +73,46 @@ pub(super) fn upload_textures(
     Ok((textures, texture_sets))
 }
 
-/// The prepared meshes in vertex and index buffers.
-pub(super) fn upload_meshes(device: &Arc<Device>, prepared: &Prepared) -> Result<Vec<MeshBuffers>> {
+/// How a mesh's vertices go to the device.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stream {
+    /// As the mesh holds them: each vertex once, shared by its triangles.
+    Indexed,
+    /// [`crate::mesh::Mesh::unwelded`]: three vertices of its own per
+    /// triangle, so the taps' vertex shader can name the triangle by its
+    /// first vertex (`gl_VertexIndex / 3`) where `gl_PrimitiveID` would
+    /// need `geometryShader`. The same triangles in the same order, so the
+    /// same rasterization and the same inputs per fragment.
+    Unwelded,
+}
+
+/// The prepared meshes in vertex and index buffers, as `stream` says.
+pub(super) fn upload_meshes(
+    device: &Arc<Device>,
+    prepared: &Prepared,
+    stream: Stream,
+) -> Result<Vec<MeshBuffers>> {
     let started = Instant::now();
     let meshes = prepared
         .meshes
         .iter()
-        .map(|m| MeshBuffers::new(device, m))
+        .map(|m| match stream {
+            Stream::Indexed => MeshBuffers::new(device, m),
+            Stream::Unwelded => MeshBuffers::new(device, &m.unwelded().map_err(Error::Mesh)?),
+        })
         .collect::<Result<Vec<_>>>()?;
     let triangles: usize = prepared.meshes.iter().map(|m| m.triangle_count()).sum();
     trace::step(
         started,
         "upload meshes",
-        format_args!("{} meshes, {triangles} triangles", meshes.len()),
+        format_args!(
+            "{} meshes, {triangles} triangles{}",
+            meshes.len(),
+            match stream {
+                Stream::Indexed => "",
+                Stream::Unwelded => ", unwelded for the taps",
+            }
+        ),
     );
     Ok(meshes)
 }

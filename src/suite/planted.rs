@@ -13,7 +13,7 @@ pub struct Mutant {
     pub bug: &'static str,
     /// Words the self-test's diagnosis must name for it (the operation).
     pub operation: &'static str,
-    /// `model.vert` with the macro.
+    /// `model.vert` with `TAPS` and the macro.
     pub vertex: &'static [u8],
     /// `model.frag` with `TAPS` and the macro.
     pub fragment_taps: &'static [u8],
@@ -34,7 +34,7 @@ macro_rules! mutant {
             name: $name,
             bug: $bug,
             operation: $operation,
-            vertex: spv!("model.", $file, ".vert.spv"),
+            vertex: spv!("model.taps-", $file, ".vert.spv"),
             fragment_taps: spv!("model.taps-", $file, ".frag.spv"),
             fragment_diag: spv!("model.diag-", $file, ".frag.spv"),
         }
@@ -48,7 +48,7 @@ pub struct Unguarded {
     pub name: &'static str,
     /// The guard it removes.
     pub guard: &'static str,
-    /// `model.vert` with the macro.
+    /// `model.vert` with `TAPS` and the macro.
     pub vertex: &'static [u8],
     /// `model.frag` with `TAPS` and the macro.
     pub fragment_taps: &'static [u8],
@@ -59,7 +59,7 @@ macro_rules! unguarded {
         Unguarded {
             name: $name,
             guard: $guard,
-            vertex: spv!("model.", $file, ".vert.spv"),
+            vertex: spv!("model.taps-", $file, ".vert.spv"),
             fragment_taps: spv!("model.taps-", $file, ".frag.spv"),
         }
     };

@@ -164,6 +164,7 @@ mod tests {
         for (name, spirv) in [
             ("model.vert", shaders::MODEL_VERT),
             ("model.frag", shaders::MODEL_FRAG),
+            ("model.taps.vert", shaders::MODEL_TAPS_VERT),
             ("model.taps.frag", shaders::MODEL_TAPS_FRAG),
         ] {
             assert!(relaxed_kinds(spirv, name).unwrap().is_empty(), "{name}");

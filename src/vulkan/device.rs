@@ -24,8 +24,9 @@ pub struct Device {
     pub queue_family: u32,
     /// The memory types and heaps, for [`super::memory`].
     pub memory_properties: vk::PhysicalDeviceMemoryProperties,
-    /// Whether `geometryShader` was enabled: the cross-check's taps read
-    /// `gl_PrimitiveID` in a fragment shader, which needs it; a render does not.
+    /// Whether `geometryShader` was enabled. Nothing phongvk runs needs it:
+    /// only the witness that the taps' flat primitive number equals
+    /// `gl_PrimitiveID` (`tests/taps_stream.rs`) asks for it.
     pub geometry_shader: bool,
     /// Kept last: the instance must outlive the device.
     pub instance: Arc<Instance>,
@@ -33,27 +34,14 @@ pub struct Device {
 
 impl Device {
     /// Creates the instance (with `validate`), picks the device `choice`
-    /// names and creates the logical device.
-    /// `geometryShader` is enabled where the device has it, for the taps of
-    /// the checks and the suite.
+    /// names and creates the logical device. Renders, checks and the suite
+    /// need no optional feature: only `dynamicRendering` and
+    /// `synchronization2` (core 1.3) are enabled, so they run on every
+    /// Vulkan 1.3 device.
     pub fn new(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
         let instance = Instance::new(validate)?;
         let physical = physical_device::choose(&instance, choice)?;
-        Self::on(instance, physical)
-    }
-
-    /// [`Device::new`] for a render, which needs no optional feature: only
-    /// `dynamicRendering` and `synchronization2` (core 1.3) are enabled.
-    pub fn for_rendering(choice: &DeviceChoice, validate: bool) -> Result<Arc<Self>> {
-        let instance = Instance::new(validate)?;
-        let physical = physical_device::choose(&instance, choice)?;
         Self::with_features(instance, physical, false)
-    }
-
-    /// [`Device::with_features`] with `geometryShader` where the device has it.
-    pub fn on(instance: Arc<Instance>, physical: PhysicalDevice) -> Result<Arc<Self>> {
-        let taps = physical.has_geometry_shader;
-        Self::with_features(instance, physical, taps)
     }
 
     /// `vkCreateDevice` with one graphics queue, `dynamicRendering` (no
@@ -80,7 +68,7 @@ impl Device {
         let mut features13 = vk::PhysicalDeviceVulkan13Features::default()
             .dynamic_rendering(true)
             .synchronization2(true);
-        // Only the cross-check's taps need it (gl_PrimitiveID in a fragment
+        // Only the witness taps need it (gl_PrimitiveID in a fragment
         // shader); checked where it is used.
         let features = vk::PhysicalDeviceFeatures::default().geometry_shader(geometry_shader);
         let create_info = vk::DeviceCreateInfo::default()
@@ -108,7 +96,7 @@ impl Device {
                 "{}, queue family {queue_family}, dynamicRendering + synchronization2{}",
                 physical.name,
                 if geometry_shader {
-                    " + geometryShader (the taps' gl_PrimitiveID)"
+                    " + geometryShader (the witness taps' gl_PrimitiveID)"
                 } else {
                     ""
                 }

@@ -523,8 +523,15 @@ fn check_size(
         .max_image_dimension2_d
         .min(limits.max_framebuffer_width)
         .min(limits.max_framebuffer_height);
-    if width == 0 || height == 0 || width > max || height > max {
+    if width == 0 || height == 0 {
         return Err(Error::InvalidParameter(format!(
+            "image size {width}x{height}: each side must be 1..={max}"
+        )));
+    }
+    // Beyond the device's own limits: another device may take it, so the
+    // suite reports such a case NotSupported, not as a crash.
+    if width > max || height > max {
+        return Err(Error::Unsupported(format!(
             "image size {width}x{height}: each side must be 1..={max} (maxImageDimension2D / maxFramebuffer* of {})",
             device.physical.name
         )));

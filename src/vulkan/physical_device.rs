@@ -3,7 +3,10 @@
 //! The default is lavapipe (Mesa's CPU driver, `driverID = MESA_LLVMPIPE`),
 //! because the renderer's promise is "no GPU needed" and its verdicts were
 //! derived for it. `--device NAME|INDEX` picks any other device; `phongvk
-//! devices` lists them with the index to use.
+//! devices` lists them with the index to use. Where `--device` is not given,
+//! [`DEVICE_VARIABLE`] (`PHONGVK_DEVICE`) picks it, the same way, for every
+//! subcommand, both binaries and the whole test suite: one setting runs
+//! everything on SwiftShader, another Mesa or a real GPU.
 
 use std::fmt;
 use std::time::Instant;
@@ -13,6 +16,11 @@ use ash::vk;
 use super::instance::Instance;
 use crate::error::{Error, Result, VkResultExt};
 use crate::trace;
+
+/// The environment variable that picks the device where `--device` is not
+/// given: read as `--device` is ([`DeviceChoice::parse`]); unset or empty,
+/// lavapipe.
+pub const DEVICE_VARIABLE: &str = "PHONGVK_DEVICE";
 
 /// Which device to use.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -37,12 +45,33 @@ impl DeviceChoice {
         }
     }
 
+    /// `--device` where it was given (`flag`), else [`DEVICE_VARIABLE`]
+    /// where it is set and not empty, else lavapipe.
+    #[must_use]
+    pub fn given(flag: Option<&str>) -> Self {
+        flag.map(str::to_owned)
+            .or_else(Self::variable)
+            .map_or_else(Self::default, |text| Self::parse(&text))
+    }
+
+    /// [`DEVICE_VARIABLE`]'s value, where it is set and not empty.
+    #[must_use]
+    pub fn variable() -> Option<String> {
+        std::env::var(DEVICE_VARIABLE)
+            .ok()
+            .filter(|v| !v.trim().is_empty())
+    }
+
     /// The `--device` arguments that choose this device again, for a child
-    /// process of phongvk (none for the default, lavapipe, so the child
-    /// opens lavapipe's driver alone, as this process did).
+    /// process of phongvk (none for the default, lavapipe, where no
+    /// [`DEVICE_VARIABLE`] would pick another, so the child opens lavapipe's
+    /// driver alone, as this process did).
     #[must_use]
     pub fn arguments(&self) -> Vec<std::ffi::OsString> {
         match self {
+            DeviceChoice::Lavapipe if Self::variable().is_some() => {
+                vec!["--device".into(), "lavapipe".into()]
+            }
             DeviceChoice::Lavapipe => Vec::new(),
             DeviceChoice::Index(i) => vec!["--device".into(), i.to_string().into()],
             DeviceChoice::Name(name) => vec!["--device".into(), name.into()],
@@ -77,8 +106,8 @@ pub struct PhysicalDevice {
     pub graphics_queue_family: Option<u32>,
     /// Whether `dynamicRendering` and `synchronization2` are supported.
     pub has_vulkan13_features: bool,
-    /// Whether `geometryShader` is supported: the cross-check's taps read
-    /// `gl_PrimitiveID` in the fragment shader, which needs it.
+    /// Whether `geometryShader` is supported: only the witness taps
+    /// (`gl_PrimitiveID` in a fragment shader) need it.
     pub has_geometry_shader: bool,
 }
 

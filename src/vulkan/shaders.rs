@@ -34,7 +34,7 @@ impl ShaderModule {
     /// number) instead of being cast.
     pub fn new(device: &Arc<Device>, spirv: &[u8], name: &str) -> Result<Self> {
         let words = ash::util::read_spv(&mut std::io::Cursor::new(spirv))
-            .map_err(|e| Error::Unsupported(format!("{name}: not valid SPIR-V: {e}")))?;
+            .map_err(|e| Error::InvalidParameter(format!("{name}: not valid SPIR-V: {e}")))?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         // SAFETY: `words` is SPIR-V produced by shaderc for Vulkan 1.3.
         let module = trace::call(
@@ -62,6 +62,9 @@ impl Drop for ShaderModule {
 
 /// `glsl/model.vert` (the full model).
 pub const MODEL_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.vert.spv"));
+/// `glsl/model.vert` compiled with `-DTAPS`: also each vertex's triangle
+/// (`tapPrimitive`), for the taps' unwelded vertex stream.
+pub const MODEL_TAPS_VERT: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.taps.vert.spv"));
 /// `glsl/model.frag`.
 pub const MODEL_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.frag.spv"));
 /// `glsl/constant.frag`: one constant colour, the benchmark's floor.
@@ -70,3 +73,10 @@ pub const CONSTANT_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/const
 pub const MODEL_DIAG_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.diag.frag.spv"));
 /// `glsl/model.frag` compiled with `-DTAPS`.
 pub const MODEL_TAPS_FRAG: &[u8] = include_bytes!(concat!(env!("OUT_DIR"), "/model.taps.frag.spv"));
+/// `glsl/model.frag` compiled with `-DTAPS -DPRIMITIVE_ID`: the taps with the
+/// triangle from `gl_PrimitiveID` (needs `geometryShader`), beside the plain
+/// `model.vert`; only the witness `tests/taps_stream.rs` runs it.
+pub const MODEL_TAPS_PRIMITIVE_ID_FRAG: &[u8] = include_bytes!(concat!(
+    env!("OUT_DIR"),
+    "/model.taps-primitive_id.frag.spv"
+));

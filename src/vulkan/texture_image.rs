@@ -225,7 +225,7 @@ fn check_supported(device: &Device, texture: &Texture, format: vk::Format) -> Re
     device.require_format(format, needed)?;
     let max = device.physical.limits.max_image_dimension2_d;
     if texture.width > max || texture.height > max {
-        return Err(Error::InvalidParameter(format!(
+        return Err(Error::Unsupported(format!(
             "texture {}: {}x{} exceeds the largest 2D image {} takes, \
              maxImageDimension2D = {max} texels a side",
             texture.name, texture.width, texture.height, device.physical.name

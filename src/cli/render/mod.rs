@@ -55,7 +55,7 @@ pub fn default_job(choice: &DeviceChoice, validate: bool) -> Result<Messages> {
         compression: output::PngCompression::Fast,
     };
     // The panels always show their spheres: nothing to explain.
-    let device = Device::for_rendering(choice, validate)?;
+    let device = Device::new(choice, validate)?;
     let messages = render_to_file(
         &job,
         &path,
@@ -132,7 +132,7 @@ pub fn run(args: &RenderArgs, choice: &DeviceChoice, validate: bool) -> Result<M
         // The instance and device need nothing of the scene: they are made
         // on a second thread while this one reads the file and its textures.
         let (loaded, device) = std::thread::scope(|scope| {
-            let device = scope.spawn(|| Device::for_rendering(choice, validate));
+            let device = scope.spawn(|| Device::new(choice, validate));
             (scene_file::load_with_warnings(path), joined(device))
         });
         let (mut scene, mut warnings) = loaded?;
@@ -256,7 +256,7 @@ pub(super) fn prepare(
     args: &RenderArgs,
     program: Option<Outputs>,
 ) -> Result<(Arc<Device>, Option<Renderer>)> {
-    let device = Device::for_rendering(choice, validate)?;
+    let device = Device::new(choice, validate)?;
     let program = match program {
         Some(outputs) => {
             let mut renderer = Renderer::program(&device, args.width, args.height, outputs, 1)?;

@@ -147,21 +147,32 @@ pub(super) fn inherit<R>(op: Op, f: impl FnOnce() -> R) -> R {
 }
 
 /// One f32 ULP at magnitude |x| (the spacing of f32 values there).
+///
+/// Below the smallest normal, 2⁻¹²⁶: an ULP is the distance between the
+/// two nearest values of the implementation's format, and Vulkan lets an
+/// implementation flush denormals ("may be flushed to zero"), so its values
+/// next to 0 may be 0 and 2⁻¹²⁶, one ULP apart. The denormal spacing 2⁻¹⁴⁹
+/// held a driver that flushes to less than its own format can tell:
+/// SwiftShader's `pow(x, 16)` of a tiny `x` returns about 2⁻¹²⁷ where the
+/// exact value is about 2⁻¹⁴⁵, 3 + 2·145 of its ULPs, inside the table's
+/// bound for `exp2` on this reading and 2²² of them on the other. The
+/// difference reaches no 8-bit code (gamma 1/2.2 makes 2⁻¹²⁶ 2⁻⁵⁷).
 #[must_use]
 pub fn ulp(x: f64) -> f64 {
     let a = x.abs();
     if a < f64::from(f32::MIN_POSITIVE) {
-        return 2f64.powi(-149);
+        return f64::from(f32::MIN_POSITIVE);
     }
     2f64.powi(a.log2().floor() as i32 - 23)
 }
 
-/// One binary16 ULP at magnitude |x| (denormal spacing below 2⁻¹⁴).
+/// One binary16 ULP at magnitude |x|: below the smallest normal 2⁻¹⁴, 2⁻¹⁴,
+/// for the reason [`ulp`] gives (denormals may be flushed).
 #[must_use]
 pub fn ulp_half(x: f64) -> f64 {
     let a = x.abs();
     if a < 2f64.powi(-14) {
-        return 2f64.powi(-24);
+        return 2f64.powi(-14);
     }
     2f64.powi(a.log2().floor() as i32 - 10)
 }

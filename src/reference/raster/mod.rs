@@ -157,7 +157,7 @@ pub fn clip_position(projection: &DMat4, modelview: &DMat4, p: glam::DVec3) -> [
 pub struct ScreenTriangle {
     /// The draw it belongs to.
     pub draw: usize,
-    /// Its index in the draw (`gl_PrimitiveID`).
+    /// Its index in the draw (what `gl_PrimitiveID` counts).
     pub primitive: usize,
     /// The f64 clip coordinates of its corners.
     pub clip: [DVec4; 3],

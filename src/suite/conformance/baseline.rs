@@ -13,7 +13,10 @@
 //! A **Crash** is a case that stopped before its verdict: an error from the
 //! driver or the run (the device lost, a file unreadable) or a panic. A
 //! **Fail** is a verdict that found failing pixels, validation messages or
-//! renders that differ.
+//! renders that differ. A **NotSupported** case (deqp's status for it) needs
+//! an optional feature or a limit the device lacks, named in its details:
+//! it is counted apart and never fails the run, as on every conformant
+//! device a case that cannot run is no verdict on the device.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -32,6 +35,8 @@ pub enum Outcome {
     Fail,
     /// The case stopped before its verdict.
     Crash,
+    /// The device lacks a feature or limit the case needs (named).
+    NotSupported,
 }
 
 /// A case's result beside its expectation, in deqp-runner's words.
@@ -48,6 +53,9 @@ pub enum Status {
     ExpectedFail,
     /// Expected to fail or crash, and passed: the baseline is stale.
     UnexpectedPass,
+    /// The device cannot run the case (a feature or limit it lacks):
+    /// counted apart, whatever the baseline expects.
+    NotSupported,
 }
 
 impl Status {
@@ -56,6 +64,7 @@ impl Status {
     #[must_use]
     pub fn of(outcome: Outcome, expected: Outcome) -> Self {
         match (outcome, expected) {
+            (Outcome::NotSupported, _) => Status::NotSupported,
             (Outcome::Pass, Outcome::Pass) => Status::Pass,
             (Outcome::Pass, _) => Status::UnexpectedPass,
             (a, b) if a == b => Status::ExpectedFail,
@@ -67,7 +76,10 @@ impl Status {
     /// Whether the result is what the baseline expects.
     #[must_use]
     pub fn matches(self) -> bool {
-        matches!(self, Status::Pass | Status::ExpectedFail)
+        matches!(
+            self,
+            Status::Pass | Status::ExpectedFail | Status::NotSupported
+        )
     }
 }
 

@@ -47,6 +47,9 @@ pub fn run(path: &Path, options: &Options) -> CaseOutcome {
     let checked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         render_and_check(path, options, &mut outcome)
     }));
+    // An error that says the device lacks a feature or limit is no
+    // verdict on the device: NotSupported, not a crash.
+    let not_supported = matches!(checked, Ok(Err(Error::Unsupported(_))));
     let stopped = match checked {
         Ok(Ok(())) => None,
         Ok(Err(e)) => Some(e.to_string()),
@@ -59,6 +62,7 @@ pub fn run(path: &Path, options: &Options) -> CaseOutcome {
         && outcome.validation.is_empty()
         && outcome.pixels > 0;
     outcome.outcome = match (&stopped, outcome.passed) {
+        (Some(_), _) if not_supported => Outcome::NotSupported,
         (Some(_), _) => Outcome::Crash,
         (None, true) => Outcome::Pass,
         (None, false) => Outcome::Fail,
@@ -106,7 +110,7 @@ impl<'a> UnderTest<'a> {
                 target: Target::Taps,
                 replacement: None,
                 lecture: false,
-                relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
+                relaxed: Stages::of(shaders::MODEL_TAPS_VERT, shaders::MODEL_TAPS_FRAG)?,
             },
         })
     }

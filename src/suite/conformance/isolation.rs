@@ -188,7 +188,7 @@ mod tests {
             filter: None,
             out: dir.join("out"),
             jobs: 1,
-            device: crate::vulkan::physical_device::DeviceChoice::Lavapipe,
+            device: crate::vulkan::physical_device::DeviceChoice::given(None),
             validate: true,
             shaders: None,
             baseline: None,

@@ -13,6 +13,7 @@
 //! is the escaping, since a case's name, its topic, a validation message or a
 //! compiler's output may hold any character.
 
+use super::baseline::Status;
 use super::summary::expectation;
 use super::{CaseOutcome, Run};
 
@@ -22,8 +23,16 @@ pub fn xml(run: &Run) -> String {
     let outcomes = &run.cases;
     let failures = run.unexpected().count();
     let time: f64 = outcomes.iter().map(|o| o.seconds).sum();
+    let skipped = match outcomes
+        .iter()
+        .filter(|o| o.status == Status::NotSupported)
+        .count()
+    {
+        0 => String::new(),
+        n => format!(" skipped=\"{n}\""),
+    };
     let mut xml = format!(
-        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\" time=\"{time:.3}\">\n  <properties>\n",
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuite name=\"phongvk conformance\" tests=\"{}\" failures=\"{failures}\"{skipped} time=\"{time:.3}\">\n  <properties>\n",
         outcomes.len()
     );
     let mut properties = run.device.properties();
@@ -69,7 +78,14 @@ fn testcase(o: &CaseOutcome) -> String {
     for v in &o.validation {
         body.push_str(&format!("\nvalidation: {v}"));
     }
-    if !o.status.matches() {
+    if o.status == Status::NotSupported {
+        // JUnit's own word for a test that did not run, which CI pages
+        // count apart from passes and failures.
+        xml.push_str(&format!(
+            "    <skipped message=\"{}\"/>\n",
+            escape(&body, Place::Attribute)
+        ));
+    } else if !o.status.matches() {
         xml.push_str(&format!(
             "    <failure message=\"{}; {} failing pixel(s)\">{}</failure>\n",
             escape(&expectation(o), Place::Attribute),

@@ -298,6 +298,9 @@ impl CaseOutcome {
     }
 }
 
+/// [`Run::shaders`] for a run of phongvk's own shaders.
+pub const OWN_SHADERS: &str = "phongvk's own";
+
 /// Every case file of the catalog, sorted, filtered.
 pub fn catalog(options: &Options) -> Result<Vec<PathBuf>> {
     let entries = std::fs::read_dir(&options.catalog).map_err(io(&options.catalog))?;
@@ -382,7 +385,7 @@ pub fn run(
         pipelines: options.pipelines,
         shaders: match &options.shaders {
             Some(user) => format!("{}: {}", user.dir.display(), user.contract.describe()),
-            None => "phongvk's own".into(),
+            None => OWN_SHADERS.into(),
         },
         cases,
         not_drawn,

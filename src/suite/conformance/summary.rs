@@ -5,17 +5,26 @@
 //! their expectation.
 
 use super::baseline::{Outcome, Status};
-use super::{CaseOutcome, RasterSummary, Run};
+use super::{CaseOutcome, RasterSummary, Run, OWN_SHADERS};
 
 /// The summary of `run`, one line per figure.
 #[must_use]
 pub fn summary(run: &Run) -> String {
     let outcomes = &run.cases;
     let passed = outcomes.iter().filter(|o| o.passed).count();
+    let not_supported = outcomes
+        .iter()
+        .filter(|o| o.outcome == Outcome::NotSupported)
+        .count();
     let pixels: usize = outcomes.iter().map(|o| o.pixels).sum();
     let mut text = format!(
-        "{passed} passed, {} failed\n{} cases, {pixels} pixels checked\n",
-        outcomes.len() - passed,
+        "{passed} passed, {} failed{}\n{} cases, {pixels} pixels checked\n",
+        outcomes.len() - passed - not_supported,
+        if not_supported > 0 {
+            format!(", {not_supported} not supported by the device")
+        } else {
+            String::new()
+        },
         outcomes.len(),
     );
     text.push_str(&format!("shaders: {}\n", run.shaders));
@@ -46,7 +55,7 @@ pub fn summary(run: &Run) -> String {
         d.standard_sample_locations
     ));
     text.push_str(&baseline(run));
-    text.push_str(&tap_verdict(outcomes));
+    text.push_str(&tap_verdict(outcomes, run.shaders == OWN_SHADERS));
     text.push_str(&raster_verdict(outcomes));
     text.push_str(&precision(outcomes));
     text.push_str(&failed(outcomes));
@@ -55,7 +64,7 @@ pub fn summary(run: &Run) -> String {
 
 /// The tap verdict's worst margins (shading and inputs) and its widest
 /// allowed set, or that it did not run.
-fn tap_verdict(outcomes: &[CaseOutcome]) -> String {
+fn tap_verdict(outcomes: &[CaseOutcome], own_shaders: bool) -> String {
     let worst = outcomes
         .iter()
         .max_by(|a, b| a.worst_margin.total_cmp(&b.worst_margin));
@@ -75,6 +84,10 @@ fn tap_verdict(outcomes: &[CaseOutcome]) -> String {
                 .map(|w| format!(" in {}", w.name))
                 .unwrap_or_default()
         )
+    } else if own_shaders {
+        // phongvk's own shaders write taps on every device: a run without a
+        // tap verdict is one whose cases all stopped before it.
+        "tap verdict: not run (no case reached it; the failed cases below say why)\n".to_string()
     } else {
         "tap verdict: not run (the user's shaders write no taps)\n".to_string()
     };
@@ -237,13 +250,17 @@ fn baseline(run: &Run) -> String {
     };
     let count = |s: Status| run.cases.iter().filter(|c| c.status == s).count();
     let mut text = format!(
-        "baseline {}: {} Pass, {} ExpectedFail, {} Fail, {} Crash, {} UnexpectedPass\n",
+        "baseline {}: {} Pass, {} ExpectedFail, {} Fail, {} Crash, {} UnexpectedPass{}\n",
         path.display(),
         count(Status::Pass),
         count(Status::ExpectedFail),
         count(Status::Fail),
         count(Status::Crash),
-        count(Status::UnexpectedPass)
+        count(Status::UnexpectedPass),
+        match count(Status::NotSupported) {
+            0 => String::new(),
+            n => format!(", {n} NotSupported"),
+        }
     );
     for c in run.unexpected() {
         text.push_str(&format!("UNEXPECTED {}: {}\n", c.name, expectation(c)));
@@ -261,6 +278,7 @@ pub fn expectation(c: &CaseOutcome) -> String {
         .unwrap_or_default();
     match c.status {
         Status::Pass => "passed, as expected".into(),
+        Status::NotSupported => "not supported by the device (counted apart)".into(),
         Status::ExpectedFail => format!("{:?}, as the baseline expects{because}", c.outcome),
         Status::UnexpectedPass => format!(
             "passed, but the baseline expects {:?}{because}: the baseline is stale",
@@ -280,6 +298,13 @@ pub fn expectation(c: &CaseOutcome) -> String {
 fn failed(outcomes: &[CaseOutcome]) -> String {
     let mut text = String::new();
     for o in outcomes.iter().filter(|o| !o.passed) {
+        if o.outcome == Outcome::NotSupported {
+            text.push_str(&format!("NOT SUPPORTED {} ({})\n", o.name, o.topic));
+            for d in o.details.iter().take(2) {
+                text.push_str(&format!("  {d}\n"));
+            }
+            continue;
+        }
         let expected = if o.status == Status::ExpectedFail {
             " (expected by the baseline)"
         } else {

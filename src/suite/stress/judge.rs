@@ -28,7 +28,7 @@ pub fn check_case(
     case: &StressCase,
     unguarded: Option<&str>,
 ) -> std::result::Result<ClassReport, String> {
-    let relaxed = Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)
+    let relaxed = Stages::of(shaders::MODEL_TAPS_VERT, shaders::MODEL_TAPS_FRAG)
         .map_err(|e| format!("reading the SPIR-V: {e}"))?;
     let replacement = unguarded
         .map(unguarded::variant)

@@ -278,7 +278,7 @@ impl<'a> Shared<'a> {
     fn new(options: &'a Options, progress: &'a (dyn Fn(usize) + Sync)) -> Result<Self> {
         Ok(Shared {
             options,
-            relaxed: Stages::of(shaders::MODEL_VERT, shaders::MODEL_TAPS_FRAG)?,
+            relaxed: Stages::of(shaders::MODEL_TAPS_VERT, shaders::MODEL_TAPS_FRAG)?,
             replacement: options
                 .unguarded
                 .as_deref()

@@ -61,7 +61,7 @@ pub(super) fn taps_setup(size: (u32, u32), precision: Precision) -> Setup {
 pub(super) struct Tapped {
     /// `tapColorLinear` (w = draw index).
     pub(super) color: DVec4,
-    /// `vertPos` (w = `gl_PrimitiveID` + 1, 0 where nothing was drawn).
+    /// `vertPos` (w = the triangle's index in the draw + 1, 0 where nothing was drawn).
     pub(super) pos: DVec4,
     /// `normalInterp` (w = `gl_FrontFacing`).
     pub(super) normal: DVec4,

@@ -7,7 +7,9 @@ use glam::DVec3;
 
 use super::{linear_tolerance, SPOT_EDGE_AMBIGUITY};
 use crate::lecture::cross_check::BRANCH_AMBIGUITY;
-use crate::reference::model::{safe_normalize, shade, Flip, FrameU, LightU, Lit, ObjectU};
+use crate::reference::model::{
+    safe_normalize, shade, shade_parts, Flip, FrameU, LightU, Lit, ObjectU, TERMINATOR_RAMP,
+};
 
 /// Reference colour candidates at a point: the primary, plus each ambiguous
 /// branch taken the other way. Returns (candidates, exponent n for the bound).
@@ -44,7 +46,62 @@ pub(super) fn candidates(
     // or the specular pow's own sensitivity where that is larger (exponents
     // below 1 and small pow bases), plus the spot pow's.
     let exponent = o.blinn_exponent().max(branches.pow_sensitivity) + spot_sensitivity;
+    let out = with_lambertian_error(out, vert_pos, normal, o, f);
     (out, exponent, ambiguous)
+}
+
+/// The candidates widened by the absolute error of the f32 `lambertian`.
+///
+/// The relative bound holds each term to a relative error, but
+/// `lambertian = max(dot(lightDir, normal), 0)` is a sum of products of
+/// mixed signs: near the terminator it cancels, and its f32 error is
+/// absolute, at most δ = [`BRANCH_AMBIGUITY`] for unit vectors (the
+/// derivation is there: ≈ 1e-6, with margin). Every point carries it, and
+/// where the light is bright it is what dominates: SwiftShader's
+/// `guard-hdr-intensity` (1e6 × k_d 0.5 × attenuation) lit a pixel at
+/// lambertian ≈ 7e-7 with a dot off by 2e-8, 0.001 in the linear colour,
+/// twelve times the relative bound and far inside δ. So each candidate
+/// gains the two ends that δ reaches, all terms staying ≥ 0 (each light's
+/// `diffuse` moves by at most δ · its `diffuse · attenuation`, so the sum
+/// by δ · their sum, and never below 0); and where the specular term's
+/// terminator ramp (`min(lambertian · TERMINATOR_RAMP, 1)`) may be
+/// steep, its `other` moves by at most δ · TERMINATOR_RAMP · the
+/// specular factors with `pow ≤ 1`. A light's attenuation is the primary
+/// candidate's (a spot-edge flip at the terminator of a bright light is
+/// not bounded further).
+fn with_lambertian_error(
+    candidates: Vec<Lit>,
+    vert_pos: DVec3,
+    normal: DVec3,
+    o: &ObjectU,
+    f: &FrameU,
+) -> Vec<Lit> {
+    let delta = BRANCH_AMBIGUITY;
+    let (mut diffuse, mut other) = (DVec3::ZERO, DVec3::ZERO);
+    for t in shade_parts(vert_pos, normal, o, f) {
+        let light = &f.lights[t.j];
+        diffuse += light.diffuse * t.attenuation.abs();
+        if t.lambertian < 1.0 / TERMINATOR_RAMP + delta {
+            other += o.spec_color.abs()
+                * light.specular.abs()
+                * t.attenuation.abs()
+                * (TERMINATOR_RAMP * delta);
+        }
+    }
+    let (diffuse, other) = (diffuse * delta, other);
+    let mut out = Vec::with_capacity(3 * candidates.len());
+    for lit in candidates {
+        out.push(Lit {
+            other: lit.other + other,
+            diffuse: lit.diffuse + diffuse,
+        });
+        out.push(Lit {
+            other: (lit.other - other).max(DVec3::ZERO),
+            diffuse: (lit.diffuse - diffuse).max(DVec3::ZERO),
+        });
+        out.push(lit);
+    }
+    out
 }
 
 /// A spot light's terms at one point; zero for any other light.

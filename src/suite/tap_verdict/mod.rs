@@ -3,7 +3,7 @@
 //!
 //! The model's TAPS pipeline writes, beside the colour: the linear colour the
 //! fragment shader encoded (`tapColorLinear`, w = draw index), `vertPos`
-//! (w = `gl_PrimitiveID` + 1, 0 where nothing was drawn) and `normalInterp`
+//! (w = the triangle's index in the draw + 1, 0 where nothing was drawn) and `normalInterp`
 //! (w = `gl_FrontFacing`). From the draw and primitive the check finds the
 //! triangle, so each shading is held to what it promises:
 //!
