@@ -554,18 +554,23 @@ fn a_case_beyond_the_device_s_limits_is_not_supported_and_does_not_fail_the_run(
         return;
     }
     let dir = fresh("not-supported");
-    let case = std::fs::read_to_string(
+    let fits = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance/terms-ambient-phong.toml"),
     )
-    .expect("read a catalog case")
-    .replace("width = 96", &format!("width = {}", max + 1))
-    .replace("height = 96", "height = 2");
+    .expect("read a catalog case");
+    let too_wide = fits
+        .replace("width = 96", &format!("width = {}", max + 1))
+        .replace("height = 96", "height = 2");
     std::fs::create_dir_all(dir.join("cat")).expect("dir");
-    std::fs::write(dir.join("cat/too-wide.toml"), case).expect("write the case");
+    std::fs::write(dir.join("cat/too-wide.toml"), too_wide).expect("write the case");
+    // Alone, it leaves nothing judged, which is refused, not passed.
+    let (ok, text) = conformance_in(&dir, &["--catalog", "cat", "--out", "r"]);
+    assert!(!ok && text.contains("nothing was judged"), "{text}");
+    std::fs::write(dir.join("cat/fits.toml"), fits).expect("write the case");
     let (ok, text) = conformance_in(&dir, &["--catalog", "cat", "--out", "r"]);
     assert!(ok, "{text}");
     assert!(
-        text.contains("0 passed, 0 failed, 1 not supported by the device")
+        text.contains("1 passed, 0 failed, 1 not supported by the device")
             && text.contains("NOT SUPPORTED too-wide")
             && text.contains("maxImageDimension2D"),
         "{text}"

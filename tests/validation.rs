@@ -38,23 +38,7 @@ fn empty_dir(name: &str) -> PathBuf {
 #[test]
 fn an_invalid_create_info_is_reported() {
     let (device, messages) = common::validated_device();
-    let info = vk::BufferCreateInfo::default()
-        .size(0)
-        .usage(vk::BufferUsageFlags::VERTEX_BUFFER);
-    // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912);
-    // lavapipe accepts it, and the buffer is destroyed at once.
-    unsafe {
-        if let Ok(buffer) = device.device.create_buffer(&info, None) {
-            device.device.destroy_buffer(buffer, None);
-        }
-    }
-    drop(device);
-    let all = messages.all();
-    assert!(
-        all.iter()
-            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
-        "expected the size-0 error, got {all:?}"
-    );
+    common::assert_a_size_0_buffer_is_reported(device, &messages, "");
 }
 
 #[test]

@@ -10,8 +10,6 @@
 
 mod common;
 
-use ash::vk;
-
 const LAYER_VARIABLE: (&str, &str) = ("VK_INSTANCE_LAYERS", "VK_LAYER_KHRONOS_validation");
 
 /// With `VK_INSTANCE_LAYERS` exported, creating the device records no
@@ -29,21 +27,5 @@ fn a_real_error_still_fails_with_the_layer_exported() {
         LAYER_VARIABLE.1,
         messages.all()
     );
-    let info = vk::BufferCreateInfo::default()
-        .size(0)
-        .usage(vk::BufferUsageFlags::VERTEX_BUFFER);
-    // SAFETY: deliberately invalid (size 0, VUID-VkBufferCreateInfo-size-00912);
-    // lavapipe accepts it, and the buffer is destroyed at once.
-    unsafe {
-        if let Ok(buffer) = device.device.create_buffer(&info, None) {
-            device.device.destroy_buffer(buffer, None);
-        }
-    }
-    drop(device);
-    let all = messages.all();
-    assert!(
-        all.iter()
-            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
-        "expected the size-0 error with the layer exported, got {all:?}"
-    );
+    common::assert_a_size_0_buffer_is_reported(device, &messages, " with the layer exported");
 }

@@ -156,8 +156,12 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
     );
     let failed = std::sync::atomic::AtomicUsize::new(0);
     let progress = |done: usize, total: usize, o: &phongvk::suite::conformance::CaseOutcome| {
-        let verdict = if o.passed { "pass" } else { "FAIL" };
-        if !o.passed {
+        let verdict = match (o.passed, o.failed()) {
+            (true, _) => "pass",
+            (false, true) => "FAIL",
+            (false, false) => "not supported",
+        };
+        if o.failed() {
             failed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
         let line = format!(
@@ -192,6 +196,14 @@ pub fn run(args: &ConformanceArgs, device: DeviceChoice) -> Result<()> {
         args.out.display(),
         started.elapsed().as_secs_f64()
     );
+    // NotSupported never fails a run, so a run where no case could run at
+    // all would pass having judged nothing: refused.
+    if run.cases.iter().all(|c| !c.passed && !c.failed()) {
+        return Err(Error::InvalidParameter(format!(
+            "none of the {} conformance cases could run on the device (each NotSupported): nothing was judged",
+            run.cases.len()
+        )));
+    }
     let unexpected: Vec<&str> = run.unexpected().map(|c| c.name.as_str()).collect();
     match (unexpected.is_empty(), &args.baseline) {
         (true, _) => Ok(()),

@@ -107,6 +107,30 @@ pub fn skip_for_driver(reason: &str) {
     }
 }
 
+/// Creates a deliberately invalid buffer (size 0,
+/// VUID-VkBufferCreateInfo-size-00912) on `device`, drops the device and
+/// fails the test unless the layer reported that VUID: validation that is
+/// on must hear a real error. `when` ends the failure message.
+pub fn assert_a_size_0_buffer_is_reported(device: Arc<Device>, messages: &Messages, when: &str) {
+    let info = vk::BufferCreateInfo::default()
+        .size(0)
+        .usage(vk::BufferUsageFlags::VERTEX_BUFFER);
+    // SAFETY: deliberately invalid (size 0); drivers such as lavapipe accept
+    // it, and the buffer is destroyed at once.
+    unsafe {
+        if let Ok(buffer) = device.device.create_buffer(&info, None) {
+            device.device.destroy_buffer(buffer, None);
+        }
+    }
+    drop(device);
+    let all = messages.all();
+    assert!(
+        all.iter()
+            .any(|m| m.contains("VUID-VkBufferCreateInfo-size-00912")),
+        "expected the size-0 error{when}, got {all:?}"
+    );
+}
+
 /// Fails the test on any validation warning or error, printing all of them.
 /// Call after every Vulkan object is dropped, so teardown is checked too.
 pub fn assert_validation_clean(messages: &Messages) {

@@ -243,6 +243,13 @@ pub struct RasterSummary {
 }
 
 impl CaseOutcome {
+    /// A verdict that failed, or a crash: not a pass, and not a case the
+    /// device could not run (NotSupported, which judges nothing).
+    #[must_use]
+    pub fn failed(&self) -> bool {
+        !self.passed && self.outcome != Outcome::NotSupported
+    }
+
     /// Adds one raster verdict on a render of `samples` per pixel: its
     /// counts, its failing pixels and the first 20 of them, named.
     fn add_raster(&mut self, r: &RasterReport, samples: u32) {

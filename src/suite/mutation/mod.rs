@@ -53,7 +53,6 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::model::render::Pipelines;
 use crate::model::scene_file;
-use crate::suite::conformance::baseline::Outcome;
 use crate::suite::conformance::{self, case, pool, Options};
 use crate::suite::user_shaders::UserShaders;
 pub use equivalents::Equivalents;
@@ -278,12 +277,8 @@ fn original_renders(
             ..options.clone()
         };
         let outcomes = pool::in_parallel(cases, options.jobs, |p| case::run(p, &mine), |_, _| {});
-        // A case the device cannot run is no verdict, on the original or
-        // on a mutant (below).
-        if let Some(failed) = outcomes
-            .iter()
-            .find(|o| !o.passed && o.outcome != Outcome::NotSupported)
-        {
+        // A case the device cannot run judges nothing, here or below.
+        if let Some(failed) = outcomes.iter().find(|o| o.failed()) {
             return Err(Error::InvalidParameter(format!(
                 "the unmutated shaders fail case {} ({pipelines:?} pipelines): {}; mutation \
                  testing needs an original that passes",
@@ -511,10 +506,7 @@ fn fate(d: &Path, options: &Options, original: &Original, kills: &Mutex<Vec<Vec<
     for (p, c) in order {
         let pipelines = PASSES[p];
         let outcome = case::run(&cases[c], &passes[p]);
-        if outcome.outcome == Outcome::NotSupported {
-            continue;
-        }
-        if !outcome.passed {
+        if outcome.failed() {
             if let Ok(mut k) = kills.lock() {
                 k[p][c] += 1;
             }

@@ -80,7 +80,7 @@ fn with_lambertian_error(
     let (mut diffuse, mut other) = (DVec3::ZERO, DVec3::ZERO);
     for t in shade_parts(vert_pos, normal, o, f) {
         let light = &f.lights[t.j];
-        diffuse += light.diffuse * t.attenuation.abs();
+        diffuse += light.diffuse.abs() * t.attenuation.abs() * delta;
         if t.lambertian < 1.0 / TERMINATOR_RAMP + delta {
             other += o.spec_color.abs()
                 * light.specular.abs()
@@ -88,7 +88,6 @@ fn with_lambertian_error(
                 * (TERMINATOR_RAMP * delta);
         }
     }
-    let (diffuse, other) = (diffuse * delta, other);
     let mut out = Vec::with_capacity(3 * candidates.len());
     for lit in candidates {
         out.push(Lit {
