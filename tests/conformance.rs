@@ -1,6 +1,6 @@
 //! `phongvk conformance` as `cargo test` runs it: the whole catalog on
-//! the tests' device (`PHONGVK_DEVICE`, else lavapipe) under validation, and
-//! its reports readable.
+//! the tests' device (`PHONGVK_DEVICE`, else lavapipe) under validation,
+//! held to the device's shipped baseline, and its reports readable.
 
 mod common;
 
@@ -21,7 +21,9 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         validate: true,
         shaders: None,
         isolate: None,
-        baseline: None,
+        // Where the device has known bugs, the cases they fail are expected
+        // to (and every other case to pass).
+        baseline: common::shipped_baseline(),
         pipelines: Default::default(),
         // The floor under any sound verdict, checked below.
         widths: phongvk::suite::raster_verdict::Widths::Explained,
@@ -52,7 +54,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
     ] {
         assert!(topics.contains(topic), "no case covers {topic:?}");
     }
-    assert!(outcomes.iter().all(|o| o.passed), "{summary}");
+    assert!(run.unexpected().next().is_none(), "{summary}");
     // The verdict allows every code the floor's GPUs (exact arithmetic at
     // each snapping the spec allows, either UNORM rounding) may write: a
     // channel where it does not is a verdict that fails a conformant GPU.
@@ -175,7 +177,7 @@ fn every_mutant_shader_is_caught_by_some_case() {
         validate: true,
         shaders: None,
         isolate: None,
-        baseline: None,
+        baseline: common::shipped_baseline(),
         pipelines: Default::default(),
         widths: Default::default(),
     };
@@ -422,6 +424,46 @@ fn the_shipped_baselines_parse_against_the_catalog() {
         phongvk::suite::conformance::baseline::Baseline::read(&path, &cases)
             .unwrap_or_else(|e| panic!("{e}"));
     }
+}
+
+#[test]
+fn a_mutation_run_leaves_out_what_the_baseline_expects_to_fail_and_names_it() {
+    // SwiftShader's baseline (the driver's mirrored sample depth) names two
+    // cases; the mutation sample there judges the other 81, and says so.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
+    let options = |baseline: Option<&str>| Options {
+        catalog: root.clone(),
+        filter: None,
+        out: fresh("mutation-left-out"),
+        jobs: 1,
+        device: common::device_choice(),
+        validate: true,
+        shaders: None,
+        isolate: None,
+        baseline: baseline.map(|b| root.join("baselines").join(b)),
+        pipelines: Default::default(),
+        widths: Default::default(),
+    };
+    let all = phongvk::suite::conformance::catalog(&options(None)).expect("catalog");
+    let (kept, left_out) =
+        phongvk::suite::conformance::expected_to_pass(&options(Some("swiftshader-generic.txt")))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<&str> = left_out.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(names, ["msaa-4-cubes", "msaa-4-depth-crossing"]);
+    assert!(
+        left_out.iter().all(|(_, why)| why.contains("mirrored")),
+        "{left_out:?}"
+    );
+    assert_eq!(kept.len() + 2, all.len());
+    assert!(kept
+        .iter()
+        .all(|k| !k.to_string_lossy().contains("msaa-4-cubes")));
+    // Without a baseline, or with one that expects nothing to fail, nothing
+    // is left out.
+    let (kept, left_out) =
+        phongvk::suite::conformance::expected_to_pass(&options(Some("lavapipe-mesa-22.3.6.txt")))
+            .unwrap_or_else(|e| panic!("{e}"));
+    assert!(left_out.is_empty() && kept.len() == all.len());
 }
 
 #[test]

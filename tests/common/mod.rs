@@ -71,6 +71,26 @@ pub fn device_driver() -> (vk::DriverId, String) {
     )
 }
 
+/// The shipped baseline of the tests' device (`tests/conformance/baselines/`),
+/// where its driver and version have one: the catalog's expected failures
+/// there (SwiftShader's mirrored sample depth), each with its clause.
+pub fn shipped_baseline() -> Option<PathBuf> {
+    let (id, name) = device_driver();
+    let file = match id {
+        vk::DriverId::GOOGLE_SWIFTSHADER => "swiftshader.txt".to_string(),
+        // "llvmpipe (LLVM 15.0.6, 256 bits) (Mesa 22.3.6 (LLVM 15.0.6))".
+        vk::DriverId::MESA_LLVMPIPE => {
+            let version = name.split("Mesa ").nth(1)?.split([' ', '-']).next()?;
+            format!("lavapipe-mesa-{version}.txt")
+        }
+        _ => return None,
+    };
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/conformance/baselines")
+        .join(file);
+    path.exists().then_some(path)
+}
+
 /// The skip rule's first half: `true` where the tests' device is the
 /// driver `driver` (go on), else the test is skipped for `why` — what it
 /// checks that only that driver has — and `false` (return).

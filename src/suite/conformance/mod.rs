@@ -422,6 +422,34 @@ fn wide_by_cause(wide: &[WideChannel]) -> Vec<(String, usize, f64, String)> {
         .collect()
 }
 
+/// Cases left out of a run, each as (name, the baseline's reason).
+pub type LeftOut = Vec<(String, String)>;
+
+/// The cases a mutation run judges: the [`catalog`] less those `options`'
+/// baseline expects not to pass, returned apart as (name, reason). An
+/// original that fails a case measures nothing there, so a device with a
+/// known bug (its baseline's entry) still measures the suite's teeth on
+/// every other case.
+pub fn expected_to_pass(options: &Options) -> Result<(Vec<PathBuf>, LeftOut)> {
+    let files = catalog(options)?;
+    let Some(path) = &options.baseline else {
+        return Ok((files, Vec::new()));
+    };
+    let baseline = Baseline::read(path, &all_case_names(options)?)?;
+    let (kept, left): (Vec<PathBuf>, Vec<PathBuf>) = files
+        .into_iter()
+        .partition(|f| baseline.expected(&case_name(f)).0 == Outcome::Pass);
+    let left_out = left
+        .iter()
+        .map(|f| {
+            let name = case_name(f);
+            let reason = baseline.expected(&name).1.unwrap_or_default().to_string();
+            (name, reason)
+        })
+        .collect();
+    Ok((kept, left_out))
+}
+
 /// A case's name: its file's stem.
 #[must_use]
 pub fn case_name(path: &Path) -> String {

@@ -2,6 +2,7 @@
 //! variant of the shaders ([`crate::suite::planted::MUTANTS`]). A suite
 //! that lets a mutant through has no teeth for that bug; a diagnosis that
 //! names another operation than the mutant's points the reader the wrong way.
+//! The cases the run's baseline expects to fail are left out.
 
 use std::path::Path;
 
@@ -19,7 +20,7 @@ use crate::vulkan::device::Device;
 
 use super::diagnosis;
 use super::pool;
-use super::{catalog, Options};
+use super::{expected_to_pass, Options};
 
 /// What the self-test found for one deliberately wrong shader variant.
 #[derive(Clone, Debug, Serialize)]
@@ -42,7 +43,9 @@ pub struct MutantOutcome {
 /// Runs the catalog (shading cases) against every mutant of
 /// [`crate::suite::planted::MUTANTS`] and reports which cases catch each.
 pub fn self_test(options: &Options) -> Result<Vec<MutantOutcome>> {
-    let files = catalog(options)?;
+    // A case the baseline expects to fail would catch every mutant for
+    // nothing: left out, as a mutation run leaves it out.
+    let (files, _) = expected_to_pass(options)?;
     let per_case = pool::in_parallel(
         &files,
         options.jobs,

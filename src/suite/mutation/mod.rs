@@ -14,8 +14,9 @@
 //! at this level. Mutating SPIR-V would reach any language, but a change of
 //! one instruction often has no source form to show the reader.
 //!
-//! Before any mutant, the original runs both passes; every case must pass,
-//! and its codes are what each survivor is compared with. Each mutant ends
+//! Before any mutant, the original runs both passes; every case must pass
+//! (but those a `--baseline` expects to fail, left out and named), and its
+//! codes are what each survivor is compared with. Each mutant ends
 //! as one of:
 //! - **not compiled**: glslang rejects it (counted, not scored);
 //! - **identical**: its SPIR-V, debug instructions aside, is the
@@ -291,29 +292,6 @@ fn original_renders(
     Ok(renders)
 }
 
-/// The largest channel difference of `codes` from `original` (RGBA rows of
-/// `width` pixels), and where, or `None` where they are identical.
-fn largest_difference(
-    codes: &[u8],
-    original: &[u8],
-    width: usize,
-) -> Option<(u8, usize, usize, usize)> {
-    if codes == original {
-        return None;
-    }
-    if codes.len() != original.len() {
-        return Some((255, 0, 0, 0));
-    }
-    let (i, d) = codes
-        .iter()
-        .zip(original)
-        .map(|(a, b)| a.abs_diff(*b))
-        .enumerate()
-        .max_by_key(|&(i, d)| (d, std::cmp::Reverse(i)))?;
-    let pixel = i / 4;
-    Some((d, pixel % width.max(1), pixel / width.max(1), i % 4))
-}
-
 /// Every mutant the operators make of a shader set: each edit with its
 /// file's index, and each one's key in the reviewed list.
 #[derive(Clone, Debug)]
@@ -382,6 +360,7 @@ pub fn run(
         generated: all.edits.len(),
         mutants,
         killed_equivalents,
+        left_out: original.left_out.clone(),
         seconds: started.elapsed().as_secs_f64(),
     };
     write_reports(&options.out, &report)?;
@@ -392,8 +371,10 @@ pub fn run(
 struct Original {
     /// Its SPIR-V (vertex, fragment), debug instructions aside.
     spirv: (Vec<u32>, Vec<u32>),
-    /// The catalog's cases.
+    /// The catalog's cases, less those the baseline expects to fail.
     cases: Vec<PathBuf>,
+    /// Those, with the baseline's reason.
+    left_out: Vec<(String, String)>,
     /// Each case's width in pixels.
     widths: Vec<usize>,
     /// Its codes, per pass and case.
@@ -410,7 +391,7 @@ impl Original {
             spirv::without_debug(&original.vertex),
             spirv::without_debug(&original.fragment),
         );
-        let cases = conformance::catalog(options)?;
+        let (cases, left_out) = conformance::expected_to_pass(options)?;
         let widths: Vec<usize> = cases
             .iter()
             .map(|c| scene_file::load_case(c).map(|(_, scene)| scene.width as usize))
@@ -419,6 +400,7 @@ impl Original {
         Ok(Original {
             spirv,
             cases,
+            left_out,
             widths,
             codes,
         })
@@ -517,7 +499,7 @@ fn fate(d: &Path, options: &Options, original: &Original, kills: &Mutex<Vec<Vec<
             };
         }
         if let Some((diff, x, y, channel)) =
-            largest_difference(&outcome.codes, &original.codes[p][c], original.widths[c])
+            report::largest_difference(&outcome.codes, &original.codes[p][c], original.widths[c])
         {
             if largest.as_ref().is_none_or(|(d, _)| diff > *d) {
                 largest = Some((

@@ -17,6 +17,9 @@ pub struct MutationReport {
     pub mutants: Vec<Mutant>,
     /// Entries of the list that a case killed: not equivalent after all.
     pub killed_equivalents: Vec<String>,
+    /// Cases left out, as the device's baseline expects them to fail
+    /// (name, the baseline's reason): no mutant is judged there.
+    pub left_out: Vec<(String, String)>,
     /// Wall time, seconds.
     pub seconds: f64,
 }
@@ -67,6 +70,14 @@ impl MutationReport {
             killed + survived,
             self.seconds
         );
+        if !self.left_out.is_empty() {
+            let names: Vec<&str> = self.left_out.iter().map(|(n, _)| n.as_str()).collect();
+            text.push_str(&format!(
+                "left out, as the baseline expects them to fail: {} case(s), {}\n",
+                names.len(),
+                names.join(", ")
+            ));
+        }
         for m in &self.mutants {
             if let Fate::Survived {
                 identical_renders: false,
@@ -152,6 +163,29 @@ impl MutationReport {
         xml.push_str("</testsuite>\n");
         xml
     }
+}
+
+/// The largest channel difference of `codes` from `original` (RGBA rows of
+/// `width` pixels), and where, or `None` where they are identical.
+pub(super) fn largest_difference(
+    codes: &[u8],
+    original: &[u8],
+    width: usize,
+) -> Option<(u8, usize, usize, usize)> {
+    if codes == original {
+        return None;
+    }
+    if codes.len() != original.len() {
+        return Some((255, 0, 0, 0));
+    }
+    let (i, d) = codes
+        .iter()
+        .zip(original)
+        .map(|(a, b)| a.abs_diff(*b))
+        .enumerate()
+        .max_by_key(|&(i, d)| (d, std::cmp::Reverse(i)))?;
+    let pixel = i / 4;
+    Some((d, pixel % width.max(1), pixel / width.max(1), i % 4))
 }
 
 #[cfg(test)]
