@@ -147,6 +147,7 @@ fn reference_coverage(path: &Path, samples: u32) -> Vec<(u32, u32)> {
         height: scene.height,
         samples,
         sub_pixel_bits: device.physical.limits.sub_pixel_precision_bits,
+        snapping: phongvk::model::implementation::Arithmetic::of(&device.physical).snapping,
     };
     drop(device);
     assert_validation_clean(&messages);

@@ -56,7 +56,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
     }
     assert!(run.unexpected().next().is_none(), "{summary}");
     // The verdict allows every code the floor's GPUs (exact arithmetic at
-    // each snapping the spec allows, either UNORM rounding) may write: a
+    // each snapping the device's model allows, either UNORM rounding) may write: a
     // channel where it does not is a verdict that fails a conformant GPU.
     let floors: usize = outcomes
         .iter()
@@ -88,6 +88,7 @@ fn the_catalog_passes_under_validation_and_reports_are_written() {
         "sub_texel_precision_bits",
         "mipmap_precision_bits",
         "sample_positions_4x",
+        "arithmetic",
     ] {
         assert!(
             !json["device"][key].is_null(),
@@ -464,6 +465,79 @@ fn a_mutation_run_leaves_out_what_the_baseline_expects_to_fail_and_names_it() {
         phongvk::suite::conformance::expected_to_pass(&options(Some("lavapipe-mesa-22.3.6.txt")))
             .unwrap_or_else(|e| panic!("{e}"));
     assert!(left_out.is_empty() && kept.len() == all.len());
+}
+
+#[test]
+fn the_summary_names_the_arithmetic_it_assumed_and_the_fallback_never_allows_less() {
+    // llvmpipe and SwiftShader are judged by their named models (a vertex
+    // snapped to the nearest grid point, src/model/implementation.rs);
+    // PHONGVK_ARITHMETIC=spec asks for the spec alone, which may only allow
+    // more codes, never fewer; any other value is refused.
+    let dir = fresh("arithmetic");
+    let summary = |variable: Option<&str>, out: &str| {
+        let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_phongvk"));
+        command
+            .args([
+                "conformance",
+                "--filter",
+                "shading-phong-cube",
+                "--out",
+                out,
+            ])
+            .current_dir(&dir)
+            .env_remove("PHONGVK_ARITHMETIC");
+        if let Some(v) = variable {
+            command.env("PHONGVK_ARITHMETIC", v);
+        }
+        let run = command.output().expect("run phongvk conformance");
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&run.stdout),
+            String::from_utf8_lossy(&run.stderr)
+        );
+        (run.status.success(), text)
+    };
+    let share = |text: &str| -> f64 {
+        let lead = "allowed set per channel of the full pixels (raster verdict): ";
+        let line = text.lines().find_map(|l| l.strip_prefix(lead)).expect(lead);
+        let before = line.split(" % at most 2 codes").next().expect("a share");
+        before
+            .rsplit(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .expect("a number")
+    };
+    let (ok, named) = summary(None, "named");
+    assert!(ok, "{named}");
+    let (ok, fallback) = summary(Some("spec"), "fallback");
+    assert!(ok, "{fallback}");
+    let known = matches!(
+        common::device_driver().0,
+        ash::vk::DriverId::MESA_LLVMPIPE | ash::vk::DriverId::GOOGLE_SWIFTSHADER
+    );
+    let lead = "arithmetic the verdicts assume: ";
+    assert!(
+        named.contains(&format!("{lead}llvmpipe's (snapping to the nearest"))
+            || named.contains(&format!("{lead}SwiftShader's (snapping to the nearest"))
+            || (!known && named.contains(&format!("{lead}the fallback"))),
+        "{named}"
+    );
+    assert!(
+        fallback.contains(&format!(
+            "{lead}the fallback (the spec alone) (snapping either grid point"
+        )),
+        "{fallback}"
+    );
+    assert!(share(&fallback) <= share(&named), "{named}\n{fallback}");
+    if known {
+        assert!(share(&fallback) < share(&named), "{named}\n{fallback}");
+    }
+    let (ok, text) = summary(Some("nearest"), "bogus");
+    assert!(
+        !ok && text.contains("PHONGVK_ARITHMETIC=\"nearest\""),
+        "{text}"
+    );
 }
 
 #[test]

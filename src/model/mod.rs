@@ -14,6 +14,8 @@
 //!   [`variant`]: what each pipeline is specialized on; `uniforms.rs`: the
 //!   blocks of each frame in flight;
 //! - [`batch`]: `render --frames N`, two frames in flight;
+//! - [`implementation`]: the named model of a device's arithmetic the
+//!   verdicts judge it by (from its `driverID`), or the spec's fallback;
 //! - [`framing`]: bounding spheres and a camera fitted to them (`auto_frame`);
 //!   [`blank_image`]: why an image came out empty, triangle by triangle, on the CPU.
 
@@ -22,6 +24,7 @@ pub mod batch;
 pub mod blank_image;
 pub mod blocks;
 pub mod framing;
+pub mod implementation;
 pub mod mtl_material;
 pub mod params;
 pub mod render;

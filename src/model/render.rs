@@ -12,6 +12,7 @@ use ash::vk;
 
 use crate::error::{Error, Result};
 use crate::model::alpha::Alpha;
+use crate::model::implementation::Arithmetic;
 use crate::model::params::Transfer;
 use crate::model::scene::{ModelScene, Prepared, PreparedDraw};
 use crate::model::uniforms::Uniforms;
@@ -296,14 +297,18 @@ impl ModelRenderer {
         &self.prepared
     }
 
-    /// The device's filtering precision (`subTexelPrecisionBits`, `mipmapPrecisionBits`).
+    /// The device's filtering and snapping precision (`subTexelPrecisionBits`,
+    /// `mipmapPrecisionBits`, `subPixelPrecisionBits`), and the snapping of
+    /// its named model of arithmetic ([`Arithmetic`]).
     #[must_use]
     pub fn precision(&self) -> Precision {
-        let limits = &self.offscreen.device().physical.limits;
+        let physical = &self.offscreen.device().physical;
+        let limits = &physical.limits;
         Precision {
             sub_texel: 0.5f64.powi(limits.sub_texel_precision_bits as i32),
             mipmap: 0.5f64.powi(limits.mipmap_precision_bits as i32),
             sub_pixel_bits: limits.sub_pixel_precision_bits,
+            snapping: Arithmetic::of(physical).snapping,
         }
     }
 
@@ -312,16 +317,13 @@ impl ModelRenderer {
     #[must_use]
     pub fn raster_setup(&self, samples: u32) -> crate::reference::raster::Setup {
         let extent = self.offscreen.extent();
+        let precision = self.precision();
         crate::reference::raster::Setup {
             width: extent.width,
             height: extent.height,
             samples,
-            sub_pixel_bits: self
-                .offscreen
-                .device()
-                .physical
-                .limits
-                .sub_pixel_precision_bits,
+            sub_pixel_bits: precision.sub_pixel_bits,
+            snapping: precision.snapping,
         }
     }
 

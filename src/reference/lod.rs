@@ -143,6 +143,7 @@ mod tests {
         sub_texel: 1.0 / 256.0,
         mipmap: 1.0 / 64.0,
         sub_pixel_bits: 8,
+        snapping: crate::reference::raster::Snapping::EitherWay,
     };
 
     #[test]

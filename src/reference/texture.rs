@@ -103,6 +103,9 @@ pub struct Precision {
     pub mipmap: f64,
     /// `subPixelPrecisionBits`.
     pub sub_pixel_bits: u32,
+    /// How the implementation snaps to that grid (its named model's, or
+    /// the spec's fallback).
+    pub snapping: crate::reference::raster::Snapping,
 }
 
 const U: f64 = 1.0 / 16_777_216.0;
@@ -422,6 +425,7 @@ mod tests {
         sub_texel: 1.0 / 256.0,
         mipmap: 1.0 / 64.0,
         sub_pixel_bits: 8,
+        snapping: crate::reference::raster::Snapping::EitherWay,
     };
 
     /// The trilinear value at the top-left texel's centre: 1 − λ/2.

@@ -11,9 +11,18 @@
 //! - the spot cone's hard edge (`spotCos >= cutoff`);
 //! - the terminator: `N·L` within its interval of 0, where the specular
 //!   term ramps over 2⁻¹⁶ of `N·L` (`TERMINATOR_RAMP`) and is gated off;
+//! - a grazing light: `N·L` below [`GRAZING`], where the dot product of two
+//!   unit vectors cancels: its condition number `|N||L| / |N·L|` exceeds
+//!   32, so the inputs' relative error (the interpolation bound's above all)
+//!   comes out more than 32 times larger in the diffuse term, and an HDR
+//!   light shows it;
 //! - `pow(x, y)` near `x` = 0 with `y` < 1, where its slope grows without
 //!   bound (and with `y` within its rounding of 0, x⁰ = 1 but 0^y = 0), or with a
-//!   high exponent, which multiplies the relative error of `x` by `y`;
+//!   high exponent ([`HIGH_EXPONENT`], 32 or more), which multiplies the
+//!   relative error of `x` by `y` — and the specular term `x^y` of a dot
+//!   product `x` of unit vectors, whose condition number in those vectors
+//!   is `y / x`, from 32 up (a high exponent, a grazing half vector or
+//!   reflection, or a product of the two);
 //! - a vector whose interval reaches near zero length before it is
 //!   normalized (normals that nearly cancel), whose direction is then
 //!   barely determined, or a light within a tenth of the fragment's distance
@@ -30,6 +39,15 @@ use std::cell::Cell;
 
 use serde::Serialize;
 
+/// From this exponent up, `pow(x, y)` multiplies the relative error of `x`
+/// by `y` ≥ 32, the same condition number as [`GRAZING`]'s: a high
+/// exponent ([`Cause::HighExponent`]).
+pub const HIGH_EXPONENT: f64 = 32.0;
+
+/// Where a dot product of unit vectors is below this, its condition number
+/// `|a||b| / |a·b|` is above 32: a grazing angle ([`Cause::Grazing`]).
+pub const GRAZING: f64 = 1.0 / 32.0;
+
 /// A place where the reference is ill-conditioned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 pub enum Cause {
@@ -37,9 +55,12 @@ pub enum Cause {
     SpotEdge,
     /// `N·L`'s interval reaches 0: the terminator ramp and gate.
     Terminator,
+    /// `N·L` below [`GRAZING`]: the dot product cancels.
+    Grazing,
     /// `pow(x, y)` with `x` within ten widths of 0 and `y` < 1.
     PowerAtZero,
-    /// `pow(x, y)` with `y` above 64.
+    /// `pow(x, y)` with `y` of [`HIGH_EXPONENT`] or more, or the specular
+    /// term `x^y` of a dot product `x` with `y / x` that large.
     HighExponent,
     /// A vector near zero length normalized.
     NearZeroVector,
@@ -53,9 +74,10 @@ pub enum Cause {
 
 impl Cause {
     /// Every cause, in report order.
-    pub const ALL: [Cause; 8] = [
+    pub const ALL: [Cause; 9] = [
         Cause::SpotEdge,
         Cause::Terminator,
+        Cause::Grazing,
         Cause::PowerAtZero,
         Cause::HighExponent,
         Cause::NearZeroVector,
@@ -70,10 +92,13 @@ impl Cause {
         match self {
             Cause::SpotEdge => "the spot cone's hard edge",
             Cause::Terminator => "the terminator (N·L at 0: the specular ramp and gate)",
+            Cause::Grazing => "a grazing light (N·L < 1/32: the dot product cancels, κ > 32)",
             Cause::PowerAtZero => {
                 "pow(x, y) near x = 0 with y < 1 (a slope without bound; x⁰ = 1 but 0^y = 0)"
             }
-            Cause::HighExponent => "a specular exponent above 64",
+            Cause::HighExponent => {
+                "a steep power (pow(x, y) with y ≥ 32, or (N·H)^y, (R·V)^y with κ = y / x ≥ 32)"
+            }
             Cause::NearZeroVector => "a vector near zero length normalized",
             Cause::TextureFilter => "a texel or mip-level boundary in the sampler's range",
             Cause::Saturation => "the clamp at 1 of an HDR value",

@@ -271,7 +271,7 @@ impl Iv {
         if at_zero {
             conditioning::note(Cause::PowerAtZero);
         }
-        if y.hi > 64.0 && self.lo < self.hi {
+        if y.hi >= conditioning::HIGH_EXPONENT && self.lo < self.hi {
             conditioning::note(Cause::HighExponent);
         }
         if y.lo <= 0.0 && y.hi >= 0.0 {

@@ -126,6 +126,9 @@ fn shade_recording(
             };
         }
         let lambertian = dot(&light_dir, &normal).max_c(0.0);
+        if lambertian.hi > 0.0 && lambertian.lo < conditioning::GRAZING {
+            conditioning::note(Cause::Grazing);
+        }
         let mut specular = s(0.0);
         let (mut half_seen, mut angle_seen) = ([s(0.0); 3], s(0.0));
         if lambertian.hi > 0.0 {
@@ -136,11 +139,18 @@ fn shade_recording(
             };
             half_seen = half_dir;
             let mut spec_angle = dot(&half_dir, &normal).max_c(0.0).min_c(1.0);
-            specular = spec_angle.safe_pow(shininess);
+            let mut exponent = shininess;
+            specular = spec_angle.safe_pow(exponent);
             if o.flags[0] == 2 {
                 let reflect_dir = reflect(&neg3(&light_dir), &normal);
                 spec_angle = dot(&reflect_dir, &view_dir).max_c(0.0).min_c(1.0);
-                specular = spec_angle.safe_pow(shininess.over(s(4.0)));
+                exponent = shininess.over(s(4.0));
+                specular = spec_angle.safe_pow(exponent);
+            }
+            // (a·b)^y of unit vectors has condition number y / (a·b): a
+            // high exponent, a grazing angle, or a product of the two.
+            if spec_angle.hi > 0.0 && exponent.hi >= conditioning::HIGH_EXPONENT * spec_angle.lo {
+                conditioning::note(Cause::HighExponent);
             }
             // The terminator ramp; ×65536 is exact, and ×1.0 changes nothing.
             let ramp = lambertian.scaled_exact(TERMINATOR_RAMP).min_c(1.0);

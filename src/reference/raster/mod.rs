@@ -14,8 +14,10 @@
 //! A GPU does not rasterize the triangle this module computes in f64: its
 //! vertices come out of f32 vertex-shader arithmetic and are then snapped to
 //! a grid of `2^-subPixelPrecisionBits` pixel, in a rounding direction the
-//! spec leaves open. Each GPU vertex lies within `δ` per coordinate of the
-//! f64 one, where `δ` = one grid step + the f32 error of the window
+//! spec leaves open ([`Snapping`]: either way, or to the nearest where the
+//! implementation is known to). Each GPU vertex lies within `δ` per
+//! coordinate of the f64 one, where `δ` = one grid step (half a step to
+//! the nearest) + the f32 error of the window
 //! coordinate (from [`interval`]'s bound on `projection · modelview · p`,
 //! the divide by w and the viewport transform). With `r = √2·δ`:
 //!
@@ -38,8 +40,8 @@
 //!   exactly `((D∇N − N∇D)·s) / (D(p)·D(p − s))`. That is the *linearized*
 //!   bound, one radius for every pixel of the triangle. Per pixel,
 //!   [`InterpolationPoint`] bounds the same thing exactly: each GPU corner
-//!   lies in a box whose ends are the grid points either side of its f32
-//!   window coordinate, and the interpolant at `p` takes its extremes over
+//!   lies in a box (the grid points its f32 window coordinate may snap to,
+//!   [`Snapping::corner_range`]), and the interpolant at `p` takes its extremes over
 //!   the boxes at their 2⁶ corners (the proof is there); about half the
 //!   linearized width on ordinary triangles. [`ScreenTriangle::interpolate`]
 //!   takes the intersection of the two and adds the f32 error of the `qᵢ`, of
@@ -54,7 +56,9 @@ use glam::{DMat4, DVec2, DVec4};
 use super::interval::{self, Iv};
 
 mod interpolation;
+mod snapping;
 pub use interpolation::{InterpolationPoint, PlaneRounding};
+pub use snapping::Snapping;
 
 /// The unit roundoff of f32.
 const U: f64 = 1.0 / 16_777_216.0;
@@ -78,6 +82,8 @@ pub struct Setup {
     pub samples: u32,
     /// `VkPhysicalDeviceLimits::subPixelPrecisionBits`.
     pub sub_pixel_bits: u32,
+    /// How the implementation snaps to that grid ([`Snapping`]).
+    pub snapping: Snapping,
 }
 
 impl Setup {
@@ -167,11 +173,10 @@ pub struct ScreenTriangle {
     pub depth: [f64; 3],
     /// Per-coordinate bound on how far the GPU's corner may be from `window` (pixels).
     pub delta: f64,
-    /// Per corner, the x and y ranges its GPU position lies in, each with
-    /// both ends on the snapping grid: the grid points either side of the
-    /// f32 interval of its window coordinate. A snapped coordinate is one
-    /// of those grid points whatever the rounding direction, and an
-    /// unsnapped one lies inside ([`InterpolationPoint`]).
+    /// Per corner, the x and y ranges its GPU position lies in: every grid
+    /// point the f32 interval of its window coordinate may snap to, and
+    /// that interval ([`Snapping::corner_range`]), so that a snapped and an
+    /// unsnapped corner both lie inside ([`InterpolationPoint`]).
     pub corner_boxes: [[(f64, f64); 2]; 3],
     /// Bound on the f32 error of each corner's depth.
     pub depth_error: f64,
@@ -215,12 +220,13 @@ impl ScreenTriangle {
             let zf = c[2].over(c[3]);
             let off = |iv: Iv, x: f64| (iv.hi - x).max(x - iv.lo);
             delta = delta.max(off(xf, window[i].x)).max(off(yf, window[i].y));
-            corner_boxes[i] = [xf, yf].map(|c| ((c.lo / g).floor() * g, (c.hi / g).ceil() * g));
+            corner_boxes[i] = [xf, yf].map(|c| setup.snapping.corner_range(c, g));
             depth_error = depth_error.max(off(zf, depth[i]));
             inverse_w_error = inverse_w_error.max(off(c[3], clip[i].w) / clip[i].w.abs() + 6.0 * U);
         }
-        // Snapping to the grid may round either way: up to one whole step.
-        delta += setup.grid();
+        // Snapping to the grid: up to one whole step either way, half a
+        // step to the nearest.
+        delta += setup.snapping.max_move(g);
         let r = std::f64::consts::SQRT_2 * delta;
         let area2 = (window[1] - window[0]).perp_dot(window[2] - window[0]);
         let (e1, e2) = (window[1] - window[0], window[2] - window[0]);
@@ -368,6 +374,7 @@ mod tests {
         height: 16,
         samples: 1,
         sub_pixel_bits: 8,
+        snapping: Snapping::EitherWay,
     };
 
     fn triangle(window: [DVec2; 3]) -> ScreenTriangle {
@@ -451,6 +458,7 @@ mod tests {
             height: 64,
             samples: 1,
             sub_pixel_bits: 8,
+            snapping: Snapping::EitherWay,
         };
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = || {

@@ -281,6 +281,7 @@ fn tap_verdict(
     outcome.worst = report.worst.clone();
     outcome.worst_input_margin = report.worst_normal_margin;
     outcome.widest_codes = (report.widest_codes.0 + 1, report.widest_codes.1.clone());
+    outcome.tap_width_histogram = report.width_histogram;
     outcome
         .details
         .extend(report.failures.iter().take(20).map(ToString::to_string));

@@ -4,6 +4,7 @@
 use ash::vk;
 use serde::Serialize;
 
+use crate::model::implementation::Arithmetic;
 use crate::reference::raster::STANDARD_4X;
 use crate::vulkan::physical_device::PhysicalDevice;
 
@@ -34,6 +35,9 @@ pub struct DeviceReport {
     pub standard_sample_locations: bool,
     /// The 4× sample positions the raster verdict used, in the pixel.
     pub sample_positions_4x: Vec<[f64; 2]>,
+    /// The model of the implementation's arithmetic the verdicts judged it
+    /// by, or the fallback ([`Arithmetic`]), in words.
+    pub arithmetic: String,
 }
 
 impl DeviceReport {
@@ -58,6 +62,7 @@ impl DeviceReport {
             mipmap_precision_bits: d.limits.mipmap_precision_bits,
             standard_sample_locations: d.limits.standard_sample_locations == vk::TRUE,
             sample_positions_4x: STANDARD_4X.iter().map(|p| [p.x, p.y]).collect(),
+            arithmetic: Arithmetic::of(d).describe(),
         }
     }
 
@@ -94,6 +99,7 @@ impl DeviceReport {
                 self.standard_sample_locations.to_string(),
             ),
             ("samplePositions4x", positions.join(" ")),
+            ("arithmetic", self.arithmetic.clone()),
         ]
     }
 }

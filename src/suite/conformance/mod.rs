@@ -70,6 +70,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::model::implementation::Arithmetic;
 use crate::model::render::Pipelines;
 use crate::reference::interval::conditioning::Cause;
 use crate::suite::raster_verdict::RasterReport;
@@ -177,6 +178,10 @@ pub struct CaseOutcome {
     /// The widest set of 8-bit codes the interval verdict allowed a channel
     /// of a pixel (the number of codes), and where.
     pub widest_codes: (u8, String),
+    /// The tap verdict's allowed sets per channel of the covered pixels
+    /// (1, 2, 3–4, 5–16, more codes), on the GPU's own inputs.
+    #[serde(default)]
+    pub tap_width_histogram: [usize; 5],
     /// The kinds of operation the shaders' SPIR-V decorates
     /// `RelaxedPrecision`, which the interval verdict bounds by the
     /// half-precision column (empty: single precision throughout).
@@ -469,6 +474,7 @@ fn all_case_names(options: &Options) -> Result<Vec<String>> {
 
 /// The device `choice` picks, described for the reports.
 fn describe_device(choice: &DeviceChoice) -> Result<DeviceReport> {
+    Arithmetic::check_variable()?;
     let instance = Instance::new(false)?;
     let device = physical_device::choose(&instance, choice)?;
     Ok(DeviceReport::of(&device))

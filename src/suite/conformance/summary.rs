@@ -6,6 +6,7 @@
 
 use super::baseline::{Outcome, Status};
 use super::{CaseOutcome, RasterSummary, Run, OWN_SHADERS};
+use crate::suite::raster_verdict::describe_histogram;
 
 /// The summary of `run`, one line per figure.
 #[must_use]
@@ -44,7 +45,8 @@ pub fn summary(run: &Run) -> String {
     let d = &run.device;
     text.push_str(&format!(
         "device: {} ({}, {}, Vulkan {}); subPixelPrecisionBits {}, subTexelPrecisionBits {}, \
-         mipmapPrecisionBits {}, standardSampleLocations {}\n",
+         mipmapPrecisionBits {}, standardSampleLocations {}\n\
+         arithmetic the verdicts assume: {}\n",
         d.device,
         d.driver_name,
         d.driver_info,
@@ -52,7 +54,8 @@ pub fn summary(run: &Run) -> String {
         d.sub_pixel_precision_bits,
         d.sub_texel_precision_bits,
         d.mipmap_precision_bits,
-        d.standard_sample_locations
+        d.standard_sample_locations,
+        d.arithmetic
     ));
     text.push_str(&baseline(run));
     text.push_str(&tap_verdict(outcomes, run.shaders == OWN_SHADERS));
@@ -100,6 +103,17 @@ fn tap_verdict(outcomes: &[CaseOutcome], own_shaders: bool) -> String {
             "widest allowed set of 8-bit codes (interval verdict): {} codes, in {} at {}\n",
             w.widest_codes.0, w.name, w.widest_codes.1
         ));
+        let h = outcomes.iter().fold([0usize; 5], |mut h, o| {
+            for (a, b) in h.iter_mut().zip(o.tap_width_histogram) {
+                *a += b;
+            }
+            h
+        });
+        text.push_str(&format!(
+            "allowed set per channel of the covered pixels (tap verdict, the GPU's own inputs; \
+             non-_SRGB targets): {}\n",
+            describe_histogram(h)
+        ));
     }
     text
 }
@@ -139,19 +153,17 @@ fn raster_verdict(outcomes: &[CaseOutcome]) -> String {
         ),
     ] {
         text.push_str(&format!(
-            "allowed set per channel of the full pixels (raster verdict){what}: 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes\n",
-            h[0], h[1], h[2], h[3], h[4],
-            share(h)
+            "allowed set per channel of the full pixels (raster verdict){what}: {}\n",
+            describe_histogram(h)
         ));
     }
     let (floor, covered) = (sum(|r| r.floor_histogram), sum(|r| r.floor_covered));
     text.push_str(&format!(
         "the floor under any sound verdict (snapping and the UNORM rule at exact arithmetic; untextured 1x non-_SRGB full channels, {} of them, {} left out): \
-         1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes (this verdict on the same channels: {:.1} %)\n",
+         {} (this verdict on the same channels: {:.1} %)\n",
         floor.iter().sum::<usize>(),
         rasters.iter().map(|(_, r)| r.floor_left_out).sum::<usize>(),
-        floor[0], floor[1], floor[2], floor[3], floor[4],
-        share(floor),
+        describe_histogram(floor),
         share(covered)
     ));
     let outside: usize = rasters.iter().map(|(_, r)| r.floor_outside.0).sum();

@@ -7,15 +7,18 @@
 //!
 //! - **snapping**: the vertices' framebuffer coordinates keep
 //!   `subPixelPrecisionBits` fractional bits, rounded either way (the spec
-//!   does not say which), and barycentrics are taken from them; each of the
-//!   2⁶ corner combinations of the vertices' boxes
-//!   ([`InterpolationPoint::snapping_weights`]) is a GPU the spec allows;
+//!   does not say which; the fallback) or to the nearest (the named models
+//!   of llvmpipe and SwiftShader, [`crate::reference::raster::Snapping`]),
+//!   and barycentrics are taken from them; each of the 2⁶ corner
+//!   combinations of the vertices' boxes
+//!   ([`InterpolationPoint::snapping_weights`]) is a GPU the model allows;
 //! - **the UNORM rule**: a value `r` (in codes) is stored as either of the
 //!   two integers nearest it (fundamentals, "Conversion From Floating-Point
 //!   to Normalized Fixed-Point"), so `r` = 3.2 may be 3 or 4.
 //!
 //! So the floor of a channel is `⌊min r⌋..=⌈max r⌉` over the snappings: a
-//! verdict allowing fewer codes fails a conformant GPU. (An exact GPU is a
+//! verdict allowing fewer codes fails a conformant GPU (under the fallback)
+//! or the implementation its model describes. (An exact GPU is a
 //! limit, not a device: real ones round in f32, 10⁻⁷ relative, which moves
 //! `r` by under 10⁻⁴ code.) The floor leaves out what needs more than these
 //! two freedoms to bound, and counts it apart: textured draws (the level of

@@ -69,7 +69,7 @@ use class::{Coverage, PixelClass, SampleClass};
 use explain::FailingPixel;
 use pass_rule::Codes;
 // The verdict's result: part of this module's API beside `check_raster`.
-pub use report::{RasterReport, WideChannel, WIDE};
+pub use report::{bin, describe_histogram, RasterReport, WideChannel, WIDE};
 
 /// What a raster verdict measures of its allowed sets beyond judging.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

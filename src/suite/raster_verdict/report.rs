@@ -336,8 +336,25 @@ impl RasterReport {
     }
 }
 
-/// The histogram bin of a set `hi − lo` wide: 1, 2, 3–4, 5–16, more codes.
-fn bin(width: u8) -> usize {
+/// A width histogram ([`bin`]'s five bins) as every report writes it, with
+/// its share of sets at most 2 codes wide.
+#[must_use]
+pub fn describe_histogram(h: [usize; 5]) -> String {
+    format!(
+        "1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes",
+        h[0],
+        h[1],
+        h[2],
+        h[3],
+        h[4],
+        100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64
+    )
+}
+
+/// The histogram bin of a set `hi − lo` wide: 1, 2, 3–4, 5–16, more codes
+/// (every width histogram of the reports, the tap verdict's too).
+#[must_use]
+pub fn bin(width: u8) -> usize {
     match width {
         0 => 0,
         1 => 1,

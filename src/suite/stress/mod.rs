@@ -208,6 +208,7 @@ type WorkerOutcome = (Vec<String>, Resident);
 /// Runs `options.scenes` randomized scenes; `progress` is called after each
 /// with the number judged so far.
 pub fn run(options: &Options, progress: &(dyn Fn(usize) + Sync)) -> Result<StressReport> {
+    crate::model::implementation::Arithmetic::check_variable()?;
     let jobs = options.jobs.clamp(1, 16);
     let per_job: Vec<u32> = (0..jobs as u32)
         .map(|j| options.scenes / jobs as u32 + u32::from(j < options.scenes % jobs as u32))

@@ -169,13 +169,8 @@ impl std::fmt::Display for StressReport {
         ] {
             writeln!(
                 f,
-                "{what}: 1 code {}, 2 codes {}, 3-4 codes {}, 5-16 codes {}, more {}; {:.1} % at most 2 codes",
-                h[0],
-                h[1],
-                h[2],
-                h[3],
-                h[4],
-                100.0 * (h[0] + h[1]) as f64 / h.iter().sum::<usize>().max(1) as f64
+                "{what}: {}",
+                crate::suite::raster_verdict::describe_histogram(h)
             )?;
         }
         writeln!(

@@ -53,6 +53,7 @@ pub(super) fn taps_setup(size: (u32, u32), precision: Precision) -> Setup {
         height: size.1,
         samples: 1,
         sub_pixel_bits: precision.sub_pixel_bits,
+        snapping: precision.snapping,
     }
 }
 

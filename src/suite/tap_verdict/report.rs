@@ -37,6 +37,9 @@ pub struct ModelReport {
     /// The widest set of 8-bit codes the interval verdict allowed one channel
     /// of a pixel (width − 1), and where.
     pub widest_codes: (u8, String),
+    /// The interval verdict's sets per channel of the covered pixels: 1, 2,
+    /// 3–4, 5–16, more codes (the raster verdict's bins).
+    pub width_histogram: [usize; 5],
 }
 
 impl ModelReport {
@@ -109,6 +112,7 @@ impl ModelReport {
     /// The interval verdict's allowed codes `lo..=hi` for channel `k` at
     /// `(x, y)`: the widest so far.
     pub(super) fn record_code_set(&mut self, (x, y): (u32, u32), k: usize, (lo, hi): (u8, u8)) {
+        self.width_histogram[crate::suite::raster_verdict::bin(hi - lo)] += 1;
         if hi - lo > self.widest_codes.0 {
             self.widest_codes = (
                 hi - lo,
