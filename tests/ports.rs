@@ -32,6 +32,26 @@ fn conformance(dir: &Path, port: &Path, filter: Option<&str>) -> Output {
     phongvk(dir, &args)
 }
 
+/// `phongvk conformance --shaders PORT` on the whole catalog, held to
+/// `baseline`.
+fn conformance_held_to(dir: &Path, port: &Path, baseline: &Path) -> Output {
+    let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
+    phongvk(
+        dir,
+        &[
+            "conformance",
+            "--catalog",
+            catalog.to_str().expect("path"),
+            "--shaders",
+            port.to_str().expect("path"),
+            "--baseline",
+            baseline.to_str().expect("path"),
+            "--out",
+            "report",
+        ],
+    )
+}
+
 /// The number of `*.toml` cases in the catalog.
 fn catalog_size() -> usize {
     std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance"))
@@ -44,11 +64,29 @@ fn catalog_size() -> usize {
 #[test]
 fn the_readmes_minimal_model_port_passes_every_case() {
     let dir = scratch("ports-model");
-    let out = conformance(&dir, &ports().join("model"), None);
+    let cases = catalog_size();
+    // Held to the device's shipped baseline, where its driver has known
+    // bugs (SwiftShader's mirrored sample depth fails a case for any port).
+    let out = match common::shipped_baseline() {
+        Some(baseline) => {
+            let out = conformance_held_to(&dir, &ports().join("model"), &baseline);
+            let all = text(&out);
+            assert!(
+                all.contains(&format!("{cases} cases"))
+                    && all.contains(" 0 Fail, 0 Crash, 0 UnexpectedPass"),
+                "{all}"
+            );
+            out
+        }
+        None => {
+            let out = conformance(&dir, &ports().join("model"), None);
+            let all = text(&out);
+            assert!(all.contains(&format!("{cases} passed, 0 failed")), "{all}");
+            out
+        }
+    };
     let all = text(&out);
     assert!(out.status.success(), "{all}");
-    let cases = catalog_size();
-    assert!(all.contains(&format!("{cases} passed, 0 failed")), "{all}");
     assert!(all.contains("the model's interface"), "{all}");
 }
 
