@@ -15,7 +15,9 @@ fn ports() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/ports")
 }
 
-fn conformance(dir: &Path, port: &Path, filter: Option<&str>) -> Output {
+/// `phongvk conformance --shaders PORT`, on the cases `filter` names (all
+/// without one), held to `baseline` where given.
+fn conformance(dir: &Path, port: &Path, filter: Option<&str>, baseline: Option<&Path>) -> Output {
     let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
     let mut args = vec![
         "conformance",
@@ -29,27 +31,10 @@ fn conformance(dir: &Path, port: &Path, filter: Option<&str>) -> Output {
     if let Some(filter) = filter {
         args.extend(["--filter", filter]);
     }
+    if let Some(baseline) = baseline {
+        args.extend(["--baseline", baseline.to_str().expect("path")]);
+    }
     phongvk(dir, &args)
-}
-
-/// `phongvk conformance --shaders PORT` on the whole catalog, held to
-/// `baseline`.
-fn conformance_held_to(dir: &Path, port: &Path, baseline: &Path) -> Output {
-    let catalog = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/conformance");
-    phongvk(
-        dir,
-        &[
-            "conformance",
-            "--catalog",
-            catalog.to_str().expect("path"),
-            "--shaders",
-            port.to_str().expect("path"),
-            "--baseline",
-            baseline.to_str().expect("path"),
-            "--out",
-            "report",
-        ],
-    )
 }
 
 /// The number of `*.toml` cases in the catalog.
@@ -67,24 +52,18 @@ fn the_readmes_minimal_model_port_passes_every_case() {
     let cases = catalog_size();
     // Held to the device's shipped baseline, where its driver has known
     // bugs (SwiftShader's mirrored sample depth fails a case for any port).
-    let out = match common::shipped_baseline() {
-        Some(baseline) => {
-            let out = conformance_held_to(&dir, &ports().join("model"), &baseline);
-            let all = text(&out);
-            assert!(
-                all.contains(&format!("{cases} cases"))
-                    && all.contains(" 0 Fail, 0 Crash, 0 UnexpectedPass"),
-                "{all}"
-            );
-            out
-        }
-        None => {
-            let out = conformance(&dir, &ports().join("model"), None);
-            let all = text(&out);
-            assert!(all.contains(&format!("{cases} passed, 0 failed")), "{all}");
-            out
-        }
+    let baseline = common::shipped_baseline();
+    let out = conformance(&dir, &ports().join("model"), None, baseline.as_deref());
+    let all = text(&out);
+    let judged = if baseline.is_some() {
+        " 0 Fail, 0 Crash, 0 UnexpectedPass".to_string()
+    } else {
+        format!("{cases} passed, 0 failed")
     };
+    assert!(
+        all.contains(&format!("{cases} cases")) && all.contains(&judged),
+        "{all}"
+    );
     let all = text(&out);
     assert!(out.status.success(), "{all}");
     assert!(all.contains("the model's interface"), "{all}");
@@ -93,7 +72,7 @@ fn the_readmes_minimal_model_port_passes_every_case() {
 #[test]
 fn a_students_lecture_port_passes_the_cases_the_lecture_program_can_draw() {
     let dir = scratch("ports-lecture");
-    let out = conformance(&dir, &ports().join("lecture"), None);
+    let out = conformance(&dir, &ports().join("lecture"), None, None);
     let all = text(&out);
     assert!(out.status.success(), "{all}");
     assert!(all.contains("the lecture's interface"), "{all}");
@@ -129,7 +108,7 @@ fn a_lecture_port_with_the_phong_exponent_over_3_fails() {
     let wrong = frag.replacen("shininess/4.0", "shininess/3.0", 1);
     assert_ne!(wrong, frag, "the Phong exponent is in the port");
     std::fs::write(port.join("lecture.frag"), wrong).expect("write");
-    let out = conformance(&dir, &port, Some("phong"));
+    let out = conformance(&dir, &port, Some("phong"), None);
     let all = text(&out);
     assert_eq!(out.status.code(), Some(1), "{all}");
     assert!(all.contains("FAILED exponent-8-phong"), "{all}");
